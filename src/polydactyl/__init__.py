@@ -1,0 +1,47 @@
+"""polydactyl: the computational geometry of multi-finger robot grasping.
+
+Contacts, friction cones and wrench spaces in 2D and 3D; certified equilibrium and force-closure decisions
+with margins and certificates. See ``docs/`` and the project's THEORY notes for the mathematics.
+"""
+
+from __future__ import annotations
+
+from ._tol import DEFAULT_TOLERANCES, Tolerances
+from .closure import ClosureResult, EquilibriumResult, equilibrium, force_closure
+from .contact import ConeModel, ContactSet, friction_edges, parse_cone, tangent_basis
+from .errors import (
+    DegenerateGeometryError,
+    InfeasibleError,
+    InvalidInputError,
+    MissingDependencyError,
+    PolydactylError,
+    SolverError,
+)
+from .wrench import cross2, hat, wrench, wrench_map
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "DEFAULT_TOLERANCES",
+    "ClosureResult",
+    "ConeModel",
+    "ContactSet",
+    "DegenerateGeometryError",
+    "EquilibriumResult",
+    "InfeasibleError",
+    "InvalidInputError",
+    "MissingDependencyError",
+    "PolydactylError",
+    "SolverError",
+    "Tolerances",
+    "__version__",
+    "cross2",
+    "equilibrium",
+    "force_closure",
+    "friction_edges",
+    "hat",
+    "parse_cone",
+    "tangent_basis",
+    "wrench",
+    "wrench_map",
+]

@@ -1,0 +1,59 @@
+"""Tolerances: one frozen dataclass, passed explicitly (no mutable globals).
+
+All tolerances are relative to the problem's own scale: wrenches are whitened (orthonormalised) before any
+decision, so the decision tolerances act on scale-free quantities.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+from .errors import InvalidInputError
+
+__all__ = ["DEFAULT_TOLERANCES", "Tolerances"]
+
+
+@dataclass(frozen=True)
+class Tolerances:
+    """Numerical tolerances used by the decisions.
+
+    Parameters
+    ----------
+    boundary : float
+        Half-width of the band around zero in which a margin is reported as ``boundary`` (neither a clear
+        yes nor a clear no). Margins are scale-free (see :func:`polydactyl.force_closure`). Default ``1e-7``,
+        comfortably above the ~1e-9 feasibility noise of the LP solvers we compare against.
+    rank : float
+        Relative threshold on the singular values (or Gram–Schmidt residuals) of the wrench matrix below which
+        a direction is treated as missing: the wrench set has rank < D. Default ``1e-9``.
+    unit_normal : float
+        Accepted deviation of ``|n|`` from 1 before a normal counts as non-unit. Default ``1e-6``.
+    duplicate : float
+        Two contacts closer than ``duplicate * scale`` (scale = largest distance between contact points) with
+        normals closer than ``duplicate`` are duplicates. Default ``1e-9``.
+    pivot : float
+        Smallest magnitude accepted as a simplex pivot, on whitened data. Default ``1e-11``.
+    optimality : float
+        Reduced-cost tolerance of the simplex method, on whitened data. Default ``1e-11``.
+    feasibility : float
+        Residual accepted as zero when checking that a phase-one problem is feasible. Default ``1e-9``.
+    """
+
+    boundary: float = 1e-7
+    rank: float = 1e-9
+    unit_normal: float = 1e-6
+    duplicate: float = 1e-9
+    pivot: float = 1e-11
+    optimality: float = 1e-11
+    feasibility: float = 1e-9
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if not isinstance(v, (int, float)) or not (v >= 0.0) or v != v or v == float("inf"):
+                raise InvalidInputError(
+                    f"Tolerances.{f.name} must be a finite non-negative number, got {v!r}"
+                )
+
+
+DEFAULT_TOLERANCES = Tolerances()

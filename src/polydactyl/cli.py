@@ -1,0 +1,124 @@
+"""The ``polydactyl`` command: parse, load, one API call, write output.
+
+User errors (any :class:`~polydactyl.errors.PolydactylError`, bad options) exit with code 2 and one line on
+stderr, no traceback.
+"""
+
+from __future__ import annotations
+
+import sys
+from typing import Any
+
+import click
+
+from . import __version__
+from .errors import PolydactylError
+
+__all__ = ["main"]
+
+
+def _echo_json(obj: Any) -> None:
+    from .io import dumps
+
+    click.echo(dumps(obj))
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="polydactyl")
+def cli() -> None:
+    """Decide, measure and synthesise multi-finger grasps (certified equilibrium and force closure)."""
+
+
+@cli.command()
+@click.argument("grasp", metavar="GRASP.json")
+@click.option("--mu", type=float, default=None, help="Friction coefficient for every contact "
+              "(overrides the document).")
+@click.option("--cone", default=None, help="exact | pyramid:M | pyramid:M:circumscribed "
+              "(default: the document's, else exact).")
+@click.option("--method", default="auto", type=click.Choice(["auto", "simplex", "highs", "socp"]),
+              help="Solver (default: simplex for linear cones, socp for exact 3D cones).")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
+def analyze(grasp: str, mu: float | None, cone: str | None, method: str, as_json: bool) -> None:
+    """Decide equilibrium and force closure of the grasp in GRASP.json, with certificates."""
+    from .analysis import analyze_grasp
+    from .io import read_grasp
+
+    doc = read_grasp(grasp)
+    out = analyze_grasp(doc, mu=mu, cone=cone, method=method)
+    if as_json:
+        _echo_json(out)
+        return
+    click.echo(f"grasp        {grasp} ({out['dimension']}D, {len(out['contacts'])} contacts, "
+               f"{out['model']}, mu={out['mu']}, cone={out['cone']})")
+    click.echo(f"equilibrium  {out['equilibrium']}   (margin {_fmt(out['equilibrium_margin'])})")
+    bnd = "  [boundary: within tolerance of the closure boundary]" if out["boundary"] else ""
+    click.echo(f"closure      {out['force_closure']}   (margin {_fmt(out['margin'])}, "
+               f"rank {out['rank']}){bnd}")
+    cert = out["certificate"]
+    if cert["kind"] == "positive_combination":
+        click.echo("certificate  strictly positive combination of the primitive wrenches "
+                   f"(min weight {min(cert['alpha']):.3g})")
+    else:
+        w = ", ".join(f"{x:.4g}" for x in cert["wrench"])
+        click.echo(f"certificate  unresisted external wrench c = ({w})")
+    click.echo(f"torque ref   {out['torque_reference']}  scale {out['torque_scale']:.6g}")
+    for i, c in enumerate(out["contacts"]):
+        f = c["force"]
+        fs = f"{f:.4g}" if isinstance(f, float) else "(" + ", ".join(f"{x:.4g}" for x in f) + ")"
+        click.echo(f"  contact {i}: point {c['point']} force target {fs}")
+
+
+def _fmt(x: float | None) -> str:
+    return "-inf (0 is not in the affine hull)" if x is None else f"{x:.6g}"
+
+
+@cli.command()
+@click.option("--out", "out_dir", default="polydactyl-demo", show_default=True,
+              help="Directory for report.json, report.md and grasps-2d.png.")
+@click.option("--no-figure", is_flag=True, help="Skip the figure.")
+@click.option("--json", "as_json", is_flag=True, help="Print the report as JSON on stdout.")
+def demo(out_dir: str, no_figure: bool, as_json: bool) -> None:
+    """Decide a handful of classical grasps and write a small report."""
+    from .demo import run_demo
+
+    report = run_demo(out_dir, figure=not no_figure)
+    if as_json:
+        _echo_json(report)
+        return
+    click.echo("polydactyl demo: classical grasps, decided with certificates\n")
+    click.echo(f"{'grasp':26s} {'D':>2s} {'k':>2s} {'mu':>5s}  {'equil':5s} {'closure':7s} "
+               f"{'margin':>9s}  expected")
+    for r in report["grasps"]:
+        click.echo(
+            f"{r['name']:26s} {r['dimension']:2d} {r['fingers']:2d} {r['mu']:5.2f}  "
+            f"{str(r['equilibrium']):5s} {str(r['force_closure']):7s} {r['margin']:9.4g}  "
+            f"{'yes' if r['as_expected'] else 'NO'}"
+        )
+    click.echo("")
+    for f in report["files"]:
+        click.echo(f"wrote {f}")
+    if not report["all_as_expected"]:
+        raise PolydactylError("some demo verdicts differ from the theory; please report this")
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line; return the exit code (0 ok, 2 user error, 1 internal error)."""
+    try:
+        cli.main(args=argv, prog_name="polydactyl", standalone_mode=False)
+    except PolydactylError as exc:
+        click.echo(f"polydactyl: error: {exc}", err=True)
+        return 2
+    except click.exceptions.Exit as exc:
+        return int(exc.exit_code)
+    except click.ClickException as exc:
+        msg = exc.format_message().strip().splitlines()[0] if exc.format_message() else str(exc)
+        click.echo(f"polydactyl: error: {msg}", err=True)
+        return 2
+    except click.exceptions.Abort:
+        click.echo("polydactyl: aborted", err=True)
+        return 130
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,717 @@
+r"""Equilibrium (positive grip) and force-closure decisions, with margins and certificates.
+
+Both decisions solve one problem (THEORY.md section 2):
+
+.. math::
+
+    t^* = \max t \quad\text{s.t.}\quad \sum_i \alpha_i w_i = 0,\quad \sum_i \alpha_i = 1,\quad
+    \alpha_i \ge t
+
+over the primitive wrenches ``w_i`` (cone edges; exact cones: see :mod:`polydactyl._socp`).
+
+* **Equilibrium** (Mishra's positive grip, ``0 in conv W``): ``t* >= 0``.
+* **Force closure** (``pos W = R^D``, ``0 in int conv W``): ``t* > 0`` and ``rank W = D``.
+
+The *margin* is ``N t*`` (``N`` primitive wrenches; exact cones: ``k t*`` over ``k`` contacts). It is
+scale-free: invariant under rigid motions, uniform scaling, the torque reference and the torque scale (all act
+on wrench space as invertible linear maps, under which the constraint ``W^T alpha = 0`` does not change), and
+under permutation of the contacts. ``margin = 1`` means the uniform combination balances; ``margin <= 0``
+means some primitive wrench cannot be used with a positive weight. Margins within ``tolerances.boundary`` of
+zero are reported as ``boundary``: 0 lies on the boundary of ``conv W`` up to the tolerance, where rounding
+could flip a yes/no answer (rank-deficient wrench sets, e.g. the disc, are on the boundary by construction).
+
+Certificates:
+
+* closure: the strictly positive combination ``alpha`` (``combination``);
+* no closure: a unit wrench direction ``c`` (``direction``) with ``c . w_i >= 0`` for every primitive wrench
+  (up to ``-t*`` inside the boundary band): the contacts cannot produce ``-c``, so an external wrench ``c``
+  on the object cannot be resisted. For a rank-deficient set, ``c . w_i = 0`` for all ``i``;
+* no equilibrium: ``c`` with ``c . w_i > 0`` for all ``i`` (strict separation of 0 from ``conv W``).
+
+Solvers: ``method="simplex"`` (default for linear cones) is our batched dense simplex in numba
+(:mod:`polydactyl._simplex`), ``"highs"`` is the same LP through ``scipy.optimize.linprog`` (reference,
+per grasp), ``"socp"`` (default for exact 3D friction cones) is a second-order-cone program in Clarabel.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+
+from ._simplex import STATUS_FAILED, STATUS_INFEASIBLE, STATUS_OPTIMAL, margin_lp_batch
+from ._socp import socp_margin
+from ._tol import DEFAULT_TOLERANCES, Tolerances
+from ._typing import ArrayLike, FloatArray, IntArray
+from .contact import ConeModel, ContactArrays, ContactModel, as_contact_arrays, parse_cone
+from .contact import tangent_basis as _tangent_basis
+from .errors import InvalidInputError, SolverError
+from .wrench import contact_wrench_bases, default_torque_frame, primitive_wrenches
+
+__all__ = ["ClosureResult", "EquilibriumResult", "equilibrium", "force_closure"]
+
+Method = Literal["auto", "simplex", "highs", "socp"]
+
+
+@dataclass(frozen=True)
+class _Solution:
+    """Everything one solve produces, batched (internal)."""
+
+    t: FloatArray  # (B,)
+    margin: FloatArray  # (B,)
+    combination: FloatArray  # (B, N) edge weights, or (B, k) normal forces for SOCP
+    direction: FloatArray  # (B, D) unit dual direction (NaN-free)
+    rank: IntArray  # (B,)
+    forces: FloatArray  # (B, k) frictionless, else (B, k, d)
+    torsion_moments: FloatArray | None  # (B, k) soft contacts
+    wrenches: FloatArray | None  # (B, N, D) primitive wrenches (None for exact 3D cones)
+    residual: FloatArray  # (B,) |net wrench of `forces`|
+    torque_reference: FloatArray
+    torque_scale: FloatArray
+    cone: str
+    model: ContactModel
+    mu: FloatArray
+    dimension: int
+    method: str
+    batched: bool
+    tolerances: Tolerances
+
+
+def _solve(
+    points: ArrayLike,
+    normals: ArrayLike,
+    mu: ArrayLike,
+    *,
+    cone: str | ConeModel,
+    model: ContactModel | None,
+    torsion: ArrayLike,
+    torque_reference: ArrayLike | None,
+    torque_scale: ArrayLike | None,
+    method: Method,
+    normalize: bool,
+    tolerances: Tolerances,
+) -> _Solution:
+    if not isinstance(tolerances, Tolerances):
+        raise InvalidInputError("tolerances must be a polydactyl.Tolerances instance")
+    arr = as_contact_arrays(
+        points, normals, mu, model=model, torsion=torsion, normalize=normalize, tolerances=tolerances
+    )
+    cone_m = parse_cone(cone)
+    d = arr.dimension
+    exact3d = d == 3 and arr.model != "frictionless" and cone_m.kind == "exact"
+    if method not in ("auto", "simplex", "highs", "socp"):
+        raise InvalidInputError(
+            f"method must be 'auto', 'simplex', 'highs' or 'socp', got {method!r}"
+        )
+    if method == "auto":
+        method = "socp" if exact3d else "simplex"
+    if exact3d and method != "socp":
+        raise InvalidInputError(
+            f"method={method!r} solves linear cones; exact 3D friction cones need method='socp' "
+            "(or use cone='pyramid:M')"
+        )
+    if method == "socp" and not exact3d:
+        raise InvalidInputError(
+            "method='socp' is for exact 3D friction cones; this problem is linear "
+            "(frictionless, 2D or a pyramid): use method='simplex' or 'highs'"
+        )
+    if exact3d:
+        return _solve_socp(arr, cone_m, torque_reference, torque_scale, tolerances)
+    return _solve_lp(arr, cone_m, torque_reference, torque_scale, method, tolerances)
+
+
+def _unit_rows(c: FloatArray) -> FloatArray:
+    nrm = np.linalg.norm(c, axis=-1, keepdims=True)
+    return np.where(nrm > 0, c / np.where(nrm > 0, nrm, 1.0), 0.0)
+
+
+def _scaled_columns(W: FloatArray, rank_tol: float) -> tuple[FloatArray, FloatArray]:
+    """Columns scaled to unit norm; columns that are zero up to rounding set to exactly zero."""
+    s = np.linalg.norm(W, axis=0)
+    zero = s <= rank_tol * s.max()
+    scale = np.where(zero, 1.0, s)
+    Ws = W / scale
+    Ws[:, zero] = 0.0
+    return Ws, scale
+
+
+def _null_directions(W: FloatArray, rank_tol: float) -> FloatArray:
+    """Return unit c with W c = 0 for rank-deficient wrench sets (one grasp at a time; rare)."""
+    out = np.zeros((W.shape[0], W.shape[2]))
+    for b in range(W.shape[0]):
+        Ws, scale = _scaled_columns(W[b], rank_tol)
+        _, _, vt = np.linalg.svd(Ws, full_matrices=True)
+        c = vt[-1] / scale
+        out[b] = c / np.linalg.norm(c)
+    return out
+
+
+def _solve_lp(
+    arr: ContactArrays,
+    cone_m: ConeModel,
+    torque_reference: ArrayLike | None,
+    torque_scale: ArrayLike | None,
+    method: str,
+    tol: Tolerances,
+) -> _Solution:
+    pw = primitive_wrenches(
+        arr, cone_m, torque_reference=torque_reference, torque_scale=torque_scale
+    )
+    W = np.ascontiguousarray(pw.wrenches)
+    B, N, D = W.shape
+    if method == "simplex":
+        t, alpha, cert, rank, status = margin_lp_batch(
+            W, tol.rank, tol.pivot, tol.optimality, tol.feasibility
+        )
+        # a posteriori check of every optimal solution; anything doubtful goes to HiGHS
+        ok = status == STATUS_OPTIMAL
+        resid = np.full(B, np.inf)
+        if np.any(ok):
+            resid[ok] = np.abs(np.einsum("bn,bnd->bd", alpha[ok], W[ok])).max(axis=1) / np.maximum(
+                np.abs(W[ok]).max(axis=(1, 2)), 1e-300
+            )
+            ok_sum = np.abs(alpha[ok].sum(axis=1) - 1.0) <= 1e-8
+            bad = np.flatnonzero(ok)[(resid[ok] > 1e-8) | ~ok_sum]
+            status[bad] = STATUS_FAILED
+        for g in np.flatnonzero(status == STATUS_FAILED).tolist():
+            t[g], alpha[g], cert[g], rank[g], status[g] = _highs_one(W[g], tol)
+    else:
+        t = np.empty(B)
+        alpha = np.empty((B, N))
+        cert = np.empty((B, D))
+        rank = np.empty(B, dtype=np.int64)
+        status = np.empty(B, dtype=np.int64)
+        for b in range(B):
+            t[b], alpha[b], cert[b], rank[b], status[b] = _highs_one(W[b], tol)
+    deficient = np.flatnonzero(rank < D)
+    if deficient.size:
+        # a null direction of the wrench set is the natural certificate: c . w_i = 0 for all i
+        nulls = _null_directions(W[deficient], tol.rank)
+        feasible = status[deficient] != STATUS_INFEASIBLE
+        cert[deficient[feasible]] = nulls[feasible]
+    direction = _unit_rows(cert)
+    margin = N * t
+    # forces from the combination (clipped into the cones inside the boundary band)
+    a = np.where(np.isfinite(alpha), alpha, 0.0)
+    a = np.clip(a, 0.0, None)
+    tot = a.sum(axis=1, keepdims=True)
+    a = np.where(tot > 0, a / np.where(tot > 0, tot, 1.0), 0.0)
+    k = arr.count
+    m = N // k
+    a3 = a.reshape(B, k, m)
+    if arr.model == "frictionless":
+        forces = a3[:, :, 0]
+    else:
+        forces = np.einsum("bkm,bkmd->bkd", a3, pw.edge_forces.reshape(B, k, m, -1))
+    tors = None
+    if arr.model == "soft":
+        tors = np.einsum("bkm,bkm->bk", a3, pw.edge_torsion.reshape(B, k, m))
+    residual = np.linalg.norm(np.einsum("bn,bnd->bd", a, W), axis=1)
+    residual = np.where(np.isfinite(t), residual, np.inf)
+    return _Solution(
+        t=t,
+        margin=margin,
+        combination=alpha,
+        direction=direction,
+        rank=rank,
+        forces=forces,
+        torsion_moments=tors,
+        wrenches=W,
+        residual=residual,
+        torque_reference=pw.torque_reference,
+        torque_scale=pw.torque_scale,
+        cone="frictionless" if arr.model == "frictionless" else (
+            "exact" if arr.dimension == 2 else cone_m.describe()
+        ),
+        model=arr.model,
+        mu=arr.mu,
+        dimension=arr.dimension,
+        method=method,
+        batched=arr.batched,
+        tolerances=tol,
+    )
+
+
+def _highs_one(W: FloatArray, tol: Tolerances) -> tuple[float, FloatArray, FloatArray, int, int]:
+    """Solve the reference LP through scipy's HiGHS: (t, alpha, c, rank, status)."""
+    from scipy.optimize import linprog
+
+    N, D = W.shape
+    Ws, scale = _scaled_columns(W, tol.rank)
+    sv = np.linalg.svd(Ws, compute_uv=False)
+    rank = int(np.sum(sv > tol.rank * max(sv[0], 1e-300)))
+    c = np.zeros(N + 1)
+    c[-1] = -1.0
+    A_eq = np.zeros((D + 1, N + 1))
+    A_eq[:D, :N] = Ws.T
+    A_eq[D, :N] = 1.0
+    b_eq = np.zeros(D + 1)
+    b_eq[D] = 1.0
+    A_ub = np.hstack([-np.eye(N), np.ones((N, 1))])
+    res = linprog(
+        c, A_ub=A_ub, b_ub=np.zeros(N), A_eq=A_eq, b_eq=b_eq,
+        bounds=[(None, None)] * (N + 1), method="highs",
+    )
+    if res.status == 0:
+        y = -np.asarray(res.eqlin.marginals)[:D]
+        x = np.asarray(res.x)
+        return -float(res.fun), x[:N], y / scale, rank, STATUS_OPTIMAL  # type: ignore[arg-type]
+    if res.status == 2:
+        # 0 not in the affine hull: find c with c . w_i >= 1 for all i
+        sep = linprog(
+            np.zeros(D), A_ub=-Ws, b_ub=-np.ones(N), bounds=[(None, None)] * D, method="highs"
+        )
+        cvec = np.asarray(sep.x) / scale if sep.status == 0 else np.zeros(D)
+        return -np.inf, np.full(N, np.nan), cvec, rank, STATUS_INFEASIBLE
+    raise SolverError(f"HiGHS failed on the closure LP: {res.message}", solver_status=str(res.status))
+
+
+def _solve_socp(
+    arr: ContactArrays,
+    cone_m: ConeModel,
+    torque_reference: ArrayLike | None,
+    torque_scale: ArrayLike | None,
+    tol: Tolerances,
+) -> _Solution:
+    ref, rho = default_torque_frame(arr.points, torque_reference, torque_scale)
+    G = contact_wrench_bases(arr, ref, rho)  # (B, k, 6, r)
+    B, k, D, r = G.shape
+    soft = arr.model == "soft"
+    t = np.empty(B)
+    local = np.empty((B, k, r))
+    cert = np.empty((B, D))
+    rank = np.empty(B, dtype=np.int64)
+    status = np.empty(B, dtype=np.int64)
+    for b in range(B):
+        status[b], t[b], local[b], cert[b], rank[b] = socp_margin(
+            G[b], arr.mu[b], arr.torsion[b], soft, tol.rank
+        )
+    for b in np.flatnonzero((rank < D) & (status != STATUS_INFEASIBLE)).tolist():
+        allowed = np.ones((k, r), dtype=bool)
+        allowed[:, 1:3] = (arr.mu[b] > 0)[:, None]
+        if soft:
+            allowed[:, 3] = arr.torsion[b] > 0
+        M = G[b].transpose(1, 0, 2).reshape(D, k * r)[:, allowed.ravel()]
+        u, _, _ = np.linalg.svd(M, full_matrices=True)
+        cert[b] = u[:, -1]
+    loc = np.where(np.isfinite(local), local, 0.0)
+    loc[..., 0] = np.clip(loc[..., 0], 0.0, None)
+    t1, t2 = _tangent_basis(arr.normals)
+    forces = loc[..., 0:1] * arr.normals + loc[..., 1:2] * t1 + loc[..., 2:3] * t2
+    tors = loc[..., 3] if soft else None
+    net = np.einsum("bkdr,bkr->bd", G, loc)
+    residual = np.where(np.isfinite(t), np.linalg.norm(net, axis=1), np.inf)
+    return _Solution(
+        t=t,
+        margin=k * t,
+        combination=local[..., 0],
+        direction=_unit_rows(cert),
+        rank=rank,
+        forces=forces,
+        torsion_moments=tors,
+        wrenches=None,
+        residual=residual,
+        torque_reference=ref,
+        torque_scale=rho,
+        cone=cone_m.describe(),
+        model=arr.model,
+        mu=arr.mu,
+        dimension=arr.dimension,
+        method="socp",
+        batched=arr.batched,
+        tolerances=tol,
+    )
+
+
+def _view(a: Any, batched: bool) -> Any:
+    if a is None or batched:
+        return a
+    v = a[0]
+    if isinstance(v, np.generic):
+        return v.item()
+    return v
+
+
+@dataclass(frozen=True)
+class _ResultBase:
+    margin: Any
+    equilibrium_margin: Any
+    boundary: Any
+    rank: Any
+    combination: Any
+    direction: Any
+    forces: Any
+    torsion_moments: Any
+    residual: Any
+    primitive_wrenches: Any
+    torque_reference: Any
+    torque_scale: Any
+    cone: str
+    model: str
+    mu: Any
+    dimension: int
+    method: str
+    batched: bool
+    tolerances: Tolerances = field(repr=False)
+
+    def _verdict(self) -> Any:  # pragma: no cover - overridden
+        raise NotImplementedError
+
+    def __bool__(self) -> bool:
+        if self.batched:
+            raise InvalidInputError(
+                "the truth value of a batch of decisions is ambiguous; use the boolean array "
+                "attribute (.closure / .equilibrium) with .all() or .any()"
+            )
+        return bool(self._verdict())
+
+    def __len__(self) -> int:
+        if not self.batched:
+            raise TypeError("a single decision has no length")
+        return int(np.shape(self.margin)[0])
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready summary of a single decision (see DESIGN.md for the grasp document)."""
+        if self.batched:
+            raise InvalidInputError("to_dict() describes one grasp; index the batch first")
+        m = float(self.margin)
+        return {
+            "dimension": self.dimension,
+            "mu": _jsonable(self.mu),
+            "cone": self.cone,
+            "model": self.model,
+            "torque_reference": _jsonable(self.torque_reference),
+            "torque_scale": float(self.torque_scale),
+            "margin": m if np.isfinite(m) else None,
+            "equilibrium_margin": (
+                float(self.equilibrium_margin) if np.isfinite(self.equilibrium_margin) else None
+            ),
+            "boundary": bool(self.boundary),
+            "rank": int(self.rank),
+            "method": self.method,
+        }
+
+
+def _jsonable(a: Any) -> Any:
+    arr = np.asarray(a, dtype=np.float64)
+    if arr.ndim == 0:
+        return float(arr)
+    if arr.size and np.all(arr == arr.flat[0]):
+        return float(arr.flat[0])
+    return arr.tolist()
+
+
+@dataclass(frozen=True)
+class ClosureResult(_ResultBase):
+    """The result of :func:`force_closure` (arrays over the batch when ``batched``).
+
+    Attributes
+    ----------
+    closure : bool
+        Force closure, certified: ``margin > tolerances.boundary`` and full rank.
+    boundary : bool
+        The margin is within ``tolerances.boundary`` of zero (a rank-deficient wrench set with 0 in its
+        hull has margin 0): 0 lies on the boundary of ``conv W``.
+    margin : float
+        Scale-free interior margin: ``N t*`` (see the module docstring) at full rank, ``min(N t*, 0)`` for a
+        rank-deficient wrench set (it has no interior); ``-inf`` if 0 is not in the affine hull.
+    equilibrium_margin : float
+        ``N t*`` itself: the relative-interior margin of the equilibrium test.
+    equilibrium : bool
+        ``margin >= -tolerances.boundary``: a balancing set of contact forces exists.
+    certificate : ndarray
+        ``combination`` when closure, else ``direction``.
+    combination : (N,) float
+        Optimal combination ``alpha`` of the primitive wrenches (strictly positive when closure); for exact
+        3D cones, the normal force of each contact.
+    direction : (D,) float
+        Unit wrench ``c`` with ``c . w >= 0`` for every primitive wrench (meaningful when not closure).
+    rank : int
+        Rank of the primitive wrench set.
+    forces : (k,) or (k, d) float
+        Contact forces of ``combination`` (normal magnitudes or force vectors; normal parts sum to 1).
+    torsion_moments : (k,) float or None
+        Torsional moments of soft contacts.
+    residual : float
+        Norm of the net wrench of ``forces``.
+    primitive_wrenches : (N, D) float or None
+        The primitive wrench matrix (None for exact 3D cones).
+    torque_reference, torque_scale, cone, model, mu, dimension, method, tolerances
+        What the answer depends on.
+    """
+
+    closure: Any = None
+    equilibrium: Any = None
+
+    def _verdict(self) -> Any:
+        return self.closure
+
+    @property
+    def certificate(self) -> FloatArray:
+        """Strictly positive combination if closure, else the unresisted wrench direction."""
+        if self.batched:
+            raise InvalidInputError(
+                "certificate is per grasp; use .combination and .direction on a batch"
+            )
+        return np.asarray(self.combination if self.closure else self.direction)
+
+    def __getitem__(self, i: int) -> ClosureResult:
+        return _index(self, i)  # type: ignore[return-value]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready summary: verdicts, margin and certificate."""
+        d = super().to_dict()
+        d.update(
+            force_closure=bool(self.closure),
+            equilibrium=bool(self.equilibrium),
+            certificate=(
+                {"kind": "positive_combination", "alpha": np.asarray(self.combination).tolist()}
+                if self.closure
+                else {"kind": "unresisted_wrench", "wrench": np.asarray(self.direction).tolist()}
+            ),
+        )
+        return d
+
+
+@dataclass(frozen=True)
+class EquilibriumResult(_ResultBase):
+    """The result of :func:`equilibrium` (arrays over the batch when ``batched``).
+
+    Attributes
+    ----------
+    equilibrium : bool
+        A positive grip: ``margin >= -tolerances.boundary`` (0 in ``conv W``).
+    boundary : bool
+        The margin is within tolerance of zero: 0 is on the relative boundary of ``conv W``.
+    margin : float
+        ``N t*`` (relative-interior margin; see :func:`force_closure`), equal to ``equilibrium_margin``.
+    forces : (k,) or (k, d) float
+        Force targets: non-negative normal magnitudes summing to 1 (frictionless), or force vectors inside
+        their cones whose normal components sum to 1.
+    direction : (D,) float
+        When not in equilibrium: ``c`` with ``c . w_i > 0`` for every primitive wrench.
+    Other attributes as in :class:`ClosureResult`.
+    """
+
+    equilibrium: Any = None
+    closure: Any = None
+
+    def _verdict(self) -> Any:
+        return self.equilibrium
+
+    def __getitem__(self, i: int) -> EquilibriumResult:
+        return _index(self, i)  # type: ignore[return-value]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready summary: verdict, margin, force targets."""
+        d = super().to_dict()
+        d.update(
+            equilibrium=bool(self.equilibrium),
+            forces=np.asarray(self.forces).tolist(),
+            residual=float(self.residual),
+        )
+        if not self.equilibrium:
+            d["certificate"] = {
+                "kind": "separating_wrench", "wrench": np.asarray(self.direction).tolist()
+            }
+        return d
+
+
+_PER_GRASP = (
+    "margin", "equilibrium_margin", "boundary", "rank", "combination", "direction", "forces",
+    "torsion_moments", "residual", "primitive_wrenches", "torque_reference", "torque_scale", "mu", "closure",
+    "equilibrium",
+)
+
+
+def _index(res: _ResultBase, i: int) -> _ResultBase:
+    if not res.batched:
+        raise TypeError("a single decision cannot be indexed")
+    kw = {f: getattr(res, f) for f in res.__dataclass_fields__}
+    for f in _PER_GRASP:
+        v = kw[f]
+        if v is not None:
+            v = v[i]
+            kw[f] = v.item() if isinstance(v, np.generic) else v
+    kw["batched"] = False
+    return type(res)(**kw)
+
+
+def _closure_margin(sol: _Solution) -> FloatArray:
+    """Interior margin: N t* at full rank; a rank-deficient set has no interior, so at most 0."""
+    D = 3 if sol.dimension == 2 else 6
+    return np.where(sol.rank == D, sol.margin, np.minimum(sol.margin, 0.0))
+
+
+def _common(sol: _Solution, margin: FloatArray) -> dict[str, Any]:
+    tol = sol.tolerances.boundary
+    bt = sol.batched
+    boundary = np.abs(margin) <= tol
+    return {
+        "margin": _view(margin, bt),
+        "equilibrium_margin": _view(sol.margin, bt),
+        "boundary": _view(boundary, bt),
+        "rank": _view(sol.rank, bt),
+        "combination": _view(sol.combination, bt),
+        "direction": _view(sol.direction, bt),
+        "forces": _view(sol.forces, bt),
+        "torsion_moments": _view(sol.torsion_moments, bt),
+        "residual": _view(sol.residual, bt),
+        "primitive_wrenches": _view(sol.wrenches, bt),
+        "torque_reference": _view(sol.torque_reference, bt),
+        "torque_scale": _view(sol.torque_scale, bt),
+        "cone": sol.cone,
+        "model": sol.model,
+        "mu": _view(sol.mu, bt),
+        "dimension": sol.dimension,
+        "method": sol.method,
+        "batched": bt,
+        "tolerances": sol.tolerances,
+    }
+
+
+def _verdicts(sol: _Solution) -> tuple[Any, Any]:
+    tol = sol.tolerances.boundary
+    D = 3 if sol.dimension == 2 else 6
+    closure = (_closure_margin(sol) > tol) & (sol.rank == D)
+    eq = sol.margin >= -tol
+    return _view(closure, sol.batched), _view(eq, sol.batched)
+
+
+def force_closure(
+    points: ArrayLike,
+    normals: ArrayLike,
+    mu: ArrayLike = 0.0,
+    *,
+    cone: str | ConeModel = "exact",
+    model: ContactModel | None = None,
+    torsion: ArrayLike = 0.0,
+    torque_reference: ArrayLike | None = None,
+    torque_scale: ArrayLike | None = None,
+    method: Method = "auto",
+    normalize: bool = False,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
+) -> ClosureResult:
+    """Decide force closure of a grasp, or of a batch of grasps, with margin and certificate.
+
+    Force closure: the contacts can resist every external wrench, ``pos W = R^D``; equivalently
+    ``rank W = D`` and a strictly positive combination of the primitive wrenches is zero. With exact cones
+    (Ponce et al. 1993, Prop. 1): forces in the *open* friction cones summing to zero, plus full rank.
+
+    Parameters
+    ----------
+    points : (k, d) or (B, k, d) float
+        Contact points, ``d`` = 2 or 3. A leading axis makes a batch (same ``k`` for every grasp); the batch
+        path is the fast one.
+    normals : same shape as ``points``
+        Inward unit normals.
+    mu : float, (k,) or (B, k) float
+        Coulomb friction coefficients, ``>= 0``.
+    cone : str or ConeModel
+        ``"exact"`` (default; an LP in 2D where the cone has two edges, an SOCP in 3D), ``"pyramid:M"``
+        (inscribed ``M``-sided pyramid, an LP) or ``"pyramid:M:circumscribed"``.
+    model : {"frictionless", "hard", "soft"}, optional
+        Contact model; default ``frictionless`` if ``mu`` is 0 everywhere, else ``hard``.
+    torsion : float or (k,) float
+        Torsional friction length of soft contacts (3D).
+    torque_reference : (d,) or (B, d) float, optional
+        Point about which torques are taken; default the centroid of the contact points.
+    torque_scale : float or (B,) float, optional
+        Length dividing torques; default the largest distance from the reference to a contact.
+    method : {"auto", "simplex", "highs", "socp"}
+        Solver (see the module docstring); ``auto`` picks ``socp`` for exact 3D cones, else ``simplex``.
+    normalize : bool
+        Rescale non-unit normals instead of raising.
+    tolerances : Tolerances
+
+    Returns
+    -------
+    ClosureResult
+        ``bool(result)`` is ``result.closure`` for a single grasp.
+
+    Raises
+    ------
+    InvalidInputError
+        Bad input: NaN, wrong shapes, non-unit normals, negative mu, duplicates, 2D/3D mix, bad cone.
+    SolverError
+        A solver failed (the message keeps its words).
+
+    Examples
+    --------
+    Two antipodal frictional contacts on a unit disc are force closure in the plane:
+
+    >>> import polydactyl as pd
+    >>> r = pd.force_closure([[1, 0], [-1, 0]], [[-1, 0], [1, 0]], mu=0.3)
+    >>> bool(r), r.boundary
+    (True, False)
+
+    Frictionless, they cannot resist a tangential push; ``direction`` is such a wrench:
+
+    >>> r = pd.force_closure([[1, 0], [-1, 0]], [[-1, 0], [1, 0]])
+    >>> bool(r)
+    False
+    """
+    sol = _solve(
+        points, normals, mu, cone=cone, model=model, torsion=torsion,
+        torque_reference=torque_reference, torque_scale=torque_scale, method=method,
+        normalize=normalize, tolerances=tolerances,
+    )
+    closure, eq = _verdicts(sol)
+    return ClosureResult(closure=closure, equilibrium=eq, **_common(sol, _closure_margin(sol)))
+
+
+def equilibrium(
+    points: ArrayLike,
+    normals: ArrayLike,
+    mu: ArrayLike = 0.0,
+    *,
+    cone: str | ConeModel = "exact",
+    model: ContactModel | None = None,
+    torsion: ArrayLike = 0.0,
+    torque_reference: ArrayLike | None = None,
+    torque_scale: ArrayLike | None = None,
+    method: Method = "auto",
+    normalize: bool = False,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
+) -> EquilibriumResult:
+    """Decide whether a grasp is a positive grip (equilibrium): ``0 in conv W``, with force targets.
+
+    Mishra (1995): the fingers can hold the object in equilibrium with non-negative (normal) forces, not all
+    zero. Returned ``forces`` are the force targets; normal components sum to 1. Parameters, solvers and
+    margins as in :func:`force_closure` (one LP answers both questions).
+
+    Parameters
+    ----------
+    points, normals, mu, cone, model, torsion, torque_reference, torque_scale, method, normalize, tolerances
+        See :func:`force_closure`.
+
+    Returns
+    -------
+    EquilibriumResult
+        ``bool(result)`` is ``result.equilibrium`` for a single grasp.
+
+    Raises
+    ------
+    InvalidInputError
+        Bad input (see :func:`force_closure`).
+    SolverError
+        A solver failed.
+
+    Examples
+    --------
+    The four edge midpoints of a rectangle balance with equal opposite forces:
+
+    >>> import polydactyl as pd
+    >>> r = pd.equilibrium([[1, 0], [0, 0.5], [-1, 0], [0, -0.5]],
+    ...                    [[-1, 0], [0, -1], [1, 0], [0, 1]])
+    >>> bool(r), [round(f, 3) for f in r.forces]
+    (True, [0.25, 0.25, 0.25, 0.25])
+    """
+    sol = _solve(
+        points, normals, mu, cone=cone, model=model, torsion=torsion,
+        torque_reference=torque_reference, torque_scale=torque_scale, method=method,
+        normalize=normalize, tolerances=tolerances,
+    )
+    closure, eq = _verdicts(sol)
+    return EquilibriumResult(equilibrium=eq, closure=closure, **_common(sol, sol.margin))

@@ -1,0 +1,234 @@
+"""Reading and writing grasp documents (the JSON of DESIGN.md), atomically.
+
+A grasp document::
+
+    {"dimension": 3, "object": "box:2,1,0.5", "mu": 0.0, "cone": "frictionless",
+     "torque_reference": [0, 0, 0], "torque_scale": 1.1456,
+     "contacts": [{"point": [1.0, 0.2, 0.1], "normal": [-1.0, 0.0, 0.0], "force": 0.13}], ...}
+
+Only ``contacts`` (each with ``point`` and ``normal``) is required for reading. ``mu`` may be a number or be
+given per contact (``"mu"`` inside a contact); ``model`` and ``torsion`` (soft contacts) are optional.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ._typing import FloatArray
+from .errors import InvalidInputError
+
+__all__ = ["GraspDocument", "atomic_write_text", "read_grasp", "write_json"]
+
+
+@dataclass(frozen=True)
+class GraspDocument:
+    """A grasp read from JSON.
+
+    Attributes
+    ----------
+    points : (k, d) float
+    normals : (k, d) float
+    mu : (k,) float
+    cone : str or None
+        As written in the file (``"frictionless"`` is read as no friction).
+    model : str or None
+    torsion : (k,) float
+    torque_reference : (d,) float or None
+    torque_scale : float or None
+    object : str or None
+    source : str
+        Where it was read from.
+    """
+
+    points: FloatArray
+    normals: FloatArray
+    mu: FloatArray
+    cone: str | None
+    model: str | None
+    torsion: FloatArray
+    torque_reference: FloatArray | None
+    torque_scale: float | None
+    object: str | None
+    source: str
+
+
+def _vec(doc: str, where: str, v: Any, d: int | None) -> list[float]:
+    if not isinstance(v, list) or not all(
+        isinstance(x, (int, float)) and not isinstance(x, bool) for x in v
+    ):
+        raise InvalidInputError(f"{doc}: {where} must be a list of numbers, got {v!r}")
+    if d is not None and len(v) != d:
+        raise InvalidInputError(f"{doc}: {where} has {len(v)} coordinates, expected {d}")
+    return [float(x) for x in v]
+
+
+def parse_grasp(data: Any, source: str = "<grasp>") -> GraspDocument:
+    """Validate a decoded grasp document.
+
+    Parameters
+    ----------
+    data : dict
+        The decoded JSON.
+    source : str
+        Name used in error messages.
+
+    Returns
+    -------
+    GraspDocument
+
+    Raises
+    ------
+    InvalidInputError
+        Naming the file and what is missing or malformed.
+    """
+    if not isinstance(data, dict):
+        raise InvalidInputError(f"{source}: a grasp document must be a JSON object")
+    contacts = data.get("contacts")
+    if not isinstance(contacts, list) or not contacts:
+        raise InvalidInputError(
+            f"{source}: needs a non-empty 'contacts' list of {{'point': [...], 'normal': [...]}}"
+        )
+    dim = data.get("dimension")
+    if dim is not None and dim not in (2, 3):
+        raise InvalidInputError(f"{source}: 'dimension' must be 2 or 3, got {dim!r}")
+    pts, nrm, mus, tors = [], [], [], []
+    mu0 = data.get("mu", 0.0)
+    if isinstance(mu0, list):
+        if len(mu0) != len(contacts):
+            raise InvalidInputError(
+                f"{source}: 'mu' has {len(mu0)} values for {len(contacts)} contacts"
+            )
+    elif not isinstance(mu0, (int, float)) or isinstance(mu0, bool):
+        raise InvalidInputError(f"{source}: 'mu' must be a number or a list, got {mu0!r}")
+    for i, c in enumerate(contacts):
+        if not isinstance(c, dict) or "point" not in c or "normal" not in c:
+            raise InvalidInputError(f"{source}: contact {i} needs 'point' and 'normal'")
+        p = _vec(source, f"contact {i} point", c["point"], dim)
+        d = dim if dim is not None else len(p)
+        pts.append(p)
+        nrm.append(_vec(source, f"contact {i} normal", c["normal"], d))
+        m = c.get("mu", mu0[i] if isinstance(mu0, list) else mu0)
+        if not isinstance(m, (int, float)) or isinstance(m, bool):
+            raise InvalidInputError(f"{source}: contact {i} mu must be a number, got {m!r}")
+        mus.append(float(m))
+        tq = c.get("torsion", data.get("torsion", 0.0))
+        if not isinstance(tq, (int, float)) or isinstance(tq, bool):
+            raise InvalidInputError(f"{source}: contact {i} torsion must be a number, got {tq!r}")
+        tors.append(float(tq))
+    if len({len(p) for p in pts}) != 1 or len(pts[0]) not in (2, 3):
+        raise InvalidInputError(
+            f"{source}: every contact point must have 2 or 3 coordinates, all the same"
+        )
+    ref = data.get("torque_reference")
+    ref_a = None if ref is None else np.array(_vec(source, "torque_reference", ref, len(pts[0])))
+    scale = data.get("torque_scale")
+    if scale is not None and (not isinstance(scale, (int, float)) or not scale > 0):
+        raise InvalidInputError(f"{source}: 'torque_scale' must be a positive number")
+    cone = data.get("cone")
+    if cone is not None and not isinstance(cone, str):
+        raise InvalidInputError(f"{source}: 'cone' must be a string such as 'pyramid:8'")
+    model = data.get("model")
+    if model is not None and model not in ("frictionless", "hard", "soft"):
+        raise InvalidInputError(f"{source}: 'model' must be frictionless, hard or soft")
+    obj = data.get("object")
+    return GraspDocument(
+        points=np.array(pts),
+        normals=np.array(nrm),
+        mu=np.array(mus),
+        cone=cone,
+        model=model,
+        torsion=np.array(tors),
+        torque_reference=ref_a,
+        torque_scale=None if scale is None else float(scale),
+        object=obj if isinstance(obj, str) else None,
+        source=source,
+    )
+
+
+def read_grasp(path: str | os.PathLike[str]) -> GraspDocument:
+    """Read a grasp JSON document.
+
+    Parameters
+    ----------
+    path : path-like
+
+    Returns
+    -------
+    GraspDocument
+
+    Raises
+    ------
+    InvalidInputError
+        Missing file, malformed JSON or a malformed document; the message names the file.
+    """
+    p = Path(path)
+    if not p.exists():
+        raise InvalidInputError(f"{p}: no such file; pass the path of a grasp .json document")
+    if p.is_dir():
+        raise InvalidInputError(f"{p}: is a directory, not a grasp .json document")
+    try:
+        data = json.loads(p.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as exc:
+        raise InvalidInputError(f"{p}: not valid JSON ({exc.msg} at line {exc.lineno})") from None
+    except UnicodeDecodeError:
+        raise InvalidInputError(f"{p}: not a UTF-8 text file; expected grasp JSON") from None
+    return parse_grasp(data, str(p))
+
+
+def atomic_write_text(path: str | os.PathLike[str], text: str) -> None:
+    """Write text so that readers see either the old file or the complete new one.
+
+    Parameters
+    ----------
+    path : path-like
+    text : str
+    """
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", dir=p.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, p)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def _default(o: Any) -> Any:
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, np.generic):
+        return o.item()
+    raise TypeError(f"not JSON serialisable: {type(o).__name__}")
+
+
+def _clean(o: Any) -> Any:
+    if isinstance(o, float) and not np.isfinite(o):
+        return None
+    if isinstance(o, dict):
+        return {k: _clean(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [_clean(v) for v in o]
+    return o
+
+
+def dumps(obj: Any) -> str:
+    """JSON text of ``obj`` (numpy values converted; non-finite floats become ``null``)."""
+    return json.dumps(_clean(json.loads(json.dumps(obj, default=_default, allow_nan=True))),
+                      indent=2, allow_nan=False)
+
+
+def write_json(path: str | os.PathLike[str], obj: Any) -> None:
+    """Atomically write ``obj`` as JSON (see :func:`dumps`)."""
+    atomic_write_text(path, dumps(obj) + "\n")

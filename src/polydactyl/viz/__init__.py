@@ -1,0 +1,7 @@
+"""Figures: matplotlib plots that take ``ax=None`` and return their artists (never ``plt.show()``)."""
+
+from __future__ import annotations
+
+from .plot2d import plot_grasp_2d
+
+__all__ = ["plot_grasp_2d"]

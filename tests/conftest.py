@@ -1,0 +1,35 @@
+import os
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, settings
+
+settings.register_profile(
+    "ci", max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow]
+)
+settings.register_profile(
+    "thorough", max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow]
+)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(12345)
+
+
+def random_rotation(rng, d):
+    q, r = np.linalg.qr(rng.normal(size=(d, d)))
+    q = q * np.sign(np.diag(r))
+    if np.linalg.det(q) < 0:
+        q[:, 0] = -q[:, 0]
+    return q
+
+
+def random_grasps(rng, b, k, d, spread=0.5):
+    """Contacts on a rough sphere with normals perturbed from the inward radial direction."""
+    p = rng.normal(size=(b, k, d))
+    n = -p / np.linalg.norm(p, axis=-1, keepdims=True)
+    n = n + spread * rng.normal(size=n.shape)
+    n /= np.linalg.norm(n, axis=-1, keepdims=True)
+    return p, n
