@@ -1,0 +1,114 @@
+import json
+
+import pytest
+
+from polydactyl.cli import main
+
+GRASP = {
+    "dimension": 2,
+    "object": "rectangle:2,1",
+    "mu": 0.0,
+    "cone": "frictionless",
+    "contacts": [
+        {"point": [1, 0.2], "normal": [-1, 0]},
+        {"point": [-1, -0.2], "normal": [1, 0]},
+        {"point": [0.5, 0.5], "normal": [0, -1]},
+        {"point": [-0.5, -0.5], "normal": [0, 1]},
+    ],
+}
+
+
+@pytest.fixture
+def grasp_file(tmp_path):
+    path = tmp_path / "g.json"
+    path.write_text(json.dumps(GRASP))
+    return path
+
+
+def test_analyze_json(grasp_file, capsys):
+    assert main(["analyze", str(grasp_file), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["force_closure"] is True and out["equilibrium"] is True
+    assert out["dimension"] == 2 and out["object"] == "rectangle:2,1"
+    assert len(out["contacts"]) == 4 and all("force" in c for c in out["contacts"])
+    assert out["certificate"]["kind"] == "positive_combination"
+    assert sum(c["force"] for c in out["contacts"]) == pytest.approx(1.0)
+    for key in ("torque_reference", "torque_scale", "margin", "cone", "mu"):
+        assert key in out
+
+
+def test_analyze_text_and_overrides(grasp_file, capsys):
+    assert main(["analyze", str(grasp_file), "--mu", "0.3", "--cone", "exact"]) == 0
+    text = capsys.readouterr().out
+    assert "closure      True" in text and "mu=0.3" in text
+
+
+def test_analyze_3d_pyramid(tmp_path, capsys):
+    g = {"contacts": [{"point": [0, 0, 1], "normal": [0, 0, -1]},
+                      {"point": [0, 0, -1], "normal": [0, 0, 1]}], "mu": 0.5}
+    path = tmp_path / "g3.json"
+    path.write_text(json.dumps(g))
+    assert main(["analyze", str(path), "--cone", "pyramid:8", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["force_closure"] is False and out["boundary"] is True
+    assert out["certificate"]["kind"] == "unresisted_wrench"
+    assert len(out["contacts"][0]["force"]) == 3
+
+
+@pytest.mark.parametrize(
+    "content,match",
+    [
+        ("{not json", "not valid JSON"),
+        ('{"contacts": []}', "non-empty 'contacts'"),
+        ('{"contacts": [{"point": [0, 1]}]}', "needs 'point' and 'normal'"),
+        ('{"contacts": [{"point": [0, 1], "normal": [0, -2]}]}', "normalize"),
+        ('{"mu": -1, "contacts": [{"point": [0, 1], "normal": [0, -1]}]}', "mu must be >= 0"),
+        ('{"contacts": [{"point": [0, 1], "normal": [0, -1, 0]}]}', "coordinates"),
+    ],
+)
+def test_analyze_bad_documents(tmp_path, capsys, content, match):
+    path = tmp_path / "bad.json"
+    path.write_text(content)
+    assert main(["analyze", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert match in err
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
+
+
+def test_missing_file(capsys):
+    assert main(["analyze", "/nonexistent/g.json"]) == 2
+    assert "no such file" in capsys.readouterr().err
+
+
+def test_bad_option(grasp_file, capsys):
+    assert main(["analyze", str(grasp_file), "--cone", "sphere"]) == 2
+    assert "unknown cone" in capsys.readouterr().err
+    assert main(["analyze", str(grasp_file), "--mu", "abc"]) == 2
+    assert main(["frobnicate"]) == 2
+
+
+def test_version_and_help(capsys):
+    assert main(["--version"]) == 0
+    assert "polydactyl" in capsys.readouterr().out
+    assert main(["--help"]) == 0
+
+
+def test_demo(tmp_path, capsys):
+    out_dir = tmp_path / "demo"
+    assert main(["demo", "--out", str(out_dir)]) == 0
+    text = capsys.readouterr().out
+    assert "rectangle-midpoints" in text and " NO" not in text
+    report = json.loads((out_dir / "report.json").read_text())
+    assert report["all_as_expected"] is True
+    assert (out_dir / "report.md").exists() and (out_dir / "grasps-2d.png").stat().st_size > 1000
+    assert main(["demo", "--out", str(out_dir), "--json", "--no-figure"]) == 0
+    assert json.loads(capsys.readouterr().out)["all_as_expected"] is True
+
+
+def test_module_entry_point():
+    import subprocess
+    import sys
+
+    r = subprocess.run([sys.executable, "-m", "polydactyl", "--version"], capture_output=True,
+                       text=True, check=False)
+    assert r.returncode == 0 and "polydactyl" in r.stdout
