@@ -17,12 +17,39 @@ from .errors import (
     PolydactylError,
     SolverError,
 )
+from .objects import (
+    Ellipse,
+    Ellipsoid,
+    Facet,
+    FourierCurve,
+    Mesh,
+    MultiBodyError,
+    PeriodicSpline,
+    Polygon,
+    Sphere,
+    Superellipse,
+    Superquadric,
+    SurfaceOfRevolution,
+    load,
+)
 from .wrench import cross2, hat, wrench, wrench_map
 
 __version__ = "0.1.0"
 
 __all__ = [
     "DEFAULT_TOLERANCES",
+    "Ellipse",
+    "Ellipsoid",
+    "Facet",
+    "FourierCurve",
+    "Mesh",
+    "MultiBodyError",
+    "PeriodicSpline",
+    "Polygon",
+    "Sphere",
+    "Superellipse",
+    "Superquadric",
+    "SurfaceOfRevolution",
     "ClosureResult",
     "ConeModel",
     "ContactSet",
@@ -40,6 +67,7 @@ __all__ = [
     "force_closure",
     "friction_edges",
     "hat",
+    "load",
     "parse_cone",
     "tangent_basis",
     "wrench",

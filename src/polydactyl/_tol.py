@@ -37,6 +37,9 @@ class Tolerances:
         Reduced-cost tolerance of the simplex method, on whitened data. Default ``1e-11``.
     feasibility : float
         Residual accepted as zero when checking that a phase-one problem is feasible. Default ``1e-9``.
+    geometry : float
+        Relative tolerance of geometric validity checks on objects (repeated or collinear vertices,
+        degenerate faces, coplanarity), as a fraction of the object's size. Default ``1e-9``.
     """
 
     boundary: float = 1e-7
@@ -46,6 +49,7 @@ class Tolerances:
     pivot: float = 1e-11
     optimality: float = 1e-11
     feasibility: float = 1e-9
+    geometry: float = 1e-9
 
     def __post_init__(self) -> None:
         for f in fields(self):

@@ -30,7 +30,76 @@ def cli() -> None:
 
 
 @cli.command()
-@click.argument("grasp", metavar="GRASP.json")
+def shapes() -> None:
+    """List the built-in shapes and their spec strings."""
+    from .objects import SHAPES
+
+    for sh in SHAPES.values():
+        click.echo(f"{sh.usage:38s} {sh.dimension}D {sh.kind:8s} {sh.summary}")
+
+
+@cli.command()
+@click.argument("obj", metavar="OBJECT")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
+@click.option("--repair", is_flag=True, help="Meshes: repair (merge vertices, fill holes, fix winding).")
+@click.option("--body", default=None, help="Meshes with several bodies: an index, or 'largest'. "
+              "Without it such files are described body by body.")
+@click.option("--clean", is_flag=True, help="Polygons: drop repeated and collinear vertices.")
+def info(obj: str, as_json: bool, repair: bool, body: str | None, clean: bool) -> None:
+    """Describe OBJECT (a spec string such as box:2,1,0.5, or a file)."""
+    from .objects import MultiBodyError, load
+
+    body_arg: int | str | None = None
+    if body is not None:
+        body_arg = "largest" if body == "largest" else _int_option("--body", body)
+    try:
+        out = load(obj, repair=repair, body=body_arg, clean=clean).info()
+    except MultiBodyError:
+        if body_arg is not None:
+            raise
+        from .objects.mesh import mesh_bodies
+
+        bodies: list[dict[str, Any]] = []
+        for i, m in enumerate(mesh_bodies(obj, repair=repair)):
+            if isinstance(m, PolydactylError):
+                bodies.append({"body": i, "valid": False, "error": str(m)})
+            else:
+                bodies.append({"body": i, "valid": True} | m.info(facets=False))
+        out = {"object": obj, "dimension": 3, "kind": "mesh", "bodies": len(bodies),
+               "valid_bodies": sum(bool(b["valid"]) for b in bodies), "body_info": bodies,
+               "note": "several separate bodies; pick one with --body INDEX or --body largest"}
+    if as_json:
+        _echo_json(out)
+        return
+    for k, v in out.items():
+        if k == "body_info":
+            for d in v:
+                click.echo(f"  body {d.get('body')}: " + ", ".join(
+                    f"{kk}={_short(vv)}" for kk, vv in d.items() if kk not in ("object", "body")))
+            continue
+        click.echo(f"{k:15s} {_short(v)}")
+
+
+def _int_option(name: str, value: str) -> int:
+    try:
+        return int(value)
+    except ValueError:
+        raise PolydactylError(f"{name} must be an integer or 'largest', got {value!r}") from None
+
+
+def _short(v: Any) -> str:
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    if isinstance(v, list) and v and all(isinstance(x, float) for x in v):
+        return "[" + ", ".join(f"{x:.6g}" for x in v) + "]"
+    return str(v)
+
+
+@cli.command()
+@click.argument("target", metavar="GRASP.json | OBJECT")
+@click.option("--grasp", "grasp_path", default=None, metavar="FILE.json",
+              help="The grasp document, when the first argument is the OBJECT it grasps (its centroid and "
+              "largest radius become the torque reference and scale).")
 @click.option("--mu", type=float, default=None, help="Friction coefficient for every contact "
               "(overrides the document).")
 @click.option("--cone", default=None, help="exact | pyramid:M | pyramid:M:circumscribed "
@@ -38,12 +107,35 @@ def cli() -> None:
 @click.option("--method", default="auto", type=click.Choice(["auto", "simplex", "highs", "socp"]),
               help="Solver (default: simplex for linear cones, socp for exact 3D cones).")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
-def analyze(grasp: str, mu: float | None, cone: str | None, method: str, as_json: bool) -> None:
-    """Decide equilibrium and force closure of the grasp in GRASP.json, with certificates."""
+def analyze(target: str, grasp_path: str | None, mu: float | None, cone: str | None, method: str,
+            as_json: bool) -> None:
+    """Decide equilibrium and force closure of a grasp, with margins and certificates.
+
+    Either `analyze GRASP.json` or `analyze OBJECT --grasp GRASP.json`.
+    """
+    import dataclasses
+
     from .analysis import analyze_grasp
     from .io import read_grasp
 
-    doc = read_grasp(grasp)
+    if grasp_path is None:
+        grasp = target
+        doc = read_grasp(grasp)
+    else:
+        from .objects import load
+
+        grasp = grasp_path
+        doc = read_grasp(grasp)
+        o = load(target)
+        if o.dimension != doc.points.shape[1]:
+            raise PolydactylError(
+                f"{target} is {o.dimension}D but the grasp in {grasp} is {doc.points.shape[1]}D"
+            )
+        doc = dataclasses.replace(
+            doc, object=target,
+            torque_reference=doc.torque_reference if doc.torque_reference is not None else o.centroid,
+            torque_scale=doc.torque_scale if doc.torque_scale is not None else o.largest_radius,
+        )
     out = analyze_grasp(doc, mu=mu, cone=cone, method=method)
     if as_json:
         _echo_json(out)

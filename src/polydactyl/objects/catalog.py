@@ -1,0 +1,288 @@
+"""Built-in shapes by spec string, and :func:`load` for spec strings and files alike.
+
+Spec strings are ``name`` or ``name:arg,arg,...`` (DESIGN.md): boxes and rectangles take full side lengths;
+ellipses, superellipses and ellipsoids semi-axes; ``cylinder:r,h`` radius and height; ``sphere``, ``disc``
+and ``cube`` are unit (radius 1, side 1) unless sized.
+"""
+
+from __future__ import annotations
+
+import difflib
+import json
+import os
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .._tol import DEFAULT_TOLERANCES, Tolerances
+from ..errors import InvalidInputError
+from .mesh import MESH_EXTENSIONS, Mesh, load_mesh
+from .polygon import Polygon, regular_polygon
+from .smooth import (
+    Ellipse,
+    Ellipsoid,
+    FourierCurve,
+    PeriodicSpline,
+    Sphere,
+    Superellipse,
+    Superquadric,
+    SurfaceOfRevolution,
+)
+
+__all__ = ["SHAPES", "ShapeSpec", "load", "parse_spec"]
+
+GraspObj = Any  # Polygon | Mesh | Curve | Surface
+
+
+@dataclass(frozen=True)
+class ShapeSpec:
+    """One built-in shape: its arguments, defaults and builder."""
+
+    name: str
+    args: tuple[str, ...]
+    defaults: tuple[float, ...]
+    dimension: int
+    kind: str
+    summary: str
+    build: Callable[..., GraspObj]
+    integer_args: tuple[str, ...] = ()
+
+    @property
+    def usage(self) -> str:
+        """``name[:a,b,...]`` with the defaults."""
+        if not self.args:
+            return self.name
+        req = len(self.args) - len(self.defaults)
+        parts = [a if i < req else f"{a}={self.defaults[i - req]:g}" for i, a in enumerate(self.args)]
+        return f"{self.name}:{','.join(parts)}"
+
+
+def _tm_mesh(tm: Any, name: str, exceptional: bool | None = None) -> Mesh:
+    return Mesh.create(np.asarray(tm.vertices), np.asarray(tm.faces), name=name,
+                       analytic_exceptional=exceptional)
+
+
+def _box(name: str, x: float, y: float, z: float) -> Mesh:
+    import trimesh
+
+    return _tm_mesh(trimesh.creation.box(extents=(x, y, z)), name, False)
+
+
+def _tetra(name: str, s: float) -> Mesh:
+    v = np.array([[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]], dtype=float) * (s / (2 * np.sqrt(2)))
+    f = np.array([[0, 1, 2], [0, 3, 1], [0, 2, 3], [1, 3, 2]])
+    return Mesh.create(v, f, name=name, analytic_exceptional=False)
+
+
+def _octa(name: str, r: float) -> Mesh:
+    import trimesh
+
+    v = np.array([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1.0]]) * r
+    tm = trimesh.convex.convex_hull(v)
+    return _tm_mesh(tm, name, False)
+
+
+def _icosphere(name: str, sub: float, r: float) -> Mesh:
+    import trimesh
+
+    if sub > 7:
+        raise InvalidInputError(f"{name}: at most 7 subdivisions (that is already 327,680 faces)")
+    return _tm_mesh(trimesh.creation.icosphere(subdivisions=int(sub), radius=r), name, False)
+
+
+def _cylinder(name: str, r: float, h: float) -> Mesh:
+    import trimesh
+
+    # a surface of revolution: exceptional, although its 64-gon mesh is (barely) not
+    return _tm_mesh(trimesh.creation.cylinder(radius=r, height=h, sections=64), name, True)
+
+
+def _rect(name: str, w: float, h: float) -> Polygon:
+    return Polygon.create([[w / 2, -h / 2], [w / 2, h / 2], [-w / 2, h / 2], [-w / 2, -h / 2]], name=name)
+
+
+SHAPES: dict[str, ShapeSpec] = {
+    s.name: s
+    for s in [
+        ShapeSpec("box", ("x", "y", "z"), (), 3, "mesh", "box with full side lengths x, y, z",
+                  lambda n, x, y, z: _box(n, x, y, z)),
+        ShapeSpec("cube", ("side",), (1.0,), 3, "mesh", "cube with side length",
+                  lambda n, s: _box(n, s, s, s)),
+        ShapeSpec("tetrahedron", ("edge",), (1.0,), 3, "mesh", "regular tetrahedron with edge length",
+                  lambda n, s: _tetra(n, s)),
+        ShapeSpec("octahedron", ("radius",), (1.0,), 3, "mesh", "regular octahedron, vertices at radius",
+                  lambda n, r: _octa(n, r)),
+        ShapeSpec("icosphere", ("subdivisions", "radius"), (2.0, 1.0), 3, "mesh",
+                  "subdivided icosahedron approximating a sphere", _icosphere, ("subdivisions",)),
+        ShapeSpec("cylinder", ("r", "h"), (1.0, 2.0), 3, "mesh",
+                  "cylinder of radius r and height h (64-gon mesh; exceptional)", _cylinder),
+        ShapeSpec("sphere", ("radius",), (1.0,), 3, "surface", "sphere (exceptional)",
+                  lambda n, r: Sphere(r, name=n)),
+        ShapeSpec("ellipsoid", ("a", "b", "c"), (), 3, "surface", "ellipsoid with semi-axes a, b, c",
+                  lambda n, a, b, c: Ellipsoid(a, b, c, name=n)),
+        ShapeSpec("superquadric", ("a", "b", "c", "e1", "e2"), (0.5, 0.5), 3, "surface",
+                  "superellipsoid with semi-axes a, b, c and exponents e1, e2 in (0, 1]",
+                  lambda n, a, b, c, e1, e2: Superquadric(a, b, c, e1, e2, name=n)),
+        ShapeSpec("regular-polygon", ("sides", "radius"), (1.0,), 2, "polygon",
+                  "regular polygon with circumradius", lambda n, k, r: regular_polygon(int(k), r, name=n),
+                  ("sides",)),
+        ShapeSpec("rectangle", ("w", "h"), (), 2, "polygon", "rectangle with full side lengths w, h",
+                  lambda n, w, h: _rect(n, w, h)),
+        ShapeSpec("square", ("side",), (1.0,), 2, "polygon", "square with side length",
+                  lambda n, s: _rect(n, s, s)),
+        ShapeSpec("disc", ("radius",), (1.0,), 2, "curve", "circle (exceptional)",
+                  lambda n, r: Ellipse(r, r, name=n)),
+        ShapeSpec("ellipse", ("a", "b"), (), 2, "curve", "ellipse with semi-axes a, b",
+                  lambda n, a, b: Ellipse(a, b, name=n)),
+        ShapeSpec("superellipse", ("a", "b", "n"), (4.0,), 2, "curve",
+                  "|x/a|^n + |y/b|^n = 1 with semi-axes a, b and n >= 2",
+                  lambda nm, a, b, n: Superellipse(a, b, n, name=nm)),
+    ]
+}
+
+
+def parse_spec(spec: str) -> tuple[ShapeSpec, tuple[float, ...]]:
+    """Split and check a spec string; return the shape and its full argument tuple.
+
+    Raises
+    ------
+    InvalidInputError
+        Unknown name (with suggestions), wrong arity, non-numeric, non-finite or non-positive sizes.
+    """
+    text = spec.strip()
+    name, _, rest = text.partition(":")
+    name = name.strip().lower()
+    if name not in SHAPES:
+        close = difflib.get_close_matches(name, list(SHAPES), n=2)
+        hint = f"; did you mean {' or '.join(close)}?" if close else ""
+        raise InvalidInputError(
+            f"unknown shape {spec!r}{hint} (not a file either); `polydactyl shapes` lists the built-ins"
+        )
+    sh = SHAPES[name]
+    parts = [p.strip() for p in rest.split(",")] if rest.strip() else []
+    req = len(sh.args) - len(sh.defaults)
+    if not req <= len(parts) <= len(sh.args):
+        need = f"{req}" if req == len(sh.args) else f"{req} to {len(sh.args)}"
+        raise InvalidInputError(
+            f"shape {spec!r}: {name} takes {need} argument(s) ({sh.usage}), got {len(parts)}"
+        )
+    vals: list[float] = []
+    for a, p in zip(sh.args, parts, strict=False):
+        try:
+            x = float(p)
+        except ValueError:
+            raise InvalidInputError(f"shape {spec!r}: {a}={p!r} is not a number") from None
+        if not np.isfinite(x) or x <= 0:
+            raise InvalidInputError(f"shape {spec!r}: {a} must be a positive finite number, got {p}")
+        if a in sh.integer_args and x != int(x):
+            raise InvalidInputError(f"shape {spec!r}: {a} must be an integer, got {p}")
+        vals.append(x)
+    vals += list(sh.defaults[len(vals) - req:]) if len(vals) >= req else []
+    return sh, tuple(vals)
+
+
+def _from_json(path: Path, clean: bool, tol: Tolerances) -> GraspObj:
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as exc:
+        raise InvalidInputError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno})") from None
+    name = str(path)
+    if isinstance(data, dict) and "contacts" in data and "vertices" not in data:
+        raise InvalidInputError(
+            f"{path}: this is a grasp document, not an object; use `polydactyl analyze OBJECT --grasp {path}`"
+        )
+    if isinstance(data, dict) and "vertices" in data:
+        return Polygon.create(data["vertices"], name=name, clean=clean, tolerances=tol)
+    if isinstance(data, dict) and "type" in data:
+        t = str(data["type"]).lower()
+        try:
+            if t == "ellipse":
+                return Ellipse(float(data["a"]), float(data["b"]), name=name)
+            if t == "superellipse":
+                return Superellipse(float(data["a"]), float(data["b"]), float(data.get("n", 4)), name=name)
+            if t == "fourier":
+                return FourierCurve(data["cos"], data["sin"], data.get("center", [0, 0]), name=name)
+            if t == "spline":
+                return PeriodicSpline(data["points"], name=name)
+            if t == "ellipsoid":
+                return Ellipsoid(float(data["a"]), float(data["b"]), float(data["c"]), name=name)
+            if t == "sphere":
+                return Sphere(float(data.get("radius", 1.0)), name=name)
+            if t == "superquadric":
+                return Superquadric(*(float(data[k]) for k in ("a", "b", "c", "e1", "e2")), name=name)
+            if t == "revolution":
+                return SurfaceOfRevolution(data["profile"], name=name)
+        except KeyError as exc:
+            raise InvalidInputError(f"{path}: a {t!r} shape needs the key {exc.args[0]!r}") from None
+        except (TypeError, ValueError) as exc:
+            raise InvalidInputError(f"{path}: malformed {t!r} shape ({exc})") from None
+        raise InvalidInputError(
+            f"{path}: unknown shape type {t!r}; use ellipse, superellipse, fourier, spline, ellipsoid, "
+            "sphere, superquadric or revolution"
+        )
+    raise InvalidInputError(
+        f"{path}: expected a polygon {{\"vertices\": [[x, y], ...]}} or a smooth shape {{\"type\": ...}}"
+    )
+
+
+def load(
+    spec_or_path: str | os.PathLike[str],
+    *,
+    repair: bool = False,
+    body: int | str | None = None,
+    clean: bool = False,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
+) -> GraspObj:
+    """Load an object from a spec string (``box:2,1,0.5``) or a file.
+
+    Parameters
+    ----------
+    spec_or_path : str or path-like
+        A built-in spec (``polydactyl shapes``), a mesh file (``.stl .obj .ply .off .glb``) or a ``.json``
+        polygon or smooth shape.
+    repair : bool
+        Meshes: repair instead of raising (see :meth:`polydactyl.objects.Mesh.create`).
+    body : int, "largest" or None
+        Meshes with several bodies.
+    clean : bool
+        Polygons: drop repeated and collinear vertices instead of raising.
+    tolerances : Tolerances
+
+    Returns
+    -------
+    Polygon, Mesh, Curve or Surface
+
+    Raises
+    ------
+    InvalidInputError
+        Missing files, unknown extensions or shapes, malformed JSON, bad spec arguments.
+    DegenerateGeometryError
+        Invalid geometry (open meshes, self-intersecting polygons, ...).
+    """
+    if isinstance(spec_or_path, os.PathLike):
+        path: Path | None = Path(spec_or_path)
+    else:
+        if not isinstance(spec_or_path, str) or not spec_or_path.strip():
+            raise InvalidInputError(f"an object must be a spec string or a path, got {spec_or_path!r}")
+        looks_like_file = Path(spec_or_path).suffix.lower() in (*MESH_EXTENSIONS, ".json") or (
+            os.sep in spec_or_path
+        )
+        path = Path(spec_or_path) if looks_like_file or Path(spec_or_path).is_file() else None
+    if path is not None:
+        ext = path.suffix.lower()
+        if ext == ".json":
+            if not path.is_file():
+                raise InvalidInputError(f"{path}: no such file")
+            return _from_json(path, clean, tolerances)
+        if ext in MESH_EXTENSIONS:
+            return load_mesh(path, repair=repair, body=body, tolerances=tolerances)
+        if path.exists():
+            raise InvalidInputError(
+                f"{path}: unknown file type {ext or '(none)'}; use {', '.join(MESH_EXTENSIONS)} or .json"
+            )
+        raise InvalidInputError(f"{path}: no such file")
+    sh, vals = parse_spec(str(spec_or_path))
+    return sh.build(str(spec_or_path).strip(), *vals)

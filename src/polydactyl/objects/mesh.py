@@ -1,0 +1,651 @@
+r"""Polyhedral meshes: loading through trimesh, fast validation, explicit repair, facets with 2D frames.
+
+A valid mesh is the boundary of a solid: closed (every edge shared by exactly two faces), consistently
+oriented outward (every directed edge meets its reverse exactly once, and the signed volume is positive), and
+without degenerate faces. Validation is our own vectorised code (one sort of the edge keys, a union-find over
+vertices) so that loading plus validating costs at most about twice trimesh's own load.
+
+Facets are maximal groups of coplanar adjacent faces (trimesh's ``facets``; a lone triangle is a facet of its
+own), each given as a planar polygon in a frame ``(o, a, b)``: a point of the facet is ``o + u a + v b``, with
+``a x b`` the outward normal, so boundary loops that run counter-clockwise seen from outside are
+counter-clockwise in ``(u, v)`` — the parametrisation of Ponce et al. (1993).
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+from .._tol import DEFAULT_TOLERANCES, Tolerances
+from .._typing import ArrayLike, FloatArray, IntArray
+from ..errors import DegenerateGeometryError, InvalidInputError, PolydactylError
+from .base import boundary_wrench_rank, check_count, make_rng
+from .polygon import Polygon
+
+__all__ = [
+    "MESH_EXTENSIONS",
+    "Facet",
+    "Mesh",
+    "MultiBodyError",
+    "load_mesh",
+    "mesh_bodies",
+    "read_mesh_arrays",
+    "validate_surface",
+]
+
+MESH_EXTENSIONS = (".stl", ".obj", ".ply", ".off", ".glb")
+
+
+class MultiBodyError(InvalidInputError):
+    """A file holds several disconnected bodies; pick one with ``body=``.
+
+    Attributes
+    ----------
+    bodies : list of dict
+        ``{"index", "faces", "volume"}`` of each body, largest first.
+    """
+
+    def __init__(self, message: str, bodies: list[dict[str, Any]]) -> None:
+        super().__init__(message)
+        self.bodies = bodies
+
+
+@njit(cache=True)
+def _components(faces: IntArray, nv: int) -> IntArray:  # pragma: no cover - numba
+    parent = np.arange(nv)
+
+    def find(x: int) -> int:
+        while parent[x] != x:
+            parent[x] = parent[parent[x]]
+            x = parent[x]
+        return x
+
+    for f in range(faces.shape[0]):
+        a = find(faces[f, 0])
+        for c in range(1, 3):
+            b = find(faces[f, c])
+            if a != b:
+                parent[b] = a
+    for v in range(nv):
+        parent[v] = find(v)
+    return parent
+
+
+@dataclass(frozen=True)
+class SurfaceReport:
+    """What validation found (internal and for ``polydactyl info``)."""
+
+    boundary_edges: int
+    nonmanifold_edges: int
+    misoriented_edges: int
+    degenerate_faces: int
+    volume: float
+    labels: IntArray  # (n_faces,) body label per face
+    n_bodies: int
+
+    @property
+    def closed(self) -> bool:
+        """Every edge is shared by exactly two faces."""
+        return self.boundary_edges == 0 and self.nonmanifold_edges == 0
+
+    @property
+    def oriented(self) -> bool:
+        """Every shared edge is traversed in opposite directions by its two faces."""
+        return self.misoriented_edges == 0
+
+
+def validate_surface(vertices: FloatArray, faces: IntArray, tol: float) -> SurfaceReport:
+    """Check closedness, orientation, degenerate faces and bodies of a triangle mesh.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+    tol : float
+        Faces with area below ``tol * diag**2`` are degenerate (``diag`` the bounding-box diagonal).
+
+    Returns
+    -------
+    SurfaceReport
+    """
+    nv = len(vertices)
+    f = faces.astype(np.int64)
+    a = f.ravel()
+    b = f[:, [1, 2, 0]].ravel()
+    lo = np.minimum(a, b)
+    hi = np.maximum(a, b)
+    key = np.sort((lo * nv + hi) * 2 + (a > b))
+    und = key >> 1
+    # group equal undirected keys
+    starts = np.flatnonzero(np.r_[True, und[1:] != und[:-1]])
+    counts = np.diff(np.r_[starts, len(und)])
+    boundary = int(np.sum(counts == 1))
+    nonmanifold = int(np.sum(counts > 2))
+    pairs = starts[counts == 2]
+    misoriented = int(np.sum((key[pairs] & 1) == (key[pairs + 1] & 1)))
+    tri = vertices[f]
+    cr = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    area2 = np.linalg.norm(cr, axis=1)
+    diag = float(np.linalg.norm(np.ptp(vertices, axis=0))) if nv else 0.0
+    degenerate = int(np.sum(area2 <= 2 * tol * diag * diag))
+    volume = float(np.einsum("ij,ij->i", tri[:, 0], cr).sum() / 6.0)
+    roots = _components(f, nv)
+    _, face_labels = np.unique(roots[f[:, 0]], return_inverse=True)
+    return SurfaceReport(
+        boundary, nonmanifold, misoriented, degenerate, volume, face_labels.astype(np.int64),
+        int(face_labels.max() + 1) if len(f) else 0,
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class Facet:
+    """A maximal planar region of a mesh's boundary.
+
+    Attributes
+    ----------
+    faces : (f,) int
+        Mesh faces in the facet.
+    normal : (3,) float
+        Outward unit normal (the inward normal is ``-normal``).
+    origin, a, b : (3,) float
+        Frame: a point of the facet is ``origin + u a + v b``; ``a x b = normal``.
+    polygon : Polygon
+        The outer boundary in ``(u, v)`` coordinates, counter-clockwise, collinear vertices removed.
+    holes : tuple of (h, 2) float arrays
+        Inner boundary loops in ``(u, v)`` (rare for meshes of solids).
+    area : float
+    """
+
+    faces: IntArray
+    normal: FloatArray
+    origin: FloatArray
+    a: FloatArray
+    b: FloatArray
+    polygon: Polygon
+    holes: tuple[FloatArray, ...]
+    area: float
+
+    @property
+    def inward_normal(self) -> FloatArray:
+        """(3,) float."""
+        return -self.normal
+
+    def to_world(self, uv: ArrayLike) -> FloatArray:
+        """Map ``(..., 2)`` facet coordinates to ``(..., 3)`` points."""
+        q = np.asarray(uv, dtype=np.float64)
+        return np.asarray(self.origin + q[..., :1] * self.a + q[..., 1:2] * self.b)
+
+    def to_uv(self, points: ArrayLike) -> FloatArray:
+        """Map ``(..., 3)`` points (in the facet's plane) to ``(..., 2)`` facet coordinates."""
+        d = np.asarray(points, dtype=np.float64) - self.origin
+        return np.stack([d @ self.a, d @ self.b], axis=-1)
+
+
+@dataclass(frozen=True, eq=False)
+class Mesh:
+    """A validated closed triangle mesh bounding one solid, oriented outward.
+
+    Attributes
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+        Counter-clockwise seen from outside.
+    name : str
+        Spec string or file path.
+    repairs : tuple of str
+        What ``repair=True`` changed.
+    body : int or None
+        Which body of a multi-body file this is.
+    """
+
+    vertices: FloatArray
+    faces: IntArray
+    name: str = "mesh"
+    repairs: tuple[str, ...] = ()
+    body: int | None = None
+    analytic_exceptional: bool | None = None
+    dimension: int = field(default=3, init=False)
+    kind: str = field(default="mesh", init=False)
+
+    @classmethod
+    def create(
+        cls,
+        vertices: ArrayLike,
+        faces: ArrayLike,
+        *,
+        name: str = "mesh",
+        repair: bool = False,
+        body: int | str | None = None,
+        tolerances: Tolerances = DEFAULT_TOLERANCES,
+        analytic_exceptional: bool | None = None,
+    ) -> Mesh:
+        """Validate (and optionally repair) a triangle mesh.
+
+        Parameters
+        ----------
+        vertices : (n, 3) float
+        faces : (m, 3) int
+        name : str
+            Used in messages.
+        repair : bool
+            Merge nearby vertices, drop degenerate faces, fill small holes, fix winding and inversion;
+            ``repairs`` lists what changed. Without it any defect raises.
+        body : int, "largest" or None
+            For multi-body input: which body (indices are largest-volume first).
+        tolerances : Tolerances
+        analytic_exceptional : bool, optional
+            Set by the catalog for shapes known to be exceptional (e.g. a cylinder's mesh).
+
+        Returns
+        -------
+        Mesh
+
+        Raises
+        ------
+        InvalidInputError
+            Wrong shapes, NaN, out-of-range face indices, or several bodies without ``body=``
+            (:class:`MultiBodyError`).
+        DegenerateGeometryError
+            Open, non-manifold, inconsistently oriented, inside-out or zero-volume meshes, degenerate faces.
+        """
+        try:
+            v = np.array(vertices, dtype=np.float64)
+            f = np.array(faces)
+        except (TypeError, ValueError):
+            raise InvalidInputError(f"{name}: vertices and faces must be numeric arrays") from None
+        if v.ndim != 2 or v.shape[1] != 3 or len(v) < 4:
+            raise InvalidInputError(f"{name}: vertices must have shape (n >= 4, 3), got {v.shape}")
+        if f.ndim != 2 or f.shape[1] != 3 or len(f) < 4:
+            raise InvalidInputError(f"{name}: faces must be triangles, shape (m >= 4, 3), got {f.shape}")
+        if not np.issubdtype(f.dtype, np.integer):
+            if not np.all(np.mod(f, 1) == 0):
+                raise InvalidInputError(f"{name}: face indices must be integers")
+            f = f.astype(np.int64)
+        f = f.astype(np.int64)
+        if not np.all(np.isfinite(v)):
+            raise InvalidInputError(f"{name}: vertex {int(np.argwhere(~np.isfinite(v))[0, 0])} is NaN or inf")
+        if f.min() < 0 or f.max() >= len(v):
+            raise InvalidInputError(f"{name}: face indices must lie in [0, {len(v) - 1}]")
+        repairs: list[str] = []
+        if repair:
+            v, f = _repair(v, f, tolerances, repairs)
+        rep = validate_surface(v, f, tolerances.geometry)
+        if rep.n_bodies > 1:
+            v, f, body_i, rep = _pick_body(v, f, rep, body, name, tolerances, repair, repairs)
+        else:
+            if body not in (None, 0, "largest"):
+                raise InvalidInputError(f"{name}: has one body; body={body!r} does not exist")
+            body_i = None
+        _raise_defects(rep, name, repair)
+        return cls(v, f, name, tuple(repairs), body_i, analytic_exceptional)
+
+    # ------------------------------------------------------------------ properties
+
+    @cached_property
+    def _tri(self) -> FloatArray:
+        return np.asarray(self.vertices[self.faces])
+
+    @cached_property
+    def face_normals(self) -> FloatArray:
+        """(m, 3) float: outward unit face normals."""
+        t = self._tri
+        c = np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
+        return np.asarray(c / np.linalg.norm(c, axis=1, keepdims=True))
+
+    @property
+    def inward_normals(self) -> FloatArray:
+        """(m, 3) float: inward unit face normals (the contact normals)."""
+        return -self.face_normals
+
+    @cached_property
+    def face_areas(self) -> FloatArray:
+        """(m,) float."""
+        t = self._tri
+        return np.asarray(0.5 * np.linalg.norm(np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]), axis=1))
+
+    @cached_property
+    def area(self) -> float:
+        """Surface area."""
+        return float(self.face_areas.sum())
+
+    @cached_property
+    def _mass(self) -> tuple[float, FloatArray]:
+        t = self._tri
+        det = np.einsum("ij,ij->i", t[:, 0], np.cross(t[:, 1], t[:, 2]))
+        vol = det.sum() / 6.0
+        com = (det[:, None] * t.sum(axis=1)).sum(axis=0) / (24.0 * vol)
+        return float(vol), np.asarray(com)
+
+    @property
+    def volume(self) -> float:
+        """Enclosed volume (positive)."""
+        return self._mass[0]
+
+    @property
+    def centroid(self) -> FloatArray:
+        """(3,) float: centre of mass of the uniform solid."""
+        return self._mass[1]
+
+    @property
+    def center_mass(self) -> FloatArray:
+        """Alias of :attr:`centroid`."""
+        return self._mass[1]
+
+    @cached_property
+    def largest_radius(self) -> float:
+        """Largest distance from the centroid to the boundary (attained at a vertex)."""
+        return float(np.linalg.norm(self.vertices - self.centroid, axis=1).max())
+
+    @cached_property
+    def trimesh(self) -> Any:
+        """The mesh as a ``trimesh.Trimesh`` (not re-processed)."""
+        import trimesh
+
+        return trimesh.Trimesh(self.vertices, self.faces, process=False, validate=False)
+
+    @cached_property
+    def facets(self) -> tuple[Facet, ...]:
+        """Maximal coplanar face groups as planar polygons with frames, largest area first."""
+        tm = self.trimesh
+        groups = [np.asarray(g, dtype=np.int64) for g in tm.facets]
+        covered = np.zeros(len(self.faces), dtype=bool)
+        for g in groups:
+            covered[g] = True
+        groups += [np.array([i]) for i in np.flatnonzero(~covered)]
+        out = [self._facet(g) for g in groups]
+        out.sort(key=lambda fc: -fc.area)
+        return tuple(out)
+
+    def _facet(self, g: IntArray) -> Facet:
+        fa = self.faces[g]
+        areas = self.face_areas[g]
+        nrm = (self.face_normals[g] * areas[:, None]).sum(axis=0)
+        nrm /= np.linalg.norm(nrm)
+        loops = _boundary_loops(fa)
+        outer_first = loops[0]
+        p0, p1 = self.vertices[outer_first[0]], self.vertices[outer_first[1]]
+        a = p1 - p0
+        a -= (a @ nrm) * nrm
+        a /= np.linalg.norm(a)
+        b = np.cross(nrm, a)
+        cent = (self._tri[g].mean(axis=1) * areas[:, None]).sum(axis=0) / areas.sum()
+        o = cent - ((cent - p0) @ nrm) * nrm
+        uv_loops = [np.stack([(self.vertices[lp] - o) @ a, (self.vertices[lp] - o) @ b], 1) for lp in loops]
+        signed = [0.5 * float(np.sum(q[:, 0] * np.roll(q[:, 1], -1) - np.roll(q[:, 0], -1) * q[:, 1]))
+                  for q in uv_loops]
+        k = int(np.argmax(np.abs(signed)))
+        poly = Polygon.create(uv_loops[k], name=f"{self.name} facet", clean=True)
+        holes = tuple(q for i, q in enumerate(uv_loops) if i != k)
+        return Facet(g, nrm, o, a, b, poly, holes, float(areas.sum()))
+
+    @property
+    def exceptional(self) -> bool:
+        """No frictionless closure grasp exists: analytic for catalog shapes, else the wrench rank < 6."""
+        if self.analytic_exceptional is not None:
+            return self.analytic_exceptional
+        return self.wrench_rank() < 6
+
+    def wrench_rank(self, samples: int = 4000) -> int:
+        """Numerical rank of the frictionless wrench set of (seeded) boundary samples."""
+        p, n = self.sample_boundary(samples, seed=0)
+        return boundary_wrench_rank(p, n, self.centroid, self.largest_radius)
+
+    def sample_boundary(
+        self, n: int, *, seed: int | np.random.Generator | None = None
+    ) -> tuple[FloatArray, FloatArray]:
+        """Points uniformly distributed by area on the surface, with inward normals.
+
+        Parameters
+        ----------
+        n : int
+        seed : int or Generator, optional
+
+        Returns
+        -------
+        points, normals : (n, 3) float
+        """
+        rng = make_rng(seed)
+        n = check_count(n)
+        cdf = np.cumsum(self.face_areas)
+        face = np.minimum(np.searchsorted(cdf, rng.uniform(0, cdf[-1], size=n)), len(cdf) - 1)
+        r1 = np.sqrt(rng.uniform(size=n))
+        r2 = rng.uniform(size=n)
+        t = self._tri[face]
+        p = (1 - r1)[:, None] * t[:, 0] + (r1 * (1 - r2))[:, None] * t[:, 1] + (r1 * r2)[:, None] * t[:, 2]
+        return p, self.inward_normals[face]
+
+    def info(self, *, facets: bool = True) -> dict[str, Any]:
+        """Summary for ``polydactyl info``."""
+        d: dict[str, Any] = {
+            "object": self.name, "dimension": 3, "kind": "mesh", "vertices": int(len(self.vertices)),
+            "faces": int(len(self.faces)), "area": self.area, "volume": self.volume,
+            "centroid": self.centroid.tolist(), "largest_radius": self.largest_radius,
+            "exceptional": self.exceptional, "wrench_rank": self.wrench_rank(),
+            "repairs": list(self.repairs),
+        }
+        if facets:
+            d["facets"] = len(self.facets)
+        if self.body is not None:
+            d["body"] = self.body
+        return d
+
+
+def _boundary_loops(fa: IntArray) -> list[IntArray]:
+    """Directed boundary loops of a face group (edges whose reverse is not in the group)."""
+    e = np.concatenate([fa[:, [0, 1]], fa[:, [1, 2]], fa[:, [2, 0]]])
+    s = {(int(x), int(y)) for x, y in e}
+    bnd = [(x, y) for x, y in s if (y, x) not in s]
+    nxt: dict[int, list[int]] = {}
+    for x, y in bnd:
+        nxt.setdefault(x, []).append(y)
+    loops: list[IntArray] = []
+    used: set[tuple[int, int]] = set()
+    for x0, y0 in sorted(bnd):
+        if (x0, y0) in used:
+            continue
+        loop = [x0]
+        x, y = x0, y0
+        while True:
+            used.add((x, y))
+            if y == x0:
+                break
+            loop.append(y)
+            cands = [z for z in nxt[y] if (y, z) not in used]
+            if not cands:
+                break
+            x, y = y, cands[0]
+        loops.append(np.array(loop, dtype=np.int64))
+    return loops
+
+
+def _raise_defects(rep: SurfaceReport, name: str, repaired: bool) -> None:
+    hint = "" if repaired else "; pass repair=True to attempt a repair"
+    if rep.degenerate_faces:
+        raise DegenerateGeometryError(f"{name}: {rep.degenerate_faces} degenerate (zero-area) faces{hint}")
+    if rep.nonmanifold_edges:
+        raise DegenerateGeometryError(
+            f"{name}: {rep.nonmanifold_edges} non-manifold edges (shared by more than two faces); "
+            "the surface must bound one solid"
+        )
+    if rep.boundary_edges:
+        raise DegenerateGeometryError(
+            f"{name}: the surface is open ({rep.boundary_edges} boundary edges); a grasped object must be "
+            f"closed{hint}"
+        )
+    if rep.misoriented_edges:
+        raise DegenerateGeometryError(
+            f"{name}: faces are not consistently oriented ({rep.misoriented_edges} edges traversed "
+            f"twice in the same direction){hint}"
+        )
+    if abs(rep.volume) <= 0.0 or not np.isfinite(rep.volume):
+        raise DegenerateGeometryError(f"{name}: the closed surface encloses zero volume")
+    if rep.volume < 0:
+        raise DegenerateGeometryError(f"{name}: the faces are oriented inward (negative volume){hint}")
+
+
+def _pick_body(
+    v: FloatArray, f: IntArray, rep: SurfaceReport, body: int | str | None, name: str,
+    tol: Tolerances, repair: bool, repairs: list[str],
+) -> tuple[FloatArray, IntArray, int, SurfaceReport]:
+    lab = rep.labels
+    tri = v[f]
+    det = np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])) / 6.0
+    vols = np.bincount(lab, weights=det, minlength=rep.n_bodies)
+    nfaces = np.bincount(lab, minlength=rep.n_bodies)
+    order = np.argsort(-np.abs(vols), kind="stable")
+    bodies = [{"index": i, "faces": int(nfaces[b]), "volume": float(vols[b])} for i, b in enumerate(order)]
+    if body is None:
+        listing = ", ".join(
+            f"#{d['index']}: {d['faces']} faces, volume {d['volume']:.4g}" for d in bodies[:6]
+        )
+        more = f", ... ({len(bodies)} in all)" if len(bodies) > 6 else ""
+        raise MultiBodyError(
+            f"{name}: holds {len(bodies)} separate bodies ({listing}{more}); pick one with body=INDEX or "
+            "body='largest' (CLI: --body)",
+            bodies,
+        )
+    if body == "largest":
+        idx = 0
+    elif isinstance(body, (int, np.integer)) and not isinstance(body, bool) and 0 <= body < len(bodies):
+        idx = int(body)
+    else:
+        raise InvalidInputError(
+            f"{name}: body must be 'largest' or an index in [0, {len(bodies) - 1}], got {body!r}"
+        )
+    keep = lab == order[idx]
+    used = np.unique(f[keep])
+    remap = np.full(len(v), -1, dtype=np.int64)
+    remap[used] = np.arange(len(used))
+    v2, f2 = v[used], remap[f[keep]]
+    return v2, f2, idx, validate_surface(v2, f2, tol.geometry)
+
+
+def _repair(v: FloatArray, f: IntArray, tol: Tolerances, repairs: list[str]) -> tuple[FloatArray, IntArray]:
+    import trimesh
+
+    tm = trimesh.Trimesh(v, f, process=False, validate=False)
+    nv0, nf0 = len(tm.vertices), len(tm.faces)
+    diag = float(np.linalg.norm(np.ptp(v, axis=0)))
+    digits = max(0, int(-np.log10(max(tol.geometry * 1e3 * diag, 1e-300))))
+    tm.merge_vertices(digits_vertex=digits)
+    if len(tm.vertices) < nv0:
+        repairs.append(f"merged {nv0 - len(tm.vertices)} coincident vertices")
+    good = tm.nondegenerate_faces(height=tol.geometry * diag)
+    uniq = tm.unique_faces()
+    keep = good & uniq
+    if not np.all(keep):
+        tm.update_faces(keep)
+        tm.remove_unreferenced_vertices()
+        repairs.append(f"removed {int((~keep).sum())} degenerate or duplicate faces")
+    if not tm.is_watertight:
+        before = len(tm.faces)
+        trimesh.repair.fill_holes(tm)
+        if len(tm.faces) > before:
+            repairs.append(f"filled holes with {len(tm.faces) - before} faces")
+    if not tm.is_winding_consistent:
+        trimesh.repair.fix_winding(tm)
+        repairs.append("made the face winding consistent")
+    if tm.is_watertight and tm.volume < 0:
+        tm.invert()
+        repairs.append("turned inside-out faces outward")
+    if len(tm.faces) != nf0 and not repairs:
+        repairs.append(f"face count changed from {nf0} to {len(tm.faces)}")
+    return np.asarray(tm.vertices, dtype=np.float64), np.asarray(tm.faces, dtype=np.int64)
+
+
+def read_mesh_arrays(path: str | os.PathLike[str]) -> tuple[FloatArray, IntArray]:
+    """Read vertices and faces of a mesh file through trimesh (no validation).
+
+    Raises
+    ------
+    InvalidInputError
+        Missing file, unknown extension or unreadable content.
+    """
+    p = Path(path)
+    ext = p.suffix.lower()
+    if ext not in MESH_EXTENSIONS:
+        raise InvalidInputError(
+            f"{p}: unknown mesh extension {ext!r}; use one of {', '.join(MESH_EXTENSIONS)}"
+        )
+    if not p.is_file():
+        raise InvalidInputError(f"{p}: no such file")
+    import trimesh
+
+    try:
+        tm = trimesh.load(str(p), force="mesh")
+    except Exception as exc:  # trimesh raises many types for malformed files
+        raise InvalidInputError(f"{p}: could not read the mesh ({type(exc).__name__}: {exc})") from None
+    if not isinstance(tm, trimesh.Trimesh) or len(tm.faces) == 0:
+        raise InvalidInputError(f"{p}: the file holds no triangle faces")
+    return np.asarray(tm.vertices, dtype=np.float64), np.asarray(tm.faces, dtype=np.int64)
+
+
+def mesh_bodies(
+    path: str | os.PathLike[str],
+    *,
+    repair: bool = False,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
+) -> list[Mesh | PolydactylError]:
+    """Read a file once and validate each of its bodies separately (largest volume first).
+
+    Returns
+    -------
+    list
+        For each body, the validated :class:`Mesh` or the error that explains why it is invalid.
+    """
+    v, f = read_mesh_arrays(path)
+    rep = validate_surface(v, f, tolerances.geometry)
+    if rep.n_bodies <= 1:
+        try:
+            return [Mesh.create(v, f, name=str(path), repair=repair, tolerances=tolerances)]
+        except PolydactylError as exc:
+            return [exc]
+    out: list[Mesh | PolydactylError] = []
+    for i in range(rep.n_bodies):
+        try:
+            vb, fb, idx, _ = _pick_body(v, f, rep, i, str(path), tolerances, repair, [])
+            m = Mesh.create(vb, fb, name=f"{path} (body {idx})", repair=repair, tolerances=tolerances)
+            object.__setattr__(m, "body", idx)
+            out.append(m)
+        except PolydactylError as exc:
+            out.append(exc)
+    return out
+
+
+def load_mesh(
+    path: str | os.PathLike[str],
+    *,
+    repair: bool = False,
+    body: int | str | None = None,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
+) -> Mesh:
+    """Load and validate a mesh file (``.stl .obj .ply .off .glb``) through trimesh.
+
+    Parameters
+    ----------
+    path : path-like
+    repair : bool
+        See :meth:`Mesh.create`.
+    body : int, "largest" or None
+        For multi-body files.
+    tolerances : Tolerances
+
+    Returns
+    -------
+    Mesh
+
+    Raises
+    ------
+    InvalidInputError
+        Missing file, unknown extension, unreadable content, several bodies without ``body=``.
+    DegenerateGeometryError
+        An invalid surface (see :meth:`Mesh.create`).
+    """
+    v, f = read_mesh_arrays(path)
+    return Mesh.create(v, f, name=str(path), repair=repair, body=body, tolerances=tolerances)
