@@ -1,5 +1,6 @@
 import json
 
+import numpy as np
 import pytest
 
 from polydactyl.cli import main
@@ -112,3 +113,76 @@ def test_module_entry_point():
     r = subprocess.run([sys.executable, "-m", "polydactyl", "--version"], capture_output=True,
                        text=True, check=False)
     assert r.returncode == 0 and "polydactyl" in r.stdout
+
+
+def test_shapes_lists_everything(capsys):
+    from polydactyl.objects import SHAPES
+
+    assert main(["shapes"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert len(out) == len(SHAPES)
+    assert any(line.startswith("box:x,y,z") for line in out)
+
+
+@pytest.mark.parametrize("spec,kind,key", [("box:2,1,0.5", "mesh", "facets"), ("ellipse:2,1", "curve", "area"),
+                                            ("disc", "curve", "exceptional"), ("sphere", "surface", "volume"),
+                                            ("rectangle:2,1", "polygon", "vertices")])
+def test_info_json(spec, kind, key, capsys):
+    assert main(["info", spec, "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["kind"] == kind and key in out
+    assert out["dimension"] in (2, 3) and out["largest_radius"] > 0
+
+
+def test_info_values(capsys):
+    assert main(["info", "box:2,1,0.5", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["volume"] == pytest.approx(1.0) and out["facets"] == 6 and out["faces"] == 12
+    assert out["exceptional"] is False and out["wrench_rank"] == 6
+    assert main(["info", "disc", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["exceptional"] is True
+
+
+def test_info_errors(tmp_path, capsys):
+    assert main(["info", "box:1,2"]) == 2
+    assert "takes 3" in capsys.readouterr().err
+    assert main(["info", str(tmp_path / "nope.stl")]) == 2
+    assert "no such file" in capsys.readouterr().err
+    import trimesh
+
+    tm = trimesh.creation.box()
+    open_mesh = trimesh.Trimesh(tm.vertices, tm.faces[1:], process=False)
+    path = tmp_path / "open.stl"
+    open_mesh.export(path)
+    assert main(["info", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "open" in err and "repair" in err and str(path) in err
+    assert main(["info", str(path), "--repair", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["repairs"]
+
+
+def test_info_multibody(tmp_path, capsys):
+    import trimesh
+
+    a = trimesh.creation.box()
+    b = trimesh.creation.box(extents=(2, 2, 2))
+    b.apply_translation([5, 0, 0])
+    path = tmp_path / "two.ply"
+    trimesh.util.concatenate([a, b]).export(path)
+    assert main(["info", str(path), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["bodies"] == 2 and out["valid_bodies"] == 2
+    assert main(["info", str(path), "--body", "largest", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["volume"] == pytest.approx(8.0)
+    assert main(["info", str(path), "--body", "x"]) == 2
+
+
+def test_analyze_with_object(grasp_file, capsys):
+    assert main(["analyze", "rectangle:2,1", "--grasp", str(grasp_file), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["object"] == "rectangle:2,1"
+    assert out["torque_reference"] == pytest.approx([0, 0])
+    assert out["torque_scale"] == pytest.approx(np.hypot(1, 0.5))
+    assert out["force_closure"] is True
+    assert main(["analyze", "box:1,1,1", "--grasp", str(grasp_file)]) == 2
+    assert "3D" in capsys.readouterr().err

@@ -381,7 +381,7 @@ class _ResultBase:
             "mu": _jsonable(self.mu),
             "cone": self.cone,
             "model": self.model,
-            "torque_reference": _jsonable(self.torque_reference),
+            "torque_reference": np.asarray(self.torque_reference, dtype=float).tolist(),
             "torque_scale": float(self.torque_scale),
             "margin": m if np.isfinite(m) else None,
             "equilibrium_margin": (

@@ -77,6 +77,84 @@ def _components(faces: IntArray, nv: int) -> IntArray:  # pragma: no cover - num
     return parent
 
 
+@njit(cache=True)
+def _edge_keys(f: IntArray, nv: int) -> IntArray:  # pragma: no cover - numba
+    """Undirected edge key times two plus the direction bit, for every face edge."""
+    m = f.shape[0]
+    key = np.empty(3 * m, dtype=np.int64)
+    for i in range(m):
+        for c in range(3):
+            a = f[i, c]
+            b = f[i, (c + 1) % 3]
+            if a < b:
+                key[3 * i + c] = (a * nv + b) * 2
+            else:
+                key[3 * i + c] = (b * nv + a) * 2 + 1
+    return key
+
+
+@njit(cache=True)
+def _edge_counts(key: IntArray) -> tuple[int, int, int]:  # pragma: no cover - numba
+    """Boundary, non-manifold and misoriented edges from the sorted keys."""
+    boundary = 0
+    nonmanifold = 0
+    misoriented = 0
+    n = key.shape[0]
+    i = 0
+    while i < n:
+        j = i + 1
+        while j < n and (key[j] >> 1) == (key[i] >> 1):
+            j += 1
+        cnt = j - i
+        if cnt == 1:
+            boundary += 1
+        elif cnt > 2:
+            nonmanifold += 1
+        elif (key[i] & 1) == (key[i + 1] & 1):
+            misoriented += 1
+        i = j
+    return boundary, nonmanifold, misoriented
+
+
+def _edge_scan(f: IntArray, nv: int) -> tuple[int, int, int]:
+    """Sort directed-edge keys once (numpy's vectorised sort) and count defective edges."""
+    key = _edge_keys(f, nv)
+    key.sort()
+    return _edge_counts(key)
+
+
+@njit(cache=True)
+def _face_labels(f: IntArray, nv: int) -> tuple[IntArray, int]:  # pragma: no cover - numba
+    """Connected bodies: a body label per face (union-find over vertices), and the count."""
+    root = _components(f, nv)
+    ids = np.full(nv, -1, dtype=np.int64)
+    labels = np.empty(f.shape[0], dtype=np.int64)
+    n = 0
+    for i in range(f.shape[0]):
+        r = root[f[i, 0]]
+        if ids[r] < 0:
+            ids[r] = n
+            n += 1
+        labels[i] = ids[r]
+    return labels, n
+
+
+@njit(cache=True)
+def _face_scan(v: FloatArray, f: IntArray, min_area2: float) -> tuple[int, float]:  # pragma: no cover
+    """Count faces with twice-area <= ``min_area2`` and sum the signed volume, in one pass."""
+    deg = 0
+    vol = 0.0
+    for i in range(f.shape[0]):
+        a, b, c = f[i, 0], f[i, 1], f[i, 2]
+        ux, uy, uz = v[b, 0] - v[a, 0], v[b, 1] - v[a, 1], v[b, 2] - v[a, 2]
+        wx, wy, wz = v[c, 0] - v[a, 0], v[c, 1] - v[a, 1], v[c, 2] - v[a, 2]
+        cx, cy, cz = uy * wz - uz * wy, uz * wx - ux * wz, ux * wy - uy * wx
+        if np.sqrt(cx * cx + cy * cy + cz * cz) <= min_area2:
+            deg += 1
+        vol += v[a, 0] * cx + v[a, 1] * cy + v[a, 2] * cz
+    return deg, vol / 6.0
+
+
 @dataclass(frozen=True)
 class SurfaceReport:
     """What validation found (internal and for ``polydactyl info``)."""
@@ -115,32 +193,12 @@ def validate_surface(vertices: FloatArray, faces: IntArray, tol: float) -> Surfa
     SurfaceReport
     """
     nv = len(vertices)
-    f = faces.astype(np.int64)
-    a = f.ravel()
-    b = f[:, [1, 2, 0]].ravel()
-    lo = np.minimum(a, b)
-    hi = np.maximum(a, b)
-    key = np.sort((lo * nv + hi) * 2 + (a > b))
-    und = key >> 1
-    # group equal undirected keys
-    starts = np.flatnonzero(np.r_[True, und[1:] != und[:-1]])
-    counts = np.diff(np.r_[starts, len(und)])
-    boundary = int(np.sum(counts == 1))
-    nonmanifold = int(np.sum(counts > 2))
-    pairs = starts[counts == 2]
-    misoriented = int(np.sum((key[pairs] & 1) == (key[pairs + 1] & 1)))
-    tri = vertices[f]
-    cr = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
-    area2 = np.linalg.norm(cr, axis=1)
+    f = np.ascontiguousarray(faces, dtype=np.int64)
+    boundary, nonmanifold, misoriented = _edge_scan(f, nv)
     diag = float(np.linalg.norm(np.ptp(vertices, axis=0))) if nv else 0.0
-    degenerate = int(np.sum(area2 <= 2 * tol * diag * diag))
-    volume = float(np.einsum("ij,ij->i", tri[:, 0], cr).sum() / 6.0)
-    roots = _components(f, nv)
-    _, face_labels = np.unique(roots[f[:, 0]], return_inverse=True)
-    return SurfaceReport(
-        boundary, nonmanifold, misoriented, degenerate, volume, face_labels.astype(np.int64),
-        int(face_labels.max() + 1) if len(f) else 0,
-    )
+    degenerate, volume = _face_scan(np.ascontiguousarray(vertices), f, 2 * tol * diag * diag)
+    labels, n_bodies = _face_labels(f, nv)
+    return SurfaceReport(boundary, nonmanifold, misoriented, degenerate, volume, labels, n_bodies)
 
 
 @dataclass(frozen=True, eq=False)

@@ -138,10 +138,10 @@ class Polygon:
         v = cls._drop_collinear(v, eps, clean, name, changes)
         if len(v) < 3:
             raise InvalidInputError(f"{name}: a polygon needs at least 3 distinct vertices, got {len(v)}")
+        cls._check_simple(v, eps * diag, name)
         area2 = float(np.sum(_cross(v, np.roll(v, -1, axis=0))))
         if abs(area2) <= eps * diag:
             raise DegenerateGeometryError(f"{name}: the polygon has zero area")
-        cls._check_simple(v, eps * diag, name)
         if area2 < 0:
             v = v[::-1].copy()
             changes.append("reversed the vertex order to counter-clockwise")

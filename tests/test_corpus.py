@@ -1,0 +1,48 @@
+"""Real meshes no one here made: pybullet_data's watertight meshes must load and validate (>= 95%)."""
+
+import glob
+import os
+
+import pytest
+
+from polydactyl.errors import PolydactylError
+from polydactyl.objects.mesh import mesh_bodies
+
+pybullet_data = pytest.importorskip(
+    "pybullet_data", reason="pybullet (a test extra: pip install -e '.[test]') ships the mesh corpus"
+)
+trimesh = pytest.importorskip("trimesh")
+
+
+def _watertight_files():
+    root = pybullet_data.getDataPath()
+    files = sorted(glob.glob(os.path.join(root, "**", "*.obj"), recursive=True)
+                   + glob.glob(os.path.join(root, "**", "*.stl"), recursive=True))
+    out = []
+    for f in files:
+        try:
+            m = trimesh.load(f, force="mesh")
+        except Exception:  # noqa: BLE001 - unreadable files are not part of the denominator
+            continue
+        if isinstance(m, trimesh.Trimesh) and len(m.faces) and m.is_watertight:
+            out.append(f)
+    return out
+
+
+@pytest.mark.slow
+def test_pybullet_watertight_meshes_validate():
+    files = _watertight_files()
+    assert len(files) > 900, "pybullet_data should ship about a thousand watertight meshes"
+    ok, failures = 0, []
+    for f in files:
+        results = mesh_bodies(f)
+        errors = [r for r in results if isinstance(r, PolydactylError)]
+        if errors:
+            failures.append((f, str(errors[0])))
+        else:
+            ok += 1
+    assert ok / len(files) >= 0.95, failures[:10]
+    # every failure names the file and a precise reason
+    for f, msg in failures:
+        assert os.path.basename(f) in msg
+        assert any(w in msg for w in ("degenerate", "open", "non-manifold", "oriented", "volume"))

@@ -1,0 +1,461 @@
+import json
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from matplotlib.path import Path as MplPath
+from scipy.special import ellipe
+
+import polydactyl as pd
+from conftest import random_rotation
+from polydactyl.errors import DegenerateGeometryError, InvalidInputError
+from polydactyl.objects import (
+    SHAPES,
+    Ellipse,
+    Ellipsoid,
+    FourierCurve,
+    Mesh,
+    MultiBodyError,
+    PeriodicSpline,
+    Polygon,
+    Sphere,
+    Superellipse,
+    Superquadric,
+    SurfaceOfRevolution,
+)
+
+trimesh = pytest.importorskip("trimesh")
+
+# ------------------------------------------------------------------------------------------- polygons
+
+L_SHAPE = [[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]]
+
+
+def test_polygon_closed_forms():
+    p = Polygon.create(L_SHAPE)
+    assert p.area == pytest.approx(3.0)
+    # L = unit squares at (0.5,0.5), (1.5,0.5), (0.5,1.5)
+    np.testing.assert_allclose(p.centroid, [2.5 / 3, 2.5 / 3])
+    assert p.perimeter == pytest.approx(8.0)
+    assert not p.is_convex
+    assert p.largest_radius == pytest.approx(np.linalg.norm(np.array([2, 0]) - 2.5 / 3))
+    np.testing.assert_allclose(p.inward_normals[0], [0, 1])
+    hull = p.convex_hull()
+    assert hull.area == pytest.approx(3.5) and hull.is_convex
+
+
+def test_polygon_orientation_normalised():
+    p = Polygon.create(L_SHAPE[::-1])
+    assert p.area > 0 and p.changes == ("reversed the vertex order to counter-clockwise",)
+
+
+def test_polygon_inward_normals_point_inside(rng):
+    p = Polygon.create(L_SHAPE)
+    pts, nrm = p.sample_boundary(500, seed=rng)
+    inside = MplPath(p.vertices).contains_points(pts + 1e-6 * nrm)
+    outside = MplPath(p.vertices).contains_points(pts - 1e-6 * nrm)
+    assert inside.all() and not outside.any()
+
+
+def test_polygon_boundary_parametrisation():
+    p = Polygon.create(L_SHAPE)
+    q, n = p.boundary([0.0, 1.0, 2.5, 8.0, -0.5])
+    np.testing.assert_allclose(q, [[0, 0], [1, 0], [2, 0.5], [0, 0], [0, 0.5]])
+    np.testing.assert_allclose(n[2], [-1, 0])
+
+
+def test_polygon_sampling_uniform_by_length():
+    p = Polygon.create([[0, 0], [3, 0], [3, 1], [0, 1]])
+    pts, _ = p.sample_boundary(80_000, seed=1)
+    on_long = np.isclose(pts[:, 1], 0) | np.isclose(pts[:, 1], 1)
+    assert on_long.mean() == pytest.approx(6 / 8, abs=0.01)
+    a, _ = p.sample_boundary(10, seed=3)
+    b, _ = p.sample_boundary(10, seed=3)
+    np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize(
+    "verts,err,match",
+    [
+        ([[0, 0], [1, 1], [1, 0], [0, 1]], DegenerateGeometryError, "intersect"),
+        ([[0, 0], [1, 0], [1, 0], [0, 1]], InvalidInputError, "coincide"),
+        ([[0, 0], [1, 0], [2, 0], [1, 1]], InvalidInputError, "collinear"),
+        ([[0, 0], [1, 0]], InvalidInputError, "at least 3"),
+        ([[0, 0], [1, np.nan], [0, 1]], InvalidInputError, "NaN"),
+        ([[0, 0], [1, 0], [0, 1], [0, 0]], InvalidInputError, "repeats the first"),
+        ([[0, 0, 0], [1, 0, 0], [0, 1, 0]], InvalidInputError, "shape"),
+        ([[0, 0], [2, 0], [2, 2], [1, 0], [0, 2]], DegenerateGeometryError, "intersect|touches"),
+    ],
+)
+def test_polygon_bad_input(verts, err, match):
+    with pytest.raises(err, match=match):
+        Polygon.create(verts)
+
+
+def test_polygon_clean_reports_changes():
+    p = Polygon.create([[0, 0], [1, 0], [1, 0], [2, 0], [2, 1], [0, 1]], clean=True)
+    assert p.n == 4
+    assert any("repeated" in c for c in p.changes) and any("collinear" in c for c in p.changes)
+
+
+@given(st.integers(0, 2**31 - 1), st.floats(0.01, 100))
+def test_polygon_rigid_motion(seed, s):
+    rng = np.random.default_rng(seed)
+    p = Polygon.create(L_SHAPE)
+    R = random_rotation(rng, 2)
+    t = rng.normal(size=2)
+    q = Polygon.create(s * p.vertices @ R.T + t)
+    assert q.area == pytest.approx(s * s * p.area)
+    np.testing.assert_allclose(q.centroid, s * p.centroid @ R.T + t, atol=1e-9 * s)
+    np.testing.assert_allclose(q.inward_normals, p.inward_normals @ R.T, atol=1e-12)
+
+
+def test_polygon_is_not_exceptional():
+    assert pd.load("regular-polygon:50").wrench_rank() == 3
+
+
+# ------------------------------------------------------------------------------------------- meshes
+
+
+def test_box_closed_forms():
+    m = pd.load("box:2,1,0.5")
+    assert m.volume == pytest.approx(1.0) and m.area == pytest.approx(7.0)
+    np.testing.assert_allclose(m.centroid, 0, atol=1e-12)
+    assert m.largest_radius == pytest.approx(np.sqrt(1 + 0.25 + 0.0625))
+    assert len(m.facets) == 6
+    areas = sorted(f.area for f in m.facets)
+    np.testing.assert_allclose(areas, [0.5, 0.5, 1, 1, 2, 2])
+    for f in m.facets:
+        np.testing.assert_allclose(np.cross(f.a, f.b), f.normal, atol=1e-12)
+        assert f.polygon.n == 4 and f.polygon.area == pytest.approx(f.area)
+        world = f.to_world(f.polygon.vertices)
+        # the facet's corners are box corners, and lie in its plane
+        assert np.allclose(np.abs(world), [1, 0.5, 0.25])
+        np.testing.assert_allclose(f.to_uv(world), f.polygon.vertices, atol=1e-12)
+        np.testing.assert_allclose(f.inward_normal @ (world[0] - m.centroid) < 0, True)
+
+
+def test_tetrahedron_and_icosphere():
+    t = pd.load("tetrahedron:2")
+    assert t.volume == pytest.approx(8 / (6 * np.sqrt(2)))
+    assert len(t.facets) == 4 and all(f.polygon.n == 3 for f in t.facets)
+    ico = pd.load("icosphere:4")
+    assert ico.volume == pytest.approx(4 / 3 * np.pi, rel=5e-3)
+    assert not ico.exceptional
+
+
+def test_cylinder_is_exceptional_analytically():
+    c = pd.load("cylinder:1,2")
+    assert c.exceptional and c.wrench_rank() == 6  # its 64-gon mesh is, barely, not
+    assert c.volume == pytest.approx(np.pi * 2, rel=0.01)
+
+
+def _box_tm():
+    return trimesh.creation.box(extents=(1, 2, 3))
+
+
+def test_mesh_validation_errors_and_repair():
+    tm = _box_tm()
+    v, f = np.asarray(tm.vertices), np.asarray(tm.faces)
+    with pytest.raises(DegenerateGeometryError, match="open"):
+        Mesh.create(v, f[1:])
+    rep = Mesh.create(v, f[1:], repair=True)
+    assert rep.volume == pytest.approx(6.0) and any("filled" in r for r in rep.repairs)
+    flipped = f.copy()
+    flipped[0] = flipped[0, ::-1]
+    with pytest.raises(DegenerateGeometryError, match="consistently oriented"):
+        Mesh.create(v, flipped)
+    fixed = Mesh.create(v, flipped, repair=True)
+    assert fixed.volume == pytest.approx(6.0) and any("winding" in r for r in fixed.repairs)
+    with pytest.raises(DegenerateGeometryError, match="inward"):
+        Mesh.create(v, f[:, ::-1])
+    assert Mesh.create(v, f[:, ::-1], repair=True).volume == pytest.approx(6.0)
+    bad = v.copy()
+    bad[0, 0] = np.nan
+    with pytest.raises(InvalidInputError, match="NaN"):
+        Mesh.create(bad, f)
+    with pytest.raises(InvalidInputError, match="face indices"):
+        Mesh.create(v, f + 100)
+    with pytest.raises(InvalidInputError, match="shape"):
+        Mesh.create(v[:, :2], f)
+
+
+def test_degenerate_face_detected():
+    tm = _box_tm()
+    v, f = np.asarray(tm.vertices), np.asarray(tm.faces)
+    a, b, c = f[0]
+    m = len(v)
+    v2 = np.vstack([v, (v[a] + v[b]) / 2])
+    # split face (a, b, c) at the midpoint m of a-b and close the seam with the sliver (a, b, m)
+    f2 = np.vstack([f[1:], [[a, m, c], [m, b, c], [a, b, m]]])
+    with pytest.raises(DegenerateGeometryError, match="1 degenerate"):
+        Mesh.create(v2, f2)
+
+
+def test_multibody():
+    a = trimesh.creation.box(extents=(1, 1, 1))
+    b = trimesh.creation.box(extents=(2, 2, 2))
+    b.apply_translation([5, 0, 0])
+    both = trimesh.util.concatenate([a, b])
+    with pytest.raises(MultiBodyError, match="2 separate bodies") as exc:
+        Mesh.create(both.vertices, both.faces, name="two")
+    assert [d["volume"] for d in exc.value.bodies] == pytest.approx([8.0, 1.0])
+    assert Mesh.create(both.vertices, both.faces, body="largest").volume == pytest.approx(8.0)
+    assert Mesh.create(both.vertices, both.faces, body=1).volume == pytest.approx(1.0)
+    with pytest.raises(InvalidInputError, match="body must be"):
+        Mesh.create(both.vertices, both.faces, body=5)
+
+
+def test_validation_agrees_with_trimesh(rng):
+    from polydactyl.objects.mesh import validate_surface
+
+    base = trimesh.creation.icosphere(2)
+    for _ in range(30):
+        f = np.asarray(base.faces).copy()
+        k = rng.integers(0, 3)
+        if k == 1:
+            f = np.delete(f, rng.integers(len(f)), axis=0)
+        elif k == 2:
+            i = rng.integers(len(f))
+            f[i] = f[i, ::-1]
+        rep = validate_surface(np.asarray(base.vertices), f, 1e-9)
+        tm = trimesh.Trimesh(base.vertices, f, process=False)
+        assert rep.closed == tm.is_watertight
+        assert (rep.closed and rep.oriented) == (tm.is_watertight and tm.is_winding_consistent)
+
+
+@pytest.mark.parametrize("ext", [".stl", ".obj", ".ply", ".off", ".glb"])
+def test_mesh_file_formats(tmp_path, ext):
+    path = tmp_path / f"box{ext}"
+    _box_tm().export(path)
+    m = pd.load(str(path))
+    assert m.volume == pytest.approx(6.0)
+    assert m.name == str(path)
+
+
+def test_mesh_file_errors(tmp_path):
+    with pytest.raises(InvalidInputError, match="no such file"):
+        pd.load(str(tmp_path / "missing.stl"))
+    (tmp_path / "x.xyz").write_text("1 2 3")
+    with pytest.raises(InvalidInputError, match="unknown file type"):
+        pd.load(str(tmp_path / "x.xyz"))
+    (tmp_path / "bad.ply").write_text("not a ply file at all")
+    with pytest.raises(InvalidInputError, match="could not read|no triangle faces"):
+        pd.load(str(tmp_path / "bad.ply"))
+
+
+def test_mesh_sampling_area_uniform_on_faces():
+    m = pd.load("box:3,1,1")
+    p, n = m.sample_boundary(60_000, seed=0)
+    # every sample lies on the face whose inward normal it carries
+    off = np.abs(np.einsum("ij,ij->i", p, -n) - np.abs(p @ np.eye(3))[np.arange(len(p)), np.argmax(np.abs(n), 1)])
+    assert off.max() < 1e-12
+    on_x = np.abs(n[:, 0]) > 0.5
+    assert on_x.mean() == pytest.approx(2 / 14, abs=0.01)
+
+
+# ------------------------------------------------------------------------------------------- curves
+
+
+def test_ellipse_closed_forms():
+    e = Ellipse(2.0, 1.0)
+    t = np.linspace(0, 2 * np.pi, 101)
+    k = e.curvature(t)
+    np.testing.assert_allclose(k, 2 / (4 * np.sin(t) ** 2 + np.cos(t) ** 2) ** 1.5, rtol=1e-12)
+    assert e.arc_length == pytest.approx(4 * 2 * ellipe(1 - 1 / 4), rel=1e-10)
+    u = np.c_[np.cos(t), np.sin(t)]
+    np.testing.assert_allclose(e.support(u), Curve_support_generic(e, u), rtol=1e-9)
+    np.testing.assert_allclose(np.linalg.norm(e.tangent(t), axis=1), 1)
+    assert np.all(np.einsum("ij,ij->i", e.normal(t), -e.point(t)) > 0)
+    assert not e.exceptional and Ellipse(1.5, 1.5).exceptional
+
+
+def Curve_support_generic(curve, u):
+    from polydactyl.objects.smooth import Curve
+
+    return Curve.support(curve, u)
+
+
+def test_arc_length_parametrisation_roundtrip():
+    e = Superellipse(2, 1, 4)
+    s = np.linspace(0, e.arc_length, 50, endpoint=False)
+    np.testing.assert_allclose(e.arc_length_at(e.parameter_at(s)), s, atol=1e-9)
+
+
+def test_superellipse():
+    se = Superellipse(2.0, 1.0, 4.0)
+    t = np.linspace(0, 2 * np.pi, 200)
+    p = se.point(t)
+    np.testing.assert_allclose(np.abs(p[:, 0] / 2) ** 4 + np.abs(p[:, 1]) ** 4, 1, atol=1e-12)
+    grad = np.c_[4 * np.sign(p[:, 0]) * np.abs(p[:, 0] / 2) ** 3 / 2, 4 * np.sign(p[:, 1]) * np.abs(p[:, 1]) ** 3]
+    g = -grad / np.linalg.norm(grad, axis=1, keepdims=True)
+    np.testing.assert_allclose(se.normal(t), g, atol=1e-9)
+    from polydactyl.objects.smooth import Curve
+
+    assert se.area == pytest.approx(Curve.area.func(se), rel=1e-9)
+    # n = 2 is the ellipse (a different parametrisation of the same curve)
+    q = Superellipse(2, 1, 2).point(t)
+    np.testing.assert_allclose((q[:, 0] / 2) ** 2 + q[:, 1] ** 2, 1, atol=1e-12)
+    with pytest.raises(InvalidInputError, match=">= 2"):
+        Superellipse(1, 1, 1.5)
+
+
+def test_fourier_curve():
+    c = FourierCurve([[1.0, 0.0]], [[0.0, 1.0]], [3, 4])  # circle of radius 1 at (3, 4)
+    np.testing.assert_allclose(c.centroid, [3, 4], atol=1e-9)
+    assert c.area == pytest.approx(np.pi) and c.exceptional
+    cw = FourierCurve([[1.0, 0.0]], [[0.0, -1.0]])
+    assert cw.changes and cw.area == pytest.approx(np.pi)
+    wobbly = FourierCurve([[1.0, 0.0], [0.0, 0.0], [0.1, 0.0]], [[0.0, 1.0], [0.0, 0.0], [0.0, 0.1]])
+    assert not wobbly.exceptional
+    with pytest.raises(DegenerateGeometryError, match="not simple"):
+        FourierCurve([[0.0, 0.0], [1.0, 0.0]], [[0.0, 1.0], [0.0, 0.0]])  # a figure eight-ish
+
+
+def test_periodic_spline_interpolates():
+    a = np.linspace(0, 2 * np.pi, 12, endpoint=False)
+    pts = np.c_[2 * np.cos(a), np.sin(a)]
+    sp = PeriodicSpline(pts)
+    chord = np.r_[0, np.cumsum(np.linalg.norm(np.diff(np.vstack([pts, pts[:1]]), axis=0), axis=1))]
+    np.testing.assert_allclose(sp.point(chord[:-1]), pts, atol=1e-12)
+    assert sp.area == pytest.approx(2 * np.pi, rel=0.01)
+    np.testing.assert_allclose(sp.point(0.0), sp.point(sp.period), atol=1e-12)
+
+
+# ------------------------------------------------------------------------------------------- surfaces
+
+
+def test_ellipsoid():
+    e = Ellipsoid(3, 2, 1)
+    p, n = e.sample_boundary(5000, seed=0)
+    np.testing.assert_allclose((p[:, 0] / 3) ** 2 + (p[:, 1] / 2) ** 2 + p[:, 2] ** 2, 1, atol=1e-12)
+    g = p / np.array([9, 4, 1])
+    np.testing.assert_allclose(n, -g / np.linalg.norm(g, axis=1, keepdims=True), atol=1e-12)
+    assert e.volume == pytest.approx(8 * np.pi)
+    assert not e.exceptional and Ellipsoid(2, 2, 1).exceptional
+
+
+def test_sphere_sampling_is_area_uniform():
+    from scipy.stats import kstest
+
+    p, n = Sphere(2.0).sample_boundary(20_000, seed=5)
+    np.testing.assert_allclose(np.linalg.norm(p, axis=1), 2)
+    np.testing.assert_allclose(n, -p / 2, atol=1e-12)
+    # Archimedes: z is uniform on [-r, r]
+    assert kstest(p[:, 2], "uniform", args=(-2, 4)).pvalue > 1e-3
+    assert Sphere(2.0).area == pytest.approx(16 * np.pi, rel=1e-5)
+
+
+def test_superquadric():
+    s = Superquadric(1, 2, 1.5, 0.4, 0.7)
+    p, n = s.sample_boundary(3000, seed=0)
+    np.testing.assert_allclose(s._implicit(p), 1, atol=1e-10)
+    # normals are perpendicular to the surface: finite differences of the parametrisation
+    u = np.random.default_rng(0).uniform(0.1, 1.4, 50)
+    v = np.random.default_rng(1).uniform(0.1, 1.4, 50)
+    h = 1e-6
+    pu = (s.point(u + h, v) - s.point(u - h, v)) / (2 * h)
+    pv = (s.point(u, v + h) - s.point(u, v - h)) / (2 * h)
+    nn = s.normal(u, v)
+    assert np.abs(np.einsum("ij,ij->i", nn, pu)).max() < 1e-6
+    assert np.abs(np.einsum("ij,ij->i", nn, pv)).max() < 1e-6
+    ell = Superquadric(3, 2, 1, 1, 1)
+    assert ell.volume == pytest.approx(Ellipsoid(3, 2, 1).volume)
+    assert ell.area == pytest.approx(Ellipsoid(3, 2, 1).area, rel=1e-4)
+    assert not s.exceptional and Superquadric(1, 1, 2, 0.5, 1.0).exceptional
+    with pytest.raises(InvalidInputError, match=r"\(0, 1\]"):
+        Superquadric(1, 1, 1, 1.5, 0.5)
+
+
+def test_surface_of_revolution_sphere_profile():
+    v = np.linspace(0, np.pi, 41)
+    s = SurfaceOfRevolution(np.c_[np.sin(v), -np.cos(v)])
+    assert s.volume == pytest.approx(4 / 3 * np.pi, rel=1e-3)
+    assert s.exceptional and s.wrench_rank() < 6
+    p, n = s.sample_boundary(2000, seed=0)
+    np.testing.assert_allclose(np.linalg.norm(p, axis=1), 1, atol=2e-3)
+    assert np.all(np.einsum("ij,ij->i", n, -p) > 0.99)
+    with pytest.raises(InvalidInputError, match="axis"):
+        SurfaceOfRevolution([[1, 0], [1, 1], [0, 2]])
+
+
+# ------------------------------------------------------------------------------------------- catalog
+
+
+@pytest.mark.parametrize("name", list(SHAPES))
+def test_every_catalog_shape_loads(name):
+    sh = SHAPES[name]
+    req = len(sh.args) - len(sh.defaults)
+    args = {"box": "2,1,0.5", "ellipsoid": "3,2,1", "superquadric": "1,1,1",
+            "regular-polygon": "6", "rectangle": "2,1", "ellipse": "2,1", "superellipse": "2,1"}
+    spec = f"{name}:{args[name]}" if req else name
+    o = pd.load(spec)
+    assert o.dimension == sh.dimension and o.kind == sh.kind
+    info = o.info()
+    assert info["largest_radius"] > 0 and isinstance(info["exceptional"], bool)
+    p, n = o.sample_boundary(100, seed=0)
+    assert p.shape == (100, sh.dimension)
+    np.testing.assert_allclose(np.linalg.norm(n, axis=1), 1)
+
+
+def test_catalog_sizes():
+    assert pd.load("box:2,3,4").volume == pytest.approx(24)
+    assert pd.load("cube:2").volume == pytest.approx(8)
+    assert pd.load("rectangle:2,1").area == pytest.approx(2)
+    assert pd.load("ellipse:2,1").area == pytest.approx(2 * np.pi)
+    assert pd.load("disc:2").largest_radius == pytest.approx(2)
+    assert pd.load("sphere:2").volume == pytest.approx(32 / 3 * np.pi)
+    assert pd.load("regular-polygon:4,2").area == pytest.approx(8)
+
+
+def test_exceptional_flags():
+    assert pd.load("disc").exceptional and pd.load("sphere").exceptional
+    assert pd.load("cylinder:1,2").exceptional
+    assert not pd.load("ellipse:2,1").exceptional and not pd.load("ellipsoid:3,2,1").exceptional
+    assert not pd.load("box:2,1,0.5").exceptional
+    # numerically, for curves and surfaces
+    assert pd.load("disc").wrench_rank() == 2
+    assert pd.load("sphere").wrench_rank() == 3
+    assert pd.load("ellipsoid:2,2,1").wrench_rank() == 5
+
+
+@pytest.mark.parametrize(
+    "spec,match",
+    [
+        ("boxx:1,2,3", "did you mean box"),
+        ("box:1,2", "takes 3"),
+        ("box:1,2,-3", "positive"),
+        ("box:1,2,abc", "not a number"),
+        ("sphere:1,2", "takes 0 to 1"),
+        ("regular-polygon:5.5", "integer"),
+        ("ellipse:0,1", "positive"),
+        ("box:1,2,inf", "positive finite"),
+    ],
+)
+def test_bad_specs(spec, match):
+    with pytest.raises(InvalidInputError, match=match):
+        pd.load(spec)
+
+
+def test_json_objects(tmp_path):
+    poly = tmp_path / "p.json"
+    poly.write_text(json.dumps({"vertices": L_SHAPE}))
+    assert pd.load(str(poly)).area == pytest.approx(3)
+    ell = tmp_path / "e.json"
+    ell.write_text(json.dumps({"type": "ellipse", "a": 2, "b": 1}))
+    assert pd.load(str(ell)).area == pytest.approx(2 * np.pi)
+    bad = tmp_path / "b.json"
+    bad.write_text("{oops")
+    with pytest.raises(InvalidInputError, match="not valid JSON"):
+        pd.load(str(bad))
+    missing = tmp_path / "m.json"
+    missing.write_text(json.dumps({"type": "ellipse", "a": 2}))
+    with pytest.raises(InvalidInputError, match="needs the key 'b'"):
+        pd.load(str(missing))
+    grasp = tmp_path / "g.json"
+    grasp.write_text(json.dumps({"contacts": []}))
+    with pytest.raises(InvalidInputError, match="grasp document"):
+        pd.load(str(grasp))
+    with pytest.raises(InvalidInputError, match="no such file"):
+        pd.load(str(tmp_path / "none.json"))
