@@ -3,7 +3,8 @@
 Targets (issue "Objects to grasp"): load + validate in at most 2x trimesh's load of the same file;
 evaluate 10^6 boundary points with normals on any smooth catalog shape in under a second.
 
-Run: ``python benchmarks/objects_throughput.py``; results go to ``benchmarks/results/objects_throughput.json``.
+Run: ``python benchmarks/objects_throughput.py``; results go to
+``benchmarks/results/objects_throughput.json``.
 """
 
 from __future__ import annotations

@@ -124,9 +124,11 @@ def test_shapes_lists_everything(capsys):
     assert any(line.startswith("box:x,y,z") for line in out)
 
 
-@pytest.mark.parametrize("spec,kind,key", [("box:2,1,0.5", "mesh", "facets"), ("ellipse:2,1", "curve", "area"),
-                                            ("disc", "curve", "exceptional"), ("sphere", "surface", "volume"),
-                                            ("rectangle:2,1", "polygon", "vertices")])
+@pytest.mark.parametrize("spec,kind,key", [
+    ("box:2,1,0.5", "mesh", "facets"), ("ellipse:2,1", "curve", "area"),
+    ("disc", "curve", "exceptional"), ("sphere", "surface", "volume"),
+    ("rectangle:2,1", "polygon", "vertices"),
+])
 def test_info_json(spec, kind, key, capsys):
     assert main(["info", spec, "--json"]) == 0
     out = json.loads(capsys.readouterr().out)

@@ -249,7 +249,8 @@ def test_mesh_sampling_area_uniform_on_faces():
     m = pd.load("box:3,1,1")
     p, n = m.sample_boundary(60_000, seed=0)
     # every sample lies on the face whose inward normal it carries
-    off = np.abs(np.einsum("ij,ij->i", p, -n) - np.abs(p @ np.eye(3))[np.arange(len(p)), np.argmax(np.abs(n), 1)])
+    axis = np.argmax(np.abs(n), 1)
+    off = np.abs(np.einsum("ij,ij->i", p, -n) - np.abs(p)[np.arange(len(p)), axis])
     assert off.max() < 1e-12
     on_x = np.abs(n[:, 0]) > 0.5
     assert on_x.mean() == pytest.approx(2 / 14, abs=0.01)
@@ -288,7 +289,9 @@ def test_superellipse():
     t = np.linspace(0, 2 * np.pi, 200)
     p = se.point(t)
     np.testing.assert_allclose(np.abs(p[:, 0] / 2) ** 4 + np.abs(p[:, 1]) ** 4, 1, atol=1e-12)
-    grad = np.c_[4 * np.sign(p[:, 0]) * np.abs(p[:, 0] / 2) ** 3 / 2, 4 * np.sign(p[:, 1]) * np.abs(p[:, 1]) ** 3]
+    gx = 4 * np.sign(p[:, 0]) * np.abs(p[:, 0] / 2) ** 3 / 2
+    gy = 4 * np.sign(p[:, 1]) * np.abs(p[:, 1]) ** 3
+    grad = np.c_[gx, gy]
     g = -grad / np.linalg.norm(grad, axis=1, keepdims=True)
     np.testing.assert_allclose(se.normal(t), g, atol=1e-9)
     from polydactyl.objects.smooth import Curve
