@@ -53,12 +53,17 @@ def main():
                 tms.append(best_of(lambda p=path: trimesh.load(p, force="mesh"), 1))
                 uss.append(best_of(lambda p=path: load_mesh(p), 1))
             t_tm, t_us = float(np.median(tms)), float(np.median(uss))
+            sx = [best_of(lambda p=path: load_mesh(p, check_self_intersection=True), 1) for _ in range(3)]
+            t_sx = float(np.median(sx))
             row = {"format": ext, "faces": int(len(big.faces)), "trimesh_load_s_median": t_tm,
                    "polydactyl_load_validate_s_median": t_us, "ratio": t_us / t_tm, "target_ratio": 2.0,
-                   "trimesh_runs_s": tms, "polydactyl_runs_s": uss}
+                   "trimesh_runs_s": tms, "polydactyl_runs_s": uss,
+                   "with_self_intersection_check_s_median": t_sx,
+                   "ratio_with_self_intersection_check": t_sx / t_tm}
             out["meshes"].append(row)
             print(f"{ext}: {len(big.faces):,} faces  trimesh {t_tm:.2f}s  ours {t_us:.2f}s  "
-                  f"ratio {t_us / t_tm:.2f} (target <= 2)")
+                  f"ratio {t_us / t_tm:.2f} (target <= 2); with the self-intersection check {t_sx:.2f}s "
+                  f"({t_sx / t_tm:.2f}x)")
     rng = np.random.default_rng(0)
     n = 10**6
     t = rng.uniform(0, 2 * np.pi, n)

@@ -193,6 +193,35 @@ def test_degenerate_face_detected():
         Mesh.create(v2, f2)
 
 
+def test_self_intersection_detected():
+    ico = trimesh.creation.icosphere(3)
+    v = np.asarray(ico.vertices).copy()
+    v[0] = -1.5 * v[0]  # pull one vertex through the far side: its fan crosses the surface
+    with pytest.raises(DegenerateGeometryError, match="crosses itself"):
+        Mesh.create(v, ico.faces)
+    m = Mesh.create(v, ico.faces, check_self_intersection=False)
+    assert not m.self_intersection_checked
+    assert pd.load("icosphere:3").self_intersection_checked
+
+
+def test_tri_tri_cases():
+    from polydactyl.objects._selfx import tri_tri
+
+    T = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], float)
+    crossing = np.array([[0.2, 0.2, -1], [0.2, 0.2, 1], [0.3, 0.25, 1]], float)
+    above = crossing + [0, 0, 1.5]
+    beside = crossing + [2, 0, 0]
+    coplanar_overlap = T + [0.3, 0.3, 0]
+    coplanar_apart = T + [3, 0, 0]
+    touching_edge = np.array([[1, 0, 0], [0, 1, 0], [1, 1, 0]], float) + [0, 0, 0]
+    assert tri_tri(T, crossing, 1e-12) and tri_tri(crossing, T, 1e-12)
+    assert not tri_tri(T, above, 1e-12)
+    assert not tri_tri(T, beside, 1e-12)
+    assert tri_tri(T, coplanar_overlap, 1e-12)
+    assert not tri_tri(T, coplanar_apart, 1e-12)
+    assert not tri_tri(T, touching_edge + [1e-3, 1e-3, 0], 1e-12)
+
+
 def test_multibody():
     a = trimesh.creation.box(extents=(1, 1, 1))
     b = trimesh.creation.box(extents=(2, 2, 2))

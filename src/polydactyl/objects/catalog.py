@@ -235,6 +235,7 @@ def load(
     body: int | str | None = None,
     clean: bool = False,
     tolerances: Tolerances = DEFAULT_TOLERANCES,
+    check_self_intersection: bool | None = None,
 ) -> GraspObj:
     """Load an object from a spec string (``box:2,1,0.5``) or a file.
 
@@ -250,6 +251,8 @@ def load(
     clean : bool
         Polygons: drop repeated and collinear vertices instead of raising.
     tolerances : Tolerances
+    check_self_intersection : bool or None
+        Meshes: look for intersecting faces (default: meshes of up to 200,000 faces).
 
     Returns
     -------
@@ -278,7 +281,8 @@ def load(
                 raise InvalidInputError(f"{path}: no such file")
             return _from_json(path, clean, tolerances)
         if ext in MESH_EXTENSIONS:
-            return load_mesh(path, repair=repair, body=body, tolerances=tolerances)
+            return load_mesh(path, repair=repair, body=body, tolerances=tolerances,
+                             check_self_intersection=check_self_intersection)
         if path.exists():
             raise InvalidInputError(
                 f"{path}: unknown file type {ext or '(none)'}; use {', '.join(MESH_EXTENSIONS)} or .json"

@@ -25,6 +25,7 @@ from numba import njit
 from .._tol import DEFAULT_TOLERANCES, Tolerances
 from .._typing import ArrayLike, FloatArray, IntArray
 from ..errors import DegenerateGeometryError, InvalidInputError, PolydactylError
+from ._selfx import first_self_intersection
 from .base import boundary_wrench_rank, check_count, make_rng
 from .polygon import Polygon
 
@@ -40,6 +41,7 @@ __all__ = [
 ]
 
 MESH_EXTENSIONS = (".stl", ".obj", ".ply", ".off", ".glb")
+SELF_INTERSECTION_AUTO_FACES = 200_000
 
 
 class MultiBodyError(InvalidInputError):
@@ -260,6 +262,8 @@ class Mesh:
         What ``repair=True`` changed.
     body : int or None
         Which body of a multi-body file this is.
+    self_intersection_checked : bool
+        Whether validation looked for intersecting faces (see ``check_self_intersection``).
     """
 
     vertices: FloatArray
@@ -268,6 +272,7 @@ class Mesh:
     repairs: tuple[str, ...] = ()
     body: int | None = None
     analytic_exceptional: bool | None = None
+    self_intersection_checked: bool = False
     dimension: int = field(default=3, init=False)
     kind: str = field(default="mesh", init=False)
 
@@ -282,6 +287,7 @@ class Mesh:
         body: int | str | None = None,
         tolerances: Tolerances = DEFAULT_TOLERANCES,
         analytic_exceptional: bool | None = None,
+        check_self_intersection: bool | None = None,
     ) -> Mesh:
         """Validate (and optionally repair) a triangle mesh.
 
@@ -299,6 +305,12 @@ class Mesh:
         tolerances : Tolerances
         analytic_exceptional : bool, optional
             Set by the catalog for shapes known to be exceptional (e.g. a cylinder's mesh).
+        check_self_intersection : bool or None
+            Look for pairs of non-adjacent faces that intersect (a grid broad phase and Moller's
+            triangle-triangle test; faces sharing a vertex are not tested). ``None`` (default): check meshes
+            of up to ``SELF_INTERSECTION_AUTO_FACES`` (200,000) faces, where it costs well under a second,
+            and skip larger ones (about 0.7 s per million faces); whether it ran is recorded in
+            ``self_intersection_checked`` and reported by :meth:`info`.
 
         Returns
         -------
@@ -310,7 +322,8 @@ class Mesh:
             Wrong shapes, NaN, out-of-range face indices, or several bodies without ``body=``
             (:class:`MultiBodyError`).
         DegenerateGeometryError
-            Open, non-manifold, inconsistently oriented, inside-out or zero-volume meshes, degenerate faces.
+            Open, non-manifold, inconsistently oriented, inside-out, self-intersecting or zero-volume meshes,
+            degenerate faces.
         """
         try:
             v = np.array(vertices, dtype=np.float64)
@@ -341,7 +354,16 @@ class Mesh:
                 raise InvalidInputError(f"{name}: has one body; body={body!r} does not exist")
             body_i = None
         _raise_defects(rep, name, repair)
-        return cls(v, f, name, tuple(repairs), body_i, analytic_exceptional)
+        if check_self_intersection is None:
+            check_self_intersection = len(f) <= SELF_INTERSECTION_AUTO_FACES
+        if check_self_intersection:
+            hit = first_self_intersection(v, f, tolerances.geometry)
+            if hit is not None:
+                raise DegenerateGeometryError(
+                    f"{name}: faces {hit[0]} and {hit[1]} intersect: the surface crosses itself, so it "
+                    "bounds no solid (repair cannot fix this; remesh or pick another body)"
+                )
+        return cls(v, f, name, tuple(repairs), body_i, analytic_exceptional, bool(check_self_intersection))
 
     # ------------------------------------------------------------------ properties
 
@@ -486,6 +508,7 @@ class Mesh:
             "centroid": self.centroid.tolist(), "largest_radius": self.largest_radius,
             "exceptional": self.exceptional, "wrench_rank": self.wrench_rank(),
             "repairs": list(self.repairs),
+            "self_intersection_checked": self.self_intersection_checked,
         }
         if facets:
             d["facets"] = len(self.facets)
@@ -682,6 +705,7 @@ def load_mesh(
     repair: bool = False,
     body: int | str | None = None,
     tolerances: Tolerances = DEFAULT_TOLERANCES,
+    check_self_intersection: bool | None = None,
 ) -> Mesh:
     """Load and validate a mesh file (``.stl .obj .ply .off .glb``) through trimesh.
 
@@ -693,6 +717,8 @@ def load_mesh(
     body : int, "largest" or None
         For multi-body files.
     tolerances : Tolerances
+    check_self_intersection : bool or None
+        See :meth:`Mesh.create` (default: only meshes of up to 200,000 faces).
 
     Returns
     -------
@@ -706,4 +732,5 @@ def load_mesh(
         An invalid surface (see :meth:`Mesh.create`).
     """
     v, f = read_mesh_arrays(path)
-    return Mesh.create(v, f, name=str(path), repair=repair, body=body, tolerances=tolerances)
+    return Mesh.create(v, f, name=str(path), repair=repair, body=body, tolerances=tolerances,
+                       check_self_intersection=check_self_intersection)
