@@ -9,6 +9,7 @@ from __future__ import annotations
 from ._tol import DEFAULT_TOLERANCES, Tolerances
 from .closure import ClosureResult, EquilibriumResult, equilibrium, force_closure
 from .contact import ConeModel, ContactSet, friction_edges, parse_cone, tangent_basis
+from .convex import Reduction, caratheodory, conic_caratheodory, steinitz
 from .errors import (
     DegenerateGeometryError,
     InfeasibleError,
@@ -32,6 +33,7 @@ from .objects import (
     SurfaceOfRevolution,
     load,
 )
+from .synthesis import Grip, grip
 from .wrench import cross2, hat, wrench, wrench_map
 
 __version__ = "0.1.0"
@@ -42,6 +44,7 @@ __all__ = [
     "Ellipsoid",
     "Facet",
     "FourierCurve",
+    "Grip",
     "Mesh",
     "MultiBodyError",
     "PeriodicSpline",
@@ -59,16 +62,21 @@ __all__ = [
     "InvalidInputError",
     "MissingDependencyError",
     "PolydactylError",
+    "Reduction",
     "SolverError",
     "Tolerances",
     "__version__",
+    "caratheodory",
+    "conic_caratheodory",
     "cross2",
     "equilibrium",
     "force_closure",
     "friction_edges",
+    "grip",
     "hat",
     "load",
     "parse_cone",
+    "steinitz",
     "tangent_basis",
     "wrench",
     "wrench_map",

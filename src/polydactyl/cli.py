@@ -164,6 +164,42 @@ def _fmt(x: float | None) -> str:
     return "-inf (0 is not in the affine hull)" if x is None else f"{x:.6g}"
 
 
+@cli.command("grip")
+@click.argument("obj", metavar="OBJECT")
+@click.option("--equilibrium", "kind", flag_value="equilibrium", help="At most D+1 fingers in equilibrium.")
+@click.option("--closure", "kind", flag_value="closure", default=True,
+              help="At most 2D fingers in force closure (default).")
+@click.option("--minimal", "kind", flag_value="minimal", help="D+1 fingers in force closure, best margin.")
+@click.option("--budget", type=float, default=10.0, show_default=True,
+              help="Seconds the minimal search may spend.")
+@click.option("--json", "as_json", is_flag=True, help="Print the grasp JSON document on stdout.")
+@click.option("--plot", "plot_path", default=None, metavar="FILE", help="Draw the grip (PNG, SVG, PDF).")
+def grip_cmd(obj: str, kind: str, budget: float, as_json: bool, plot_path: str | None) -> None:
+    """Synthesise a frictionless grip on OBJECT (Mishra-Schwartz-Sharir; minimal D+1-finger grips)."""
+    from .synthesis import grip
+
+    g = grip(obj, kind, budget=budget)  # type: ignore[arg-type]
+    if plot_path is not None:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        from .viz import plot_grip
+
+        plot_grip(g, g.solid, plot_path)
+    if as_json:
+        _echo_json(g.to_dict())
+        return
+    click.echo(f"{g.kind} grip on {g.object}: {g.fingers} fingers from {g.candidates} candidates "
+               f"in {g.seconds:.3f} s")
+    click.echo(f"equilibrium {g.equilibrium}  closure {g.closure}  margin {g.margin:.4g}  "
+               f"residual {g.residual:.2e}")
+    for p, n, f, i in zip(g.points, g.normals, g.forces, g.faces, strict=True):
+        click.echo(f"  face {int(i):6d}  point {_short(p.tolist())}  normal {_short(n.tolist())}  "
+                   f"force {f:.4g}")
+    if plot_path:
+        click.echo(f"wrote {plot_path}")
+
+
 @cli.command()
 @click.option("--out", "out_dir", default="polydactyl-demo", show_default=True,
               help="Directory for report.json, report.md and grasps-2d.png.")

@@ -201,7 +201,7 @@ def _rows(Y: FloatArray, idx: IntArray, lift: bool) -> FloatArray:
 
 def _resolve(target: FloatArray, R: FloatArray) -> tuple[FloatArray, float]:
     """Re-solve the final weights from the exact target (least squares on the chosen rows)."""
-    w, *_ = np.linalg.lstsq(R.T, target, rcond=None)
+    w = np.asarray(np.linalg.lstsq(R.T, target, rcond=None)[0], dtype=np.float64)
     return w, float(np.linalg.norm(w @ R - target))
 
 

@@ -21,7 +21,7 @@ from numba import njit
 from scipy.interpolate import CubicSpline
 from scipy.special import beta as beta_fn
 
-from .._typing import ArrayLike, FloatArray
+from .._typing import ArrayLike, FloatArray, IntArray
 from ..errors import DegenerateGeometryError, InvalidInputError
 from .base import boundary_wrench_rank, check_count, make_rng
 from .polygon import Polygon
@@ -532,6 +532,35 @@ class Surface:
         return float(np.sum(np.sum(p * n_out, -1) * self.area_element(u, v)) / 3
                      * (2 * np.pi / m) * (np.pi / m))
 
+    def _directions_mesh(self, subdivisions: int) -> tuple[FloatArray, IntArray]:
+        import trimesh
+
+        ico = trimesh.creation.icosphere(subdivisions=int(subdivisions))
+        return np.asarray(ico.vertices), np.asarray(ico.faces)
+
+    def mesh_vertices(self, directions: FloatArray) -> FloatArray:
+        """Surface points for unit directions (star-shaped surfaces; subclasses override)."""
+        raise NotImplementedError
+
+    def to_mesh(self, subdivisions: int = 4) -> Any:
+        """A closed triangle mesh with vertices on the surface (an icosphere pushed onto it).
+
+        Parameters
+        ----------
+        subdivisions : int
+            Icosphere subdivisions (``20 * 4**s`` faces).
+
+        Returns
+        -------
+        Mesh
+            Flagged exceptional when this surface is.
+        """
+        from .mesh import Mesh
+
+        d, f = self._directions_mesh(subdivisions)
+        return Mesh.create(self.mesh_vertices(d), f, name=f"{self.name} (mesh, {len(f)} faces)",
+                           analytic_exceptional=self.exceptional)
+
     def info(self) -> dict[str, Any]:
         """Summary for ``polydactyl info``."""
         return {
@@ -571,6 +600,10 @@ class Ellipsoid(Surface):
         a, b, c = self.a, self.b, self.c
         sv, cv, su, cu = np.sin(vv), np.cos(vv), np.sin(uu), np.cos(uu)
         return np.asarray(sv * np.sqrt((b * c * sv * cu) ** 2 + (a * c * sv * su) ** 2 + (a * b * cv) ** 2))
+
+    def mesh_vertices(self, directions: FloatArray) -> FloatArray:
+        """Points ``(a x, b y, c z)`` for unit directions: exactly on the ellipsoid."""
+        return np.asarray(directions * np.array([self.a, self.b, self.c]))
 
     @property
     def volume(self) -> float:
@@ -693,6 +726,10 @@ class Superquadric(Surface):
             np.ascontiguousarray(d.reshape(-1, 3)), self.a, self.b, self.c, self.e1, self.e2
         )
         return p.reshape(shape), n.reshape(shape), jac.reshape(shape[:-1])
+
+    def mesh_vertices(self, directions: FloatArray) -> FloatArray:
+        """Radial projection of unit directions onto the surface."""
+        return self._radial(np.ascontiguousarray(directions, dtype=np.float64))[0]
 
     def sample_boundary(
         self, n: int, *, seed: int | np.random.Generator | None = None
@@ -834,6 +871,32 @@ class SurfaceOfRevolution(Surface):
         dz = self._z(vv, 1)  # type: ignore[attr-defined]
         g = np.stack([-dz * np.cos(uu), -dz * np.sin(uu), dr], -1)
         return np.asarray(g / np.linalg.norm(g, axis=-1, keepdims=True))
+
+    def to_mesh(self, subdivisions: int = 4) -> Any:
+        """A closed triangle mesh on a (u, v) grid with the two poles (``2**(subdivisions+2)`` rings)."""
+        from .mesh import Mesh
+
+        m = 2 ** (int(subdivisions) + 2)
+        n = 2 * m
+        v = np.linspace(0, np.pi, m + 1)[1:-1]
+        u = np.linspace(0, 2 * np.pi, n, endpoint=False)
+        U, V = np.meshgrid(u, v)
+        ring = self.point(U, V).reshape(-1, 3)
+        verts = np.vstack([ring, self.point(0.0, 0.0), self.point(0.0, np.pi)])
+        ib, it = len(ring), len(ring) + 1
+        idx = np.arange(len(ring)).reshape(m - 1, n)
+        faces = []
+        for k in range(m - 2):
+            a, b = idx[k], idx[k + 1]
+            faces.append(np.c_[a, np.roll(a, -1), np.roll(b, -1)])
+            faces.append(np.c_[a, np.roll(b, -1), b])
+        faces.append(np.c_[np.full(n, ib), np.roll(idx[0], -1), idx[0]])
+        faces.append(np.c_[np.full(n, it), idx[-1], np.roll(idx[-1], -1)])
+        f = np.vstack(faces)
+        tri = verts[f]
+        if np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])).sum() < 0:
+            f = f[:, ::-1]  # orient outward
+        return Mesh.create(verts, f, name=f"{self.name} (mesh, {len(f)} faces)", analytic_exceptional=True)
 
     @cached_property
     def centroid(self) -> FloatArray:

@@ -3,5 +3,6 @@
 from __future__ import annotations
 
 from .plot2d import plot_grasp_2d
+from .plot3d import plot_grasp_3d, plot_grip
 
-__all__ = ["plot_grasp_2d"]
+__all__ = ["plot_grasp_2d", "plot_grasp_3d", "plot_grip"]

@@ -1,0 +1,120 @@
+"""Spatial grasp figures: a mesh with contacts and force arrows."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .._typing import ArrayLike
+from ..errors import InvalidInputError
+
+__all__ = ["plot_grasp_3d", "plot_grip"]
+
+
+def plot_grasp_3d(
+    points: ArrayLike,
+    normals: ArrayLike,
+    *,
+    forces: ArrayLike | None = None,
+    vertices: ArrayLike | None = None,
+    faces: ArrayLike | None = None,
+    ax: Any = None,
+    max_faces: int = 20000,
+    title: str | None = None,
+) -> list[Any]:
+    """Draw a spatial grasp: the object's mesh, the contacts and the fingers' pushes.
+
+    Parameters
+    ----------
+    points, normals : (k, 3) float
+        Contacts and inward unit normals.
+    forces : (k,) float, optional
+        Normal force magnitudes; arrows are scaled to the largest.
+    vertices : (n, 3) float, optional
+    faces : (m, 3) int, optional
+        The object's mesh (faces beyond ``max_faces`` are subsampled for drawing).
+    ax : matplotlib 3D Axes, optional
+        Default: a new figure's 3D axes.
+    max_faces : int
+    title : str, optional
+
+    Returns
+    -------
+    list
+        The matplotlib artists created.
+    """
+    import matplotlib.pyplot as plt
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    p = np.asarray(points, dtype=float)
+    n = np.asarray(normals, dtype=float)
+    if p.ndim != 2 or p.shape[1] != 3 or n.shape != p.shape:
+        raise InvalidInputError(f"plot_grasp_3d needs (k, 3) points and normals, got {p.shape}")
+    if ax is None:
+        fig = plt.figure(figsize=(5, 5))
+        ax = fig.add_subplot(projection="3d")
+    artists: list[Any] = []
+    extent = 1.0
+    if vertices is not None and faces is not None:
+        v = np.asarray(vertices, dtype=float)
+        f = np.asarray(faces)
+        if len(f) > max_faces:
+            f = f[:: int(np.ceil(len(f) / max_faces))]
+        coll = Poly3DCollection(v[f], facecolor=(0.8, 0.8, 0.85, 0.35), edgecolor=(0.3, 0.3, 0.3, 0.15),
+                                linewidths=0.3)
+        artists.append(ax.add_collection3d(coll))
+        extent = float(np.ptp(v, axis=0).max())
+        lo, hi = v.min(axis=0), v.max(axis=0)
+        c = 0.5 * (lo + hi)
+        for setter, ci in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), c, strict=True):
+            setter(ci - 0.6 * extent, ci + 0.6 * extent)
+    f_arr = np.ones(len(p)) if forces is None else np.asarray(forces, dtype=float)
+    scale = 0.35 * extent * f_arr / max(float(f_arr.max()), 1e-300)
+    start = p - scale[:, None] * n
+    artists.append(ax.quiver(start[:, 0], start[:, 1], start[:, 2], *(scale[:, None] * n).T, color="C3",
+                             linewidth=1.5, arrow_length_ratio=0.25))
+    artists.append(ax.scatter(p[:, 0], p[:, 1], p[:, 2], color="k", s=14))
+    if title:
+        ax.set_title(title, fontsize=9)
+    try:
+        ax.set_box_aspect((1, 1, 1))
+    except AttributeError:  # pragma: no cover - old matplotlib
+        pass
+    return artists
+
+
+def plot_grip(grip: Any, solid: Any, path: Any = None, *, ax: Any = None) -> list[Any]:
+    """Draw a :class:`~polydactyl.synthesis.Grip` on its polygon or mesh; save to ``path`` if given.
+
+    Parameters
+    ----------
+    grip : Grip
+    solid : Polygon or Mesh
+        The object the grip was computed on.
+    path : path-like, optional
+        Write the figure there (PNG, SVG or PDF by extension).
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    list
+        The artists.
+    """
+    import matplotlib.pyplot as plt
+
+    from .plot2d import plot_grasp_2d
+
+    title = (f"{grip.kind} grip: {grip.fingers} fingers, closure={grip.closure}, "
+             f"margin={grip.margin:.3g}")
+    if grip.dimension == 2:
+        artists = plot_grasp_2d(grip.points, grip.normals, 0.0, forces=grip.forces,
+                                outline=solid.vertices, ax=ax, title=title)
+    else:
+        artists = plot_grasp_3d(grip.points, grip.normals, forces=grip.forces, vertices=solid.vertices,
+                                faces=solid.faces, ax=ax, title=title)
+    if path is not None:
+        fig = artists[-1].figure if artists else plt.gcf()
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+    return artists
