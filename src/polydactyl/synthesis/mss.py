@@ -41,6 +41,7 @@ from ..objects.mesh import Mesh
 from ..objects.polygon import Polygon
 from ..objects.smooth import Curve, Surface
 from ..wrench import wrench
+from ._fused import mesh_rows, mesh_stream
 
 __all__ = ["Grip", "boundary_wrenches", "grip"]
 
@@ -252,6 +253,12 @@ def grip(
         raise InvalidInputError(f"kind must be 'equilibrium', 'closure' or 'minimal', got {kind!r}")
     solid, name, original, analytic = _as_solid(obj)
     t0 = time.perf_counter()
+    if isinstance(solid, Mesh):
+        if kind != "equilibrium" and analytic:
+            raise InfeasibleError(_exceptional_reason(original, 3))
+        fast = _mesh_fast(solid, name, "closure" if kind == "minimal" else kind)
+        g = _certify(fast[0], name, *fast[1:5], solid.centroid, solid.largest_radius, fast[5], t0, solid)
+        return g if kind != "minimal" else _minimal(solid, name, g, budget, seed, t0)
     pts, nrm, W, w, faces = boundary_wrenches(solid)
     D = W.shape[1]
     c0, rho = solid.centroid, solid.largest_radius
@@ -280,6 +287,64 @@ def grip(
     if kind == "closure":
         return closure
     return _minimal(solid, name, closure, budget, seed, t0)
+
+
+def _mesh_fast(
+    solid: Mesh, name: str, kind: str
+) -> tuple[str, FloatArray, FloatArray, FloatArray, IntArray, int]:
+    """MSS grips on a mesh with the fused streaming reductions (no 3N x 6 matrix is built)."""
+    V = np.ascontiguousarray(solid.vertices, dtype=np.float64)
+    F = np.ascontiguousarray(solid.faces, dtype=np.int64)
+    c0 = np.ascontiguousarray(solid.centroid, dtype=np.float64)
+    rho = float(solid.largest_radius)
+    N = 3 * len(F)
+    none = np.zeros(0, dtype=np.int64)
+    basis, _, target = mesh_stream(V, F, c0, rho, 1e-10, True, none, 0.0)
+    bal = float(np.linalg.norm(target[:6]) / target[6])
+    if bal > 1e-8:
+        raise DegenerateGeometryError(
+            f"{name}: the area-weighted boundary wrenches do not balance (residual {bal:.3g}); the boundary "
+            "must be closed and consistently oriented for the divergence argument"
+        )
+    if kind == "equilibrium":
+        P, Nn, W, _ = mesh_rows(V, F, c0, rho, basis)
+        A = np.hstack([W, np.ones((len(W), 1))])
+        w = np.linalg.lstsq(A.T, np.append(np.zeros(6), 1.0), rcond=None)[0]
+        keep = w > 1e-14
+        w = np.clip(w[keep], 0, None)
+        return "equilibrium", P[keep], Nn[keep], w / w.sum(), basis[keep] // 3, N
+    # closure: rank on a subsample, D independent rows G, then the conic reduction of -sum G
+    step = max(1, N // 30000)
+    sub = np.arange(0, N, step, dtype=np.int64)
+    _, _, Ws, ws = mesh_rows(V, F, c0, rho, sub)
+    sv = np.linalg.svd(Ws / np.sqrt(len(Ws)), compute_uv=False)
+    if sv[-1] < 1e-9 * sv[0]:
+        raise InfeasibleError(
+            f"{name}: its boundary wrenches span only {int(np.sum(sv > 1e-9 * sv[0]))} of 6 dimensions, "
+            "so no frictionless force-closure grip exists (an exceptional object)"
+        )
+    G: list[int] = []
+    Q = np.zeros((6, 0))
+    for j in np.argsort(-ws):
+        v = Ws[j] - Q @ (Q.T @ Ws[j])
+        if np.linalg.norm(v) > 1e-6:
+            G.append(int(sub[j]))
+            Q = np.hstack([Q, (v / np.linalg.norm(v))[:, None]])
+            if len(G) == 6:
+                break
+    g = np.array(G, dtype=np.int64)
+    _, _, Wg, wg = mesh_rows(V, F, c0, rho, g)
+    ginv = float(np.sum(1.0 / wg))
+    basis2, _, target2 = mesh_stream(V, F, c0, rho, 1e-10, False, g, ginv)
+    _, _, Wb, _ = mesh_rows(V, F, c0, rho, basis2)
+    beta = np.linalg.lstsq(Wb.T, target2, rcond=None)[0]
+    keep = beta > 1e-14 * max(1.0, float(np.abs(beta).max()))
+    idx = np.concatenate([g, basis2[keep]])
+    wts = np.concatenate([np.ones(len(g)), np.clip(beta[keep], 0, None)])
+    uniq, inv = np.unique(idx, return_inverse=True)
+    wu = np.bincount(inv, weights=wts)
+    P, Nn, _, _ = mesh_rows(V, F, c0, rho, uniq)
+    return "closure", P, Nn, wu / wu.sum(), uniq // 3, N
 
 
 # ---------------------------------------------------------------------------------------- minimal grips
