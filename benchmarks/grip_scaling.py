@@ -4,7 +4,8 @@ Targets (issue "Grip synthesis"): equilibrium grip of a 10^6-triangle mesh in <=
 <= 1 s on one core, not counting loading; on the same 3N wrench set, >= 20x faster than extracting a basic
 feasible solution with HiGHS, and faster than the plain pivot reduction.
 
-Run: ``python benchmarks/grip_scaling.py``; writes ``results/grip_scaling.json`` and ``results/grip_scaling.png``.
+Run: ``python benchmarks/grip_scaling.py``; writes ``results/grip_scaling.json`` and
+``results/grip_scaling.png``.
 """
 
 from __future__ import annotations
@@ -39,8 +40,8 @@ def sphere_mesh(sub: int, extra: bool = False) -> Mesh:
     if extra:
         tm = tm.subdivide()
     # an ellipsoid, so that nothing is symmetric by accident
-    return Mesh.create(np.asarray(tm.vertices) * [1.0, 0.7, 0.45], tm.faces, name=f"ellipsoid-{len(tm.faces)}",
-                       check_self_intersection=False)
+    return Mesh.create(np.asarray(tm.vertices) * [1.0, 0.7, 0.45], tm.faces,
+                       name=f"ellipsoid-{len(tm.faces)}", check_self_intersection=False)
 
 
 def timed(fn, n=3):

@@ -205,7 +205,8 @@ class Curve:
     def to_polygon(self, n: int = 256) -> Polygon:
         """An inscribed polygon through ``n`` points equally spaced in arc length."""
         s = np.arange(check_count(n)) * self.arc_length / n
-        return Polygon.create(self.point(self.parameter_at(s)), name=f"{self.name} ({n}-gon)")
+        # where the curvature vanishes (a superellipse's flat spots) samples can be collinear: drop them
+        return Polygon.create(self.point(self.parameter_at(s)), name=f"{self.name} ({n}-gon)", clean=True)
 
     def _check_simple(self) -> None:
         q = self.point(np.linspace(0, self.period, 1024, endpoint=False))

@@ -1,0 +1,118 @@
+import json
+
+import numpy as np
+import pytest
+import trimesh
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import polydactyl as pd
+from conftest import random_rotation
+from polydactyl.cli import main
+from polydactyl.errors import DegenerateGeometryError, InfeasibleError
+from polydactyl.objects import Mesh, Polygon
+from polydactyl.synthesis import boundary_wrenches
+
+POLYS = ["rectangle:2,1", "regular-polygon:5", "ellipse:2,1", "superellipse:2,1,4"]
+MESHES = ["box:2,1,0.5", "tetrahedron", "octahedron", "icosphere:2", "ellipsoid:3,2,1"]
+BOUND = {2: {"equilibrium": 4, "closure": 6, "minimal": 4}, 3: {"equilibrium": 7, "closure": 12, "minimal": 7}}
+
+
+def _on_boundary(g):
+    s = g.solid
+    if isinstance(s, Polygon):
+        e = s.edges[g.faces]
+        d = e[:, 1] - e[:, 0]
+        u = np.einsum("ij,ij->i", g.points - e[:, 0], d) / np.einsum("ij,ij->i", d, d)
+        off = np.abs((g.points[:, 0] - e[:, 0, 0]) * d[:, 1] - (g.points[:, 1] - e[:, 0, 1]) * d[:, 0])
+        return np.all((u > -1e-9) & (u < 1 + 1e-9)) and off.max() < 1e-9 * s.largest_radius
+    tri = s.vertices[s.faces[g.faces]]
+    n = s.face_normals[g.faces]
+    plane = np.abs(np.einsum("ij,ij->i", g.points - tri[:, 0], n))
+    return plane.max() < 1e-7 * s.largest_radius and np.allclose(g.normals, -n, atol=1e-9)
+
+
+@pytest.mark.parametrize("spec", POLYS + MESHES)
+@pytest.mark.parametrize("kind", ["equilibrium", "closure", "minimal"])
+def test_grips_respect_bounds_and_certificates(spec, kind):
+    g = pd.grip(spec, kind, budget=5)
+    d = g.dimension
+    assert g.fingers <= BOUND[d][kind]
+    if kind == "minimal":
+        assert g.fingers == BOUND[d][kind]
+    assert g.equilibrium and g.residual < 1e-9
+    assert g.forces.sum() == pytest.approx(1.0) and np.all(g.forces > 0)
+    if kind != "equilibrium":
+        assert g.closure and g.margin > 1e-6
+    # the certificate is the foundation's independent decision on the returned contacts
+    again = pd.force_closure(g.points, g.normals, torque_reference=g.torque_reference,
+                             torque_scale=g.torque_scale)
+    assert bool(again.closure) == g.closure
+    assert _on_boundary(g)
+    doc = g.to_dict()
+    assert len(doc["contacts"]) == g.fingers and doc["cone"] == "frictionless"
+
+
+def test_boundary_weights_balance_by_divergence():
+    for spec in ["rectangle:2,1", "box:2,1,0.5", "icosphere:3"]:
+        s = pd.load(spec)
+        _, _, W, w, _ = boundary_wrenches(s)
+        assert np.linalg.norm(w @ W) < 1e-12 * w.sum()
+
+
+@pytest.mark.parametrize("spec", ["disc", "sphere", "cylinder:1,2", "ellipsoid:2,2,1"])
+def test_exceptional_objects_have_no_closure_grip(spec):
+    for kind in ("closure", "minimal"):
+        with pytest.raises(InfeasibleError, match="exceptional"):
+            pd.grip(spec, kind)
+    assert pd.grip(spec, "equilibrium").equilibrium
+
+
+def test_surface_of_revolution_is_refused():
+    v = np.linspace(0, np.pi, 33)
+    sor = pd.SurfaceOfRevolution(np.c_[np.sin(v) * (1 + 0.3 * np.cos(2 * v)), -np.cos(v)])
+    with pytest.raises(InfeasibleError, match="surface of revolution"):
+        pd.grip(sor, "closure")
+
+
+def test_near_exceptional_mesh_reports_tiny_margin(tmp_path):
+    path = tmp_path / "fine_cylinder.stl"
+    trimesh.creation.cylinder(radius=1, height=2, sections=256).export(path)
+    fine = pd.grip(str(path), "closure")
+    box = pd.grip("box:2,1,0.5", "closure")
+    assert fine.closure and 0 < fine.margin < box.margin
+
+
+def test_unbalanced_boundary_is_refused():
+    tm = trimesh.creation.box()
+    open_mesh = Mesh(np.asarray(tm.vertices), np.asarray(tm.faces)[1:], name="open box")  # unvalidated
+    with pytest.raises(DegenerateGeometryError, match="do not balance"):
+        pd.grip(open_mesh, "equilibrium")
+
+
+@settings(max_examples=10, deadline=None)
+@given(st.integers(0, 2**31 - 1))
+def test_grips_on_random_convex_meshes_and_rigid_motion(seed):
+    rng = np.random.default_rng(seed)
+    hull = trimesh.convex.convex_hull(rng.normal(size=(40, 3)))
+    m = Mesh.create(hull.vertices, hull.faces)
+    R = random_rotation(rng, 3)
+    moved = Mesh.create(np.asarray(hull.vertices) @ R.T * 3 + 1, hull.faces)
+    for obj in (m, moved):
+        eq = pd.grip(obj, "equilibrium")
+        cl = pd.grip(obj, "closure")
+        assert eq.equilibrium and eq.fingers <= 7
+        assert cl.closure and cl.fingers <= 12
+
+
+def test_cli_grip(tmp_path, capsys):
+    png = tmp_path / "g.png"
+    assert main(["grip", "rectangle:2,1", "--minimal", "--json", "--plot", str(png)]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["fingers"] == 4 and doc["force_closure"] is True and doc["kind"] == "minimal"
+    assert all({"point", "normal", "force"} <= set(c) for c in doc["contacts"])
+    assert png.stat().st_size > 1000
+    assert main(["grip", "box:2,1,0.5", "--equilibrium", "--plot", str(tmp_path / "b.png")]) == 0
+    assert "equilibrium grip" in capsys.readouterr().out
+    assert main(["grip", "disc", "--closure"]) == 2
+    assert "exceptional" in capsys.readouterr().err
