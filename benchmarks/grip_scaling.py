@@ -93,7 +93,8 @@ def main():
             "speedup_vs_pivot_extrapolated": t_piv * len(W) / k / t_fast}
     out["side_by_side"] = side
     print(f"same {len(W):,} wrenches: ours {t_fast:.3f}s, HiGHS BFS {t_highs:.2f}s "
-          f"(x{t_highs / t_fast:.0f}), pivot {t_piv:.2f}s at {k:,} -> ~{t_piv * len(W) / k:.0f}s extrapolated")
+          f"(x{t_highs / t_fast:.0f}), pivot {t_piv:.2f}s at {k:,} "
+          f"-> ~{t_piv * len(W) / k:.0f}s extrapolated")
     RESULTS.mkdir(exist_ok=True)
     write_json(RESULTS / "grip_scaling.json", out)
     fig, ax = plt.subplots(figsize=(5, 3.4))

@@ -15,7 +15,8 @@ from polydactyl.synthesis import boundary_wrenches
 
 POLYS = ["rectangle:2,1", "regular-polygon:5", "ellipse:2,1", "superellipse:2,1,4"]
 MESHES = ["box:2,1,0.5", "tetrahedron", "octahedron", "icosphere:2", "ellipsoid:3,2,1"]
-BOUND = {2: {"equilibrium": 4, "closure": 6, "minimal": 4}, 3: {"equilibrium": 7, "closure": 12, "minimal": 7}}
+BOUND = {2: {"equilibrium": 4, "closure": 6, "minimal": 4},
+         3: {"equilibrium": 7, "closure": 12, "minimal": 7}}
 
 
 def _on_boundary(g):
