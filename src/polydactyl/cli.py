@@ -222,6 +222,10 @@ def demo(out_dir: str, no_figure: bool, as_json: bool) -> None:
             f"{str(r['equilibrium']):5s} {str(r['force_closure']):7s} {r['margin']:9.4g}  "
             f"{'yes' if r['as_expected'] else 'NO'}"
         )
+    click.echo("\nsynthesised frictionless grips (certified by the closure LP):")
+    for g in report["grips"]:
+        click.echo(f"  {g['object']:14s} {g['kind']:8s} {g['fingers']:2d} fingers  "
+                   f"closure {g['force_closure']}  margin {g['margin']:.3g}  ({g['seconds']:.2f} s)")
     click.echo("")
     for f in report["files"]:
         click.echo(f"wrote {f}")

@@ -125,9 +125,17 @@ def run_demo(out_dir: str | os.PathLike[str] | None = "polydactyl-demo", *,
             "certificate": r.to_dict()["certificate"],
             "forces": np.asarray(r.forces).tolist(),
         })
+    grips = []
+    for spec, kind in (("rectangle:2,1", "minimal"), ("box:2,1,0.5", "closure"), ("box:2,1,0.5", "minimal")):
+        from .synthesis import grip
+
+        gr = grip(spec, kind, budget=5)  # type: ignore[arg-type]
+        grips.append({"object": spec, "kind": kind, "fingers": gr.fingers, "force_closure": gr.closure,
+                      "margin": gr.margin, "seconds": gr.seconds})
     report: dict[str, Any] = {
         "grasps": rows,
-        "all_as_expected": all(r["as_expected"] for r in rows),
+        "grips": grips,
+        "all_as_expected": all(r["as_expected"] for r in rows) and all(x["force_closure"] for x in grips),
         "files": [],
     }
     if out_dir is not None:
