@@ -201,6 +201,46 @@ def grip_cmd(obj: str, kind: str, budget: float, as_json: bool, plot_path: str |
 
 
 @cli.command()
+@click.argument("obj", metavar="OBJECT")
+@click.option("--all", "show_all", is_flag=True, help="Every double normal, not only the antipodal ones.")
+@click.option("--mu", type=float, default=0.1, show_default=True, help="Friction of the closure check.")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
+def antipodal(obj: str, show_all: bool, mu: float, as_json: bool) -> None:
+    """Antipodal pairs (double normals) of a smooth closed curve: the diameter, the mountain pass, ..."""
+    from .synthesis.antipodal import double_normals
+
+    pairs = [p for p in double_normals(obj, mu=mu) if show_all or p.antipodal]
+    if as_json:
+        _echo_json({"object": obj, "mu": mu, "pairs": [p.to_dict() for p in pairs]})
+        return
+    for p in pairs:
+        click.echo(f"{p.kind:10s} distance {p.distance:.6g}  antipodal {p.antipodal}  closure {p.closure}  "
+                   f"{_short(p.points[0].tolist())} <-> {_short(p.points[1].tolist())}")
+
+
+@cli.command()
+@click.argument("obj", metavar="OBJECT")
+@click.option("--alpha", type=float, default=1.0, show_default=True, help="psi(x) = x^alpha, 0 < alpha <= 1.")
+@click.option("--family", type=int, default=None, help="A family of N triples for alpha from 1 down to 1/N.")
+@click.option("--mu", type=float, default=0.01, show_default=True, help="Friction of the closure check.")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
+def concurrent(obj: str, alpha: float, family: int | None, mu: float, as_json: bool) -> None:
+    """Three-finger grasps whose inward normals meet inside the triangle (smooth closed curves)."""
+    from .synthesis.antipodal import concurrent_grasp
+
+    alphas = [alpha] if family is None else [1.0 - k / family for k in range(family)]
+    if family is not None and family < 1:
+        raise PolydactylError("--family must be a positive integer")
+    out = [concurrent_grasp(obj, a, mu=mu) for a in alphas]
+    if as_json:
+        _echo_json(out[0].to_dict() if family is None else [g.to_dict() for g in out])
+        return
+    for g in out:
+        click.echo(f"alpha {g.alpha:.3g}: concurrency {_short(g.concurrency.tolist())} inside {g.inside} "
+                   f"closure {g.closure}  points " + "; ".join(_short(p.tolist()) for p in g.points))
+
+
+@cli.command()
 @click.option("--out", "out_dir", default="polydactyl-demo", show_default=True,
               help="Directory for report.json, report.md and grasps-2d.png.")
 @click.option("--no-figure", is_flag=True, help="Skip the figure.")

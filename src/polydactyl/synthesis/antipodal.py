@@ -1,0 +1,311 @@
+r"""Antipodal pairs and concurrent-normal grasps of smooth closed curves.
+
+Hong, Lafferriere, Mishra, Tan (1990), sections 4-6.
+
+**Double normals.** The critical points of ``f(s1, s2) = |g(s1) - g(s2)|^2`` off the diagonal are exactly the
+chords perpendicular to the curve at both ends:
+
+.. math::
+
+    F(s_1, s_2) = \big((g_1 - g_2) \cdot g_1',\ (g_2 - g_1) \cdot g_2'\big) = 0 .
+
+They are found on a coarse grid (cells where both components change sign) and polished by Newton's method on
+``F`` to ``1e-10`` in the parameter; the Hessian of ``f``,
+
+.. math::
+
+    f_{11} = 2(|g_1'|^2 + (g_1 - g_2) \cdot g_1''),\quad f_{22} = 2(|g_2'|^2 - (g_1 - g_2) \cdot g_2''),\quad
+    f_{12} = -2\, g_1' \cdot g_2',
+
+classifies them as maxima, saddles or minima. A pair is *antipodal* when each inward normal points at the
+other point. The global maximum (the diameter) is always antipodal; on convex curves the mountain-pass
+saddle is a second antipodal pair (the ellipse's minor axis). A two-finger grasp at an antipodal pair is
+planar force closure for any ``mu > 0``.
+
+**Concurrent normals.** Maximising ``sum_{i<j} psi(|P_i - P_j|)``, ``psi(x) = x^a`` with ``0 < a <= 1``, over
+three boundary points gives a triple whose inward normals meet at
+``P = (a12 a13 P1 + a12 a23 P2 + a13 a23 P3) / Lambda`` with ``a_ij = psi'(d_ij) / d_ij`` and ``Lambda`` the
+sum of the three products, strictly inside the triangle: a three-finger grasp in force closure for any
+``mu > 0``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .._typing import BoolArray, FloatArray
+from ..closure import force_closure
+from ..errors import InvalidInputError
+from ..objects.smooth import Curve
+
+__all__ = ["AntipodalPair", "ConcurrentGrasp", "concurrent_grasp", "double_normals"]
+
+
+@dataclass(frozen=True)
+class AntipodalPair:
+    """A double normal of a curve: a critical point of the squared distance.
+
+    Attributes
+    ----------
+    params : (2,) float
+    points, normals : (2, 2) float
+        The two points and their inward unit normals.
+    kind : {"max", "saddle", "min", "degenerate"}
+        ``degenerate``: the Hessian of ``f`` is singular there (a flat spot, or the circle's family).
+    distance : float
+    antipodal : bool
+        Each inward normal points at the other point.
+    closure : bool or None
+        Two-finger planar force closure with ``mu`` (antipodal pairs only).
+    """
+
+    params: FloatArray
+    points: FloatArray
+    normals: FloatArray
+    kind: str
+    distance: float
+    antipodal: bool
+    closure: bool | None
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready."""
+        return {"points": self.points.tolist(), "normals": self.normals.tolist(),
+                "params": self.params.tolist(), "kind": self.kind, "distance": self.distance, "antipodal": self.antipodal,
+                "force_closure": self.closure}
+
+
+def _curve(obj: Any) -> Curve:
+    from ..objects import load
+
+    if isinstance(obj, str):
+        obj = load(obj)
+    if not isinstance(obj, Curve):
+        raise InvalidInputError(
+            f"double normals need a smooth closed curve (ellipse, superellipse, Fourier, spline), got "
+            f"{type(obj).__name__}; polygons and meshes have antipodal face pairs instead"
+        )
+    return obj
+
+
+def _F(c: Curve, t1: FloatArray, t2: FloatArray) -> tuple[FloatArray, ...]:
+    p1, d1, e1 = c.derivatives(t1)
+    p2, d2, e2 = c.derivatives(t2)
+    r = p1 - p2
+    F1 = np.sum(r * d1, -1)
+    F2 = -np.sum(r * d2, -1)
+    J11 = np.sum(d1 * d1, -1) + np.sum(r * e1, -1)
+    J12 = -np.sum(d1 * d2, -1)
+    J22 = np.sum(d2 * d2, -1) - np.sum(r * e2, -1)
+    return F1, F2, J11, J12, J22, r
+
+
+def double_normals(
+    curve: Any, *, mu: float = 0.1, grid: int = 256, tol: float = 1e-10
+) -> list[AntipodalPair]:
+    """All double normals of a smooth closed curve, classified, maxima first.
+
+    Parameters
+    ----------
+    curve : Curve or str
+    mu : float
+        Friction coefficient of the two-finger closure check of antipodal pairs (any ``mu > 0`` works).
+    grid : int
+        Parameter grid per axis for the seeds.
+    tol : float
+        Newton stops when the step is below ``tol`` times the period.
+
+    Returns
+    -------
+    list of AntipodalPair
+        Sorted: maxima, saddles, minima; by distance within each. For a circle (every diameter is a double
+        normal) one representative of the degenerate family is returned with ``kind="degenerate"``.
+    """
+    c = _curve(curve)
+    T = c.period
+    if c.exceptional:
+        t = np.array([0.0, T / 2])
+        return [_pair(c, t, "degenerate", mu)]
+    s = np.linspace(0, T, grid, endpoint=False)
+    A, B = np.meshgrid(s, s, indexing="ij")
+    F1, F2, *_ = _F(c, A, B)
+    # cells where both components change sign (including the wrap-around)
+    def changes(G: FloatArray) -> BoolArray:
+        Gr = np.roll(G, -1, 0)
+        Gc = np.roll(G, -1, 1)
+        Gd = np.roll(Gr, -1, 1)
+        mn = np.minimum(np.minimum(G, Gr), np.minimum(Gc, Gd))
+        mx = np.maximum(np.maximum(G, Gr), np.maximum(Gc, Gd))
+        out: BoolArray = (mn <= 0) & (mx >= 0)
+        return out
+
+    h = T / grid
+    cand = np.argwhere(changes(F1) & changes(F2))
+    t1 = s[cand[:, 0]] + h / 2
+    t2 = s[cand[:, 1]] + h / 2
+    # off the diagonal only
+    gap = np.abs(((t1 - t2) + T / 2) % T - T / 2)
+    keep = gap > 2 * h
+    t1, t2 = t1[keep], t2[keep]
+    # degenerate (flat-spot) double normals make Newton converge only linearly: allow many steps
+    for _ in range(300):
+        f1, f2, j11, j12, j22, _r = _F(c, t1, t2)
+        det = j11 * j22 - j12 * j12
+        ok = np.abs(det) > 1e-300
+        d1 = np.where(ok, (j22 * f1 - j12 * f2) / np.where(ok, det, 1), 0)
+        d2 = np.where(ok, (-j12 * f1 + j11 * f2) / np.where(ok, det, 1), 0)
+        step = np.maximum(np.abs(d1), np.abs(d2))
+        lim = np.minimum(1.0, 2 * h / np.maximum(step, 1e-300))
+        t1 = t1 - lim * d1
+        t2 = t2 - lim * d2
+        if np.all(step < tol * T):
+            break
+    f1, f2, j11, j12, j22, _r = _F(c, t1, t2)
+    scale = float(np.max(np.abs(c.speed(s)))) * c.largest_radius
+    conv = (np.abs(f1) < 1e-9 * scale) & (np.abs(f2) < 1e-9 * scale)
+    t1, t2 = np.mod(t1[conv], T), np.mod(t2[conv], T)
+    gap = np.abs(((t1 - t2) + T / 2) % T - T / 2)
+    t1, t2 = t1[gap > 1e-6 * T], t2[gap > 1e-6 * T]
+    # unordered pairs, deduplicated by their points (at a flat spot Newton converges only linearly, so
+    # parameters of one pair can differ by more than the points do)
+    lo, hi = np.minimum(t1, t2), np.maximum(t1, t2)
+    size = c.largest_radius
+    pairs: list[tuple[float, float]] = []
+    kept: list[FloatArray] = []
+    for a, b in sorted(zip(lo.tolist(), hi.tolist(), strict=True)):
+        q = c.point(np.array([a, b]))
+        if not any(min(np.abs(q - k).max(), np.abs(q[::-1] - k).max()) < 1e-5 * size for k in kept):
+            pairs.append((a, b))
+            kept.append(q)
+    out = []
+    for a, b in pairs:
+        f1, f2, j11, j12, j22, _r = _F(c, np.array(a), np.array(b))
+        ev = np.linalg.eigvalsh(np.array([[j11, j12], [j12, j22]]) * 2)
+        if np.abs(ev).min() < 1e-6 * np.abs(ev).max():
+            kind = "degenerate"  # a zero eigenvalue: higher-order terms decide (e.g. at a flat spot)
+        else:
+            kind = "max" if ev.max() < 0 else "min" if ev.min() > 0 else "saddle"
+        out.append(_pair(c, np.array([a, b]), kind, mu))
+    order = {"max": 0, "saddle": 1, "min": 2, "degenerate": 3}
+    out.sort(key=lambda p: (order[p.kind], -p.distance))
+    return out
+
+
+def _pair(c: Curve, t: FloatArray, kind: str, mu: float) -> AntipodalPair:
+    p = c.point(t)
+    n = c.normal(t)
+    chord = p[1] - p[0]
+    dist = float(np.linalg.norm(chord))
+    anti = bool(n[0] @ chord > 0 and n[1] @ (-chord) > 0)
+    closure = None
+    if anti and mu > 0:
+        closure = bool(force_closure(p, n, mu=mu).closure)
+    return AntipodalPair(t, p, n, kind, dist, anti, closure)
+
+
+@dataclass(frozen=True)
+class ConcurrentGrasp:
+    """Three boundary points whose inward normals meet at one point inside their triangle.
+
+    Attributes
+    ----------
+    params : (3,) float
+    points, normals : (3, 2) float
+    concurrency : (2,) float
+        The closed-form meeting point ``P``.
+    alpha : float
+        The exponent ``a`` of ``psi(x) = x^a``.
+    normal_miss : float
+        Largest distance from ``P`` to the three normal lines (0 at an exact critical point).
+    inside : bool
+        ``P`` strictly inside the triangle.
+    closure : bool
+        Three-finger planar force closure with ``mu``.
+    """
+
+    params: FloatArray
+    points: FloatArray
+    normals: FloatArray
+    concurrency: FloatArray
+    alpha: float
+    normal_miss: float
+    inside: bool
+    closure: bool
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready."""
+        return {"points": self.points.tolist(), "normals": self.normals.tolist(),
+                "concurrency": self.concurrency.tolist(), "alpha": self.alpha, "params": self.params.tolist(),
+                "normal_miss": self.normal_miss, "inside": self.inside, "force_closure": self.closure}
+
+
+def concurrent_grasp(curve: Any, alpha: float = 1.0, *, mu: float = 0.01, starts: int = 12,
+                     seed: int = 0) -> ConcurrentGrasp:
+    """The concurrent-normal three-finger grasp maximising ``sum psi(|P_i - P_j|)``, ``psi = x^alpha``.
+
+    Parameters
+    ----------
+    curve : Curve or str
+    alpha : float
+        ``0 < alpha <= 1``.
+    mu : float
+        Friction of the closure check (small: the grasp needs only an arbitrarily small friction).
+    starts : int
+        Multistart count (equally spaced triples, randomly rotated).
+    seed : int
+
+    Returns
+    -------
+    ConcurrentGrasp
+
+    Raises
+    ------
+    InvalidInputError
+        ``alpha`` outside ``(0, 1]`` or a non-curve.
+    """
+    from scipy.optimize import minimize
+
+    c = _curve(curve)
+    if not 0 < alpha <= 1:
+        raise InvalidInputError(f"alpha must lie in (0, 1], got {alpha!r}")
+    T = c.period
+    rng = np.random.default_rng(seed)
+
+    def objective(t: FloatArray) -> tuple[float, FloatArray]:
+        p, d1, _ = c.derivatives(t)
+        val = 0.0
+        grad = np.zeros(3)
+        for i, j in ((0, 1), (0, 2), (1, 2)):
+            r = p[i] - p[j]
+            dist = max(float(np.linalg.norm(r)), 1e-300)
+            val += dist**alpha
+            g = alpha * dist ** (alpha - 2) * r  # d psi / d p_i
+            grad[i] += g @ d1[i]
+            grad[j] -= g @ d1[j]
+        return -val, -grad
+
+    best = None
+    s0 = np.array([0.0, 1 / 3, 2 / 3])
+    for k in range(starts):
+        x0 = c.parameter_at((s0 + rng.uniform()) * c.arc_length) if k else c.parameter_at(s0 * c.arc_length)
+        res = minimize(objective, x0, jac=True, method="BFGS", options={"gtol": 1e-12, "maxiter": 500})
+        if best is None or res.fun < best.fun:
+            best = res
+    if best is None:  # pragma: no cover - starts >= 1
+        raise InvalidInputError("starts must be at least 1")
+    t = np.mod(best.x, T)
+    p = c.point(t)
+    n = c.normal(t)
+    d = {(i, j): float(np.linalg.norm(p[i] - p[j])) for i, j in ((0, 1), (0, 2), (1, 2))}
+    a = {k: alpha * v ** (alpha - 1) / v for k, v in d.items()}
+    lam = a[0, 1] * a[0, 2] + a[0, 1] * a[1, 2] + a[0, 2] * a[1, 2]
+    P = (a[0, 1] * a[0, 2] * p[0] + a[0, 1] * a[1, 2] * p[1] + a[0, 2] * a[1, 2] * p[2]) / lam
+    miss = max(abs(float((P - p[i])[0] * n[i][1] - (P - p[i])[1] * n[i][0])) for i in range(3))
+    # inside the triangle: barycentric coordinates all positive
+    M = np.array([[p[0][0], p[1][0], p[2][0]], [p[0][1], p[1][1], p[2][1]], [1.0, 1.0, 1.0]])
+    bary = np.linalg.solve(M, np.array([P[0], P[1], 1.0]))
+    inside = bool(np.all(bary > 0))
+    closure = bool(force_closure(p, n, mu=mu).closure)
+    return ConcurrentGrasp(t, p, n, P, float(alpha), miss, inside, closure)
