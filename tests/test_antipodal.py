@@ -67,7 +67,8 @@ def test_non_curves_are_refused():
 def test_cli(capsys):
     assert main(["antipodal", "ellipse:2,1", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
-    assert [p["kind"] for p in doc["pairs"]] == ["max", "saddle"] and all(p["antipodal"] for p in doc["pairs"])
+    assert [p["kind"] for p in doc["pairs"]] == ["max", "saddle"]
+    assert all(p["antipodal"] for p in doc["pairs"])
     assert main(["concurrent", "ellipse:2,1", "--family", "3", "--json"]) == 0
     fam = json.loads(capsys.readouterr().out)
     assert len(fam) == 3 and all(g["inside"] and g["force_closure"] for g in fam)

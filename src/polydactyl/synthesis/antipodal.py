@@ -73,8 +73,8 @@ class AntipodalPair:
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready."""
         return {"points": self.points.tolist(), "normals": self.normals.tolist(),
-                "params": self.params.tolist(), "kind": self.kind, "distance": self.distance, "antipodal": self.antipodal,
-                "force_closure": self.closure}
+                "params": self.params.tolist(), "kind": self.kind, "distance": self.distance,
+                "antipodal": self.antipodal, "force_closure": self.closure}
 
 
 def _curve(obj: Any) -> Curve:
