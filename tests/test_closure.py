@@ -414,3 +414,20 @@ def test_tangent_basis_matches_numba_frame(rng):
     e = friction_edges(n, 1.0, "pyramid:4")
     np.testing.assert_allclose(e[..., 0, :], n + t1, atol=1e-12)
     np.testing.assert_allclose(e[..., 1, :], n + t2, atol=1e-12)
+
+
+def test_hopeless_grasp_in_a_batch_is_reported_on_the_boundary():
+    # near-frictionless 3D pyramids: both our simplex and HiGHS give up on this one (seed 0 of the
+    # mu-monotonicity property test); alone it raises, inside a batch it is marked boundary
+    rng = np.random.default_rng(0)
+    p, n = random_grasps(rng, 1, 3, 3, spread=0.3)
+    try:
+        single = pd.force_closure(p[0], n[0], mu=1e-9, cone="pyramid:8")
+    except pd.SolverError:
+        single = None
+    q, m = random_grasps(np.random.default_rng(1), 3, 3, 3)
+    batch = pd.force_closure(np.concatenate([p, q]), np.concatenate([n, m]), mu=1e-9, cone="pyramid:8")
+    if single is None:
+        assert batch.boundary[0] and not batch.closure[0]
+    else:
+        assert batch.closure[0] == single.closure

@@ -175,7 +175,24 @@ def _solve_lp(
             bad = np.flatnonzero(ok)[(resid[ok] > 1e-8) | ~ok_sum]
             status[bad] = STATUS_FAILED
         for g in np.flatnonzero(status == STATUS_FAILED).tolist():
-            t[g], alpha[g], cert[g], rank[g], status[g] = _highs_one(W[g], tol)
+            try:
+                t[g], alpha[g], cert[g], rank[g], status[g] = _highs_one(W[g], tol)
+            except SolverError:
+                # Both solvers fail when some wrench directions are barely above the rank tolerance (e.g.
+                # mu ~ 1e-9 pyramids): whitening then amplifies rounding. Retry with those directions
+                # treated as absent (relative rank tolerance 1e-6).
+                t2, a2, c2, r2, s2 = margin_lp_batch(
+                    np.ascontiguousarray(W[g : g + 1]), max(tol.rank, 1e-6), tol.pivot, tol.optimality,
+                    tol.feasibility,
+                )
+                if s2[0] != STATUS_FAILED:
+                    t[g], alpha[g], cert[g], rank[g], status[g] = t2[0], a2[0], c2[0], r2[0], s2[0]
+                elif not arr.batched:
+                    raise
+                else:
+                    # one numerically hopeless grasp must not sink a batch: report it on the boundary
+                    # (margin 0, closure False) with no certificate
+                    t[g], alpha[g], cert[g], status[g] = 0.0, np.nan, 0.0, STATUS_FAILED
     else:
         t = np.empty(B)
         alpha = np.empty((B, N))
