@@ -46,7 +46,10 @@ def real_meshes(n):
     for f in files:
         if got >= n:
             return
-        bodies = [b for b in mesh_bodies(f) if not isinstance(b, PolydactylError)]
+        try:
+            bodies = [b for b in mesh_bodies(f) if not isinstance(b, PolydactylError)]
+        except PolydactylError:
+            continue
         if bodies:
             got += 1
             yield os.path.relpath(f, pybullet_data.getDataPath()) + " (largest body)", bodies[0]
@@ -60,6 +63,7 @@ def main():
     rows = []
     t0 = time.time()
     objects = list(catalog()) + list(real_meshes(args.meshes))
+    print(f"{len(objects)} objects ({time.time() - t0:.0f} s to load)", flush=True)
     for i, (name, obj) in enumerate(objects):
         row = {"object": name, "dimension": obj.dimension}
         for kind in ("equilibrium", "closure", "minimal"):
@@ -71,7 +75,7 @@ def main():
                 row[kind] = {"fingers": None, "error": str(exc)[:200]}
         rows.append(row)
         if (i + 1) % 25 == 0:
-            print(f"  {i + 1}/{len(objects)} objects ({time.time() - t0:.0f} s)")
+            print(f"  {i + 1}/{len(objects)} objects ({time.time() - t0:.0f} s)", flush=True)
     table = defaultdict(dict)
     violations = []
     for d in (2, 3):

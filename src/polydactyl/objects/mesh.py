@@ -42,6 +42,7 @@ __all__ = [
 
 MESH_EXTENSIONS = (".stl", ".obj", ".ply", ".off", ".glb")
 SELF_INTERSECTION_AUTO_FACES = 200_000
+MAX_BODIES = 256
 
 
 class MultiBodyError(InvalidInputError):
@@ -687,6 +688,11 @@ def mesh_bodies(
             return [Mesh.create(v, f, name=str(path), repair=repair, tolerances=tolerances)]
         except PolydactylError as exc:
             return [exc]
+    if rep.n_bodies > MAX_BODIES:
+        return [InvalidInputError(
+            f"{path}: {rep.n_bodies} separate bodies: a triangle soup rather than solids (at most "
+            f"{MAX_BODIES} bodies are examined one by one)"
+        )]
     out: list[Mesh | PolydactylError] = []
     for i in range(rep.n_bodies):
         try:
