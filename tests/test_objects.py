@@ -491,3 +491,15 @@ def test_json_objects(tmp_path):
         pd.load(str(grasp))
     with pytest.raises(InvalidInputError, match="no such file"):
         pd.load(str(tmp_path / "none.json"))
+
+
+def test_triangle_soup_is_refused_quickly(tmp_path):
+    from polydactyl.objects.mesh import mesh_bodies
+
+    rng = np.random.default_rng(0)
+    tets = [trimesh.creation.box(extents=(0.1, 0.1, 0.1)).apply_translation(rng.normal(size=3) * 10)
+            for _ in range(300)]
+    path = tmp_path / "soup.ply"
+    trimesh.util.concatenate(tets).export(path)
+    out = mesh_bodies(path)
+    assert len(out) == 1 and "triangle soup" in str(out[0])

@@ -134,6 +134,8 @@ def _stream(
                 s += Qr[d, k] * _y(Y, basis[j], d, D)
             M[k, j] = s
     Minv = np.linalg.inv(M)
+    # `done`: rows whose weight is already in the basis (initial members included), so that a member
+    # that leaves the basis before the scan reaches its index is not counted twice
     in_basis = np.zeros(N, dtype=np.bool_)
     wB = np.zeros(r)
     for j in range(r):
@@ -145,6 +147,7 @@ def _stream(
     for i in range(N):
         if a[i] <= 0.0 or in_basis[i]:
             continue
+        in_basis[i] = True
         for k in range(r):
             s = 0.0
             for d in range(E):
@@ -157,20 +160,24 @@ def _stream(
             lam[j] = s
         theta = a[i]
         leave = -1
+        # ratio test; coefficients that are zero up to rounding are not pivots (a degenerate pivot on one
+        # would make the basis singular and the rank-one update blow up); ties go to the largest |lambda|
+        lmax = 0.0
         for j in range(r):
-            if lam[j] < 0.0:
+            lmax = max(lmax, abs(lam[j]))
+        for j in range(r):
+            if lam[j] < -1e-10 * lmax:
                 t = wB[j] / (-lam[j])
-                if t < theta:
+                if t < theta or (leave >= 0 and t <= theta and -lam[j] > -lam[leave]):
                     theta = t
                     leave = j
         for j in range(r):
             wB[j] += theta * lam[j]
+            if wB[j] < 0.0:  # rounding on a non-pivot coefficient
+                wB[j] = 0.0
         if leave >= 0:
             # point i replaces basis member `leave`: column replacement, Sherman-Morrison on the inverse
-            old = basis[leave]
-            in_basis[old] = False
             basis[leave] = i
-            in_basis[i] = True
             wB[leave] = a[i] - theta
             since += 1
             if since >= 512:

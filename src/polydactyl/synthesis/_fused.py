@@ -127,6 +127,8 @@ def mesh_stream(
                 s += Qr[d, kk] * yb[d]
             M[kk, j] = s
     Minv = np.linalg.inv(M)
+    # `done`: rows whose weight is already in the basis (initial members included), so that a member
+    # that leaves the basis before the scan reaches its index is not counted twice
     in_basis = np.zeros(N, dtype=np.bool_)
     for j in range(r):
         in_basis[basis[j]] = True
@@ -136,6 +138,7 @@ def mesh_stream(
     for i in range(N):
         if in_basis[i]:
             continue
+        in_basis[i] = True
         a = _row(V, F, c0, rho, i, y, lift)
         if not lift:
             a = a * (ginv - 1.0 / a) if isg[i] else a * ginv
@@ -153,18 +156,23 @@ def mesh_stream(
             lam[j] = s
         theta = a
         leave = -1
+        # ratio test; coefficients that are zero up to rounding are not pivots (a degenerate pivot on one
+        # would make the basis singular and the rank-one update blow up); ties go to the largest |lambda|
+        lmax = 0.0
         for j in range(r):
-            if lam[j] < 0.0:
+            lmax = max(lmax, abs(lam[j]))
+        for j in range(r):
+            if lam[j] < -1e-10 * lmax:
                 t = wB[j] / (-lam[j])
-                if t < theta:
+                if t < theta or (leave >= 0 and t <= theta and -lam[j] > -lam[leave]):
                     theta = t
                     leave = j
         for j in range(r):
             wB[j] += theta * lam[j]
+            if wB[j] < 0.0:  # rounding on a non-pivot coefficient
+                wB[j] = 0.0
         if leave >= 0:
-            in_basis[basis[leave]] = False
             basis[leave] = i
-            in_basis[i] = True
             wB[leave] = a - theta
             since += 1
             if since >= 512:

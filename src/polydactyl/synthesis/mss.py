@@ -36,7 +36,7 @@ import numpy as np
 from .._typing import FloatArray, IntArray
 from ..closure import ClosureResult, force_closure
 from ..convex import caratheodory, steinitz
-from ..errors import DegenerateGeometryError, InfeasibleError, InvalidInputError
+from ..errors import DegenerateGeometryError, InfeasibleError, InvalidInputError, SolverError
 from ..objects.mesh import Mesh
 from ..objects.polygon import Polygon
 from ..objects.smooth import Curve, Surface
@@ -248,6 +248,8 @@ def grip(
         Exceptional objects (no closure grip exists), or no minimal grip found within the budget.
     DegenerateGeometryError
         A boundary whose weighted wrenches do not balance (not closed or not consistently oriented).
+    SolverError
+        When even the reference reduction yields a grip that fails its own certificate (never returned).
     """
     if kind not in ("equilibrium", "closure", "minimal"):
         raise InvalidInputError(f"kind must be 'equilibrium', 'closure' or 'minimal', got {kind!r}")
@@ -258,7 +260,18 @@ def grip(
             raise InfeasibleError(_exceptional_reason(original, 3))
         fast = _mesh_fast(solid, name, "closure" if kind == "minimal" else kind)
         g = _certify(fast[0], name, *fast[1:5], solid.centroid, solid.largest_radius, fast[5], t0, solid)
-        return g if kind != "minimal" else _minimal(solid, name, g, budget, seed, t0)
+        if (g.equilibrium if kind == "equilibrium" else g.closure):
+            return g if kind != "minimal" else _minimal(solid, name, g, budget, seed, t0)
+        # the fused reduction's answer failed its certificate: redo it the slow, robust way below
+    elif kind != "equilibrium" and analytic:
+        raise InfeasibleError(_exceptional_reason(original, solid.dimension))
+    return _grip_reference(solid, name, kind, budget, seed, t0)
+
+
+def _grip_reference(
+    solid: Polygon | Mesh, name: str, kind: str, budget: float, seed: int, t0: float
+) -> Grip:
+    """MSS grips on the materialised wrench set (polygons always; meshes when the fused path fails)."""
     pts, nrm, W, w, faces = boundary_wrenches(solid)
     D = W.shape[1]
     c0, rho = solid.centroid, solid.largest_radius
@@ -268,22 +281,39 @@ def grip(
             f"{name}: the area-weighted boundary wrenches do not balance (residual {bal:.3g}); the boundary "
             "must be closed and consistently oriented for the divergence argument"
         )
-    if kind != "equilibrium" and analytic:
-        raise InfeasibleError(_exceptional_reason(original, solid.dimension))
     if kind == "equilibrium":
-        red = caratheodory(W, w)
-        i = red.indices
-        return _certify("equilibrium", name, pts[i], nrm[i], red.weights, faces[i], c0, rho, len(W), t0,
-                        solid)
+        for method in ("fast", "pivot"):
+            try:
+                red = caratheodory(W, w, method=method)
+            except DegenerateGeometryError:
+                continue
+            i = red.indices
+            g = _certify("equilibrium", name, pts[i], nrm[i], red.weights, faces[i], c0, rho, len(W), t0,
+                         solid)
+            if g.equilibrium or len(W) > 200_000:
+                break
+        if not g.equilibrium:
+            raise SolverError(f"{name}: the equilibrium grip failed its own certificate; not returned")
+        return g
     s = np.linalg.svd(W[:: max(1, len(W) // 20000)] / np.sqrt(len(W)), compute_uv=False)
     if s[-1] < 1e-9 * s[0]:
         raise InfeasibleError(
             f"{name}: its boundary wrenches span only {int(np.sum(s > 1e-9 * s[0]))} of {D} dimensions, "
             "so no frictionless force-closure grip exists (an exceptional object)"
         )
-    red = steinitz(W, w)
-    i = red.indices
-    closure = _certify("closure", name, pts[i], nrm[i], red.weights, faces[i], c0, rho, len(W), t0, solid)
+    for method in ("fast", "pivot"):
+        try:
+            red = steinitz(W, w, method=method)  # type: ignore[arg-type]
+        except DegenerateGeometryError:
+            continue
+        i = red.indices
+        closure = _certify("closure", name, pts[i], nrm[i], red.weights, faces[i], c0, rho, len(W), t0,
+                           solid)
+        if closure.closure or len(W) > 200_000:
+            break
+    if not closure.closure:
+        raise SolverError(f"{name}: the closure grip failed its own certificate (margin "
+                          f"{closure.margin:.3g}); not returned")
     if kind == "closure":
         return closure
     return _minimal(solid, name, closure, budget, seed, t0)
