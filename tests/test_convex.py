@@ -96,3 +96,14 @@ def test_bad_input():
 
 def test_public_names():
     assert pd.caratheodory is caratheodory and pd.steinitz is steinitz
+
+
+@pytest.mark.parametrize("method", ["fast", "pivot"])
+def test_degenerate_pivots_on_a_lattice(method):
+    # many exact ties and zero coefficients: degenerate pivots must not break the basis
+    g = np.arange(-2, 3, dtype=float)
+    X = np.array(np.meshgrid(g, g, g)).reshape(3, -1).T
+    r = caratheodory(X, np.ones(len(X)), method=method)
+    assert len(r) <= 4 and np.allclose(r.weights @ X[r.indices], 0, atol=1e-12)
+    c = conic_caratheodory(np.abs(X) + 1, np.ones(len(X)), method=method)
+    assert len(c) <= 3 and np.allclose(c.weights @ (np.abs(X) + 1)[c.indices], (np.abs(X) + 1).sum(0))

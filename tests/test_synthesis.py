@@ -117,3 +117,15 @@ def test_cli_grip(tmp_path, capsys):
     assert "equilibrium grip" in capsys.readouterr().out
     assert main(["grip", "disc", "--closure"]) == 2
     assert "exceptional" in capsys.readouterr().err
+
+
+def test_real_mesh_regression_degenerate_pivots():
+    pybullet_data = pytest.importorskip("pybullet_data")
+    import os
+
+    from polydactyl.objects.mesh import mesh_bodies
+
+    body = mesh_bodies(os.path.join(pybullet_data.getDataPath(), "random_urdfs/015/015.obj"))[0]
+    for kind in ("equilibrium", "closure", "minimal"):
+        g = pd.grip(body, kind, budget=3)
+        assert g.equilibrium and (kind == "equilibrium" or g.closure)
