@@ -81,7 +81,9 @@ def test_near_exceptional_mesh_reports_tiny_margin(tmp_path):
     trimesh.creation.cylinder(radius=1, height=2, sections=256).export(path)
     fine = pd.grip(str(path), "closure")
     box = pd.grip("box:2,1,0.5", "closure")
-    assert fine.closure and 0 < fine.margin < box.margin
+    # the scale-free margin cannot see the weak direction (torque about the axis); the conditioning can
+    assert fine.closure and fine.margin > 0
+    assert 0 < fine.conditioning < 0.1 * box.conditioning
 
 
 def test_unbalanced_boundary_is_refused():

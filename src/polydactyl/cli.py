@@ -192,7 +192,7 @@ def grip_cmd(obj: str, kind: str, budget: float, as_json: bool, plot_path: str |
     click.echo(f"{g.kind} grip on {g.object}: {g.fingers} fingers from {g.candidates} candidates "
                f"in {g.seconds:.3f} s")
     click.echo(f"equilibrium {g.equilibrium}  closure {g.closure}  margin {g.margin:.4g}  "
-               f"residual {g.residual:.2e}")
+               f"conditioning {g.conditioning:.3g}  residual {g.residual:.2e}")
     for p, n, f, i in zip(g.points, g.normals, g.forces, g.faces, strict=True):
         click.echo(f"  face {int(i):6d}  point {_short(p.tolist())}  normal {_short(n.tolist())}  "
                    f"force {f:.4g}")

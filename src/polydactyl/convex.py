@@ -79,6 +79,48 @@ def _check(x: ArrayLike, w: ArrayLike | None, name: str) -> tuple[FloatArray, Fl
     return X, a
 
 
+@njit(cache=True)
+def _ratio_step(wB: FloatArray, lam: FloatArray, a: float) -> tuple[int, float]:  # pragma: no cover - numba
+    """Ratio test and weight update of one streaming pivot; return (leaving index or -1, theta).
+
+    Coefficients that are zero up to rounding are not pivots (a degenerate pivot on one would make the
+    basis singular and the rank-one update blow up); ties go to the largest ``|lambda|``.
+    """
+    r = wB.shape[0]
+    theta = a
+    leave = -1
+    lmax = 0.0
+    for j in range(r):
+        lmax = max(lmax, abs(lam[j]))
+    for j in range(r):
+        if lam[j] < -1e-10 * lmax:
+            t = wB[j] / (-lam[j])
+            if t < theta or (leave >= 0 and t <= theta and -lam[j] > -lam[leave]):
+                theta = t
+                leave = j
+    for j in range(r):
+        wB[j] += theta * lam[j]
+        if wB[j] < 0.0:  # rounding on a non-pivot coefficient
+            wB[j] = 0.0
+    return leave, theta
+
+
+@njit(cache=True)
+def _replace_column(Minv: FloatArray, lam: FloatArray, leave: int) -> None:  # pragma: no cover - numba
+    """Sherman-Morrison: column ``leave`` of M replaced by c, where ``lam = Minv c``.
+
+    M' = M + (c - M e_l) e_l^T, Minv (c - M e_l) = lam - e_l, so
+    Minv' = Minv - (lam - e_l)(e_l^T Minv) / lam_l.
+    """
+    r = lam.shape[0]
+    den = lam[leave]
+    row = Minv[leave, :].copy()
+    for j in range(r):
+        mj = lam[j] - (1.0 if j == leave else 0.0)
+        for k in range(r):
+            Minv[j, k] -= mj * row[k] / den
+
+
 @njit(cache=True, inline="always")
 def _y(Y: FloatArray, i: int, d: int, D: int) -> float:  # pragma: no cover - numba
     return 1.0 if d == D else Y[i, d]
@@ -158,23 +200,7 @@ def _stream(
             for k in range(r):
                 s += Minv[j, k] * c[k]
             lam[j] = s
-        theta = a[i]
-        leave = -1
-        # ratio test; coefficients that are zero up to rounding are not pivots (a degenerate pivot on one
-        # would make the basis singular and the rank-one update blow up); ties go to the largest |lambda|
-        lmax = 0.0
-        for j in range(r):
-            lmax = max(lmax, abs(lam[j]))
-        for j in range(r):
-            if lam[j] < -1e-10 * lmax:
-                t = wB[j] / (-lam[j])
-                if t < theta or (leave >= 0 and t <= theta and -lam[j] > -lam[leave]):
-                    theta = t
-                    leave = j
-        for j in range(r):
-            wB[j] += theta * lam[j]
-            if wB[j] < 0.0:  # rounding on a non-pivot coefficient
-                wB[j] = 0.0
+        leave, theta = _ratio_step(wB, lam, a[i])
         if leave >= 0:
             # point i replaces basis member `leave`: column replacement, Sherman-Morrison on the inverse
             basis[leave] = i
@@ -190,14 +216,7 @@ def _stream(
                 Minv = np.linalg.inv(M)
                 since = 0
             else:
-                # M' = M + (c - M e_l) e_l^T;  Minv' = Minv - (Minv u)(e_l^T Minv) / (1 + e_l^T Minv u)
-                mu = lam.copy()
-                mu[leave] -= 1.0  # Minv (c - M e_l) = lam - e_l
-                den = 1.0 + mu[leave]
-                row = Minv[leave, :].copy()
-                for j in range(r):
-                    for k in range(r):
-                        Minv[j, k] -= mu[j] * row[k] / den
+                _replace_column(Minv, lam, leave)  # type: ignore[arg-type]
     return basis[:r].copy(), wB, r
 
 

@@ -1,8 +1,8 @@
 """Fused MSS reductions for meshes: boundary wrenches generated on the fly inside the streaming pivot.
 
 Materialising the ``3N x 6`` wrench matrix of a million-triangle mesh costs more (memory traffic) than the
-reduction itself, so for meshes the rows are computed where they are used. The pivot logic is that of
-:func:`polydactyl.convex._stream`; see there.
+reduction itself, so for meshes the rows are computed where they are used. The pivot steps (ratio test,
+rank-one update) are shared with :func:`polydactyl.convex._stream`.
 """
 
 from __future__ import annotations
@@ -11,6 +11,7 @@ import numpy as np
 from numba import njit
 
 from .._typing import FloatArray, IntArray
+from ..convex import _ratio_step, _replace_column
 
 __all__ = ["mesh_rows", "mesh_stream"]
 
@@ -154,23 +155,7 @@ def mesh_stream(
             for kk in range(r):
                 s += Minv[j, kk] * c[kk]
             lam[j] = s
-        theta = a
-        leave = -1
-        # ratio test; coefficients that are zero up to rounding are not pivots (a degenerate pivot on one
-        # would make the basis singular and the rank-one update blow up); ties go to the largest |lambda|
-        lmax = 0.0
-        for j in range(r):
-            lmax = max(lmax, abs(lam[j]))
-        for j in range(r):
-            if lam[j] < -1e-10 * lmax:
-                t = wB[j] / (-lam[j])
-                if t < theta or (leave >= 0 and t <= theta and -lam[j] > -lam[leave]):
-                    theta = t
-                    leave = j
-        for j in range(r):
-            wB[j] += theta * lam[j]
-            if wB[j] < 0.0:  # rounding on a non-pivot coefficient
-                wB[j] = 0.0
+        leave, theta = _ratio_step(wB, lam, a)
         if leave >= 0:
             basis[leave] = i
             wB[leave] = a - theta
@@ -186,11 +171,5 @@ def mesh_stream(
                 Minv = np.linalg.inv(M)
                 since = 0
             else:
-                mu = lam.copy()
-                mu[leave] -= 1.0
-                den = 1.0 + mu[leave]
-                row = Minv[leave, :].copy()
-                for j in range(r):
-                    for kk in range(r):
-                        Minv[j, kk] -= mu[j] * row[kk] / den
+                _replace_column(Minv, lam, leave)  # type: ignore[arg-type]
     return basis[:r].copy(), r, target

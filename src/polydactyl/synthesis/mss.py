@@ -79,6 +79,11 @@ class Grip:
         Time spent in synthesis (not loading).
     solid : Polygon or Mesh
         What the grip was computed on (smooth shapes: their polygon or mesh approximation).
+    conditioning : float
+        Smallest over largest singular value of the contacts' wrench matrix (torques about the centroid over
+        the largest radius). The margin is scale-free and cannot see a weak direction; this metric can: it is
+        small for near-exceptional objects (a finely faceted cylinder resists torque about its axis only
+        through facet-sized moment arms).
     """
 
     kind: str
@@ -97,6 +102,7 @@ class Grip:
     candidates: int = 0
     seconds: float = 0.0
     solid: Any = field(default=None, repr=False)
+    conditioning: float = 0.0
 
     @property
     def fingers(self) -> int:
@@ -127,6 +133,7 @@ class Grip:
             "force_closure": bool(self.closure),
             "margin": float(self.margin) if np.isfinite(self.margin) else None,
             "residual": float(self.residual),
+            "conditioning": float(self.conditioning),
             "certificate": self.certificate.to_dict()["certificate"],
             "candidates": int(self.candidates),
             "seconds": float(self.seconds),
@@ -205,8 +212,12 @@ def _certify(kind: str, name: str, pts: FloatArray, nrm: FloatArray, forces: Flo
     cert = force_closure(pts, nrm, torque_reference=c0, torque_scale=rho)
     w = wrench(pts, nrm, torque_reference=c0, torque_scale=rho)
     residual = float(np.linalg.norm(forces @ w))
+    sv = np.linalg.svd(w, compute_uv=False)
+    D = w.shape[1]
+    cond = float(sv[-1] / sv[0]) if len(sv) == D and sv[0] > 0 else 0.0
     return Grip(kind, name, pts, nrm, forces, faces, bool(cert.equilibrium), bool(cert.closure),
-                float(cert.margin), residual, cert, c0, rho, candidates, time.perf_counter() - t0, solid)
+                float(cert.margin), residual, cert, c0, rho, candidates, time.perf_counter() - t0, solid,
+                cond)
 
 
 def _exceptional_reason(name: str, dim: int) -> str:
