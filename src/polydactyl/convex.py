@@ -79,7 +79,7 @@ def _check(x: ArrayLike, w: ArrayLike | None, name: str) -> tuple[FloatArray, Fl
     return X, a
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _ratio_step(wB: FloatArray, lam: FloatArray, a: float) -> tuple[int, float]:  # pragma: no cover - numba
     """Ratio test and weight update of one streaming pivot; return (leaving index or -1, theta).
 
@@ -105,7 +105,7 @@ def _ratio_step(wB: FloatArray, lam: FloatArray, a: float) -> tuple[int, float]:
     return leave, theta
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _replace_column(Minv: FloatArray, lam: FloatArray, leave: int) -> None:  # pragma: no cover - numba
     """Sherman-Morrison: column ``leave`` of M replaced by c, where ``lam = Minv c``.
 
