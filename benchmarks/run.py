@@ -11,7 +11,7 @@ import sys
 from pathlib import Path
 
 HERE = Path(__file__).parent
-BENCHMARKS = ["closure_throughput", "objects_throughput", "grip_scaling", "finger_counts"]
+BENCHMARKS = ["closure_throughput", "objects_throughput", "grip_scaling", "finger_counts", "antipodal_pairs"]
 
 
 def main(argv: list[str]) -> int:

@@ -73,3 +73,58 @@ def test_cli(capsys):
     fam = json.loads(capsys.readouterr().out)
     assert len(fam) == 3 and all(g["inside"] and g["force_closure"] for g in fam)
     assert main(["antipodal", "box:1,1,1"]) == 2
+
+
+def test_rectangle_edge_pairs_closed_form():
+    from polydactyl.synthesis.antipodal import antipodal_edge_pairs
+
+    e = antipodal_edge_pairs("rectangle:2,1", 0.3)
+    assert sorted(map(tuple, e.edges.tolist())) == [(0, 2), (1, 3)]
+    np.testing.assert_allclose(e.margin, np.arctan(0.3))  # the chord can be exactly along both normals
+
+
+@pytest.mark.parametrize("mu", [0.1, 0.4, 1.0])
+def test_edge_pairs_match_dense_chord_sampling(mu):
+    # independent check: sample chords densely on every edge pair of an irregular polygon
+    from polydactyl.synthesis.antipodal import antipodal_edge_pairs
+
+    rng = np.random.default_rng(1)
+    a = np.sort(rng.uniform(0, 2 * np.pi, 14))
+    r = rng.uniform(0.6, 1.4, 14)
+    poly = pd.Polygon.create(np.c_[r * np.cos(a), r * np.sin(a)])
+    found = {tuple(x) for x in antipodal_edge_pairs(poly, mu).edges.tolist()}
+    th = np.arctan(mu)
+    s = np.linspace(0, 1, 201)
+    n = poly.inward_normals
+    sampled = set()
+    for i in range(poly.n):
+        for j in range(i + 1, poly.n):
+            if j == i + 1 or (i == 0 and j == poly.n - 1):
+                continue
+            P = poly.edges[i][0] + s[:, None] * (poly.edges[i][1] - poly.edges[i][0])
+            Q = poly.edges[j][0] + s[:, None] * (poly.edges[j][1] - poly.edges[j][0])
+            d = Q[None, :, :] - P[:, None, :]
+            d /= np.linalg.norm(d, axis=-1, keepdims=True)
+            ok = (d @ n[i] > np.cos(th)) & (-d @ n[j] > np.cos(th))
+            if ok.any():
+                sampled.add((i, j))
+    assert sampled <= found  # sampling finds nothing the exact test misses
+    # and the exact test's extra pairs are marginal (chord sets thinner than the sampling)
+    e = antipodal_edge_pairs(poly, mu)
+    extra = found - sampled
+    margins = {tuple(k): m for k, m in zip(e.edges.tolist(), e.margin, strict=True)}
+    assert all(margins[k] < 0.05 for k in extra)
+
+
+def test_edge_pairs_are_certified_closure():
+    from polydactyl.synthesis.antipodal import antipodal_edge_pairs
+
+    e = antipodal_edge_pairs(pd.load("ellipse:2,1").to_polygon(400), 0.3)
+    res = pd.force_closure(e.points, e.normals, mu=0.3)
+    assert res.closure.all()
+
+
+def test_cli_polygon_pairs(capsys):
+    assert main(["antipodal", "regular-polygon:6", "--mu", "0.2", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert len(doc["pairs"]) == 3 and all(p["kind"] == "edge-pair" for p in doc["pairs"])

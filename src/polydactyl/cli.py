@@ -205,11 +205,26 @@ def grip_cmd(obj: str, kind: str, budget: float, as_json: bool, plot_path: str |
 @click.option("--all", "show_all", is_flag=True, help="Every double normal, not only the antipodal ones.")
 @click.option("--mu", type=float, default=0.1, show_default=True, help="Friction of the closure check.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
-def antipodal(obj: str, show_all: bool, mu: float, as_json: bool) -> None:
-    """Antipodal pairs (double normals) of a smooth closed curve: the diameter, the mountain pass, ..."""
-    from .synthesis.antipodal import double_normals
+@click.option("--top", type=int, default=20, show_default=True, help="Polygons: how many edge pairs to list.")
+def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int) -> None:
+    """Antipodal pairs: double normals of a smooth curve, or edge pairs of a polygon within atan(mu)."""
+    from .objects import Polygon, load
+    from .synthesis.antipodal import antipodal_edge_pairs, double_normals
 
-    pairs = [p for p in double_normals(obj, mu=mu) if show_all or p.antipodal]
+    o = load(obj)
+    if isinstance(o, Polygon):
+        ep = antipodal_edge_pairs(o, mu, top=top)
+        docs = [{"points": ep.points[k].tolist(), "normals": ep.normals[k].tolist(),
+                 "edges": ep.edges[k].tolist(), "kind": "edge-pair", "antipodal": True,
+                 "margin": float(ep.margin[k])} for k in range(len(ep))]
+        if as_json:
+            _echo_json({"object": obj, "mu": mu, "pairs": docs})
+            return
+        for d in docs:
+            click.echo(f"edges {d['edges']}  margin {d['margin']:.4g} rad  "
+                       f"{_short(d['points'][0])} <-> {_short(d['points'][1])}")
+        return
+    pairs = [p for p in double_normals(o, mu=mu) if show_all or p.antipodal]
     if as_json:
         _echo_json({"object": obj, "mu": mu, "pairs": [p.to_dict() for p in pairs]})
         return

@@ -35,13 +35,21 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numba import njit
 
-from .._typing import BoolArray, FloatArray
+from .._typing import BoolArray, FloatArray, IntArray
 from ..closure import force_closure
 from ..errors import InvalidInputError
 from ..objects.smooth import Curve
 
-__all__ = ["AntipodalPair", "ConcurrentGrasp", "concurrent_grasp", "double_normals"]
+__all__ = [
+    "AntipodalPair",
+    "ConcurrentGrasp",
+    "EdgePairs",
+    "antipodal_edge_pairs",
+    "concurrent_grasp",
+    "double_normals",
+]
 
 
 @dataclass(frozen=True)
@@ -309,3 +317,171 @@ def concurrent_grasp(curve: Any, alpha: float = 1.0, *, mu: float = 0.01, starts
     inside = bool(np.all(bary > 0))
     closure = bool(force_closure(p, n, mu=mu).closure)
     return ConcurrentGrasp(t, p, n, P, float(alpha), miss, inside, closure)
+
+
+# ----------------------------------------------------------------------------- polygons: edge pairs
+
+
+@njit(cache=True)
+def _wrap(x: float) -> float:  # pragma: no cover - numba
+    """Angle to (-pi, pi]."""
+    while x > np.pi:
+        x -= 2 * np.pi
+    while x <= -np.pi:
+        x += 2 * np.pi
+    return x
+
+
+@njit(cache=True)
+def _edge_pairs(V: FloatArray, phi: FloatArray, order: IntArray, sphi: FloatArray, theta: float,
+                cap: int) -> tuple[IntArray, IntArray, FloatArray, FloatArray, int]:  # pragma: no cover
+    """All edge pairs (i < j) with a chord inside both friction cones; margin and best chord angle."""
+    n = V.shape[0]
+    oi = np.empty(cap, dtype=np.int64)
+    oj = np.empty(cap, dtype=np.int64)
+    om = np.empty(cap)
+    oa = np.empty(cap)
+    k = 0
+    total = 0
+    for i in range(n):
+        a0x, a0y = V[i, 0], V[i, 1]
+        a1x, a1y = V[(i + 1) % n, 0], V[(i + 1) % n, 1]
+        # partners' normals within 2 theta of -n_i: a window of the sorted normal angles
+        target = _wrap(phi[i] + np.pi)
+        lo = target - 2 * theta
+        for shift in (-2 * np.pi, 0.0, 2 * np.pi):
+            left = np.searchsorted(sphi, lo + shift)
+            right = np.searchsorted(sphi, lo + 4 * theta + shift)
+            for q in range(left, right):
+                j = order[q]
+                if j <= i or j == (i + 1) % n or i == (j + 1) % n:
+                    continue
+                b0x, b0y = V[j, 0], V[j, 1]
+                b1x, b1y = V[(j + 1) % n, 0], V[(j + 1) % n, 1]
+                # chord directions q - p over the parallelogram e_j - e_i: an angular interval
+                # around its centre direction (0 is outside it: non-adjacent edges of a simple polygon)
+                cx = 0.5 * (b0x + b1x - a0x - a1x)
+                cy = 0.5 * (b0y + b1y - a0y - a1y)
+                c_ang = np.arctan2(cy, cx)
+                amin, amax = 0.0, 0.0
+                for (ux, uy) in ((b0x - a0x, b0y - a0y), (b0x - a1x, b0y - a1y),
+                                 (b1x - a0x, b1y - a0y), (b1x - a1x, b1y - a1y)):
+                    d = _wrap(np.arctan2(uy, ux) - c_ang)
+                    amin = min(amin, d)
+                    amax = max(amax, d)
+                # best direction: bisector of n_i and -n_j, clamped into the achievable interval
+                ni = phi[i]
+                nj = _wrap(phi[j] + np.pi)
+                bis = ni + 0.5 * _wrap(nj - ni)
+                rel = _wrap(bis - c_ang)
+                rel = min(max(rel, amin), amax)
+                best = c_ang + rel
+                dev = max(abs(_wrap(best - ni)), abs(_wrap(best - nj)))
+                margin = theta - dev
+                if margin > 0:
+                    total += 1
+                    if k < cap:
+                        oi[k] = i
+                        oj[k] = j
+                        om[k] = margin
+                        oa[k] = best
+                        k += 1
+    return oi[:k], oj[:k], om[:k], oa[:k], total
+
+
+@dataclass(frozen=True)
+class EdgePairs:
+    """Antipodal edge pairs of a polygon within a friction angle, best first.
+
+    Attributes
+    ----------
+    edges : (m, 2) int
+    margin : (m,) float
+        ``theta - max(angle(d, n_i), angle(-d, n_j))`` at the best chord direction ``d`` (radians, > 0).
+    points : (m, 2, 2) float
+        A representative chord per pair (the middle of the chords in the best direction).
+    normals : (m, 2, 2) float
+    mu : float
+    total : int
+        How many qualifying pairs exist (more than ``len(self)`` when ``cap`` or ``top`` cut the list).
+    """
+
+    edges: Any
+    margin: FloatArray
+    points: FloatArray
+    normals: FloatArray
+    mu: float
+    total: int = 0
+
+    def __len__(self) -> int:
+        return int(len(self.margin))
+
+
+def antipodal_edge_pairs(polygon: Any, mu: float, *, top: int | None = None,
+                         cap: int = 20_000_000) -> EdgePairs:
+    """Exact antipodal edge pairs of a polygon: pairs with a chord inside both friction cones.
+
+    An edge pair qualifies iff some chord ``q - p`` (``p`` on edge i, ``q`` on edge j) makes an angle below
+    ``theta = atan(mu)`` with the inward normal at ``p`` and with the reversed inward normal at ``q``:
+    exactly the two-finger planar force-closure condition. Chord directions of an edge pair form an angular interval
+    (the directions of the parallelogram ``e_j - e_i``), so the test is exact; candidates come from a window
+    of the sorted normal angles (normals within ``2 theta`` of opposite), so the work is about
+    ``n * (partners per edge)``, not ``n^2``.
+
+    Parameters
+    ----------
+    polygon : Polygon or str
+    mu : float
+        ``> 0``.
+    top : int, optional
+        Keep only the best ``top`` pairs.
+    cap : int
+        Most pairs stored (all are counted in ``total``); the stored ones are the first found, not the best,
+        when the cap bites.
+
+    Returns
+    -------
+    EdgePairs
+    """
+    from ..objects import load
+    from ..objects.polygon import Polygon
+
+    poly = load(polygon) if isinstance(polygon, str) else polygon
+    if not isinstance(poly, Polygon):
+        raise InvalidInputError(f"antipodal edge pairs need a polygon, got {type(poly).__name__}")
+    if not mu > 0:
+        raise InvalidInputError(f"antipodal pairs within a friction angle need mu > 0, got {mu!r}")
+    theta = float(np.arctan(mu))
+    n = poly.inward_normals
+    phi = np.arctan2(n[:, 1], n[:, 0])
+    order = np.argsort(phi)
+    oi, oj, om, oa, total = _edge_pairs(np.ascontiguousarray(poly.vertices), phi, order.astype(np.int64),
+                                    np.ascontiguousarray(phi[order]), theta, cap)
+    rank = np.argsort(-om, kind="stable")
+    if top is not None:
+        rank = rank[:top]
+    oi, oj, om, oa = oi[rank], oj[rank], om[rank], oa[rank]
+    pts = _chords(poly.edges[oi], poly.edges[oj], oa)
+    nrm = np.stack([n[oi], n[oj]], axis=1)
+    return EdgePairs(np.stack([oi, oj], axis=1), om, pts, nrm, float(mu), int(total))
+
+
+def _chords(ea: FloatArray, eb: FloatArray, ang: FloatArray) -> FloatArray:
+    """Middle chords of directions ``ang`` between edges ``ea`` and ``eb`` (each (m, 2, 2)), vectorised."""
+    u = np.stack([np.cos(ang), np.sin(ang)], axis=-1)
+    w = np.stack([-u[:, 1], u[:, 0]], axis=-1)
+    # offsets along w must agree on both edges: the common range of offsets, and its middle
+    pa = np.einsum("mkd,md->mk", ea, w)
+    pb = np.einsum("mkd,md->mk", eb, w)
+    lo = np.maximum(pa.min(axis=1), pb.min(axis=1))
+    hi = np.minimum(pa.max(axis=1), pb.max(axis=1))
+    c = 0.5 * (lo + hi)
+
+    def at(e: FloatArray, pe: FloatArray) -> FloatArray:
+        d = pe[:, 1] - pe[:, 0]
+        safe = np.abs(d) > 1e-15
+        s_ = np.where(safe, (c - pe[:, 0]) / np.where(safe, d, 1.0), 0.5)
+        s_ = np.clip(s_, 0.0, 1.0)
+        return np.asarray(e[:, 0] + s_[:, None] * (e[:, 1] - e[:, 0]))
+
+    return np.stack([at(ea, pa), at(eb, pb)], axis=1)
