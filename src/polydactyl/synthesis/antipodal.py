@@ -424,9 +424,9 @@ def antipodal_edge_pairs(polygon: Any, mu: float, *, top: int | None = None,
     An edge pair qualifies iff some chord ``q - p`` (``p`` on edge i, ``q`` on edge j) makes an angle below
     ``theta = atan(mu)`` with the inward normal at ``p`` and with the reversed inward normal at ``q``:
     exactly the two-finger planar force-closure condition. Chord directions of an edge pair form an angular
-    interval (the directions of the parallelogram ``e_j - e_i``), so the test is exact; candidates come from a window
-    of the sorted normal angles (normals within ``2 theta`` of opposite), so the work is about
-    ``n * (partners per edge)``, not ``n^2``.
+    interval (the directions of the parallelogram ``e_j - e_i``), so the test is exact; candidates come
+    from a window of the sorted normal angles (normals within ``2 theta`` of opposite), so the work is
+    about ``n * (partners per edge)``, not ``n^2``.
 
     Parameters
     ----------
