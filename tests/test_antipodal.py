@@ -128,3 +128,11 @@ def test_cli_polygon_pairs(capsys):
     assert main(["antipodal", "regular-polygon:6", "--mu", "0.2", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert len(doc["pairs"]) == 3 and all(p["kind"] == "edge-pair" for p in doc["pairs"])
+
+
+def test_cli_plots(tmp_path):
+    for args in (["antipodal", "ellipse:2,1"], ["antipodal", "regular-polygon:6", "--mu", "0.3"],
+                 ["concurrent", "ellipse:2,1", "--family", "2"]):
+        out = tmp_path / f"{args[0]}{len(args)}.png"
+        assert main([*args, "--plot", str(out)]) == 0
+        assert out.stat().st_size > 1000

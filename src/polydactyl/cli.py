@@ -10,6 +10,7 @@ import sys
 from typing import Any
 
 import click
+import numpy as np
 
 from . import __version__
 from .errors import PolydactylError
@@ -78,6 +79,54 @@ def info(obj: str, as_json: bool, repair: bool, body: str | None, clean: bool) -
                     f"{kk}={_short(vv)}" for kk, vv in d.items() if kk not in ("object", "body")))
             continue
         click.echo(f"{k:15s} {_short(v)}")
+
+
+def _plot_pairs(outline: Any, pairs: list[Any], kinds: list[str], path: str, title: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Polygon as MplPolygon
+
+    fig, ax = plt.subplots(figsize=(5, 4))
+    ax.add_patch(MplPolygon(np.asarray(outline), closed=True, fc="0.92", ec="0.3"))
+    colors = {"max": "C3", "saddle": "C0", "min": "C2", "degenerate": "C4", "edge-pair": "C1"}
+    for pts, kind in zip(pairs, kinds, strict=True):
+        q = np.asarray(pts)
+        ax.plot(q[:, 0], q[:, 1], "-o", color=colors.get(kind, "k"), lw=1.2, ms=3, label=kind)
+    handles, labels = ax.get_legend_handles_labels()
+    uniq = dict(zip(labels, handles, strict=True))
+    ax.legend(uniq.values(), uniq.keys(), fontsize=8)
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _plot_triples(outline: Any, grasps: list[Any], path: str, title: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Polygon as MplPolygon
+
+    fig, ax = plt.subplots(figsize=(5, 4))
+    ax.add_patch(MplPolygon(np.asarray(outline), closed=True, fc="0.92", ec="0.3"))
+    for k, g in enumerate(grasps):
+        col = f"C{k % 10}"
+        for p in g.points:
+            ax.plot([p[0], g.concurrency[0]], [p[1], g.concurrency[1]], "-", color=col, lw=1)
+        ax.plot(g.points[:, 0], g.points[:, 1], "o", color=col, ms=4, label=f"alpha={g.alpha:.2g}")
+        ax.plot(*g.concurrency, "x", color=col)
+    ax.legend(fontsize=7)
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def _int_option(name: str, value: str) -> int:
@@ -206,7 +255,8 @@ def grip_cmd(obj: str, kind: str, budget: float, as_json: bool, plot_path: str |
 @click.option("--mu", type=float, default=0.1, show_default=True, help="Friction of the closure check.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
 @click.option("--top", type=int, default=20, show_default=True, help="Polygons: how many edge pairs to list.")
-def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int) -> None:
+@click.option("--plot", "plot_path", default=None, metavar="FILE", help="Draw the pairs (PNG, SVG, PDF).")
+def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot_path: str | None) -> None:
     """Antipodal pairs: double normals of a smooth curve, or edge pairs of a polygon within atan(mu)."""
     from .objects import Polygon, load
     from .synthesis.antipodal import antipodal_edge_pairs, double_normals
@@ -217,6 +267,9 @@ def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int) -> N
         docs = [{"points": ep.points[k].tolist(), "normals": ep.normals[k].tolist(),
                  "edges": ep.edges[k].tolist(), "kind": "edge-pair", "antipodal": True,
                  "margin": float(ep.margin[k])} for k in range(len(ep))]
+        if plot_path:
+            _plot_pairs(o.vertices, [d["points"] for d in docs], [d["kind"] for d in docs], plot_path,
+                        f"{obj}: {ep.total} antipodal edge pairs at mu={mu} (best {len(docs)} shown)")
         if as_json:
             _echo_json({"object": obj, "mu": mu, "pairs": docs})
             return
@@ -225,6 +278,10 @@ def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int) -> N
                        f"{_short(d['points'][0])} <-> {_short(d['points'][1])}")
         return
     pairs = [p for p in double_normals(o, mu=mu) if show_all or p.antipodal]
+    if plot_path:
+        outline = o.point(np.linspace(0, o.period, 400, endpoint=False))
+        _plot_pairs(outline, [p.points.tolist() for p in pairs], [p.kind for p in pairs], plot_path,
+                    f"{obj}: double normals")
     if as_json:
         _echo_json({"object": obj, "mu": mu, "pairs": [p.to_dict() for p in pairs]})
         return
@@ -239,7 +296,9 @@ def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int) -> N
 @click.option("--family", type=int, default=None, help="A family of N triples for alpha from 1 down to 1/N.")
 @click.option("--mu", type=float, default=0.01, show_default=True, help="Friction of the closure check.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
-def concurrent(obj: str, alpha: float, family: int | None, mu: float, as_json: bool) -> None:
+@click.option("--plot", "plot_path", default=None, metavar="FILE", help="Draw the triples (PNG, SVG, PDF).")
+def concurrent(obj: str, alpha: float, family: int | None, mu: float, as_json: bool,
+               plot_path: str | None) -> None:
     """Three-finger grasps whose inward normals meet inside the triangle (smooth closed curves)."""
     from .synthesis.antipodal import concurrent_grasp
 
@@ -247,6 +306,12 @@ def concurrent(obj: str, alpha: float, family: int | None, mu: float, as_json: b
     if family is not None and family < 1:
         raise PolydactylError("--family must be a positive integer")
     out = [concurrent_grasp(obj, a, mu=mu) for a in alphas]
+    if plot_path:
+        from .objects import load
+
+        o = load(obj)
+        _plot_triples(o.point(np.linspace(0, o.period, 400, endpoint=False)), out, plot_path,
+                      f"{obj}: concurrent-normal grasps")
     if as_json:
         _echo_json(out[0].to_dict() if family is None else [g.to_dict() for g in out])
         return
