@@ -136,3 +136,41 @@ def test_cli_plots(tmp_path):
         out = tmp_path / f"{args[0]}{len(args)}.png"
         assert main([*args, "--plot", str(out)]) == 0
         assert out.stat().st_size > 1000
+
+
+@given(st.floats(0.2, 1.0), st.floats(0.2, 1.0), st.floats(0.2, 1.0))
+@settings(max_examples=8, deadline=None)
+def test_ellipsoid_double_normals_are_the_axes(x, y, z):
+    from polydactyl.synthesis.antipodal import four_finger_grasp, surface_double_normals
+
+    a, b, c = sorted([1 + x, 1 + x + y, 1 + x + y + z], reverse=True)
+    pairs = surface_double_normals(pd.Ellipsoid(a, b, c))
+    assert [p.kind for p in pairs] == ["max", "saddle", "min"]
+    np.testing.assert_allclose([p.distance for p in pairs], [2 * a, 2 * b, 2 * c], rtol=1e-8)
+    for p in pairs:
+        # antipodal: each inward normal points at the other point
+        chord = p.points[1] - p.points[0]
+        assert p.normals[0] @ chord > 0.999999 * np.linalg.norm(chord)
+    pts, nrm, ok = four_finger_grasp(pd.Ellipsoid(a, b, c), mu=0.05)
+    assert ok
+
+
+def test_superquadric_cube_diagonals_and_sphere():
+    from polydactyl.synthesis.antipodal import surface_double_normals
+
+    sq = pd.Superquadric(1, 1, 1, 0.5, 0.5)
+    pairs = surface_double_normals(sq)
+    maxima = [p for p in pairs if p.kind == "max"]
+    assert len(maxima) == 4  # the four body diagonals of the rounded cube
+    d = np.ones(3) / np.sqrt(3)
+    r = sq._implicit(d[None])[0] ** (-0.25)
+    np.testing.assert_allclose([p.distance for p in maxima], 2 * r, rtol=1e-8)
+    sph = surface_double_normals("sphere:2")
+    assert len(sph) == 1 and sph[0].kind == "degenerate" and sph[0].distance == pytest.approx(4)
+
+
+def test_cli_surface_pairs(capsys):
+    assert main(["antipodal", "ellipsoid:3,2,1", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert [p["kind"] for p in doc["pairs"]] == ["max", "saddle", "min"]
+    assert doc["four_finger"]["force_closure"] is True

@@ -277,6 +277,25 @@ def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot
             click.echo(f"edges {d['edges']}  margin {d['margin']:.4g} rad  "
                        f"{_short(d['points'][0])} <-> {_short(d['points'][1])}")
         return
+    from .objects import Ellipsoid, Superquadric
+
+    if isinstance(o, (Ellipsoid, Superquadric)):
+        from .synthesis.antipodal import four_finger_grasp, surface_double_normals
+
+        spairs = surface_double_normals(o)
+        doc: dict[str, Any] = {"object": obj, "mu": mu, "pairs": [p.to_dict() for p in spairs]}
+        if len(spairs) >= 2 and spairs[0].kind != "degenerate":
+            pts, nrm, ok = four_finger_grasp(o, mu=mu)
+            doc["four_finger"] = {"points": pts.tolist(), "normals": nrm.tolist(), "force_closure": ok}
+        if as_json:
+            _echo_json(doc)
+            return
+        for sp in spairs:
+            click.echo(f"{sp.kind:10s} distance {sp.distance:.6g}  {_short(sp.points[0].tolist())} <-> "
+                       f"{_short(sp.points[1].tolist())}")
+        if "four_finger" in doc:
+            click.echo(f"four fingers on two antipodal pairs: closure {doc['four_finger']['force_closure']}")
+        return
     pairs = [p for p in double_normals(o, mu=mu) if show_all or p.antipodal]
     if plot_path:
         outline = o.point(np.linspace(0, o.period, 400, endpoint=False))

@@ -46,9 +46,12 @@ __all__ = [
     "AntipodalPair",
     "ConcurrentGrasp",
     "EdgePairs",
+    "SurfacePair",
     "antipodal_edge_pairs",
     "concurrent_grasp",
     "double_normals",
+    "four_finger_grasp",
+    "surface_double_normals",
 ]
 
 
@@ -485,3 +488,159 @@ def _chords(ea: FloatArray, eb: FloatArray, ang: FloatArray) -> FloatArray:
         return np.asarray(e[:, 0] + s_[:, None] * (e[:, 1] - e[:, 0]))
 
     return np.stack([at(ea, pa), at(eb, pb)], axis=1)
+
+
+# ------------------------------------------------------------------ centrally symmetric smooth surfaces
+
+
+@dataclass(frozen=True)
+class SurfacePair:
+    """A double normal ``(p, -p)`` of a centrally symmetric convex surface.
+
+    Attributes
+    ----------
+    points, normals : (2, 3) float
+    kind : {"max", "saddle", "min", "degenerate"}
+        Type of the critical point of the radial function ``|p|`` (``max`` is the diameter).
+    distance : float
+    """
+
+    points: FloatArray
+    normals: FloatArray
+    kind: str
+    distance: float
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready."""
+        return {"points": self.points.tolist(), "normals": self.normals.tolist(), "kind": self.kind,
+                "distance": self.distance, "antipodal": True}
+
+
+def _radial_function(surface: Any) -> Any:
+    from ..objects.smooth import Ellipsoid, Superquadric
+
+    if isinstance(surface, Superquadric):
+        return lambda d: surface._implicit(d) ** (-surface.e1 / 2)
+    if isinstance(surface, Ellipsoid):
+        inv = 1.0 / np.array([surface.a, surface.b, surface.c])
+        return lambda d: 1.0 / np.linalg.norm(d * inv, axis=-1)
+    raise InvalidInputError(
+        "surface double normals are implemented for ellipsoids and superquadrics, got "
+        f"{type(surface).__name__}"
+    )
+
+
+def surface_double_normals(surface: Any, *, starts: int = 200, tol: float = 1e-10) -> list[SurfacePair]:
+    r"""Double normals of a centrally symmetric convex surface (ellipsoid, superquadric).
+
+    For such a surface the pair ``(p, -p)`` is antipodal iff the inward normal at ``p`` is radial, i.e. iff the
+    direction ``d`` of ``p`` is a critical point of the radial function ``r(d) = |p(d)|`` on the sphere (and
+    the critical points of the width ``2 h(u)`` are the same chords). Critical points are found by Newton's
+    method in tangent-plane coordinates from ``starts`` Fibonacci-sphere directions, deduplicated up to
+    ``d -> -d`` and classified by the Hessian. The maximum is the diameter; two non-collinear pairs give a
+    four-finger grasp in force closure for any ``mu > 0``.
+
+    Parameters
+    ----------
+    surface : Ellipsoid, Superquadric or str
+    starts : int
+    tol : float
+        Newton stops when the tangent step is below ``tol``.
+
+    Returns
+    -------
+    list of SurfacePair
+        Maxima first, then saddles, then minima, by distance. A sphere (every diameter) returns one
+        representative with ``kind="degenerate"``.
+    """
+    from ..objects import load
+
+    s = load(surface) if isinstance(surface, str) else surface
+    rf = _radial_function(s)
+    if s.exceptional and getattr(s, "a", None) == getattr(s, "b", None) == getattr(s, "c", None):
+        d = np.array([1.0, 0.0, 0.0])
+        p = rf(d) * d
+        return [SurfacePair(np.stack([p, -p]), np.stack([-d, d]), "degenerate", 2 * float(rf(d)))]
+    k = np.arange(starts) + 0.5
+    z = 1 - 2 * k / starts
+    ang = np.pi * (1 + 5**0.5) * k
+    D = np.stack([np.sqrt(1 - z * z) * np.cos(ang), np.sqrt(1 - z * z) * np.sin(ang), z], -1)
+    h = 1e-4
+    found: list[tuple[FloatArray, str]] = []
+    for d in D:
+        for _ in range(60):
+            e1 = np.cross(d, [1.0, 0, 0] if abs(d[0]) < 0.9 else [0, 1.0, 0])
+            e1 /= np.linalg.norm(e1)
+            e2 = np.cross(d, e1)
+
+            def f(x: float, y: float, d: FloatArray = d, e1: FloatArray = e1, e2: FloatArray = e2) -> float:
+                q = d + x * e1 + y * e2
+                return float(rf(q / np.linalg.norm(q)))
+
+            f0 = f(0, 0)
+            gx = (f(h, 0) - f(-h, 0)) / (2 * h)
+            gy = (f(0, h) - f(0, -h)) / (2 * h)
+            hxx = (f(h, 0) - 2 * f0 + f(-h, 0)) / h**2
+            hyy = (f(0, h) - 2 * f0 + f(0, -h)) / h**2
+            hxy = (f(h, h) - f(h, -h) - f(-h, h) + f(-h, -h)) / (4 * h * h)
+            H = np.array([[hxx, hxy], [hxy, hyy]])
+            try:
+                step = -np.linalg.solve(H, [gx, gy])
+            except np.linalg.LinAlgError:
+                break
+            nrm = float(np.linalg.norm(step))
+            if nrm > 0.2:
+                step *= 0.2 / nrm
+            d = d + step[0] * e1 + step[1] * e2
+            d /= np.linalg.norm(d)
+            if nrm < tol:
+                break
+        g = np.hypot(gx, gy)
+        if g > 1e-6 * f0:
+            continue
+        ev = np.linalg.eigvalsh(H)
+        kind = "degenerate" if np.abs(ev).min() < 1e-6 * max(np.abs(ev).max(), 1e-300) else (
+            "max" if ev.max() < 0 else "min" if ev.min() > 0 else "saddle")
+        if not any(min(np.linalg.norm(d - q), np.linalg.norm(d + q)) < 1e-5 for q, _ in found):
+            found.append((d, kind))
+    out = []
+    for d, kind in found:
+        p = float(rf(d)) * d
+        n_in = _inward_normal(s, p)
+        out.append(SurfacePair(np.stack([p, -p]), np.stack([n_in, -n_in]), kind,
+                               2 * float(np.linalg.norm(p))))
+    order = {"max": 0, "saddle": 1, "min": 2, "degenerate": 3}
+    out.sort(key=lambda q: (order[q.kind], -q.distance))
+    return out
+
+
+def _inward_normal(s: Any, p: FloatArray) -> FloatArray:
+    from ..objects.smooth import Superquadric
+
+    if isinstance(s, Superquadric):
+        return np.asarray(s.normal_at(p[None])[0])
+    g = p / np.array([s.a, s.b, s.c]) ** 2
+    return np.asarray(-g / np.linalg.norm(g))
+
+
+def four_finger_grasp(surface: Any, *, mu: float = 0.1) -> tuple[FloatArray, FloatArray, bool]:
+    """Two disjoint antipodal pairs (the diameter and the next non-collinear one): 4-finger 3D closure.
+
+    Returns
+    -------
+    points, normals : (4, 3) float
+    closure : bool
+        The foundation's verdict at ``mu``.
+    """
+    pairs = surface_double_normals(surface)
+    if len(pairs) < 2:
+        raise InvalidInputError("fewer than two double normals: no four-finger antipodal grasp")
+    first = pairs[0]
+    u = first.points[0] / np.linalg.norm(first.points[0])
+    second = next((q for q in pairs[1:]
+                   if abs(u @ (q.points[0] / np.linalg.norm(q.points[0]))) < 1 - 1e-6), None)
+    if second is None:
+        raise InvalidInputError("all double normals are collinear: no four-finger antipodal grasp")
+    pts = np.concatenate([first.points, second.points])
+    nrm = np.concatenate([first.normals, second.normals])
+    return pts, nrm, bool(force_closure(pts, nrm, mu=mu).closure)
