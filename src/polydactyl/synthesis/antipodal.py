@@ -535,10 +535,10 @@ def surface_double_normals(surface: Any, *, starts: int = 200, tol: float = 1e-1
 
     For such a surface the pair ``(p, -p)`` is antipodal iff the inward normal at ``p`` is radial, i.e. iff
     the direction ``d`` of ``p`` is a critical point of the radial function ``r(d) = |p(d)|`` on the sphere
-    (and the critical points of the width ``2 h(u)`` are the same chords). Critical points are found by Newton's
-    method in tangent-plane coordinates from ``starts`` Fibonacci-sphere directions, deduplicated up to
-    ``d -> -d`` and classified by the Hessian. The maximum is the diameter; two non-collinear pairs give a
-    four-finger grasp in force closure for any ``mu > 0``.
+    (and the critical points of the width ``2 h(u)`` are the same chords). Critical points are found by
+    Newton's method in tangent-plane coordinates from ``starts`` Fibonacci-sphere directions, deduplicated
+    up to ``d -> -d`` and classified by the Hessian. The maximum is the diameter; two non-collinear pairs
+    give a four-finger grasp in force closure for any ``mu > 0``.
 
     Parameters
     ----------
