@@ -12,6 +12,7 @@ element ``|p_u x p_v|``.
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
@@ -21,7 +22,7 @@ from numba import njit
 from scipy.interpolate import CubicSpline
 from scipy.special import beta as beta_fn
 
-from .._typing import ArrayLike, FloatArray, IntArray
+from .._typing import ArrayLike, FloatArray
 from ..errors import DegenerateGeometryError, InvalidInputError
 from .base import boundary_wrench_rank, check_count, make_rng
 from .polygon import Polygon
@@ -50,8 +51,8 @@ def _positive(name: str, **vals: float) -> None:
 
 
 @dataclass(frozen=True, eq=False)
-class Curve:
-    """Base class of smooth closed planar curves (counter-clockwise)."""
+class Curve(ABC):
+    """Base class of smooth closed planar curves (counter-clockwise); subclasses supply ``derivatives``."""
 
     name: str = field(default="curve", kw_only=True)
     dimension: int = field(default=2, init=False)
@@ -62,9 +63,9 @@ class Curve:
         """Length of the parameter interval."""
         return 2 * np.pi
 
+    @abstractmethod
     def derivatives(self, t: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Return ``p(t), p'(t), p''(t)``, each ``(..., 2)``."""
-        raise NotImplementedError
 
     def _t(self, t: ArrayLike) -> FloatArray:
         a = np.asarray(t, dtype=np.float64)
@@ -432,20 +433,23 @@ class PeriodicSpline(Curve):
 
 
 @dataclass(frozen=True, eq=False)
-class Surface:
-    """Base class of smooth closed surfaces parametrised by azimuth ``u`` and polar angle ``v``."""
+class Surface(ABC):
+    """Base class of smooth closed surfaces parametrised by azimuth ``u`` and polar angle ``v``.
+
+    Subclasses supply ``point`` and ``normal``; ``v = 0`` and ``v = pi`` must be the two poles.
+    """
 
     name: str = field(default="surface", kw_only=True)
     dimension: int = field(default=3, init=False)
     kind: str = field(default="surface", init=False)
 
+    @abstractmethod
     def point(self, u: ArrayLike, v: ArrayLike) -> FloatArray:
         """(..., 3) float: surface points."""
-        raise NotImplementedError
 
+    @abstractmethod
     def normal(self, u: ArrayLike, v: ArrayLike) -> FloatArray:
         """(..., 3) float: inward unit normals."""
-        raise NotImplementedError
 
     def area_element(self, u: ArrayLike, v: ArrayLike) -> FloatArray:
         """``|p_u x p_v|`` by central differences (subclasses may override)."""
@@ -533,23 +537,13 @@ class Surface:
         return float(np.sum(np.sum(p * n_out, -1) * self.area_element(u, v)) / 3
                      * (2 * np.pi / m) * (np.pi / m))
 
-    def _directions_mesh(self, subdivisions: int) -> tuple[FloatArray, IntArray]:
-        import trimesh
-
-        ico = trimesh.creation.icosphere(subdivisions=int(subdivisions))
-        return np.asarray(ico.vertices), np.asarray(ico.faces)
-
-    def mesh_vertices(self, directions: FloatArray) -> FloatArray:
-        """Surface points for unit directions (star-shaped surfaces; subclasses override)."""
-        raise NotImplementedError
-
     def to_mesh(self, subdivisions: int = 4) -> Any:
-        """A closed triangle mesh with vertices on the surface (an icosphere pushed onto it).
+        """A closed triangle mesh with vertices on the surface: a (u, v) grid closed by the two poles.
 
         Parameters
         ----------
         subdivisions : int
-            Icosphere subdivisions (``20 * 4**s`` faces).
+            ``2**(subdivisions + 2)`` rings of ``2**(subdivisions + 3)`` vertices.
 
         Returns
         -------
@@ -558,8 +552,27 @@ class Surface:
         """
         from .mesh import Mesh
 
-        d, f = self._directions_mesh(subdivisions)
-        return Mesh.create(self.mesh_vertices(d), f, name=f"{self.name} (mesh, {len(f)} faces)",
+        m = 2 ** (int(subdivisions) + 2)
+        n = 2 * m
+        v = np.linspace(0, np.pi, m + 1)[1:-1]
+        u = np.linspace(0, 2 * np.pi, n, endpoint=False)
+        U, V = np.meshgrid(u, v)
+        ring = self.point(U, V).reshape(-1, 3)
+        verts = np.vstack([ring, self.point(0.0, 0.0), self.point(0.0, np.pi)])
+        ib, it = len(ring), len(ring) + 1
+        idx = np.arange(len(ring)).reshape(m - 1, n)
+        faces = []
+        for k in range(m - 2):
+            a, b = idx[k], idx[k + 1]
+            faces.append(np.c_[a, np.roll(a, -1), np.roll(b, -1)])
+            faces.append(np.c_[a, np.roll(b, -1), b])
+        faces.append(np.c_[np.full(n, ib), np.roll(idx[0], -1), idx[0]])
+        faces.append(np.c_[np.full(n, it), idx[-1], np.roll(idx[-1], -1)])
+        f = np.vstack(faces)
+        tri = verts[f]
+        if np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])).sum() < 0:
+            f = f[:, ::-1]  # orient outward
+        return Mesh.create(verts, f, name=f"{self.name} (mesh, {len(f)} faces)",
                            analytic_exceptional=self.exceptional)
 
     def info(self) -> dict[str, Any]:
@@ -570,6 +583,18 @@ class Surface:
             "largest_radius": self.largest_radius, "exceptional": self.exceptional,
             "wrench_rank": self.wrench_rank(),
         }
+
+
+def _icosphere_mesh(surface: Any, subdivisions: int) -> Any:
+    """An icosphere pushed onto a star-shaped surface by ``surface.mesh_vertices`` (well-shaped triangles)."""
+    import trimesh
+
+    from .mesh import Mesh
+
+    ico = trimesh.creation.icosphere(subdivisions=int(subdivisions))
+    return Mesh.create(surface.mesh_vertices(np.asarray(ico.vertices)), np.asarray(ico.faces),
+                       name=f"{surface.name} (mesh, {len(ico.faces)} faces)",
+                       analytic_exceptional=surface.exceptional)
 
 
 @dataclass(frozen=True, eq=False)
@@ -605,6 +630,10 @@ class Ellipsoid(Surface):
     def mesh_vertices(self, directions: FloatArray) -> FloatArray:
         """Points ``(a x, b y, c z)`` for unit directions: exactly on the ellipsoid."""
         return np.asarray(directions * np.array([self.a, self.b, self.c]))
+
+    def to_mesh(self, subdivisions: int = 4) -> Any:
+        """An icosphere (``20 * 4**subdivisions`` faces) mapped onto the ellipsoid."""
+        return _icosphere_mesh(self, subdivisions)
 
     @property
     def volume(self) -> float:
@@ -731,6 +760,10 @@ class Superquadric(Surface):
     def mesh_vertices(self, directions: FloatArray) -> FloatArray:
         """Radial projection of unit directions onto the surface."""
         return self._radial(np.ascontiguousarray(directions, dtype=np.float64))[0]
+
+    def to_mesh(self, subdivisions: int = 4) -> Any:
+        """An icosphere (``20 * 4**subdivisions`` faces) projected radially onto the superquadric."""
+        return _icosphere_mesh(self, subdivisions)
 
     def sample_boundary(
         self, n: int, *, seed: int | np.random.Generator | None = None
@@ -872,32 +905,6 @@ class SurfaceOfRevolution(Surface):
         dz = self._z(vv, 1)  # type: ignore[attr-defined]
         g = np.stack([-dz * np.cos(uu), -dz * np.sin(uu), dr], -1)
         return np.asarray(g / np.linalg.norm(g, axis=-1, keepdims=True))
-
-    def to_mesh(self, subdivisions: int = 4) -> Any:
-        """A closed triangle mesh on a (u, v) grid with the two poles (``2**(subdivisions+2)`` rings)."""
-        from .mesh import Mesh
-
-        m = 2 ** (int(subdivisions) + 2)
-        n = 2 * m
-        v = np.linspace(0, np.pi, m + 1)[1:-1]
-        u = np.linspace(0, 2 * np.pi, n, endpoint=False)
-        U, V = np.meshgrid(u, v)
-        ring = self.point(U, V).reshape(-1, 3)
-        verts = np.vstack([ring, self.point(0.0, 0.0), self.point(0.0, np.pi)])
-        ib, it = len(ring), len(ring) + 1
-        idx = np.arange(len(ring)).reshape(m - 1, n)
-        faces = []
-        for k in range(m - 2):
-            a, b = idx[k], idx[k + 1]
-            faces.append(np.c_[a, np.roll(a, -1), np.roll(b, -1)])
-            faces.append(np.c_[a, np.roll(b, -1), b])
-        faces.append(np.c_[np.full(n, ib), np.roll(idx[0], -1), idx[0]])
-        faces.append(np.c_[np.full(n, it), idx[-1], np.roll(idx[-1], -1)])
-        f = np.vstack(faces)
-        tri = verts[f]
-        if np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])).sum() < 0:
-            f = f[:, ::-1]  # orient outward
-        return Mesh.create(verts, f, name=f"{self.name} (mesh, {len(f)} faces)", analytic_exceptional=True)
 
     @cached_property
     def centroid(self) -> FloatArray:

@@ -220,6 +220,25 @@ def _certify(kind: str, name: str, pts: FloatArray, nrm: FloatArray, forces: Flo
                 cond)
 
 
+def _check_balance(residual: float, name: str) -> None:
+    """The divergence argument needs the area-weighted boundary wrenches to sum to zero."""
+    if residual > 1e-8:
+        raise DegenerateGeometryError(
+            f"{name}: the area-weighted boundary wrenches do not balance (residual {residual:.3g}); the "
+            "boundary must be closed and consistently oriented for the divergence argument"
+        )
+
+
+def _check_full_rank(W: FloatArray, name: str) -> None:
+    """Refuse closure on boundary wrenches (a sample of them) that span fewer than D dimensions."""
+    sv = np.linalg.svd(W / np.sqrt(len(W)), compute_uv=False)
+    if sv[-1] < 1e-9 * sv[0]:
+        raise InfeasibleError(
+            f"{name}: its boundary wrenches span only {int(np.sum(sv > 1e-9 * sv[0]))} of {W.shape[1]} "
+            "dimensions, so no frictionless force-closure grip exists (an exceptional object)"
+        )
+
+
 def _exceptional_reason(name: str, dim: int) -> str:
     what = ("every inward normal meets the centre, so no torque about it can be resisted" if dim == 2 else
             "it is a surface of revolution: every inward normal meets the axis, so no torque about the axis "
@@ -284,50 +303,29 @@ def _grip_reference(
 ) -> Grip:
     """MSS grips on the materialised wrench set (polygons always; meshes when the fused path fails)."""
     pts, nrm, W, w, faces = boundary_wrenches(solid)
-    D = W.shape[1]
     c0, rho = solid.centroid, solid.largest_radius
-    bal = np.linalg.norm(w @ W) / w.sum()
-    if bal > 1e-8:
-        raise DegenerateGeometryError(
-            f"{name}: the area-weighted boundary wrenches do not balance (residual {bal:.3g}); the boundary "
-            "must be closed and consistently oriented for the divergence argument"
-        )
-    if kind == "equilibrium":
-        for method in ("fast", "pivot"):
-            try:
-                red = caratheodory(W, w, method=method)
-            except DegenerateGeometryError:
-                continue
-            i = red.indices
-            g = _certify("equilibrium", name, pts[i], nrm[i], red.weights, faces[i], c0, rho, len(W), t0,
-                         solid)
-            if g.equilibrium or len(W) > 200_000:
-                break
-        if not g.equilibrium:
-            raise SolverError(f"{name}: the equilibrium grip failed its own certificate; not returned")
-        return g
-    s = np.linalg.svd(W[:: max(1, len(W) // 20000)] / np.sqrt(len(W)), compute_uv=False)
-    if s[-1] < 1e-9 * s[0]:
-        raise InfeasibleError(
-            f"{name}: its boundary wrenches span only {int(np.sum(s > 1e-9 * s[0]))} of {D} dimensions, "
-            "so no frictionless force-closure grip exists (an exceptional object)"
-        )
-    for method in ("fast", "pivot"):
+    _check_balance(float(np.linalg.norm(w @ W) / w.sum()), name)
+    if kind != "equilibrium":
+        _check_full_rank(W[:: max(1, len(W) // 20000)], name)
+    mode = "equilibrium" if kind == "equilibrium" else "closure"
+    reduce = caratheodory if mode == "equilibrium" else steinitz
+    g: Grip | None = None
+    # the fast reduction first; the seeds' pivot reduction (slow, robust) if its grip fails the certificate
+    for method in ("fast", "pivot") if len(W) <= 200_000 else ("fast",):
         try:
-            red = steinitz(W, w, method=method)  # type: ignore[arg-type]
+            red = reduce(W, w, method=method)
         except DegenerateGeometryError:
             continue
         i = red.indices
-        closure = _certify("closure", name, pts[i], nrm[i], red.weights, faces[i], c0, rho, len(W), t0,
-                           solid)
-        if closure.closure or len(W) > 200_000:
+        g = _certify(mode, name, pts[i], nrm[i], red.weights, faces[i], c0, rho, len(W), t0, solid)
+        if g.equilibrium if mode == "equilibrium" else g.closure:
             break
-    if not closure.closure:
-        raise SolverError(f"{name}: the closure grip failed its own certificate (margin "
-                          f"{closure.margin:.3g}); not returned")
-    if kind == "closure":
-        return closure
-    return _minimal(solid, name, closure, budget, seed, t0)
+    if g is None or not (g.equilibrium if mode == "equilibrium" else g.closure):
+        margin = "" if g is None else f" (margin {g.margin:.3g})"
+        raise SolverError(f"{name}: the {mode} grip failed its own certificate{margin}; not returned")
+    if kind != "minimal":
+        return g
+    return _minimal(solid, name, g, budget, seed, t0)
 
 
 def _mesh_fast(
@@ -341,12 +339,7 @@ def _mesh_fast(
     N = 3 * len(F)
     none = np.zeros(0, dtype=np.int64)
     basis, _, target = mesh_stream(V, F, c0, rho, 1e-10, True, none, 0.0)
-    bal = float(np.linalg.norm(target[:6]) / target[6])
-    if bal > 1e-8:
-        raise DegenerateGeometryError(
-            f"{name}: the area-weighted boundary wrenches do not balance (residual {bal:.3g}); the boundary "
-            "must be closed and consistently oriented for the divergence argument"
-        )
+    _check_balance(float(np.linalg.norm(target[:6]) / target[6]), name)
     if kind == "equilibrium":
         P, Nn, W, _ = mesh_rows(V, F, c0, rho, basis)
         A = np.hstack([W, np.ones((len(W), 1))])
@@ -358,12 +351,7 @@ def _mesh_fast(
     step = max(1, N // 30000)
     sub = np.arange(0, N, step, dtype=np.int64)
     _, _, Ws, ws = mesh_rows(V, F, c0, rho, sub)
-    sv = np.linalg.svd(Ws / np.sqrt(len(Ws)), compute_uv=False)
-    if sv[-1] < 1e-9 * sv[0]:
-        raise InfeasibleError(
-            f"{name}: its boundary wrenches span only {int(np.sum(sv > 1e-9 * sv[0]))} of 6 dimensions, "
-            "so no frictionless force-closure grip exists (an exceptional object)"
-        )
+    _check_full_rank(Ws, name)
     G: list[int] = []
     Q = np.zeros((6, 0))
     for j in np.argsort(-ws):
