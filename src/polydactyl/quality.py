@@ -1,0 +1,787 @@
+r"""Grasp quality: Ferrari–Canny epsilon, volume, task resistance, singular values, retention.
+
+THEORY.md section 3. All metrics act on the primitive wrenches ``w = (f, (p - c) x f / rho)`` of the contacts'
+cone edges, each edge with unit normal force (:func:`polydactyl.wrench.primitive_wrenches`). Their values
+depend on the torque reference ``c`` and scale ``rho`` (default: the contacts' centroid and largest distance
+from it; object-aware callers pass the object's centroid and largest radius); every result records both.
+
+* **epsilon, L1** (``norm="l1"``): the radius of the largest origin-centred ball in the grasp wrench space
+  ``GWS_1 = conv W`` — the wrench every direction can resist with unit *total* normal force. It is the
+  smallest facet offset of ``conv W``, computed exactly by our own hull (:mod:`polydactyl._hull`); grasps
+  the foundation's decision does not certify as force closure get 0 with the reason, without a hull.
+* **epsilon, L-infinity** (``norm="linf"``): the same radius for ``GWS_inf``, the wrenches reachable with
+  *each* contact's normal force at most 1: ``GWS_inf = conv(W_1 (+) ... (+) W_k)`` with
+  ``W_i = {0} u {edges of contact i}`` (the Minkowski sum of the per-contact hulls). Ferrari and Canny's
+  printed formula sums the edge sets without the 0, i.e. every finger pushing with exactly unit force;
+  ``include_zero=False`` gives that variant (a subset, so never larger). The sum is built contact by contact,
+  pruned to the vertices of the partial sum's hull after every step (a vertex of a Minkowski sum is a sum of
+  vertices), so it is **exact for any number of contacts**; its cost grows with the number of those
+  vertices (seconds for six 8-sided contacts in 3D).
+* **volume**: the D-dimensional volume of the grasp wrench space (L1 or L-infinity).
+* **resistance** along a task direction ``u``: the largest ``t`` such that the contacts balance the external
+  wrench ``t u`` with total (L1) or per-contact (L-infinity) normal force at most 1 — an LP. For a force-
+  closure grasp, ``min_u resistance(u) = epsilon`` and the minimum is attained at ``u = -weakest_direction``.
+* **smallest singular value** of the grasp matrix ``G`` (the wrenches of unit forces along each contact's
+  orthonormal frame ``(n, t1, t2)``; the normal only when frictionless, plus a pure torsion column for soft
+  contacts). Invariant under rotations of the grasp.
+* **retention** ``epsilon(subset) / epsilon(all)`` with the *full* grasp's torque frame: the
+  Kirkpatrick–Mishra–Yap quantitative Steinitz question (a subset of at most 2D wrenches keeps a ball of
+  radius ``r / c(D)``).
+
+Scaling: multiplying every point by ``s > 0`` (and the torque reference with them) leaves every metric
+unchanged when the torque scale is the default (it scales by ``s`` too); with a fixed torque scale ``rho`` the
+scaled grasp has the metrics of the original at ``rho / s``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+
+from ._hull import HULL_DEGENERATE, HULL_FAILED, HULL_OK, hull_offsets, hull_offsets_batch
+from ._tol import DEFAULT_TOLERANCES, Tolerances
+from ._typing import ArrayLike, FloatArray, IntArray
+from .closure import force_closure
+from .contact import ConeModel, ContactArrays, ContactModel, as_contact_arrays, parse_cone, tangent_basis
+from .errors import InvalidInputError, SolverError
+from .wrench import default_torque_frame, primitive_wrenches
+
+__all__ = [
+    "QualityResult",
+    "Retention",
+    "epsilon",
+    "min_singular_value",
+    "resistance",
+    "retention",
+    "volume",
+]
+
+Norm = Literal["l1", "linf"]
+_HULL_TOL = 1e-12  # relative: a point this close (times the wrench scale) to a facet plane is on it
+
+
+@dataclass(frozen=True)
+class QualityResult:
+    """A quality value for one grasp or a batch (arrays over the batch when ``batched``).
+
+    Attributes
+    ----------
+    value : float or (B,) float
+        The metric. 0 for epsilon when the grasp is not force closure.
+    metric : str
+        ``epsilon``, ``volume``, ``resistance`` or ``min_singular_value``.
+    norm : str or None
+        ``l1`` or ``linf`` for the wrench-space metrics.
+    closure : bool or (B,) bool or None
+        The foundation's force-closure verdict on the same cone model (epsilon and volume).
+    reason : str or list of str
+        Why the value is 0 (empty when it is not).
+    weakest_direction : (D,) or (B, D) float or None
+        Epsilon: the unit outward normal ``c`` of the nearest facet of the grasp wrench space — the contact
+        wrench direction in which the grasp is weakest (NaN when not closure). Resistance: the optimal
+        contact force combination is in ``forces`` instead.
+    forces : (k,) or (k, d) float or None
+        Resistance: the contact forces resisting ``value * direction``.
+    torque_reference : (d,) or (B, d) float
+    torque_scale : float or (B,) float
+    cone : str
+    mu : float or array
+    dimension : int
+    method : str
+        ``hull`` (ours), ``qhull`` (fallback or requested), ``lp`` or ``svd``.
+    batched : bool
+    """
+
+    value: Any
+    metric: str
+    norm: str | None
+    closure: Any
+    reason: Any
+    weakest_direction: Any
+    torque_reference: Any
+    torque_scale: Any
+    cone: str
+    mu: Any
+    dimension: int
+    method: str
+    batched: bool
+    forces: Any = None
+    details: dict[str, Any] = field(default_factory=dict, repr=False)
+
+    def __float__(self) -> float:
+        if self.batched:
+            raise InvalidInputError("a batch of qualities has no single float value; use .value")
+        return float(self.value)
+
+    def __len__(self) -> int:
+        if not self.batched:
+            raise TypeError("a single quality has no length")
+        return int(np.shape(self.value)[0])
+
+    def __getitem__(self, i: int) -> QualityResult:
+        if not self.batched:
+            raise TypeError("a single quality cannot be indexed")
+
+        def pick(a: Any) -> Any:
+            if a is None or isinstance(a, str):
+                return a
+            v = a[i]
+            return v.item() if isinstance(v, np.generic) else v
+
+        return QualityResult(
+            value=pick(self.value), metric=self.metric, norm=self.norm, closure=pick(self.closure),
+            reason=pick(self.reason), weakest_direction=pick(self.weakest_direction),
+            torque_reference=pick(self.torque_reference), torque_scale=pick(self.torque_scale),
+            cone=self.cone, mu=pick(self.mu) if np.ndim(self.mu) == 2 else self.mu,
+            dimension=self.dimension, method=self.method, batched=False, forces=pick(self.forces),
+            details=self.details,
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready summary of a single value."""
+        if self.batched:
+            raise InvalidInputError("to_dict() describes one grasp; index the batch first")
+        d: dict[str, Any] = {
+            "metric": self.metric,
+            "value": float(self.value),
+            "norm": self.norm,
+            "torque_reference": np.asarray(self.torque_reference, dtype=float).tolist(),
+            "torque_scale": float(self.torque_scale),
+            "cone": self.cone,
+            "method": self.method,
+        }
+        if self.closure is not None:
+            d["force_closure"] = bool(self.closure)
+        if self.reason:
+            d["reason"] = self.reason
+        wd = self.weakest_direction
+        if wd is not None and np.all(np.isfinite(wd)):
+            d["weakest_direction"] = np.asarray(wd, dtype=float).tolist()
+        if self.forces is not None:
+            d["forces"] = np.asarray(self.forces, dtype=float).tolist()
+        d.update(self.details)
+        return d
+
+
+def _norm_arg(norm: Any) -> Norm:
+    if norm not in ("l1", "linf"):
+        raise InvalidInputError(f"norm must be 'l1' or 'linf', got {norm!r}")
+    return norm
+
+
+def _contacts(
+    points: ArrayLike, normals: ArrayLike, mu: ArrayLike, model: ContactModel | None, torsion: ArrayLike,
+    normalize: bool, tolerances: Tolerances,
+) -> ContactArrays:
+    if not isinstance(tolerances, Tolerances):
+        raise InvalidInputError("tolerances must be a polydactyl.Tolerances instance")
+    return as_contact_arrays(
+        points, normals, mu, model=model, torsion=torsion, normalize=normalize, tolerances=tolerances
+    )
+
+
+def _linear_cone(arr: ContactArrays, cone: str | ConeModel) -> ConeModel:
+    c = parse_cone(cone)
+    if arr.dimension == 3 and arr.model != "frictionless" and c.kind == "exact":
+        raise InvalidInputError(
+            "epsilon and volume need a polyhedral grasp wrench space: exact 3D friction cones have none "
+            "(use cone='pyramid:M', an inner bound, and cone='pyramid:M:circumscribed', an outer bound)"
+        )
+    return c
+
+
+def _cone_name(arr: ContactArrays, c: ConeModel) -> str:
+    if arr.model == "frictionless":
+        return "frictionless"
+    if arr.dimension == 2:
+        return "exact"
+    return f"pyramid:{c.edges}" + (":circumscribed" if c.side == "circumscribed" else "")
+
+
+def _mu_view(arr: ContactArrays, batched: bool) -> Any:
+    mu = arr.mu if batched else arr.mu[0]
+    if np.size(mu) and np.all(mu == np.ravel(mu)[0]):
+        return float(np.ravel(mu)[0])
+    return mu
+
+
+def _affine_vertices(S: FloatArray, tol: float) -> FloatArray:
+    """The vertices of ``conv S``, computed in the affine hull of ``S`` (any dimension)."""
+    if len(S) <= 1:
+        return S
+    c = S.mean(axis=0)
+    X = S - c
+    scale = max(float(np.abs(S).max()), 1e-300)
+    _, sv, vt = np.linalg.svd(X, full_matrices=False)
+    r = int(np.sum(sv > 1e3 * tol * scale * np.sqrt(len(S))))
+    if r == 0:
+        return S[:1]
+    Y = X @ vt[:r].T
+    if r == 1:
+        return S[[int(np.argmin(Y[:, 0])), int(np.argmax(Y[:, 0]))]]
+    if len(S) <= r + 1:
+        return S
+    status, _, _, _, mask, _ = hull_offsets(Y, tol)
+    if status == HULL_OK:
+        return S[mask]
+    from scipy.spatial import ConvexHull
+
+    return S[np.unique(ConvexHull(Y).vertices)]
+
+
+def minkowski_vertices(
+    W: FloatArray, contact_index: IntArray, *, include_zero: bool = True, tol: float = _HULL_TOL
+) -> FloatArray:
+    """Vertices of the L-infinity grasp wrench space of one grasp.
+
+    Parameters
+    ----------
+    W : (N, D) float
+        Primitive wrenches.
+    contact_index : (N,) int
+        The contact of each row.
+    include_zero : bool
+        Each contact's set is ``{0} u edges`` (normal force in [0, 1], default) or the edges only (normal
+        force exactly 1, Ferrari–Canny's printed formula).
+    tol : float
+        Relative hull tolerance.
+
+    Returns
+    -------
+    (M, D) float
+        The points whose hull is ``GWS_inf`` (its vertices, up to ``tol``).
+    """
+    D = W.shape[1]
+    S = np.zeros((1, D))
+    for i in np.unique(contact_index):
+        Wi = W[contact_index == i]
+        if include_zero:
+            Wi = np.concatenate([np.zeros((1, D)), Wi])
+        S = (S[:, None, :] + Wi[None, :, :]).reshape(-1, D)
+        S = _affine_vertices(S, tol)
+    return S
+
+
+def _qhull_offset(P: FloatArray, want_volume: bool) -> tuple[float, FloatArray, float]:
+    from scipy.spatial import ConvexHull
+
+    try:
+        h = ConvexHull(P)
+    except Exception as exc:  # qhull's own errors (degenerate input) - the caller decides
+        raise SolverError(f"Qhull failed on the grasp wrench space: {exc}") from None
+    k = int(np.argmax(h.equations[:, -1]))
+    return float(-h.equations[k, -1]), h.equations[k, :-1].copy(), float(h.volume) if want_volume else 0.0
+
+
+def _hull_values(
+    sets: list[FloatArray], want_volume: bool, method: str
+) -> tuple[FloatArray, FloatArray, FloatArray, IntArray, list[str]]:
+    """Min facet offset, its normal, volume and status of each point set; Qhull where ours gives up."""
+    B = len(sets)
+    D = sets[0].shape[1] if B else 0
+    off = np.zeros(B)
+    nrm = np.full((B, D), np.nan)
+    vol = np.zeros(B)
+    status = np.zeros(B, dtype=np.int64)
+    used = ["hull"] * B
+    if B == 0:
+        return off, nrm, vol, status, used
+    if method == "qhull":
+        todo = list(range(B))
+    else:
+        sizes = {len(s) for s in sets}
+        if len(sizes) == 1:
+            st, o, n, v, _ = hull_offsets_batch(np.stack(sets), _HULL_TOL, want_volume)
+        else:
+            res = [hull_offsets(s, _HULL_TOL, want_volume) for s in sets]
+            st = np.array([r[0] for r in res])
+            o = np.array([r[1] for r in res])
+            n = np.array([r[2] for r in res])
+            v = np.array([r[3] for r in res])
+        off[:], nrm[:], vol[:], status[:] = o, n, v, st
+        todo = [int(i) for i in np.flatnonzero(st == HULL_FAILED)]
+    for i in todo:
+        try:
+            off[i], nrm[i], vol[i] = _qhull_offset(sets[i], want_volume)
+            status[i] = HULL_OK
+            used[i] = "qhull"
+        except SolverError:
+            if method == "qhull":
+                status[i] = HULL_DEGENERATE
+            else:
+                raise
+    return off, nrm, vol, status, used
+
+
+def _wrench_sets(
+    arr: ContactArrays, c: ConeModel, norm: Norm, include_zero: bool,
+    torque_reference: ArrayLike | None, torque_scale: ArrayLike | None,
+) -> tuple[list[FloatArray], FloatArray, FloatArray, FloatArray]:
+    pw = primitive_wrenches(arr, c, torque_reference=torque_reference, torque_scale=torque_scale)
+    W = pw.wrenches
+    if norm == "l1":
+        sets = list(W)
+    else:
+        sets = [minkowski_vertices(w, pw.contact_index, include_zero=include_zero) for w in W]
+    return sets, W, pw.torque_reference, pw.torque_scale
+
+
+def epsilon(
+    points: ArrayLike,
+    normals: ArrayLike,
+    mu: ArrayLike = 0.0,
+    *,
+    norm: Norm = "l1",
+    cone: str | ConeModel = "pyramid:8",
+    model: ContactModel | None = None,
+    torsion: ArrayLike = 0.0,
+    torque_reference: ArrayLike | None = None,
+    torque_scale: ArrayLike | None = None,
+    include_zero: bool = True,
+    method: Literal["auto", "hull", "qhull"] = "auto",
+    normalize: bool = False,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
+) -> QualityResult:
+    """Ferrari–Canny epsilon: the largest origin-centred ball in the grasp wrench space, exactly.
+
+    Parameters
+    ----------
+    points : (k, d) or (B, k, d) float
+        Contact points (a leading axis makes a batch).
+    normals : same shape
+        Inward unit normals.
+    mu : float, (k,) or (B, k) float
+        Friction coefficients.
+    norm : {"l1", "linf"}
+        Total (L1) or per-contact (L-infinity) bound on the normal forces; see the module docstring.
+    cone : str or ConeModel
+        ``pyramid:M`` (inscribed, default 8 edges) or ``pyramid:M:circumscribed`` in 3D; the 2D cone is
+        exact whatever is given. Exact 3D cones are refused (no polyhedral wrench space).
+    model, torsion, normalize, tolerances
+        As in :func:`polydactyl.force_closure`.
+    torque_reference : (d,) or (B, d) float, optional
+        Default: the contacts' centroid.
+    torque_scale : float or (B,) float, optional
+        Default: the largest distance from the reference to a contact.
+    include_zero : bool
+        L-infinity only: allow each normal force in [0, 1] (default) or require exactly 1 (Ferrari–Canny).
+    method : {"auto", "hull", "qhull"}
+        ``auto``/``hull``: our hull (Qhull only if it reports a numerical inconsistency); ``qhull``:
+        ``scipy.spatial.ConvexHull`` (the reference).
+
+    Returns
+    -------
+    QualityResult
+        ``value`` is 0 with a ``reason`` when the grasp is not force closure; ``weakest_direction`` is the
+        nearest facet's unit normal.
+
+    Raises
+    ------
+    InvalidInputError
+        Bad input (NaN, shapes, non-unit normals, exact 3D cones, unknown norm or method).
+
+    Examples
+    --------
+    Three frictionless contacts at 120 degrees on the unit disc are not force closure (no torque):
+
+    >>> import numpy as np, polydactyl as pd
+    >>> a = np.deg2rad([90, 210, 330]); p = np.c_[np.cos(a), np.sin(a)]
+    >>> r = pd.epsilon(p, -p)
+    >>> r.value, r.reason
+    (0.0, 'not force closure: the primitive wrenches span 2 of 3 dimensions')
+
+    With friction they are, and epsilon is positive:
+
+    >>> round(float(pd.epsilon(p, -p, mu=0.5)), 6)
+    0.229416
+    """
+    norm = _norm_arg(norm)
+    if method not in ("auto", "hull", "qhull"):
+        raise InvalidInputError(f"method must be 'auto', 'hull' or 'qhull', got {method!r}")
+    arr = _contacts(points, normals, mu, model, torsion, normalize, tolerances)
+    c = _linear_cone(arr, cone)
+    sets, W, ref, rho = _wrench_sets(arr, c, norm, include_zero, torque_reference, torque_scale)
+    B, _, D = W.shape
+    fc = force_closure(
+        arr.points, arr.normals, arr.mu, cone=c, model=arr.model, torsion=arr.torsion,
+        torque_reference=ref, torque_scale=rho, tolerances=tolerances,
+    )
+    closure = np.atleast_1d(np.asarray(fc.closure, dtype=bool))
+    rank = np.atleast_1d(np.asarray(fc.rank))
+    bnd = np.atleast_1d(np.asarray(fc.boundary, dtype=bool))
+    value = np.zeros(B)
+    direction = np.full((B, D), np.nan)
+    reasons = [""] * B
+    for i in range(B):
+        if not closure[i]:
+            if rank[i] < D:
+                reasons[i] = (
+                    f"not force closure: the primitive wrenches span {int(rank[i])} of {D} dimensions"
+                )
+            elif bnd[i]:
+                reasons[i] = "not force closure: the origin is on the boundary of the grasp wrench space"
+            else:
+                reasons[i] = "not force closure: the origin is outside the grasp wrench space"
+    idx = np.flatnonzero(closure)
+    used: str = "hull" if method != "qhull" else "qhull"
+    if len(idx):
+        off, nrm, _, status, how = _hull_values([sets[i] for i in idx], False, method)
+        if "qhull" in how:
+            used = "hull+qhull" if method != "qhull" else "qhull"
+        for j, ii in enumerate(idx):
+            i = int(ii)
+            if status[j] != HULL_OK:
+                reasons[i] = "the grasp wrench space is degenerate (no interior)"
+            elif off[j] <= 0.0:
+                reasons[i] = (
+                    "not force closure: the origin is not inside the grasp wrench space"
+                    + (" (every normal force fixed at 1: include_zero=False)" if norm == "linf" else "")
+                )
+            else:
+                value[i] = off[j]
+                direction[i] = nrm[j]
+    batched = arr.batched
+    return QualityResult(
+        value=value if batched else float(value[0]),
+        metric="epsilon",
+        norm=norm,
+        closure=closure if batched else bool(closure[0]),
+        reason=reasons if batched else reasons[0],
+        weakest_direction=direction if batched else direction[0],
+        torque_reference=ref if batched else ref[0],
+        torque_scale=rho if batched else float(rho[0]),
+        cone=_cone_name(arr, c),
+        mu=_mu_view(arr, batched),
+        dimension=arr.dimension,
+        method=used,
+        batched=batched,
+        details={} if norm == "l1" else {"include_zero": bool(include_zero)},
+    )
+
+
+def volume(
+    points: ArrayLike,
+    normals: ArrayLike,
+    mu: ArrayLike = 0.0,
+    *,
+    norm: Norm = "l1",
+    cone: str | ConeModel = "pyramid:8",
+    model: ContactModel | None = None,
+    torsion: ArrayLike = 0.0,
+    torque_reference: ArrayLike | None = None,
+    torque_scale: ArrayLike | None = None,
+    include_zero: bool = True,
+    method: Literal["auto", "hull", "qhull"] = "auto",
+    normalize: bool = False,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
+) -> QualityResult:
+    """D-dimensional volume of the grasp wrench space (L1: ``conv W``; L-infinity: the Minkowski sum).
+
+    Parameters are those of :func:`epsilon`. The volume is defined whether or not the grasp is force closure;
+    it is 0 (with a reason) when the wrench space has no interior.
+
+    Returns
+    -------
+    QualityResult
+        ``metric == "volume"``; units of wrench^D (torques divided by the torque scale).
+    """
+    norm = _norm_arg(norm)
+    if method not in ("auto", "hull", "qhull"):
+        raise InvalidInputError(f"method must be 'auto', 'hull' or 'qhull', got {method!r}")
+    arr = _contacts(points, normals, mu, model, torsion, normalize, tolerances)
+    c = _linear_cone(arr, cone)
+    sets, W, ref, rho = _wrench_sets(arr, c, norm, include_zero, torque_reference, torque_scale)
+    B, _, D = W.shape
+    value = np.zeros(B)
+    reasons = [""] * B
+    full = [i for i in range(B) if np.linalg.matrix_rank(sets[i] - sets[i].mean(0)) == D]
+    for i in set(range(B)) - set(full):
+        reasons[i] = "the grasp wrench space has no interior (its points span fewer than D dimensions)"
+    used: str = "hull" if method != "qhull" else "qhull"
+    if full:
+        _, _, vol, status, how = _hull_values([sets[i] for i in full], True, method)
+        if "qhull" in how and method != "qhull":
+            used = "hull+qhull"
+        for j, i in enumerate(full):
+            if status[j] == HULL_OK:
+                value[i] = vol[j]
+            else:
+                reasons[i] = "the grasp wrench space has no interior"
+    batched = arr.batched
+    return QualityResult(
+        value=value if batched else float(value[0]), metric="volume", norm=norm, closure=None,
+        reason=reasons if batched else reasons[0], weakest_direction=None,
+        torque_reference=ref if batched else ref[0], torque_scale=rho if batched else float(rho[0]),
+        cone=_cone_name(arr, c), mu=_mu_view(arr, batched), dimension=arr.dimension, method=used,
+        batched=batched,
+    )
+
+
+def resistance(
+    points: ArrayLike,
+    normals: ArrayLike,
+    mu: ArrayLike = 0.0,
+    *,
+    direction: ArrayLike,
+    norm: Norm = "l1",
+    cone: str | ConeModel = "pyramid:8",
+    model: ContactModel | None = None,
+    torsion: ArrayLike = 0.0,
+    torque_reference: ArrayLike | None = None,
+    torque_scale: ArrayLike | None = None,
+    normalize: bool = False,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
+) -> QualityResult:
+    """Largest external wrench along a task direction the grasp resists with bounded normal forces (an LP).
+
+    ``max t`` such that primitive-wrench weights ``a >= 0`` give ``W^T a = -t u`` (the contacts balance the
+    external wrench ``t u``) with ``sum a <= 1`` (L1) or ``sum a <= 1`` per contact (L-infinity).
+
+    Parameters
+    ----------
+    points, normals, mu, norm, cone, model, torsion, torque_reference, torque_scale, normalize, tolerances
+        As in :func:`epsilon` (one grasp; batches are refused).
+    direction : (D,) float
+        The external task wrench direction ``u`` (normalised here), force first, torque divided by the
+        torque scale.
+
+    Returns
+    -------
+    QualityResult
+        ``value`` is ``t`` (``inf`` never: it is bounded when ``u != 0``); ``forces`` the contact forces.
+    """
+    from scipy.optimize import linprog
+
+    norm = _norm_arg(norm)
+    arr = _contacts(points, normals, mu, model, torsion, normalize, tolerances)
+    if arr.batched:
+        raise InvalidInputError("resistance() takes one grasp; loop over a batch")
+    c = _linear_cone(arr, cone)
+    pw = primitive_wrenches(arr, c, torque_reference=torque_reference, torque_scale=torque_scale)
+    W = pw.wrenches[0]
+    N, D = W.shape
+    u = np.asarray(direction, dtype=np.float64)
+    if u.shape != (D,) or not np.all(np.isfinite(u)) or not np.linalg.norm(u) > 0:
+        raise InvalidInputError(
+            f"direction must be a finite, non-zero wrench of shape ({D},) (force first, then torque), got "
+            f"{np.asarray(direction).tolist()!r}"
+        )
+    u = u / np.linalg.norm(u)
+    # variables (a_1..a_N, t): maximise t
+    A_eq = np.concatenate([W.T, u[:, None]], axis=1)
+    b_eq = np.zeros(D)
+    groups = [np.arange(N)] if norm == "l1" else [np.flatnonzero(pw.contact_index == i) for i in
+                                                   range(arr.count)]
+    A_ub = np.zeros((len(groups), N + 1))
+    for r, g in enumerate(groups):
+        A_ub[r, g] = 1.0
+    res = linprog(
+        np.r_[np.zeros(N), -1.0], A_ub=A_ub, b_ub=np.ones(len(groups)), A_eq=A_eq, b_eq=b_eq,
+        bounds=[(0, None)] * (N + 1), method="highs",
+    )
+    if res.status != 0:
+        raise SolverError(f"the resistance LP failed: {res.message}")
+    x = np.asarray(res.x, dtype=np.float64)
+    a = x[:N]
+    t = float(x[N])
+    k = arr.count
+    per = N // k
+    forces: FloatArray
+    if arr.model == "frictionless":
+        forces = a.reshape(k, per).sum(axis=1)
+    else:
+        forces = np.zeros((k, arr.dimension))
+        np.add.at(forces, pw.contact_index, pw.edge_forces[0] * a[:, None])
+    return QualityResult(
+        value=t, metric="resistance", norm=norm, closure=None, reason="" if t > 0 else
+        "no external wrench along this direction can be resisted", weakest_direction=None,
+        torque_reference=pw.torque_reference[0], torque_scale=float(pw.torque_scale[0]),
+        cone=_cone_name(arr, c), mu=_mu_view(arr, False), dimension=arr.dimension, method="lp",
+        batched=False, forces=forces, details={"direction": u.tolist()},
+    )
+
+
+def grasp_matrix(
+    points: ArrayLike,
+    normals: ArrayLike,
+    mu: ArrayLike = 0.0,
+    *,
+    model: ContactModel | None = None,
+    torsion: ArrayLike = 0.0,
+    torque_reference: ArrayLike | None = None,
+    torque_scale: ArrayLike | None = None,
+    normalize: bool = False,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """The grasp matrix ``G`` (wrenches of unit forces along each contact's orthonormal frame).
+
+    Returns
+    -------
+    G : (D, m) or (B, D, m) float
+        Columns per contact: ``n`` (frictionless); ``n, t`` (2D) or ``n, t1, t2`` (3D) with friction; plus a
+        pure torsion ``(0, n / rho)`` column for soft contacts.
+    torque_reference : (B, d) float
+    torque_scale : (B,) float
+    """
+    arr = _contacts(points, normals, mu, model, torsion, normalize, tolerances)
+    p, n = arr.points, arr.normals
+    b, k, d = p.shape
+    ref, rho = default_torque_frame(p, torque_reference, torque_scale)
+    rel = (p - ref[:, None, :]) / rho[:, None, None]
+    if arr.model == "frictionless":
+        dirs = [n]
+    elif d == 2:
+        dirs = [n, np.stack([-n[..., 1], n[..., 0]], axis=-1)]
+    else:
+        t1, t2 = tangent_basis(n)
+        dirs = [n, t1, t2]
+    cols = []
+    for f in dirs:
+        tau = (rel[..., 0] * f[..., 1] - rel[..., 1] * f[..., 0])[..., None] if d == 2 else np.cross(rel, f)
+        cols.append(np.concatenate([f, tau], axis=-1))
+    if arr.model == "soft":
+        cols.append(np.concatenate([np.zeros_like(n), n / rho[:, None, None]], axis=-1))
+    G = np.stack(cols, axis=2).reshape(b, k * len(cols), -1).transpose(0, 2, 1)
+    return (G if arr.batched else G[0]), ref, rho
+
+
+def min_singular_value(
+    points: ArrayLike,
+    normals: ArrayLike,
+    mu: ArrayLike = 0.0,
+    *,
+    model: ContactModel | None = None,
+    torsion: ArrayLike = 0.0,
+    torque_reference: ArrayLike | None = None,
+    torque_scale: ArrayLike | None = None,
+    normalize: bool = False,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
+) -> QualityResult:
+    """Smallest singular value ``sigma_D`` of the grasp matrix (0 when it has fewer than D columns or rank).
+
+    Parameters as in :func:`grasp_matrix`.
+
+    Returns
+    -------
+    QualityResult
+        ``metric == "min_singular_value"``.
+    """
+    arr = _contacts(points, normals, mu, model, torsion, normalize, tolerances)
+    G, ref, rho = grasp_matrix(
+        arr.points, arr.normals, arr.mu, model=arr.model, torsion=arr.torsion,
+        torque_reference=torque_reference, torque_scale=torque_scale, tolerances=tolerances,
+    )
+    G3 = G if G.ndim == 3 else G[None]
+    D = G3.shape[1]
+    sv = np.linalg.svd(G3, compute_uv=False)
+    val = sv[:, D - 1] if sv.shape[1] >= D else np.zeros(len(G3))
+    batched = arr.batched
+    reason = ["" if v > 0 else "the grasp matrix has rank < D" for v in val]
+    return QualityResult(
+        value=val if batched else float(val[0]), metric="min_singular_value", norm=None, closure=None,
+        reason=reason if batched else reason[0], weakest_direction=None,
+        torque_reference=ref if batched else ref[0], torque_scale=rho if batched else float(rho[0]),
+        cone="frictionless" if arr.model == "frictionless" else "exact", mu=_mu_view(arr, batched),
+        dimension=arr.dimension, method="svd", batched=batched,
+    )
+
+
+@dataclass(frozen=True)
+class Retention:
+    """How much of a grasp's epsilon a subset of its contacts keeps.
+
+    Attributes
+    ----------
+    ratio : float
+        ``epsilon(subset) / epsilon(all)`` (both in the full grasp's torque frame), in [0, 1].
+    epsilon_subset, epsilon_full : float
+    subset : (s,) int
+    torque_reference : (d,) float
+    torque_scale : float
+    norm : str
+    """
+
+    ratio: float
+    epsilon_subset: float
+    epsilon_full: float
+    subset: IntArray
+    torque_reference: FloatArray
+    torque_scale: float
+    norm: str
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready summary."""
+        return {
+            "ratio": self.ratio, "epsilon_subset": self.epsilon_subset, "epsilon_full": self.epsilon_full,
+            "subset": self.subset.tolist(), "torque_reference": self.torque_reference.tolist(),
+            "torque_scale": self.torque_scale, "norm": self.norm,
+        }
+
+
+def retention(
+    points: ArrayLike,
+    normals: ArrayLike,
+    mu: ArrayLike = 0.0,
+    *,
+    subset: ArrayLike,
+    norm: Norm = "l1",
+    cone: str | ConeModel = "pyramid:8",
+    model: ContactModel | None = None,
+    torsion: ArrayLike = 0.0,
+    torque_reference: ArrayLike | None = None,
+    torque_scale: float | None = None,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
+) -> Retention:
+    """The epsilon a subset of contacts keeps: ``epsilon(subset) / epsilon(all)`` (Kirkpatrick–Mishra–Yap).
+
+    Both epsilons use the *full* grasp's torque reference and scale (defaults: its contacts' centroid and
+    largest distance), so the ratio compares like with like.
+
+    Parameters
+    ----------
+    points, normals, mu : one grasp (k contacts)
+    subset : (s,) int
+        Indices of the kept contacts.
+    norm, cone, model, torsion, torque_reference, torque_scale, tolerances
+        As in :func:`epsilon`.
+
+    Returns
+    -------
+    Retention
+
+    Raises
+    ------
+    InvalidInputError
+        The full grasp is not force closure (the ratio is undefined), or bad indices.
+    """
+    arr = _contacts(points, normals, mu, model, torsion, False, tolerances)
+    if arr.batched:
+        raise InvalidInputError("retention() takes one grasp")
+    idx = np.asarray(subset)
+    if (idx.ndim != 1 or idx.size == 0 or idx.dtype.kind not in "iu" or idx.min() < 0
+            or idx.max() >= arr.count or len(np.unique(idx)) != len(idx)):
+        raise InvalidInputError(
+            f"subset must be distinct contact indices in [0, {arr.count}), "
+            f"got {np.asarray(subset).tolist()!r}"
+        )
+    ref, rho = default_torque_frame(arr.points, torque_reference, torque_scale)
+    def eps(sel: Any) -> QualityResult:
+        return epsilon(
+            arr.points[0][sel], arr.normals[0][sel], arr.mu[0][sel], torsion=arr.torsion[0][sel], norm=norm,
+            cone=cone, model=arr.model, torque_reference=ref[0], torque_scale=float(rho[0]),
+            tolerances=tolerances,
+        )
+
+    full = eps(slice(None))
+    if not full.value > 0:
+        raise InvalidInputError(
+            f"the full grasp has epsilon 0 ({full.reason}); the retention ratio is undefined"
+        )
+    sub = eps(idx)
+    return Retention(
+        ratio=float(sub.value) / float(full.value), epsilon_subset=float(sub.value),
+        epsilon_full=float(full.value), subset=idx.astype(np.int64), torque_reference=ref[0],
+        torque_scale=float(rho[0]), norm=norm,
+    )
