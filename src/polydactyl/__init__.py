@@ -33,6 +33,16 @@ from .objects import (
     SurfaceOfRevolution,
     load,
 )
+from .quality import (
+    QualityResult,
+    Retention,
+    epsilon,
+    grasp_matrix,
+    min_singular_value,
+    resistance,
+    retention,
+    volume,
+)
 from .synthesis import Grip, grip
 from .wrench import cross2, hat, wrench, wrench_map
 
@@ -62,6 +72,8 @@ __all__ = [
     "InvalidInputError",
     "MissingDependencyError",
     "PolydactylError",
+    "QualityResult",
+    "Retention",
     "Reduction",
     "SolverError",
     "Tolerances",
@@ -69,15 +81,21 @@ __all__ = [
     "caratheodory",
     "conic_caratheodory",
     "cross2",
+    "epsilon",
     "equilibrium",
     "force_closure",
     "friction_edges",
+    "grasp_matrix",
     "grip",
     "hat",
     "load",
+    "min_singular_value",
+    "resistance",
+    "retention",
     "parse_cone",
     "steinitz",
     "tangent_basis",
+    "volume",
     "wrench",
     "wrench_map",
 ]

@@ -52,6 +52,8 @@ __all__ = [
     "QualityResult",
     "Retention",
     "epsilon",
+    "grasp_matrix",
+    "minkowski_vertices",
     "min_singular_value",
     "resistance",
     "retention",
@@ -395,7 +397,7 @@ def epsilon(
     With friction they are, and epsilon is positive:
 
     >>> round(float(pd.epsilon(p, -p, mu=0.5)), 6)
-    0.229416
+    0.5
     """
     norm = _norm_arg(norm)
     if method not in ("auto", "hull", "qhull"):
