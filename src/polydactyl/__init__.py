@@ -43,7 +43,7 @@ from .quality import (
     retention,
     volume,
 )
-from .synthesis import Grip, grip
+from .synthesis import Grip, Plan, PlannedGrasp, grip, plan
 from .wrench import cross2, hat, wrench, wrench_map
 
 __version__ = "0.1.0"
@@ -71,6 +71,8 @@ __all__ = [
     "InfeasibleError",
     "InvalidInputError",
     "MissingDependencyError",
+    "Plan",
+    "PlannedGrasp",
     "PolydactylError",
     "QualityResult",
     "Retention",
@@ -90,6 +92,7 @@ __all__ = [
     "hat",
     "load",
     "min_singular_value",
+    "plan",
     "resistance",
     "retention",
     "parse_cone",

@@ -340,6 +340,125 @@ def concurrent(obj: str, alpha: float, family: int | None, mu: float, as_json: b
 
 
 @cli.command()
+@click.argument("grasp", metavar="GRASP.json")
+@click.option("--object", "obj", default=None, metavar="OBJECT",
+              help="The grasped object: its centroid and largest radius become the torque reference and "
+              "scale (unless the document fixes them).")
+@click.option("--mu", type=float, default=None, help="Friction coefficient for every contact (overrides).")
+@click.option("--cone", default="pyramid:8", show_default=True,
+              help="3D pyramid model: pyramid:M or pyramid:M:circumscribed (2D cones are exact).")
+@click.option("--task", default=None, metavar="W1,W2,...",
+              help="Also report the largest resistible external wrench along this direction (D numbers).")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
+def quality(grasp: str, obj: str | None, mu: float | None, cone: str, task: str | None,
+            as_json: bool) -> None:
+    """Grasp quality of GRASP.json: epsilon (L1, L-infinity), volume, smallest singular value."""
+    from .io import read_grasp
+    from .quality import quality_report
+
+    doc = read_grasp(grasp)
+    if obj is not None:
+        import dataclasses
+
+        from .objects import load
+
+        o = load(obj)
+        if o.dimension != doc.points.shape[1]:
+            raise PolydactylError(f"{obj} is {o.dimension}D but the grasp in {grasp} is "
+                                  f"{doc.points.shape[1]}D")
+        doc = dataclasses.replace(
+            doc, object=obj,
+            torque_reference=doc.torque_reference if doc.torque_reference is not None else o.centroid,
+            torque_scale=doc.torque_scale if doc.torque_scale is not None else o.largest_radius,
+        )
+    direction = None
+    if task is not None:
+        try:
+            direction = [float(x) for x in task.split(",")]
+        except ValueError:
+            raise PolydactylError(f"--task must be comma-separated numbers, got {task!r}") from None
+    out = quality_report(doc, mu=mu, cone=cone, task=direction)
+    if as_json:
+        _echo_json(out)
+        return
+    click.echo(f"grasp            {grasp} ({out['dimension']}D, {out['fingers']} contacts, mu={out['mu']}, "
+               f"cone={out['cone']})")
+    click.echo(f"force closure    {out['force_closure']}")
+    for key in ("epsilon_l1", "epsilon_linf", "volume_l1", "min_singular_value"):
+        click.echo(f"{key:16s} {out[key]:.6g}")
+    if out.get("reason"):
+        click.echo(f"reason           {out['reason']}")
+    if "resistance" in out:
+        click.echo(f"resistance       {out['resistance']['value']:.6g} along {out['resistance']['direction']}")
+    click.echo(f"torque ref       {_short(out['torque_reference'])}  scale {out['torque_scale']:.6g}")
+
+
+@cli.command("plan")
+@click.argument("obj", metavar="OBJECT")
+@click.option("--fingers", type=int, default=3, show_default=True, help="Number of fingers, 2 to 5.")
+@click.option("--mu", type=float, default=0.5, show_default=True, help="Friction coefficient.")
+@click.option("--top", type=int, default=5, show_default=True, help="How many distinct grasps to return.")
+@click.option("--budget", type=float, default=5.0, show_default=True, help="Seconds to spend.")
+@click.option("--norm", type=click.Choice(["l1", "linf"]), default="l1", show_default=True,
+              help="The epsilon to maximise.")
+@click.option("--cone", default="pyramid:8", show_default=True, help="3D pyramid model.")
+@click.option("--seed", type=int, default=0, show_default=True)
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
+@click.option("--plot", "plot_path", default=None, metavar="FILE", help="Draw the best grasp (PNG, SVG, PDF).")
+def plan_cmd(obj: str, fingers: int, mu: float, top: int, budget: float, norm: str, cone: str, seed: int,
+             as_json: bool, plot_path: str | None) -> None:
+    """Plan the k-finger frictional grasps of largest epsilon on OBJECT, certified force closure."""
+    from .objects import load
+    from .synthesis import plan
+
+    o = load(obj)
+    res = plan(o, fingers, mu, top=top, budget=budget, norm=norm, cone=cone, seed=seed)
+    if plot_path is not None:
+        _plot_plan(o, res, plot_path)
+    if as_json:
+        _echo_json(res.to_dict())
+        return
+    click.echo(f"{res.fingers}-finger grasps on {res.object}, mu={res.mu}, epsilon {res.norm} "
+               f"({res.evaluated} evaluated in {res.seconds:.2f} s, pool {res.pool})")
+    for r, g in enumerate(res.grasps):
+        click.echo(f"  #{r + 1}  epsilon {g.epsilon:.5g}  closure {bool(g.certificate.closure)}  points "
+                   + "; ".join(_short(p.tolist()) for p in g.points))
+    if plot_path:
+        click.echo(f"wrote {plot_path}")
+
+
+def _plot_plan(o: Any, res: Any, path: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    g = res.best
+    title = f"{res.object}: best {res.fingers}-finger grasp, epsilon {g.epsilon:.4g} (mu={res.mu})"
+    if o.dimension == 2:
+        from .objects import Polygon
+        from .viz import plot_grasp_2d
+
+        outline = o.vertices if isinstance(o, Polygon) else o.point(np.linspace(0, o.period, 400,
+                                                                               endpoint=False))
+        fig, ax = plt.subplots(figsize=(5, 4))
+        plot_grasp_2d(g.points, g.normals, res.mu, forces=np.asarray(g.certificate.forces), outline=outline,
+                      ax=ax, title=title)
+    else:
+        from .objects import Mesh
+        from .viz import plot_grasp_3d
+
+        m = o if isinstance(o, Mesh) else o.to_mesh()
+        fig = plt.figure(figsize=(5, 5))
+        ax = fig.add_subplot(projection="3d")
+        F = np.asarray(g.certificate.forces)
+        plot_grasp_3d(g.points, g.normals, forces=np.einsum("ij,ij->i", F, g.normals), vertices=m.vertices,
+                      faces=m.faces, ax=ax, title=title)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+@cli.command()
 @click.option("--out", "out_dir", default="polydactyl-demo", show_default=True,
               help="Directory for report.json, report.md and grasps-2d.png.")
 @click.option("--no-figure", is_flag=True, help="Skip the figure.")

@@ -54,6 +54,7 @@ __all__ = [
     "epsilon",
     "grasp_matrix",
     "minkowski_vertices",
+    "quality_report",
     "min_singular_value",
     "resistance",
     "retention",
@@ -787,3 +788,76 @@ def retention(
         epsilon_full=float(full.value), subset=idx.astype(np.int64), torque_reference=ref[0],
         torque_scale=float(rho[0]), norm=norm,
     )
+
+
+def quality_report(
+    doc: Any,
+    *,
+    mu: float | None = None,
+    cone: str = "pyramid:8",
+    task: ArrayLike | None = None,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
+) -> dict[str, Any]:
+    """Every quality metric of a grasp document (:func:`polydactyl.io.read_grasp`), JSON-ready.
+
+    Parameters
+    ----------
+    doc : GraspDocument
+    mu : float, optional
+        Overrides the document's friction coefficients.
+    cone : str
+        3D pyramid model (2D cones are exact).
+    task : (D,) float, optional
+        Also report :func:`resistance` along this external wrench direction.
+    tolerances : Tolerances
+
+    Returns
+    -------
+    dict
+        ``dimension, object, fingers, mu, cone, torque_reference, torque_scale, force_closure, epsilon_l1,
+        epsilon_linf, volume_l1, min_singular_value, weakest_direction`` (when closure), ``reason`` (when
+        not), ``resistance`` (with ``task``).
+    """
+    mu_arr = doc.mu if mu is None else np.full(len(doc.points), float(mu))
+    model = doc.model
+    if model == "frictionless" and np.any(mu_arr > 0):
+        model = "hard"
+    common: dict[str, Any] = dict(
+        model=model, torsion=doc.torsion if model == "soft" else 0.0, cone=cone,
+        torque_reference=doc.torque_reference, torque_scale=doc.torque_scale, tolerances=tolerances,
+    )
+    e1 = epsilon(doc.points, doc.normals, mu_arr, norm="l1", **common)
+    ei = epsilon(doc.points, doc.normals, mu_arr, norm="linf", **common)
+    vol = volume(doc.points, doc.normals, mu_arr, **common)
+    sv = min_singular_value(
+        doc.points, doc.normals, mu_arr, model=model, torsion=common["torsion"],
+        torque_reference=doc.torque_reference, torque_scale=doc.torque_scale, tolerances=tolerances,
+    )
+    out: dict[str, Any] = {
+        "dimension": int(doc.points.shape[1]),
+        "object": doc.object,
+        "fingers": int(len(doc.points)),
+        "mu": _jsonable_mu(mu_arr),
+        "cone": e1.cone,
+        "torque_reference": np.asarray(e1.torque_reference).tolist(),
+        "torque_scale": float(e1.torque_scale),
+        "force_closure": bool(e1.closure),
+        "epsilon_l1": float(e1.value),
+        "epsilon_linf": float(ei.value),
+        "volume_l1": float(vol.value),
+        "min_singular_value": float(sv.value),
+    }
+    if e1.value > 0:
+        out["weakest_direction"] = np.asarray(e1.weakest_direction).tolist()
+    else:
+        out["reason"] = e1.reason
+    if task is not None:
+        r = resistance(doc.points, doc.normals, mu_arr, direction=task, **common)
+        out["resistance"] = {"value": float(r.value), "direction": r.details["direction"],
+                             "forces": np.asarray(r.forces).tolist()}
+    return out
+
+
+def _jsonable_mu(mu: FloatArray) -> Any:
+    m = np.asarray(mu, dtype=np.float64)
+    return float(m[0]) if m.size and np.all(m == m[0]) else m.tolist()

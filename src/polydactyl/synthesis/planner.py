@@ -1,0 +1,341 @@
+r"""Quality-optimal k-finger frictional grasp planning.
+
+:func:`plan` finds the k-finger hard-contact grasps (k = 2 to 5) of largest Ferrari–Canny epsilon on a
+polygon, a mesh or a smooth shape, for a friction coefficient ``mu``:
+
+1. **surface pool**: a dense uniform sample of the boundary (points with inward normals; exact faces or
+   analytic normals), indexed by a k-d tree;
+2. **candidates**: grasps seeded by *antipodal pairs* (pool pairs whose connecting segment lies inside both
+   friction cones, the pairs Dex-Net's sampler looks for) completed by random fingers, and uniformly random
+   k-tuples, all scored in batches by the exact epsilon (:func:`polydactyl.epsilon`);
+3. **local refinement**: coordinate ascent on the surface: each finger in turn is moved to the best of its
+   nearest pool neighbours (then of a wider ring) while epsilon improves, for the best candidates, until the
+   time budget is spent;
+4. **certification**: every returned grasp is re-decided by :func:`polydactyl.force_closure` (same cone) and
+   carries its epsilon result.
+
+All epsilons use the object's frame: torques about its centroid, divided by its largest radius.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .._typing import FloatArray, IntArray
+from ..closure import ClosureResult, force_closure
+from ..errors import InfeasibleError, InvalidInputError
+from ..objects.base import make_rng
+from ..quality import QualityResult, epsilon
+
+__all__ = ["Plan", "PlannedGrasp", "antipodal_pool_pairs", "plan"]
+
+
+@dataclass(frozen=True)
+class PlannedGrasp:
+    """One planned grasp.
+
+    Attributes
+    ----------
+    points, normals : (k, d) float
+    epsilon : float
+        Ferrari–Canny epsilon (norm and cone as planned) in the object's frame.
+    quality : QualityResult
+    certificate : ClosureResult
+        The foundation's decision on these contacts.
+    pool_index : (k,) int
+        The pool samples the contacts are.
+    """
+
+    points: FloatArray
+    normals: FloatArray
+    epsilon: float
+    quality: QualityResult = field(repr=False)
+    certificate: ClosureResult = field(repr=False)
+    pool_index: IntArray = field(repr=False)
+
+    def to_dict(self, obj: str, mu: float) -> dict[str, Any]:
+        """The grasp JSON of DESIGN.md with the epsilon."""
+        c = self.certificate
+        return {
+            "dimension": int(self.points.shape[1]),
+            "object": obj,
+            "mu": mu,
+            "cone": self.quality.cone,
+            "torque_reference": np.asarray(self.quality.torque_reference).tolist(),
+            "torque_scale": float(self.quality.torque_scale),
+            "contacts": [
+                {"point": p.tolist(), "normal": n.tolist(), "force": np.asarray(f).tolist()}
+                for p, n, f in zip(self.points, self.normals, np.asarray(c.forces), strict=True)
+            ],
+            "equilibrium": bool(c.equilibrium),
+            "force_closure": bool(c.closure),
+            "margin": float(c.margin),
+            "epsilon": self.epsilon,
+            "norm": self.quality.norm,
+            "weakest_direction": np.asarray(self.quality.weakest_direction).tolist(),
+        }
+
+
+@dataclass(frozen=True)
+class Plan:
+    """The ranked result of :func:`plan`.
+
+    Attributes
+    ----------
+    grasps : list of PlannedGrasp
+        Best first; every one certified force closure.
+    object : str
+    fingers : int
+    mu : float
+    norm, cone : str
+    evaluated : int
+        Grasps whose epsilon was computed.
+    seconds : float
+    pool : int
+        Surface samples in the pool.
+    history : list of (float, float)
+        ``(seconds, best epsilon so far)`` whenever the best improved.
+    """
+
+    grasps: list[PlannedGrasp]
+    object: str
+    fingers: int
+    mu: float
+    norm: str
+    cone: str
+    evaluated: int
+    seconds: float
+    pool: int
+    history: list[tuple[float, float]]
+
+    @property
+    def best(self) -> PlannedGrasp:
+        """The grasp of largest epsilon."""
+        return self.grasps[0]
+
+    def to_dict(self) -> dict[str, Any]:
+        """``{"object", "fingers", "mu", ..., "results": [grasp JSON with epsilon, ...]}``."""
+        return {
+            "object": self.object, "fingers": self.fingers, "mu": self.mu, "norm": self.norm,
+            "cone": self.cone, "evaluated": self.evaluated, "seconds": self.seconds, "pool": self.pool,
+            "results": [g.to_dict(self.object, self.mu) for g in self.grasps],
+        }
+
+
+def antipodal_pool_pairs(
+    points: FloatArray, normals: FloatArray, mu: float, n_pairs: int, rng: np.random.Generator,
+    tries: int = 20,
+) -> IntArray:
+    """Random pool pairs whose connecting segment lies inside both friction cones (rejection sampling).
+
+    Returns
+    -------
+    (m, 2) int
+        ``m <= n_pairs`` index pairs.
+    """
+    cos_a = float(np.cos(np.arctan(mu)))
+    n = len(points)
+    out: list[IntArray] = []
+    have = 0
+    for _ in range(tries):
+        m = 8 * n_pairs
+        i = rng.integers(0, n, size=m)
+        j = rng.integers(0, n, size=m)
+        d = points[j] - points[i]
+        ln = np.linalg.norm(d, axis=1)
+        ok = ln > 0
+        d[ok] /= ln[ok, None]
+        ok &= (np.einsum("ij,ij->i", d, normals[i]) >= cos_a) & (-np.einsum("ij,ij->i", d, normals[j]) >= cos_a)
+        got = np.c_[i[ok], j[ok]]
+        out.append(got)
+        have += len(got)
+        if have >= n_pairs:
+            break
+    if not out:
+        return np.zeros((0, 2), dtype=np.int64)
+    return np.concatenate(out)[:n_pairs].astype(np.int64)
+
+
+def _validate(fingers: Any, mu: Any, top: Any, budget: Any, dim: int) -> None:
+    if isinstance(fingers, bool) or not isinstance(fingers, (int, np.integer)) or not 2 <= fingers <= 5:
+        raise InvalidInputError(f"fingers must be an integer from 2 to 5, got {fingers!r}")
+    if not isinstance(mu, (int, float, np.floating)) or not np.isfinite(mu) or mu <= 0:
+        raise InvalidInputError(
+            f"mu must be a positive finite number (frictional grasps; for frictionless grips use grip()), "
+            f"got {mu!r}"
+        )
+    if isinstance(top, bool) or not isinstance(top, (int, np.integer)) or top < 1:
+        raise InvalidInputError(f"top must be a positive integer, got {top!r}")
+    if not isinstance(budget, (int, float)) or not np.isfinite(budget) or budget <= 0:
+        raise InvalidInputError(f"budget must be a positive number of seconds, got {budget!r}")
+    if dim == 3 and fingers == 2:
+        raise InvalidInputError(
+            "two hard point contacts are never force closure in 3D (nothing resists torque about the line "
+            "through them): use --fingers 3 or more"
+        )
+
+
+def plan(
+    obj: Any,
+    fingers: int = 3,
+    mu: float = 0.5,
+    *,
+    top: int = 5,
+    budget: float = 5.0,
+    norm: str = "l1",
+    cone: str = "pyramid:8",
+    pool: int | None = None,
+    seed: int = 0,
+) -> Plan:
+    """Plan the best k-finger frictional grasps on an object by epsilon.
+
+    Parameters
+    ----------
+    obj : Polygon, Mesh, Curve, Surface or str
+        The object (a spec string or path is loaded).
+    fingers : int
+        2 to 5 (3D needs at least 3).
+    mu : float
+        Friction coefficient (> 0) of every contact.
+    top : int
+        How many distinct grasps to return.
+    budget : float
+        Seconds to spend (candidates take about a third, refinement the rest).
+    norm : {"l1", "linf"}
+        The epsilon being maximised.
+    cone : str
+        Pyramid model in 3D (ignored in 2D, where the cone is exact).
+    pool : int, optional
+        Surface samples; default 4,000 in 2D, 20,000 in 3D.
+    seed : int
+
+    Returns
+    -------
+    Plan
+
+    Raises
+    ------
+    InvalidInputError
+        Bad arguments (including 2 fingers in 3D).
+    InfeasibleError
+        No force-closure grasp found within the budget.
+    """
+    from scipy.spatial import cKDTree
+
+    from ..objects import load
+
+    if isinstance(obj, str):
+        obj = load(obj)
+    dim = int(obj.dimension)
+    _validate(fingers, mu, top, budget, dim)
+    k = int(fingers)
+    mu = float(mu)
+    rng = make_rng(seed)
+    t0 = time.perf_counter()
+    npool = int(pool) if pool is not None else (4000 if dim == 2 else 20000)
+    P, Nn = obj.sample_boundary(npool, seed=rng)
+    tree = cKDTree(P)
+    c0 = np.asarray(obj.centroid, dtype=np.float64)
+    rho = float(obj.largest_radius)
+    evaluated = 0
+    best_eps = 0.0
+    history: list[tuple[float, float]] = []
+
+    def score(idx: IntArray) -> FloatArray:
+        nonlocal evaluated, best_eps
+        # a grasp using one pool sample twice is a duplicate contact: score it 0 instead of raising
+        srt = np.sort(idx, axis=1)
+        dup = np.any(srt[:, 1:] == srt[:, :-1], axis=1)
+        val = np.zeros(len(idx))
+        good = np.flatnonzero(~dup)
+        if len(good):
+            q = epsilon(P[idx[good]], Nn[idx[good]], mu, norm=norm, cone=cone,  # type: ignore[arg-type]
+                        torque_reference=c0, torque_scale=rho)
+            val[good] = np.asarray(q.value)
+        evaluated += len(idx)
+        m = float(val.max()) if len(val) else 0.0
+        if m > best_eps:
+            best_eps = m
+            history.append((time.perf_counter() - t0, m))
+        return val
+
+    # ---- candidates
+    keep = max(4 * top, 16)
+    found: dict[tuple[int, ...], float] = {}
+    t_cand = t0 + budget / 3.0
+    batch = 256
+    while True:
+        half = batch // 2
+        pairs = antipodal_pool_pairs(P, Nn, mu, half, rng)
+        rest = rng.integers(0, npool, size=(len(pairs), k - 2)) if k > 2 else np.zeros((len(pairs), 0), int)
+        seeded = np.concatenate([pairs, rest], axis=1) if len(pairs) else np.zeros((0, k), dtype=np.int64)
+        rnd = rng.integers(0, npool, size=(batch - len(seeded), k))
+        idx = np.concatenate([seeded, rnd]).astype(np.int64)
+        val = score(idx)
+        for row, v in zip(idx, val, strict=True):
+            if v > 0:
+                found[tuple(sorted(int(x) for x in row))] = float(v)
+        if time.perf_counter() >= t_cand and found:
+            break
+        if time.perf_counter() >= t0 + budget and not found:
+            raise InfeasibleError(
+                f"no force-closure {k}-finger grasp found on {getattr(obj, 'name', 'the object')} with "
+                f"mu={mu} in {budget:g} s ({evaluated} tried); raise mu, the budget or the finger count"
+            )
+    ranked = sorted(found.items(), key=lambda kv: -kv[1])[:keep]
+
+    # ---- refinement: coordinate ascent over pool neighbours
+    t_end = t0 + budget
+    refined: dict[tuple[int, ...], float] = {}
+    nn = min(17, npool)
+    for key, val0 in ranked:
+        if time.perf_counter() >= t_end:
+            refined.setdefault(key, val0)
+            continue
+        cur = np.array(key, dtype=np.int64)
+        cur_v = val0
+        improved = True
+        ring = 0
+        while improved and time.perf_counter() < t_end:
+            improved = False
+            for j in range(k):
+                _, nb = tree.query(P[cur[j]], k=nn if ring == 0 else min(4 * nn, npool))
+                nb = np.atleast_1d(nb)[1:]
+                if ring:
+                    nb = nb[nn - 1:]
+                cand = np.repeat(cur[None], len(nb), axis=0)
+                cand[:, j] = nb
+                v = score(cand)
+                b = int(np.argmax(v))
+                if v[b] > cur_v * (1 + 1e-12):
+                    cur, cur_v = cand[b], float(v[b])
+                    improved = True
+            if not improved and ring == 0:
+                ring, improved = 1, True
+            elif improved:
+                ring = 0
+        refined[tuple(sorted(int(x) for x in cur))] = cur_v
+    for kk, vv in ranked:
+        refined.setdefault(kk, vv)
+    final = sorted(refined.items(), key=lambda kv: -kv[1])[:top]
+
+    grasps = []
+    for key, _ in final:
+        idx = np.array(key, dtype=np.int64)
+        q = epsilon(P[idx], Nn[idx], mu, norm=norm, cone=cone,  # type: ignore[arg-type]
+                    torque_reference=c0, torque_scale=rho)
+        cert = force_closure(P[idx], Nn[idx], mu, cone=cone, torque_reference=c0, torque_scale=rho)
+        if not cert.closure or not q.value > 0:
+            continue
+        grasps.append(PlannedGrasp(P[idx].copy(), Nn[idx].copy(), float(q.value), q, cert, idx))
+    if not grasps:
+        raise InfeasibleError(f"no certified force-closure grasp on {getattr(obj, 'name', 'the object')}")
+    return Plan(
+        grasps=grasps, object=str(getattr(obj, "name", "object")), fingers=k, mu=mu, norm=norm,
+        cone=grasps[0].quality.cone, evaluated=evaluated, seconds=time.perf_counter() - t0, pool=npool,
+        history=history,
+    )
