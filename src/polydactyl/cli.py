@@ -389,7 +389,8 @@ def quality(grasp: str, obj: str | None, mu: float | None, cone: str, task: str 
     if out.get("reason"):
         click.echo(f"reason           {out['reason']}")
     if "resistance" in out:
-        click.echo(f"resistance       {out['resistance']['value']:.6g} along {out['resistance']['direction']}")
+        res = out["resistance"]
+        click.echo(f"resistance       {res['value']:.6g} along {res['direction']}")
     click.echo(f"torque ref       {_short(out['torque_reference'])}  scale {out['torque_scale']:.6g}")
 
 
@@ -404,7 +405,8 @@ def quality(grasp: str, obj: str | None, mu: float | None, cone: str, task: str 
 @click.option("--cone", default="pyramid:8", show_default=True, help="3D pyramid model.")
 @click.option("--seed", type=int, default=0, show_default=True)
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
-@click.option("--plot", "plot_path", default=None, metavar="FILE", help="Draw the best grasp (PNG, SVG, PDF).")
+@click.option("--plot", "plot_path", default=None, metavar="FILE",
+              help="Draw the best grasp (PNG, SVG, PDF).")
 def plan_cmd(obj: str, fingers: int, mu: float, top: int, budget: float, norm: str, cone: str, seed: int,
              as_json: bool, plot_path: str | None) -> None:
     """Plan the k-finger frictional grasps of largest epsilon on OBJECT, certified force closure."""

@@ -149,7 +149,8 @@ def antipodal_pool_pairs(
         ln = np.linalg.norm(d, axis=1)
         ok = ln > 0
         d[ok] /= ln[ok, None]
-        ok &= (np.einsum("ij,ij->i", d, normals[i]) >= cos_a) & (-np.einsum("ij,ij->i", d, normals[j]) >= cos_a)
+        ok &= np.einsum("ij,ij->i", d, normals[i]) >= cos_a
+        ok &= -np.einsum("ij,ij->i", d, normals[j]) >= cos_a
         got = np.c_[i[ok], j[ok]]
         out.append(got)
         have += len(got)
