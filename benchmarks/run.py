@@ -11,7 +11,10 @@ import sys
 from pathlib import Path
 
 HERE = Path(__file__).parent
-BENCHMARKS = ["closure_throughput", "objects_throughput", "grip_scaling", "finger_counts", "antipodal_pairs"]
+BENCHMARKS = [
+    "closure_throughput", "objects_throughput", "grip_scaling", "finger_counts", "antipodal_pairs",
+    "epsilon_throughput", "planner_vs_baseline",
+]
 
 
 def main(argv: list[str]) -> int:

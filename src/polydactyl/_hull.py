@@ -163,6 +163,7 @@ def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pr
     if scale == 0.0:
         scale = 1.0
     tol = tol_rel * scale
+    convex_tol = 100.0 * tol
     vmask = np.zeros(N, dtype=np.bool_)
     nan_n = np.full(D, np.nan)
     if N < D + 1:
@@ -347,6 +348,24 @@ def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pr
                         return HULL_FAILED, 0.0, nan_n, 0.0, vmask, 0, ws
                 nb[h, c] = h2
                 nb[h2, c2] = h
+        # local convexity at every ridge of the new facets: the neighbour's far vertex must not be above the
+        # new facet's plane. Locally convex closed simplicial surfaces bound convex polytopes, so this
+        # certifies the hull; a violation (a nearly flat new facet whose plane rounding cannot fix) sends
+        # the caller to Qhull instead of returning a wrong offset.
+        for h in range(nf - nnew, nf):
+            for c in range(D):
+                g = nb[h, c]
+                t2 = 0
+                while nb[g, t2] != h:
+                    t2 += 1
+                    if t2 == D:
+                        return HULL_FAILED, 0.0, nan_n, 0.0, vmask, 0, ws
+                v = fv[g, t2]
+                s = -fd[h]
+                for j in range(D):
+                    s += fn[h, j] * P[v, j]
+                if s > convex_tol:
+                    return HULL_FAILED, 0.0, nan_n, 0.0, vmask, 0, ws
         na = 0
         for t in range(nact):
             f = act[t]
