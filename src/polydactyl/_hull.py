@@ -13,6 +13,9 @@ R^3 or R^6) most of Qhull's cost is generality we do not need, so this module bu
   Each such normal is checked against the facet's vertices and recomputed by an SVD when the check fails;
 * new facets are glued to each other by rotating about each ``(D-2)``-subridge through ``p`` inside the
   visible region until the next horizon ridge (no sorting, no hashing);
+* after every insertion each ridge of a new facet is checked for local convexity (the far vertex of the
+  neighbour is not above the facet's plane); a locally convex closed simplicial surface bounds a convex
+  polytope, so this certifies the hull, and a violation (a nearly flat new facet) returns ``HULL_FAILED``;
 * a point within ``tol * scale`` of every facet hyperplane it is beyond counts as inside: the hull it misses
   is within that distance, which bounds the error of every offset by the same amount.
 
@@ -304,6 +307,12 @@ def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pr
                 for b in range(D):
                     if nb[g, b] == f:
                         nb[g, b] = h
+                        # local convexity across the horizon ridge: g's far vertex is not above h
+                        s = -fd[h]
+                        for j in range(D):
+                            s += fn[h, j] * P[fv[g, b], j]
+                        if s > convex_tol:
+                            return HULL_FAILED, 0.0, nan_n, 0.0, vmask, 0, ws
                 newid[f, a] = h
                 srcf[h] = f
                 srca[h] = a
@@ -348,23 +357,13 @@ def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pr
                         return HULL_FAILED, 0.0, nan_n, 0.0, vmask, 0, ws
                 nb[h, c] = h2
                 nb[h2, c2] = h
-        # local convexity at every ridge of the new facets: the neighbour's far vertex must not be above the
-        # new facet's plane. Locally convex closed simplicial surfaces bound convex polytopes, so this
-        # certifies the hull; a violation (a nearly flat new facet whose plane rounding cannot fix) sends
-        # the caller to Qhull instead of returning a wrong offset.
-        for h in range(nf - nnew, nf):
-            for c in range(D):
-                g = nb[h, c]
-                t2 = 0
-                while nb[g, t2] != h:
-                    t2 += 1
-                    if t2 == D:
-                        return HULL_FAILED, 0.0, nan_n, 0.0, vmask, 0, ws
-                v = fv[g, t2]
+                # local convexity across the new ridge: each facet's far vertex is not above the other
                 s = -fd[h]
+                s2 = -fd[h2]
                 for j in range(D):
-                    s += fn[h, j] * P[v, j]
-                if s > convex_tol:
+                    s += fn[h, j] * P[keep, j]
+                    s2 += fn[h2, j] * P[fv[h, c], j]
+                if s > convex_tol or s2 > convex_tol:
                     return HULL_FAILED, 0.0, nan_n, 0.0, vmask, 0, ws
         na = 0
         for t in range(nact):
