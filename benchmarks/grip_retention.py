@@ -50,7 +50,8 @@ def main():
     for s in SHAPES:
         rows.append(retention_of(pd.load(s), s))
         r = rows[-1]
-        print(f"{s:22s} {r['candidates']:5d} candidates -> {r['fingers']:2d} fingers  retention {r['retention']:.3f}")
+        print(f"{s:22s} {r['candidates']:5d} candidates -> {r['fingers']:2d} fingers  "
+              f"retention {r['retention']:.3f}")
     rng = np.random.default_rng(7)
     for i in range(20):
         poly = random_convex_polygon(rng, 12)
