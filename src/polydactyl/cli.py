@@ -254,10 +254,11 @@ def grip_cmd(obj: str, kind: str, budget: float, as_json: bool, plot_path: str |
 @click.option("--all", "show_all", is_flag=True, help="Every double normal, not only the antipodal ones.")
 @click.option("--mu", type=float, default=0.1, show_default=True, help="Friction of the closure check.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
-@click.option("--top", type=int, default=20, show_default=True, help="Polygons: how many edge pairs to list.")
+@click.option("--top", type=int, default=20, show_default=True,
+              help="Polygons and meshes: how many edge / face pairs to list.")
 @click.option("--plot", "plot_path", default=None, metavar="FILE", help="Draw the pairs (PNG, SVG, PDF).")
 def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot_path: str | None) -> None:
-    """Antipodal pairs: double normals of a smooth curve, or edge pairs of a polygon within atan(mu)."""
+    """Antipodal pairs: double normals of smooth shapes; edge or face pairs within atan(mu)."""
     from .objects import Polygon, load
     from .synthesis.antipodal import antipodal_edge_pairs, double_normals
 
@@ -277,8 +278,24 @@ def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot
             click.echo(f"edges {d['edges']}  margin {d['margin']:.4g} rad  "
                        f"{_short(d['points'][0])} <-> {_short(d['points'][1])}")
         return
-    from .objects import Ellipsoid, Superquadric
+    from .objects import Ellipsoid, Mesh, Superquadric
 
+    if isinstance(o, Mesh):
+        from .synthesis.antipodal import antipodal_face_pairs
+
+        fp = antipodal_face_pairs(o, mu, top=top)
+        fdocs = [{"points": fp.points[k].tolist(), "normals": fp.normals[k].tolist(),
+                  "faces": fp.faces[k].tolist(), "kind": "face-pair", "antipodal": True,
+                  "margin": float(fp.margin[k])} for k in range(len(fp))]
+        if as_json:
+            _echo_json({"object": obj, "mu": mu, "total": fp.total, "pairs": fdocs})
+            return
+        click.echo(f"{fp.total} antipodal face pairs at mu={mu} ({fp.exact_tests} needed the exact test); "
+                   f"best {len(fdocs)}:")
+        for d in fdocs:
+            click.echo(f"faces {d['faces']}  margin {d['margin']:.4g} rad  "
+                       f"{_short(d['points'][0])} <-> {_short(d['points'][1])}")
+        return
     if isinstance(o, (Ellipsoid, Superquadric)):
         from .synthesis.antipodal import four_finger_grasp, surface_double_normals
 
@@ -318,12 +335,25 @@ def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot
 @click.option("--plot", "plot_path", default=None, metavar="FILE", help="Draw the triples (PNG, SVG, PDF).")
 def concurrent(obj: str, alpha: float, family: int | None, mu: float, as_json: bool,
                plot_path: str | None) -> None:
-    """Three-finger grasps whose inward normals meet inside the triangle (smooth closed curves)."""
-    from .synthesis.antipodal import concurrent_grasp
+    """Three-finger grasps whose inward normals meet inside the triangle (smooth curves and surfaces)."""
+    from .objects import load
+    from .objects.smooth import Surface
+    from .synthesis.antipodal import concurrent_grasp, three_finger_grasp
 
     alphas = [alpha] if family is None else [1.0 - k / family for k in range(family)]
     if family is not None and family < 1:
         raise PolydactylError("--family must be a positive integer")
+    o3 = load(obj)
+    if isinstance(o3, Surface):
+        gs = [three_finger_grasp(o3, a, mu=mu) for a in alphas]
+        if as_json:
+            _echo_json(gs[0].to_dict() if family is None else [g.to_dict() for g in gs])
+            return
+        for g in gs:
+            click.echo(f"alpha {g.alpha:.3g}: concurrency {_short(g.concurrency.tolist())} inside {g.inside} "
+                       f"closure {g.closure}  no antipodal pair (min angle {g.antipodal_angle:.3g} rad)  "
+                       "points " + "; ".join(_short(p.tolist()) for p in g.points))
+        return
     out = [concurrent_grasp(obj, a, mu=mu) for a in alphas]
     if plot_path:
         from .objects import load

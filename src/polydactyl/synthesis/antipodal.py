@@ -46,12 +46,17 @@ __all__ = [
     "AntipodalPair",
     "ConcurrentGrasp",
     "EdgePairs",
+    "FacePairs",
     "SurfacePair",
+    "ThreeFingerGrasp",
     "antipodal_edge_pairs",
+    "antipodal_face_pairs",
     "concurrent_grasp",
     "double_normals",
+    "face_pair_witness",
     "four_finger_grasp",
     "surface_double_normals",
+    "three_finger_grasp",
 ]
 
 
@@ -71,6 +76,8 @@ class AntipodalPair:
         Each inward normal points at the other point.
     closure : bool or None
         Two-finger planar force closure with ``mu`` (antipodal pairs only).
+    note : str
+        Set for a degenerate family (the circle: infinitely many pairs, this one a representative).
     """
 
     params: FloatArray
@@ -80,12 +87,16 @@ class AntipodalPair:
     distance: float
     antipodal: bool
     closure: bool | None
+    note: str = ""
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready."""
-        return {"points": self.points.tolist(), "normals": self.normals.tolist(),
-                "params": self.params.tolist(), "kind": self.kind, "distance": self.distance,
-                "antipodal": self.antipodal, "force_closure": self.closure}
+        d = {"points": self.points.tolist(), "normals": self.normals.tolist(),
+             "params": self.params.tolist(), "kind": self.kind, "distance": self.distance,
+             "antipodal": self.antipodal, "force_closure": self.closure}
+        if self.note:
+            d["note"] = self.note
+        return d
 
 
 def _curve(obj: Any) -> Curve:
@@ -138,7 +149,13 @@ def double_normals(
     T = c.period
     if c.exceptional:
         t = np.array([0.0, T / 2])
-        return [_pair(c, t, "degenerate", mu)]
+        import dataclasses
+
+        return [dataclasses.replace(
+            _pair(c, t, "degenerate", mu),
+            note="every diameter is a double normal (infinitely many antipodal pairs); this is one "
+                 "representative",
+        )]
     s = np.linspace(0, T, grid, endpoint=False)
     A, B = np.meshgrid(s, s, indexing="ij")
     F1, F2, *_ = _F(c, A, B)
@@ -509,11 +526,15 @@ class SurfacePair:
     normals: FloatArray
     kind: str
     distance: float
+    note: str = ""
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready."""
-        return {"points": self.points.tolist(), "normals": self.normals.tolist(), "kind": self.kind,
-                "distance": self.distance, "antipodal": True}
+        d = {"points": self.points.tolist(), "normals": self.normals.tolist(), "kind": self.kind,
+             "distance": self.distance, "antipodal": True}
+        if self.note:
+            d["note"] = self.note
+        return d
 
 
 def _radial_function(surface: Any) -> Any:
@@ -560,7 +581,9 @@ def surface_double_normals(surface: Any, *, starts: int = 200, tol: float = 1e-1
     if s.exceptional and getattr(s, "a", None) == getattr(s, "b", None) == getattr(s, "c", None):
         d = np.array([1.0, 0.0, 0.0])
         p = rf(d) * d
-        return [SurfacePair(np.stack([p, -p]), np.stack([-d, d]), "degenerate", 2 * float(rf(d)))]
+        return [SurfacePair(np.stack([p, -p]), np.stack([-d, d]), "degenerate", 2 * float(rf(d)),
+                            note="every diameter of the sphere is a double normal (infinitely many "
+                                 "antipodal pairs); this is one representative")]
     k = np.arange(starts) + 0.5
     z = 1 - 2 * k / starts
     ang = np.pi * (1 + 5**0.5) * k
@@ -644,3 +667,539 @@ def four_finger_grasp(surface: Any, *, mu: float = 0.1) -> tuple[FloatArray, Flo
     pts = np.concatenate([first.points, second.points])
     nrm = np.concatenate([first.normals, second.normals])
     return pts, nrm, bool(force_closure(pts, nrm, mu=mu).closure)
+
+
+@dataclass(frozen=True)
+class ThreeFingerGrasp:
+    """A three-finger grasp of a smooth surface from a critical point of ``sum psi(|P_i - P_j|)``.
+
+    Attributes
+    ----------
+    points, normals : (3, 3) float
+        Contacts and inward unit normals.
+    params : (3, 2) float
+        Their ``(u, v)`` surface parameters.
+    alpha : float
+        ``psi(x) = x^alpha``.
+    concurrency : (3,) float
+        The closed-form common point of the three normal lines (THEORY section 7).
+    normal_miss : float
+        Largest distance from ``concurrency`` to a normal line (relative to the triangle's size).
+    out_of_plane : float
+        Largest ``|n_i . m|`` with ``m`` the triangle's unit normal: the normals lie in the triangle's plane.
+    inside : bool
+        ``concurrency`` is strictly inside the triangle.
+    antipodal_angle : float
+        Over the three pairs, the smallest of (the larger angle between the chord and the two normals):
+        > 0 means no two contacts are antipodal (Theorem 6.3's point).
+    closure : bool
+        Force closure at ``mu`` with exact cones (the foundation's SOCP).
+    margin : float
+    mu : float
+    """
+
+    points: FloatArray
+    normals: FloatArray
+    params: FloatArray
+    alpha: float
+    concurrency: FloatArray
+    normal_miss: float
+    out_of_plane: float
+    inside: bool
+    antipodal_angle: float
+    closure: bool
+    margin: float
+    mu: float
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready."""
+        return {"points": self.points.tolist(), "normals": self.normals.tolist(),
+                "concurrency": self.concurrency.tolist(), "alpha": self.alpha, "inside": self.inside,
+                "normal_miss": self.normal_miss, "out_of_plane": self.out_of_plane,
+                "antipodal_angle": self.antipodal_angle, "force_closure": self.closure,
+                "margin": self.margin, "mu": self.mu}
+
+
+def three_finger_grasp(surface: Any, alpha: float = 1.0, *, mu: float = 0.01, starts: int = 12,
+                       seed: int = 0) -> ThreeFingerGrasp:
+    r"""Three-finger force closure on a smooth 3D surface with no two contacts antipodal (Theorem 6.3).
+
+    Maximises ``f = sum_{i<j} psi(|P_i - P_j|)``, ``psi(x) = x^alpha`` (``0 < alpha <= 1``), over three
+    surface points (multistart L-BFGS over their ``(u, v)`` parameters). At a critical point the tangential
+    part of ``grad_{P_i} f = sum_j a_ij (P_i - P_j)`` (``a_ij = psi'(d_ij) / d_ij``) vanishes, so each normal
+    lies in the triangle's plane and the three normal lines meet at ``P = (a12 a13 P1 + a12 a23 P2 + a13 a23
+    P3) / Lambda``, inside the triangle: with any friction the out-of-plane forces and in-plane torques are
+    resisted too. The result is certified by the exact-cone closure decision at ``mu``.
+
+    Parameters
+    ----------
+    surface : Surface or str
+        Sphere, ellipsoid, superquadric, surface of revolution.
+    alpha : float
+        In ``(0, 1]``.
+    mu : float
+        Friction of the closure check (small, e.g. 0.01: the grasp is closure for any ``mu > 0``).
+    starts : int
+        Random starts.
+    seed : int
+
+    Returns
+    -------
+    ThreeFingerGrasp
+    """
+    from scipy.optimize import minimize
+
+    from ..objects import load
+    from ..objects.smooth import Surface
+
+    s = load(surface) if isinstance(surface, str) else surface
+    if not isinstance(s, Surface):
+        raise InvalidInputError(
+            f"three-finger grasps of Theorem 6.3 need a smooth closed surface, got {type(s).__name__}"
+        )
+    if not (isinstance(alpha, (int, float)) and 0 < alpha <= 1):
+        raise InvalidInputError(f"alpha must be in (0, 1], got {alpha!r}")
+    if not (isinstance(mu, (int, float)) and mu > 0):
+        raise InvalidInputError(f"mu must be > 0, got {mu!r}")
+    rng = np.random.default_rng(seed)
+
+    def neg_f(x: FloatArray) -> float:
+        P = s.point(x[0::2], x[1::2])
+        d = [np.linalg.norm(P[i] - P[j]) for i, j in ((0, 1), (0, 2), (1, 2))]
+        return -float(sum(di**alpha for di in d))
+
+    best: Any = None
+    for _ in range(max(int(starts), 1)):
+        u, v = s.sample_params(3, rng)
+        x0 = np.column_stack([u, v]).ravel()
+        r = minimize(neg_f, x0, method="L-BFGS-B", options={"ftol": 1e-15, "gtol": 1e-11, "maxiter": 2000})
+        if best is None or r.fun < best.fun:
+            best = r
+    x = best.x
+    P = s.point(x[0::2], x[1::2])
+    N = s.normal(x[0::2], x[1::2])
+    d12, d13, d23 = (float(np.linalg.norm(P[i] - P[j])) for i, j in ((0, 1), (0, 2), (1, 2)))
+
+    def a(dd: float) -> float:
+        return float(alpha * dd ** (alpha - 1) / dd)
+
+    a12, a13, a23 = a(d12), a(d13), a(d23)
+    lam = a12 * a13 + a12 * a23 + a13 * a23
+    C = (a12 * a13 * P[0] + a12 * a23 * P[1] + a13 * a23 * P[2]) / lam
+    size = max(d12, d13, d23)
+    miss = 0.0
+    for i in range(3):
+        r = C - P[i]
+        miss = max(miss, float(np.linalg.norm(r - (r @ N[i]) * N[i])) / size)
+    m = np.cross(P[1] - P[0], P[2] - P[0])
+    m /= np.linalg.norm(m)
+    oop = float(np.abs(N @ m).max())
+    bary = np.linalg.lstsq(np.column_stack([P[1] - P[0], P[2] - P[0]]), C - P[0], rcond=None)[0]
+    inside = bool(bary.min() > 0 and bary.sum() < 1)
+    ang = np.inf
+    for i, j in ((0, 1), (0, 2), (1, 2)):
+        c = (P[j] - P[i]) / np.linalg.norm(P[j] - P[i])
+        worst = max(np.arccos(np.clip(c @ N[i], -1, 1)), np.arccos(np.clip(-c @ N[j], -1, 1)))
+        ang = min(ang, float(worst))
+    fc = force_closure(P, N, mu=mu)
+    return ThreeFingerGrasp(P, N, x.reshape(3, 2), float(alpha), C, miss, oop, inside, ang, bool(fc.closure),
+                            float(fc.margin), float(mu))
+
+
+# ----------------------------------------------------------------------------- meshes: face pairs
+
+
+@njit(cache=True)
+def _hcos(d: FloatArray, na: FloatArray, nb: FloatArray) -> float:  # pragma: no cover - numba
+    """min(cos angle(d, n_a), cos angle(d, -n_b)) of a chord direction d (any length > 0)."""
+    ln = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+    a = (d[0] * na[0] + d[1] * na[1] + d[2] * na[2]) / ln
+    b = -(d[0] * nb[0] + d[1] * nb[1] + d[2] * nb[2]) / ln
+    return min(a, b)
+
+
+@njit(cache=True)
+def _arc_best(p: FloatArray, q: FloatArray, na: FloatArray, nb: FloatArray
+              ) -> tuple[float, float, float]:  # pragma: no cover - numba
+    """Max over the great arc from unit p to unit q of min(d . n_a, -d . n_b).
+
+    Along the arc ``d(t) = cos t p + sin t w`` (``0 <= t <= T``) both terms are ``R cos(t - t_k)``; the max of
+    their minimum is at an end, at a term's peak, or where they cross; each candidate ``(cos t, sin t)`` is
+    in the arc iff ``sin t >= 0`` and ``cos t >= cos T``. Returns ``(value, cos t, sin t)``, no trigonometry.
+    """
+    c = p[0] * q[0] + p[1] * q[1] + p[2] * q[2]
+    w0 = q[0] - c * p[0]
+    w1 = q[1] - c * p[1]
+    w2 = q[2] - c * p[2]
+    nw = np.sqrt(w0 * w0 + w1 * w1 + w2 * w2)
+    a1 = p[0] * na[0] + p[1] * na[1] + p[2] * na[2]
+    a2 = -(p[0] * nb[0] + p[1] * nb[1] + p[2] * nb[2])
+    best = min(a1, a2)
+    bc, bs = 1.0, 0.0
+    if nw < 1e-15:
+        return best, bc, bs
+    w0 /= nw
+    w1 /= nw
+    w2 /= nw
+    b1 = w0 * na[0] + w1 * na[1] + w2 * na[2]
+    b2 = -(w0 * nb[0] + w1 * nb[1] + w2 * nb[2])
+    # the far end q: (cos T, sin T) = (c, nw)
+    v = min(a1 * c + b1 * nw, a2 * c + b2 * nw)
+    if v > best:
+        best, bc, bs = v, c, nw
+    r1 = np.sqrt(a1 * a1 + b1 * b1)
+    r2 = np.sqrt(a2 * a2 + b2 * b2)
+    dx = -(b1 - b2)
+    dy = a1 - a2
+    rd = np.sqrt(dx * dx + dy * dy)
+    for k in range(4):
+        if k == 0:
+            if r1 == 0.0:
+                continue
+            ct, st = a1 / r1, b1 / r1
+        elif k == 1:
+            if r2 == 0.0:
+                continue
+            ct, st = a2 / r2, b2 / r2
+        elif k == 2:
+            if rd == 0.0:
+                continue
+            ct, st = dx / rd, dy / rd
+        else:
+            if rd == 0.0:
+                continue
+            ct, st = -dx / rd, -dy / rd
+        if st < 0.0 or ct < c:
+            continue
+        v = min(a1 * ct + b1 * st, a2 * ct + b2 * st)
+        if v > best:
+            best, bc, bs = v, ct, st
+    return best, bc, bs
+
+
+@njit(cache=True)
+def _bisector_hits(A: FloatArray, B: FloatArray, na: FloatArray, nb: FloatArray,
+                   u: FloatArray) -> tuple[bool, FloatArray, FloatArray]:  # pragma: no cover - numba
+    """Is some chord b - a = s u (s > 0, a in A, b in B)? Clip the projections along u; give a witness."""
+    # orthonormal e1, e2 perpendicular to u
+    if abs(u[0]) < 0.9:
+        e1 = np.array([0.0, -u[2], u[1]])
+    else:
+        e1 = np.array([-u[2], 0.0, u[0]])
+    e1 = e1 / np.sqrt(np.sum(e1 * e1))
+    e2 = np.cross(u, e1)
+    poly = np.empty((16, 2))
+    tmp = np.empty((16, 2))
+    m = 3
+    for k in range(3):
+        poly[k, 0] = A[k] @ e1
+        poly[k, 1] = A[k] @ e2
+    Bp = np.empty((3, 2))
+    for k in range(3):
+        Bp[k, 0] = B[k] @ e1
+        Bp[k, 1] = B[k] @ e2
+    orient = (Bp[1, 0] - Bp[0, 0]) * (Bp[2, 1] - Bp[0, 1]) - (Bp[1, 1] - Bp[0, 1]) * (Bp[2, 0] - Bp[0, 0])
+    sgn = 1.0 if orient > 0 else -1.0
+    for e in range(3):
+        x0, y0 = Bp[e, 0], Bp[e, 1]
+        x1, y1 = Bp[(e + 1) % 3, 0], Bp[(e + 1) % 3, 1]
+        mm = 0
+        for k in range(m):
+            px, py = poly[k, 0], poly[k, 1]
+            qx, qy = poly[(k + 1) % m, 0], poly[(k + 1) % m, 1]
+            sp = sgn * ((x1 - x0) * (py - y0) - (y1 - y0) * (px - x0))
+            sq = sgn * ((x1 - x0) * (qy - y0) - (y1 - y0) * (qx - x0))
+            if sp >= 0:
+                tmp[mm, 0], tmp[mm, 1] = px, py
+                mm += 1
+            if (sp >= 0) != (sq >= 0):
+                r = sp / (sp - sq)
+                tmp[mm, 0] = px + r * (qx - px)
+                tmp[mm, 1] = py + r * (qy - py)
+                mm += 1
+        m = mm
+        for k in range(m):
+            poly[k, 0], poly[k, 1] = tmp[k, 0], tmp[k, 1]
+        if m == 0:
+            return False, A[0], B[0]
+    da = A[0] @ na
+    db = B[0] @ nb
+    ua = u @ na
+    ub = u @ nb
+    for k in range(m):
+        x = poly[k, 0] * e1 + poly[k, 1] * e2
+        sa = (da - x @ na) / ua
+        sb = (db - x @ nb) / ub
+        if sb - sa > 0:
+            return True, x + sa * u, x + sb * u
+    return False, A[0], B[0]
+
+
+@njit(cache=True)
+def _face_pair_exact(A: FloatArray, B: FloatArray, na: FloatArray, nb: FloatArray
+                     ) -> tuple[float, FloatArray, FloatArray]:  # pragma: no cover - numba
+    """Exact max over chords b - a (a in A, b in B) of min(cos to n_a, cos to -n_b), with a witness chord.
+
+    The chord directions form the spherical convex polygon spanned by the nine vertex differences; the
+    quasi-concave objective peaks at the bisector of n_a and -n_b if that direction is a chord, else on the
+    polygon's boundary, which lies on the arcs between the nine directions (all 36 are inside the polygon).
+    """
+    V = np.empty((9, 3))
+    P = np.empty((9, 3))
+    Q = np.empty((9, 3))
+    k = 0
+    for i in range(3):
+        for j in range(3):
+            d = B[j] - A[i]
+            V[k] = d / np.sqrt(np.sum(d * d))
+            P[k] = A[i]
+            Q[k] = B[j]
+            k += 1
+    best = -2.0
+    pa = A[0]
+    pb = B[0]
+    for k in range(9):
+        v = _hcos(V[k], na, nb)
+        if v > best:
+            best, pa, pb = v, P[k], Q[k]
+    for k in range(9):
+        for m in range(k + 1, 9):
+            v, ct, st = _arc_best(V[k], V[m], na, nb)
+            if v > best:
+                # direction cos t V_k + sin t w is a positive combination of the two chords
+                c = V[k] @ V[m]
+                s = st / max(np.sqrt(max(1.0 - c * c, 0.0)), 1e-300)
+                al = ct - s * c
+                be = s
+                lk = np.sqrt(np.sum((Q[k] - P[k]) ** 2))
+                lm = np.sqrt(np.sum((Q[m] - P[m]) ** 2))
+                wk = al / lk
+                wm = be / lm
+                tot = wk + wm
+                best = v
+                pa = (wk * P[k] + wm * P[m]) / tot
+                pb = (wk * Q[k] + wm * Q[m]) / tot
+    u = na - nb
+    u = u / np.sqrt(np.sum(u * u))
+    top = _hcos(u, na, nb)
+    if top > best:
+        hit, xa, xb = _bisector_hits(A, B, na, nb, u)
+        if hit:
+            best, pa, pb = top, xa, xb
+    return best, pa, pb
+
+
+@njit(cache=True)
+def _record(oi: IntArray, oj: IntArray, om: FloatArray, k: int, cap: int, i: int, j: int,
+            margin: float) -> int:  # pragma: no cover - numba
+    if k < cap:
+        oi[k] = i
+        oj[k] = j
+        om[k] = margin
+        return k + 1
+    return k
+
+
+@njit(cache=True)
+def _face_pairs(T: FloatArray, N: FloatArray, F: IntArray, theta: float,
+                cap: int) -> tuple[IntArray, IntArray, FloatArray, int, int]:  # pragma: no cover - numba
+    """All face pairs (i < j, no shared vertex) with a chord inside both friction cones.
+
+    Candidates: faces whose reversed normal is within ``2 theta`` of ``n_i``, from a uniform 3D grid of the
+    reversed normals (cells of the chord length ``2 sin(theta)``, the 27 around ``n_i``). Returns pair
+    indices, margins (theta minus the witness chord's larger angle), the count, and the exact tests run.
+    """
+    nf = T.shape[0]
+    oi = np.empty(cap, dtype=np.int32)
+    oj = np.empty(cap, dtype=np.int32)
+    om = np.empty(cap, dtype=np.float32)
+    cos_t = np.cos(theta)
+    sin_t = np.sin(theta)
+    cos_2t = np.cos(2 * theta)
+    cell = max(2 * sin_t, 1e-3)
+    G = int(np.ceil(2.0 / cell)) + 3
+    cid = np.empty(nf, dtype=np.int64)
+    for f in range(nf):
+        ix = int((1.0 - N[f, 0]) / cell) + 1
+        iy = int((1.0 - N[f, 1]) / cell) + 1
+        iz = int((1.0 - N[f, 2]) / cell) + 1
+        cid[f] = (ix * G + iy) * G + iz
+    order = np.argsort(cid)
+    start = np.zeros(G * G * G + 1, dtype=np.int64)
+    for f in range(nf):
+        start[cid[f] + 1] += 1
+    for c in range(G * G * G):
+        start[c + 1] += start[c]
+    # copies in grid order, so the candidates of a query are read sequentially
+    cen = np.empty((nf, 3))
+    rad = np.empty(nf)
+    Ns = np.empty((nf, 3))
+    Fs = np.empty((nf, 3), dtype=np.int64)
+    for q in range(nf):
+        f = order[q]
+        for j in range(3):
+            cen[q, j] = (T[f, 0, j] + T[f, 1, j] + T[f, 2, j]) / 3.0
+            Ns[q, j] = N[f, j]
+            Fs[q, j] = F[f, j]
+        r = 0.0
+        for kk in range(3):
+            r = max(r, np.sqrt(np.sum((T[f, kk] - cen[q]) ** 2)))
+        rad[q] = r
+    pos = np.empty(nf, dtype=np.int64)
+    for q in range(nf):
+        pos[order[q]] = q
+    total = 0
+    exact = 0
+    k = 0
+    for i in range(nf):
+        na = N[i]
+        pi = pos[i]
+        fi0, fi1, fi2 = F[i, 0], F[i, 1], F[i, 2]
+        # -n_j close to n_i  <=>  n_j close to -n_i: grid cell of -n_i (the grid indexes 1 - n)
+        jx = int((1.0 + na[0]) / cell) + 1
+        jy = int((1.0 + na[1]) / cell) + 1
+        jz = int((1.0 + na[2]) / cell) + 1
+        for ax in range(jx - 1, jx + 2):
+            for ay in range(jy - 1, jy + 2):
+                for az in range(jz - 1, jz + 2):
+                    if ax < 0 or ay < 0 or az < 0 or ax >= G or ay >= G or az >= G:
+                        continue
+                    c = (ax * G + ay) * G + az
+                    for q in range(start[c], start[c + 1]):
+                        j = order[q]
+                        if j <= i:
+                            continue
+                        if -(na[0] * Ns[q, 0] + na[1] * Ns[q, 1] + na[2] * Ns[q, 2]) < cos_2t:
+                            continue
+                        fj0, fj1, fj2 = Fs[q, 0], Fs[q, 1], Fs[q, 2]
+                        if (fi0 == fj0 or fi0 == fj1 or fi0 == fj2 or fi1 == fj0 or fi1 == fj1
+                                or fi1 == fj2 or fi2 == fj0 or fi2 == fj1 or fi2 == fj2):
+                            continue
+                        nb = Ns[q]
+                        dx = cen[q, 0] - cen[pi, 0]
+                        dy = cen[q, 1] - cen[pi, 1]
+                        dz = cen[q, 2] - cen[pi, 2]
+                        L = np.sqrt(dx * dx + dy * dy + dz * dz)
+                        rr = rad[pi] + rad[q]
+                        ca = (dx * na[0] + dy * na[1] + dz * na[2]) / L
+                        cb = -(dx * nb[0] + dy * nb[1] + dz * nb[2]) / L
+                        h = min(ca, cb)
+                        if h >= cos_t:  # the centroid chord is a witness
+                            total += 1
+                            k = _record(oi, oj, om, k, cap, i, j, theta - np.arccos(min(h, 1.0)))
+                            continue
+                        if L > rr:
+                            # every chord is within asin(rr / L) of the centroid chord: reject if even the
+                            # best of them misses a cone (cosines, no inverse trigonometry)
+                            s = rr / L
+                            lim = cos_t * np.sqrt(1.0 - s * s) - sin_t * s
+                            if ca < lim or cb < lim:
+                                continue
+                        exact += 1
+                        h, _, _ = _face_pair_exact(T[i], T[j], na, N[j])
+                        if h >= cos_t:
+                            total += 1
+                            k = _record(oi, oj, om, k, cap, i, j, theta - np.arccos(min(h, 1.0)))
+    return oi[:k], oj[:k], om[:k], total, exact
+
+
+@dataclass(frozen=True)
+class FacePairs:
+    """Antipodal face pairs of a mesh within a friction angle.
+
+    Attributes
+    ----------
+    faces : (m, 2) int
+        Face index pairs (best first when ranked).
+    margin : (m,) float
+        ``theta - max(angle(d, n_i), angle(-d, n_j))`` of the witness chord ``d`` (radians, >= 0): the exact
+        best for pairs that needed the exact test, the centroid chord's (a lower bound) for the rest.
+    points : (t, 2, 3) float
+        Witness chords (inside both cones) of the first ``t`` pairs (``top`` or 1,000).
+    normals : (t, 2, 3) float
+    mu : float
+    total : int
+        How many qualifying pairs exist (all counted, at most ``cap`` stored).
+    exact_tests : int
+        Pairs near the condition's boundary that needed the exact test.
+    """
+
+    faces: IntArray
+    margin: FloatArray
+    points: FloatArray
+    normals: FloatArray
+    mu: float
+    total: int
+    exact_tests: int
+
+    def __len__(self) -> int:
+        return int(len(self.margin))
+
+
+def face_pair_witness(mesh: Any, i: int, j: int, mu: float) -> tuple[bool, FloatArray, float]:
+    """Exact test of one face pair: whether a chord between faces ``i`` and ``j`` lies in both cones.
+
+    Returns
+    -------
+    antipodal : bool
+    chord : (2, 3) float
+        The best chord's end points (on face i, on face j).
+    margin : float
+        ``atan(mu)`` minus the chord's larger angle to the cones' axes (radians).
+    """
+    T = mesh._tri
+    N = mesh.inward_normals
+    h, pa, pb = _face_pair_exact(np.ascontiguousarray(T[i]), np.ascontiguousarray(T[j]), N[i].copy(),
+                                 N[j].copy())
+    theta = float(np.arctan(mu))
+    margin = theta - float(np.arccos(min(h, 1.0)))
+    return margin >= 0, np.stack([pa, pb]), margin
+
+
+def antipodal_face_pairs(mesh: Any, mu: float, *, top: int | None = None, cap: int = 5_000_000) -> FacePairs:
+    """All face pairs of a mesh with a chord inside both friction cones (exact), ranked by margin.
+
+    A pair (i, j) qualifies iff some chord ``b - a`` (``a`` on face i, ``b`` on face j) makes an angle of at
+    most ``theta = atan(mu)`` with the inward normal of face i and with the reversed inward normal of face
+    j: the two-finger (soft-finger) antipodal condition Dex-Net's sampler approximates. Candidates have
+    normals within ``2 theta`` of opposite (a uniform grid of the normals); most are settled by a
+    bound on the spread of their chord directions (reject) or by their centroid chord (accept), the rest by an
+    exact test over the spherical polygon of chord directions (its vertices, its boundary arcs in closed form,
+    and the bisector of the two cone axes). Faces sharing a vertex are skipped.
+
+    Parameters
+    ----------
+    mesh : Mesh or str
+    mu : float
+        ``> 0``.
+    top : int, optional
+        Keep the best ``top`` pairs (witness chords are computed for them).
+    cap : int
+        Most pairs stored (all are counted in ``total``).
+
+    Returns
+    -------
+    FacePairs
+    """
+    from ..objects import Mesh, load
+
+    m = load(mesh) if isinstance(mesh, str) else mesh
+    if not isinstance(m, Mesh):
+        raise InvalidInputError(f"antipodal face pairs need a mesh, got {type(m).__name__}")
+    if not (isinstance(mu, (int, float)) and np.isfinite(mu) and mu > 0):
+        raise InvalidInputError(f"antipodal pairs within a friction angle need mu > 0, got {mu!r}")
+    theta = float(np.arctan(mu))
+    T = np.ascontiguousarray(m._tri, dtype=np.float64)
+    N = np.ascontiguousarray(m.inward_normals, dtype=np.float64)
+    F = np.ascontiguousarray(m.faces, dtype=np.int64)
+    oi, oj, om, total, exact = _face_pairs(T, N, F, theta, int(cap))
+    rank = np.argsort(-om, kind="stable")
+    if top is not None:
+        rank = rank[:top]
+    oi, oj, om = oi[rank].astype(np.int64), oj[rank].astype(np.int64), om[rank].astype(np.float64)
+    nw = min(len(oi), top if top is not None else 1000)
+    pts = np.empty((nw, 2, 3))
+    for t in range(nw):
+        _, pts[t], _ = face_pair_witness(m, int(oi[t]), int(oj[t]), mu)
+    nrm = np.stack([N[oi[:nw]], N[oj[:nw]]], axis=1)
+    return FacePairs(np.stack([oi, oj], axis=1), om, pts, nrm, float(mu), int(total), int(exact))
