@@ -356,17 +356,15 @@ def concurrent(obj: str, alpha: float, family: int | None, mu: float, as_json: b
         return
     out = [concurrent_grasp(obj, a, mu=mu) for a in alphas]
     if plot_path:
-        from .objects import load
-
-        o = load(obj)
+        o = o3
         _plot_triples(o.point(np.linspace(0, o.period, 400, endpoint=False)), out, plot_path,
                       f"{obj}: concurrent-normal grasps")
     if as_json:
-        _echo_json(out[0].to_dict() if family is None else [g.to_dict() for g in out])
+        _echo_json(out[0].to_dict() if family is None else [c.to_dict() for c in out])
         return
-    for g in out:
-        click.echo(f"alpha {g.alpha:.3g}: concurrency {_short(g.concurrency.tolist())} inside {g.inside} "
-                   f"closure {g.closure}  points " + "; ".join(_short(p.tolist()) for p in g.points))
+    for cg in out:
+        click.echo(f"alpha {cg.alpha:.3g}: concurrency {_short(cg.concurrency.tolist())} inside {cg.inside} "
+                   f"closure {cg.closure}  points " + "; ".join(_short(p.tolist()) for p in cg.points))
 
 
 @cli.command()

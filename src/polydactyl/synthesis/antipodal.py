@@ -990,7 +990,7 @@ def _face_pair_exact(A: FloatArray, B: FloatArray, na: FloatArray, nb: FloatArra
 
 
 @njit(cache=True)
-def _record(oi: IntArray, oj: IntArray, om: FloatArray, k: int, cap: int, i: int, j: int,
+def _record(oi: Any, oj: Any, om: Any, k: int, cap: int, i: int, j: int,
             margin: float) -> int:  # pragma: no cover - numba
     if k < cap:
         oi[k] = i
@@ -1002,7 +1002,7 @@ def _record(oi: IntArray, oj: IntArray, om: FloatArray, k: int, cap: int, i: int
 
 @njit(cache=True)
 def _face_pairs(T: FloatArray, N: FloatArray, F: IntArray, theta: float,
-                cap: int) -> tuple[IntArray, IntArray, FloatArray, int, int]:  # pragma: no cover - numba
+                cap: int) -> tuple[Any, Any, Any, int, int]:  # pragma: no cover - numba
     """All face pairs (i < j, no shared vertex) with a chord inside both friction cones.
 
     Candidates: faces whose reversed normal is within ``2 theta`` of ``n_i``, from a uniform 3D grid of the
