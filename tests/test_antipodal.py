@@ -72,7 +72,14 @@ def test_cli(capsys):
     assert main(["concurrent", "ellipse:2,1", "--family", "3", "--json"]) == 0
     fam = json.loads(capsys.readouterr().out)
     assert len(fam) == 3 and all(g["inside"] and g["force_closure"] for g in fam)
-    assert main(["antipodal", "box:1,1,1"]) == 2
+    # meshes: exact face pairs (a cube has 3 x 2 x 2 of them); surfaces: Theorem 6.3 triples
+    assert main(["antipodal", "box:1,1,1", "--mu", "0.2", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["total"] == 12 and all(p["kind"] == "face-pair" for p in doc["pairs"])
+    assert main(["concurrent", "ellipsoid:3,2,1", "--json"]) == 0
+    g = json.loads(capsys.readouterr().out)
+    assert g["force_closure"] and g["inside"] and g["antipodal_angle"] > 0
+    assert main(["concurrent", "box:1,1,1"]) == 2
 
 
 def test_rectangle_edge_pairs_closed_form():
@@ -174,3 +181,128 @@ def test_cli_surface_pairs(capsys):
     doc = json.loads(capsys.readouterr().out)
     assert [p["kind"] for p in doc["pairs"]] == ["max", "saddle", "min"]
     assert doc["four_finger"]["force_closure"] is True
+
+
+# ---------------------------------------------------------------- meshes: exact antipodal face pairs
+
+from polydactyl.synthesis.antipodal import (  # noqa: E402
+    antipodal_face_pairs,
+    face_pair_witness,
+    three_finger_grasp,
+)
+
+
+def _sampled_best(A, B, na, nb, n=24):
+    """Best min(cos) over a dense barycentric grid of chords: an independent lower bound of the exact max."""
+    w = np.array([(i, j, n - i - j) for i in range(n + 1) for j in range(n + 1 - i)], float) / n
+    pa = w @ A
+    pb = w @ B
+    d = pb[None, :, :] - pa[:, None, :]
+    d /= np.linalg.norm(d, axis=-1, keepdims=True)
+    return float(np.minimum(d @ na, -(d @ nb)).max())
+
+
+def test_face_pair_exact_test_against_dense_sampling():
+    rng = np.random.default_rng(4)
+    from polydactyl.synthesis.antipodal import _face_pair_exact
+
+    checked = 0
+    for _ in range(300):
+        A = rng.normal(size=(3, 3)) * 0.3
+        B = rng.normal(size=(3, 3)) * 0.3 + [0, 0, 2.0]
+        na = np.cross(A[1] - A[0], A[2] - A[0])
+        na /= np.linalg.norm(na)
+        na = na if na[2] > 0 else -na
+        nb = np.cross(B[1] - B[0], B[2] - B[0])
+        nb /= np.linalg.norm(nb)
+        nb = nb if nb[2] < 0 else -nb
+        h, pa, pb = _face_pair_exact(A, B, na, nb)
+        s = _sampled_best(A, B, na, nb)
+        assert h >= s - 1e-12  # the exact maximum is never below a sampled chord
+        assert h - s < 5e-3  # and the dense grid gets close to it
+        # the witness chord is a real chord achieving h
+        d = (pb - pa) / np.linalg.norm(pb - pa)
+        assert min(d @ na, -(d @ nb)) == pytest.approx(h, abs=1e-9)
+        checked += 1
+    assert checked == 300
+
+
+@pytest.mark.parametrize("spec,mu", [("icosphere:1", 0.3), ("ellipsoid:3,2,1", 0.3), ("box:2,1,0.5", 0.2)])
+def test_face_pairs_equal_brute_force(spec, mu):
+    o = pd.load(spec)
+    m = o if isinstance(o, pd.Mesh) else o.to_mesh(1)
+    fp = antipodal_face_pairs(m, mu)
+    F = m.faces
+    brute = set()
+    for i in range(len(F)):
+        for j in range(i + 1, len(F)):
+            if set(F[i]) & set(F[j]):
+                continue
+            if face_pair_witness(m, i, j, mu)[0]:
+                brute.add((i, j))
+    assert set(map(tuple, fp.faces.tolist())) == brute and fp.total == len(brute)
+    th = np.arctan(mu)
+    for (a, b), (n1, n2) in zip(fp.points, fp.normals, strict=True):
+        d = (b - a) / np.linalg.norm(b - a)
+        assert d @ n1 >= np.cos(th) - 1e-9 and -(d @ n2) >= np.cos(th) - 1e-9
+    assert np.all(np.diff(fp.margin) <= 0) and np.all(fp.margin >= 0)
+
+
+def test_box_face_pairs_closed_form():
+    # opposite faces only: 3 face pairs x 2 x 2 triangles, for any mu > 0
+    for mu in (0.05, 0.3):
+        assert antipodal_face_pairs("box:2,1,0.5", mu).total == 12
+
+
+def test_face_pairs_bad_input():
+    with pytest.raises(InvalidInputError, match="mesh"):
+        antipodal_face_pairs("rectangle:2,1", 0.3)
+    with pytest.raises(InvalidInputError, match="mu > 0"):
+        antipodal_face_pairs("cube", 0.0)
+
+
+# ---------------------------------------------------------------- Theorem 6.3: three fingers, none antipodal
+
+
+def test_three_fingers_on_a_sphere_is_an_inscribed_equilateral_triangle():
+    g = three_finger_grasp("sphere")
+    d = [np.linalg.norm(g.points[i] - g.points[j]) for i, j in ((0, 1), (0, 2), (1, 2))]
+    np.testing.assert_allclose(d, np.sqrt(3.0), rtol=1e-6)
+    np.testing.assert_allclose(g.concurrency, 0.0, atol=1e-6)
+    assert g.closure and g.inside
+    assert g.antipodal_angle == pytest.approx(np.pi / 6, abs=1e-5)
+
+
+@pytest.mark.parametrize("spec", ["ellipsoid:3,2,1", "superquadric:2,1,1,0.6,0.8"])
+@pytest.mark.parametrize("alpha", [1.0, 0.5])
+def test_three_finger_grasp_theorem_6_3(spec, alpha):
+    g = three_finger_grasp(spec, alpha, mu=0.01)
+    assert g.closure and g.inside
+    assert g.normal_miss < 1e-6 and g.out_of_plane < 1e-6  # normals concurrent, in the triangle's plane
+    assert g.antipodal_angle > 0.05  # no two contacts antipodal
+    # the contacts are on the surface
+    s = pd.load(spec)
+    np.testing.assert_allclose(s.point(g.params[:, 0], g.params[:, 1]), g.points, atol=1e-12)
+
+
+def test_three_finger_grasp_bad_input():
+    with pytest.raises(InvalidInputError, match="smooth closed surface"):
+        three_finger_grasp("cube")
+    with pytest.raises(InvalidInputError, match="alpha"):
+        three_finger_grasp("sphere", 0.0)
+
+
+def test_degenerate_families_say_so():
+    assert "infinitely many" in double_normals("disc")[0].note
+    from polydactyl.synthesis.antipodal import surface_double_normals
+
+    assert "infinitely many" in surface_double_normals("sphere")[0].note
+
+
+def test_self_intersecting_curve_is_refused():
+    # a figure-eight-like Fourier curve crosses itself
+    with pytest.raises(pd.DegenerateGeometryError, match="not simple"):
+        pd.FourierCurve(cos_coeffs=[[1.0, 0.0], [0.0, 0.0]], sin_coeffs=[[0.0, 0.0], [0.0, 1.0]])
+    # non-smooth input to a smooth-only method
+    with pytest.raises(InvalidInputError, match="smooth closed curve"):
+        double_normals("rectangle:2,1")

@@ -955,9 +955,12 @@ def _face_pair_exact(A: FloatArray, B: FloatArray, na: FloatArray, nb: FloatArra
             P[k] = A[i]
             Q[k] = B[j]
             k += 1
-    best = -2.0
-    pa = A[0]
-    pb = B[0]
+    # start from the centroid chord, so ties (e.g. parallel faces) keep the middle of the faces
+    ca = (A[0] + A[1] + A[2]) / 3.0
+    cb = (B[0] + B[1] + B[2]) / 3.0
+    best = _hcos(cb - ca, na, nb)
+    pa = ca
+    pb = cb
     for k in range(9):
         v = _hcos(V[k], na, nb)
         if v > best:
