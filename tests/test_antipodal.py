@@ -246,6 +246,8 @@ def test_face_pairs_equal_brute_force(spec, mu):
         d = (b - a) / np.linalg.norm(b - a)
         assert d @ n1 >= np.cos(th) - 1e-9 and -(d @ n2) >= np.cos(th) - 1e-9
     assert np.all(np.diff(fp.margin) <= 0) and np.all(fp.margin >= 0)
+    # every witness is certified: two soft fingers with torsional friction are force closure
+    assert np.all(fp.closure)
 
 
 def test_box_face_pairs_closed_form():

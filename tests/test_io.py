@@ -52,3 +52,14 @@ def test_atomic_write_replaces_and_leaves_no_temp(tmp_path):
 def test_dumps_is_strict_json():
     text = dumps({"x": float("nan"), "y": [float("inf"), 1.0]})
     assert "NaN" not in text and "Infinity" not in text
+
+
+def test_atomic_write_has_ordinary_permissions(tmp_path):
+    import os
+    import stat
+
+    path = tmp_path / "r.json"
+    atomic_write_text(path, "{}")
+    umask = os.umask(0)
+    os.umask(umask)
+    assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~umask

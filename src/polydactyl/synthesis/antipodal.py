@@ -1118,13 +1118,19 @@ class FacePairs:
         ``theta - max(angle(d, n_i), angle(-d, n_j))`` of the witness chord ``d`` (radians, >= 0): the exact
         best for pairs that needed the exact test, the centroid chord's (a lower bound) for the rest.
     points : (t, 2, 3) float
-        Witness chords (inside both cones) of the first ``t`` pairs (``top`` or 1,000).
+        Witness chords (inside both cones) of the first ``t`` pairs (``top`` or 100).
     normals : (t, 2, 3) float
     mu : float
     total : int
         How many qualifying pairs exist (all counted, at most ``cap`` stored).
     exact_tests : int
         Pairs near the condition's boundary that needed the exact test.
+    closure : (t,) bool
+        The foundation's verdict on each witness chord as a grasp by two *soft* fingers (exact cones,
+        torsional friction ``torsion``): two hard point contacts never resist torque about their line in
+        3D; with any torsional friction an antipodal pair is force closure (Nguyen).
+    torsion : float
+        The torsional friction length of that check (1% of the mesh's largest radius).
     """
 
     faces: IntArray
@@ -1134,6 +1140,8 @@ class FacePairs:
     mu: float
     total: int
     exact_tests: int
+    closure: Any = None
+    torsion: float = 0.0
 
     def __len__(self) -> int:
         return int(len(self.margin))
@@ -1176,7 +1184,8 @@ def antipodal_face_pairs(mesh: Any, mu: float, *, top: int | None = None, cap: i
     mu : float
         ``> 0``.
     top : int, optional
-        Keep the best ``top`` pairs (witness chords are computed for them).
+        Keep the best ``top`` pairs. Witness chords (and their soft-finger closure certificates) are
+        computed for the first ``top``, or 100 when ``top`` is None.
     cap : int
         Most pairs stored (all are counted in ``total``).
 
@@ -1200,9 +1209,15 @@ def antipodal_face_pairs(mesh: Any, mu: float, *, top: int | None = None, cap: i
     if top is not None:
         rank = rank[:top]
     oi, oj, om = oi[rank].astype(np.int64), oj[rank].astype(np.int64), om[rank].astype(np.float64)
-    nw = min(len(oi), top if top is not None else 1000)
+    nw = min(len(oi), top if top is not None else 100)
     pts = np.empty((nw, 2, 3))
     for t in range(nw):
         _, pts[t], _ = face_pair_witness(m, int(oi[t]), int(oj[t]), mu)
     nrm = np.stack([N[oi[:nw]], N[oj[:nw]]], axis=1)
-    return FacePairs(np.stack([oi, oj], axis=1), om, pts, nrm, float(mu), int(total), int(exact))
+    gamma = 0.01 * float(m.largest_radius)
+    closure = np.zeros(nw, dtype=bool)
+    if nw:
+        fc = force_closure(pts, nrm, mu, model="soft", torsion=gamma, cone="exact")
+        closure = np.asarray(fc.closure, dtype=bool)
+    return FacePairs(np.stack([oi, oj], axis=1), om, pts, nrm, float(mu), int(total), int(exact), closure,
+                     gamma)
