@@ -178,7 +178,7 @@ def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pr
     for v in simp:
         inner += P[v]
     inner /= D + 1
-    fv, fn, fd, nb, vis, act, newid, srcf, srca, dist = ws
+    fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos = ws
     cap = fd.shape[0]
     if cap < 4 * (D + 1) or fv.shape[1] != D:
         cap = 64 * (D + 1)
@@ -192,6 +192,8 @@ def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pr
         srcf = np.empty(cap, dtype=np.int64)
         srca = np.empty(cap, dtype=np.int64)
         dist = np.zeros(cap)
+        vlist = np.empty(cap, dtype=np.int64)
+        apos = np.empty(cap, dtype=np.int64)
     nf = 0
     for f in range(D + 1):  # facet f omits simplex vertex f
         c = 0
@@ -219,6 +221,7 @@ def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pr
     nact = 0
     for f in range(nf):
         act[nact] = f
+        apos[f] = nact
         nact += 1
     vis[:nf] = False
     for oi in range(N):
@@ -235,6 +238,7 @@ def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pr
             dist[f] = s
             if s > tol:
                 vis[f] = True
+                vlist[nvis] = f
                 nvis += 1
             else:
                 vis[f] = False
@@ -242,12 +246,11 @@ def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pr
             continue
         # horizon: count first to size the arrays
         nnew = 0
-        for t in range(nact):
-            f = act[t]
-            if vis[f]:
-                for a in range(D):
-                    if not vis[nb[f, a]]:
-                        nnew += 1
+        for t in range(nvis):
+            f = vlist[t]
+            for a in range(D):
+                if not vis[nb[f, a]]:
+                    nnew += 1
         if nf + nnew > cap:
             newcap = max(2 * cap, nf + nnew + 16)
             fv = _grow(fv, newcap)
@@ -261,11 +264,11 @@ def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pr
             newid = _grow(newid, newcap)
             srcf = _grow(srcf, newcap)
             srca = _grow(srca, newcap)
+            vlist = _grow(vlist, newcap)
+            apos = _grow(apos, newcap)
             cap = newcap
-        for t in range(nact):
-            f = act[t]
-            if not vis[f]:
-                continue
+        for t in range(nvis):
+            f = vlist[t]
             for a in range(D):
                 g = nb[f, a]
                 if vis[g]:
@@ -365,18 +368,19 @@ def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pr
                     s2 += fn[h2, j] * P[fv[h, c], j]
                 if s > convex_tol or s2 > convex_tol:
                     return HULL_FAILED, 0.0, nan_n, 0.0, vmask, 0, ws
-        na = 0
-        for t in range(nact):
-            f = act[t]
-            if vis[f]:
-                vis[f] = False
-            else:
-                act[na] = f
-                na += 1
+        # retire the visible facets (swap-remove from the active list), then add the new ones
+        for t in range(nvis):
+            f = vlist[t]
+            vis[f] = False
+            i = apos[f]
+            last = act[nact - 1]
+            act[i] = last
+            apos[last] = i
+            nact -= 1
         for h in range(nf - nnew, nf):
-            act[na] = h
-            na += 1
-        nact = na
+            act[nact] = h
+            apos[h] = nact
+            nact += 1
     best = np.inf
     bf = -1
     vol = 0.0
@@ -398,7 +402,7 @@ def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pr
             vol += abs(_det(M)) / fact
     # polish the weakest facet's plane by an SVD through its vertices
     n2, d2 = _plane(P, fv[bf], inner)
-    ws = (fv, fn, fd, nb, vis, act, newid, srcf, srca, dist)
+    ws = (fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos)
     return HULL_OK, d2, n2, vol, vmask, nact, ws
 
 
@@ -415,6 +419,8 @@ def _workspace(D, cap):  # type: ignore[no-untyped-def]  # pragma: no cover - nu
         np.empty(cap, dtype=np.int64),
         np.empty(cap, dtype=np.int64),
         np.zeros(cap),
+        np.empty(cap, dtype=np.int64),
+        np.empty(cap, dtype=np.int64),
     )
 
 
