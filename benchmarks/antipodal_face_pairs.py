@@ -4,12 +4,13 @@ Ours: :func:`polydactyl.synthesis.antipodal.antipodal_face_pairs` (every face pa
 friction cones, exact). The sampler (Dex-Net's antipodal grasp sampler): a uniform surface point p on face i,
 a direction d uniform in the friction cone at p, a ray cast through the mesh by pybullet's BVH ray tester to
 the exit point q on face j, accepted if -d lies in the cone at q. Coverage: the fraction of the true pairs the
-sampler has hit when given the time the exact method took (and 10x that).
+sampler has hit when given the time the exact method took (and 5x that).
 Run: ``python benchmarks/antipodal_face_pairs.py``; writes ``results/antipodal_face_pairs.json``.
 """
 
 from __future__ import annotations
 
+import os
 import platform
 import time
 from pathlib import Path
@@ -30,8 +31,16 @@ class Sampler:
 
         self.pb = pb
         self.cid = pb.connect(pb.DIRECT)
-        shape = pb.createCollisionShape(pb.GEOM_MESH, vertices=mesh.vertices.tolist(),
-                                        indices=mesh.faces.ravel().tolist(), physicsClientId=self.cid)
+        import tempfile
+
+        import trimesh
+
+        # through a file: the in-memory vertex list overflows pybullet's command buffer on big meshes
+        self._dir = tempfile.TemporaryDirectory()
+        path = os.path.join(self._dir.name, "mesh.obj")
+        trimesh.Trimesh(mesh.vertices, mesh.faces, process=False).export(path)
+        shape = pb.createCollisionShape(pb.GEOM_MESH, fileName=path, flags=pb.GEOM_FORCE_CONCAVE_TRIMESH,
+                                        physicsClientId=self.cid)
         pb.createMultiBody(0, shape, physicsClientId=self.cid)
         self.m = mesh
         self.N = mesh.inward_normals
@@ -81,15 +90,6 @@ class Sampler:
         return best
 
 
-def ellipsoid_mesh(count):
-    """A (3, 2, 1) ellipsoid as a UV-sphere mesh of about 4 count^2 faces."""
-    import trimesh
-
-    m = trimesh.creation.uv_sphere(radius=1.0, count=[count, count])
-    name = f"ellipsoid 3x2x1 ({len(m.faces)} faces)"
-    return pd.Mesh.create(m.vertices * [3.0, 2.0, 1.0], m.faces, name=name)
-
-
 def run(mesh, mu):
     antipodal_face_pairs(pd.load("ellipsoid:3,2,1").to_mesh(1), mu)  # compile
     t = time.perf_counter()
@@ -99,7 +99,7 @@ def run(mesh, mu):
     s = Sampler(mesh, mu)
     row = {"object": mesh.name, "mu": mu, "faces": len(mesh.faces),
            "true_pairs": fp.total, "exact_seconds": t_exact, "exact_tests": fp.exact_tests}
-    for factor in (1, 10):
+    for factor in (1, 5):
         hits: set = set()
         rays = 0
         t = time.perf_counter()
@@ -114,14 +114,17 @@ def run(mesh, mu):
 
 
 def main():
-    big = ellipsoid_mesh(160)  # ~101k faces
-    rows = [run(big, 0.1), run(big, 0.2), run(pd.load("superquadric:2,1,1,0.6,0.8").to_mesh(6), 0.1)]
-    out = {"benchmark": "antipodal_face_pairs", "machine": {"python": platform.python_version()},
-           "rows": rows}
-    RESULTS.mkdir(exist_ok=True)
-    write_json(RESULTS / "antipodal_face_pairs.json", out)
-    for r in rows:
-        print(r)
+    e = pd.load("ellipsoid:3,2,1")
+    # icosphere tessellations: near-uniform faces (a UV sphere crowds faces at its poles, which inflates the
+    # pair count there)
+    rows = []
+    for sub, mu in ((6, 0.1), (6, 0.3), (7, 0.1)):
+        rows.append(run(e.to_mesh(sub), mu))
+        print(rows[-1], flush=True)
+        out = {"benchmark": "antipodal_face_pairs", "machine": {"python": platform.python_version()},
+               "rows": rows}
+        RESULTS.mkdir(exist_ok=True)
+        write_json(RESULTS / "antipodal_face_pairs.json", out)  # after every row: nothing finished is lost
 
 
 if __name__ == "__main__":

@@ -13,7 +13,7 @@ from pathlib import Path
 HERE = Path(__file__).parent
 BENCHMARKS = [
     "closure_throughput", "objects_throughput", "grip_scaling", "finger_counts", "antipodal_pairs",
-    "epsilon_throughput", "planner_vs_baseline", "grip_retention",
+    "epsilon_throughput", "planner_vs_baseline", "grip_retention", "antipodal_face_pairs",
 ]
 
 

@@ -308,3 +308,12 @@ def test_self_intersecting_curve_is_refused():
     # non-smooth input to a smooth-only method
     with pytest.raises(InvalidInputError, match="smooth closed curve"):
         double_normals("rectangle:2,1")
+
+
+@pytest.mark.parametrize("n", [2.2, 2.5, 2.8, 4.0])
+def test_superellipse_axis_pairs_are_found(n):
+    # both symmetry axes are double normals for every exponent, including the C^2-only 2 < n < 3
+    pairs = double_normals(f"superellipse:2,1,{n}")
+    dists = sorted(p.distance for p in pairs)
+    assert any(abs(d - 4.0) < 1e-9 for d in dists) and any(abs(d - 2.0) < 1e-9 for d in dists)
+    assert all(p.antipodal for p in pairs)

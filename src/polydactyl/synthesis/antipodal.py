@@ -177,6 +177,7 @@ def double_normals(
     gap = np.abs(((t1 - t2) + T / 2) % T - T / 2)
     keep = gap > 2 * h
     t1, t2 = t1[keep], t2[keep]
+    s1, s2 = t1.copy(), t2.copy()
     # degenerate (flat-spot) double normals make Newton converge only linearly: allow many steps
     for _ in range(300):
         f1, f2, j11, j12, j22, _r = _F(c, t1, t2)
@@ -193,7 +194,46 @@ def double_normals(
     f1, f2, j11, j12, j22, _r = _F(c, t1, t2)
     scale = float(np.max(np.abs(c.speed(s)))) * c.largest_radius
     conv = (np.abs(f1) < 1e-9 * scale) & (np.abs(f2) < 1e-9 * scale)
-    t1, t2 = np.mod(t1[conv], T), np.mod(t2[conv], T)
+    # seeds where Newton failed - a Jacobian singular at the root itself, as at the flat points of a
+    # superellipse with 2 < n < 3, sends it off - get a trust-region least-squares solve from the seed
+    moved = np.maximum(np.abs(((t1 - s1) + T / 2) % T - T / 2), np.abs(((t2 - s2) + T / 2) % T - T / 2))
+    retry = ~conv | (moved > 3 * h)  # failed, or went to some other root (found from its own seeds too)
+    extra1: list[float] = []
+    extra2: list[float] = []
+    if np.any(retry):
+        from scipy.optimize import least_squares
+
+        for k in np.flatnonzero(retry):
+            def res(x: FloatArray) -> FloatArray:
+                g1, g2, *_ = _F(c, np.array(x[0]), np.array(x[1]))
+                return np.array([float(g1), float(g2)]) / scale
+
+            def jac(x: FloatArray) -> FloatArray:
+                _, _, a11, a12, a22, _ = _F(c, np.array(x[0]), np.array(x[1]))
+                return np.array([[float(a11), float(a12)], [float(a12), float(a22)]]) / scale
+
+            sol = least_squares(res, np.array([s1[k], s2[k]]), jac=jac, method="trf", xtol=1e-15,
+                                ftol=1e-15, gtol=1e-15, max_nfev=200,
+                                bounds=([s1[k] - 2 * h, s2[k] - 2 * h], [s1[k] + 2 * h, s2[k] + 2 * h]))
+            if np.max(np.abs(sol.fun)) < 1e-9:
+                if conv[k]:
+                    extra1.append(float(sol.x[0]))
+                    extra2.append(float(sol.x[1]))
+                else:
+                    t1[k], t2[k] = sol.x
+                    conv[k] = True
+    # symmetric curves: the axis chords are double normals by symmetry; add them exactly (at the flat
+    # points of superellipses with 2 < n < 3 seeds are drawn to the nearby off-axis pairs instead)
+    from ..objects.smooth import Ellipse, Superellipse
+
+    if isinstance(c, (Ellipse, Superellipse)):
+        for a0, b0 in ((0.0, 0.5), (0.25, 0.75)):
+            g1, g2, *_ = _F(c, np.array(a0 * T), np.array(b0 * T))
+            if abs(float(g1)) < 1e-9 * scale and abs(float(g2)) < 1e-9 * scale:
+                extra1.append(a0 * T)
+                extra2.append(b0 * T)
+    t1 = np.mod(np.concatenate([t1[conv], extra1]), T)
+    t2 = np.mod(np.concatenate([t2[conv], extra2]), T)
     gap = np.abs(((t1 - t2) + T / 2) % T - T / 2)
     t1, t2 = t1[gap > 1e-6 * T], t2[gap > 1e-6 * T]
     # unordered pairs, deduplicated by their points (at a flat spot Newton converges only linearly, so
