@@ -43,6 +43,7 @@ from .quality import (
     retention,
     volume,
 )
+from .reactive import EnclosingTriangle, min_enclosing_triangle
 from .synthesis import Grip, Plan, PlannedGrasp, grip, plan
 from .wrench import cross2, hat, wrench, wrench_map
 
@@ -52,6 +53,7 @@ __all__ = [
     "DEFAULT_TOLERANCES",
     "Ellipse",
     "Ellipsoid",
+    "EnclosingTriangle",
     "Facet",
     "FourierCurve",
     "Grip",
@@ -91,6 +93,7 @@ __all__ = [
     "grip",
     "hat",
     "load",
+    "min_enclosing_triangle",
     "min_singular_value",
     "plan",
     "resistance",

@@ -489,6 +489,53 @@ def _plot_plan(o: Any, res: Any, path: str) -> None:
 
 
 @cli.command()
+@click.argument("obj", metavar="OBJECT")
+@click.option("--mu", type=float, default=0.1, show_default=True,
+              help="Friction of the midpoint grasp's closure check.")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
+@click.option("--plot", "plot_path", default=None, metavar="FILE", help="Draw the triangle (PNG, SVG, PDF).")
+def triangle(obj: str, mu: float, as_json: bool, plot_path: str | None) -> None:
+    """Minimal-area enclosing triangle of OBJECT (2D) and its midpoint grasp (Klee)."""
+    from .reactive import min_enclosing_triangle
+
+    t = min_enclosing_triangle(obj)
+    doc = t.to_dict(mu)
+    if plot_path is not None:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        from matplotlib.patches import Polygon as MplPolygon
+
+        fig, ax = plt.subplots(figsize=(5, 4))
+        ax.add_patch(MplPolygon(t.hull, closed=True, fc="0.9", ec="0.3"))
+        ax.add_patch(MplPolygon(t.vertices, closed=True, fill=False, ec="C0", lw=1.5))
+        cc = t.circumcenter
+        for m in t.midpoints:
+            ax.plot([m[0], cc[0]], [m[1], cc[1]], "--", color="C3", lw=0.8)
+        ax.plot(t.midpoints[:, 0], t.midpoints[:, 1], "o", color="C3", ms=4)
+        ax.set_aspect("equal")
+        ax.autoscale_view()
+        ax.set_title(f"{obj}: minimal enclosing triangle, area {t.area:.5g}", fontsize=9)
+        fig.tight_layout()
+        fig.savefig(plot_path, dpi=110)
+        plt.close(fig)
+    if as_json:
+        _echo_json(doc)
+        return
+    click.echo(f"minimal enclosing triangle of {t.source} ({len(t.hull)} hull vertices, {t.method}): "
+               f"area {t.area:.10g}")
+    for v in t.vertices:
+        click.echo(f"  vertex {_short(v.tolist())}")
+    g = doc["grasp"]
+    click.echo(f"midpoints touch the hull (gap {t.midpoint_gap:.2e} of its size); midpoint grasp: "
+               f"equilibrium {g['equilibrium']}, force closure at mu={mu} {g['force_closure']}, normals meet "
+               f"at {_short(g['concurrency'])}")
+    if plot_path:
+        click.echo(f"wrote {plot_path}")
+
+
+@cli.command()
 @click.option("--out", "out_dir", default="polydactyl-demo", show_default=True,
               help="Directory for report.json, report.md and grasps-2d.png.")
 @click.option("--no-figure", is_flag=True, help="Skip the figure.")

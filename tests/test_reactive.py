@@ -1,0 +1,150 @@
+import json
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from scipy.spatial import ConvexHull
+
+import polydactyl as pd
+from polydactyl._triangle import brute_force_triangle
+from polydactyl.cli import main
+from polydactyl.errors import DegenerateGeometryError, InvalidInputError
+
+
+def _random_points(rng, m, scale=1.0):
+    return (rng.normal(size=(m, 2)) * [rng.uniform(0.3, 3), 1.0] + rng.normal(size=2) * 3) * scale
+
+
+def _brute(t):
+    H = t.hull - t.hull.mean(axis=0)
+    size = np.abs(H).max()
+    return brute_force_triangle(np.ascontiguousarray(H[::-1]), 1e-9 * size)[1]
+
+
+@pytest.mark.parametrize("scale", [1e-6, 1e-3, 1.0, 1e3, 1e6])
+def test_equals_brute_force_at_every_scale(scale):
+    rng = np.random.default_rng(int(np.log10(scale)) + 10)
+    for _ in range(40):
+        t = pd.min_enclosing_triangle(_random_points(rng, int(rng.integers(4, 18)), scale))
+        if len(t.hull) <= 3:
+            continue
+        assert t.area == pytest.approx(_brute(t), rel=1e-9)
+
+
+@pytest.mark.parametrize("kind", ["regular", "flat", "near-parallel"])
+def test_equals_brute_force_on_near_degenerate_polygons(kind):
+    for m in (5, 6, 7, 8, 12, 17, 24):
+        a = np.linspace(0, 2 * np.pi, m, endpoint=False)
+        if kind == "regular":
+            p = np.c_[np.cos(a), np.sin(a)]
+        elif kind == "flat":
+            p = np.c_[np.cos(a), 1e-5 * np.sin(a)]  # nearly collinear
+        else:
+            p = np.c_[np.cos(a + 1e-3 * np.sin(7 * a)), np.sin(a)]  # many nearly parallel edges in pairs
+        t = pd.min_enclosing_triangle(p)
+        assert t.area == pytest.approx(_brute(t), rel=1e-9)
+
+
+def test_closed_forms():
+    # square: area 2 (twice the square); regular n-gon: known minimal triangles; ellipse: 3 sqrt(3) a b
+    assert pd.min_enclosing_triangle([[0, 0], [1, 0], [1, 1], [0, 1]]).area == pytest.approx(2.0)
+    hexagon = pd.min_enclosing_triangle("regular-polygon:6")
+    # the hexagon's best triangle extends three alternate sides: area = 1.5 x the hexagon's area
+    area_hex = 6 * np.sqrt(3) / 4
+    assert hexagon.area == pytest.approx(1.5 * area_hex, rel=1e-12)
+    e = pd.min_enclosing_triangle("ellipse:2,1", samples=8192)
+    assert e.area == pytest.approx(3 * np.sqrt(3) * 2 * 1, rel=1e-6)
+    assert e.area >= 3 * np.sqrt(3) * 2 - 1e-9  # circumscribed: never below the curve's own minimum
+
+
+def test_triangle_returns_itself_and_bad_input():
+    T = np.array([[0.0, 0], [2, 0], [0.5, 1.5]])
+    t = pd.min_enclosing_triangle(T)
+    assert t.method == "itself" and t.area == pytest.approx(1.5)
+    assert {tuple(v) for v in np.round(t.vertices, 12)} == {tuple(v) for v in T}
+    with pytest.raises(InvalidInputError, match="3 distinct"):
+        pd.min_enclosing_triangle([[0, 0], [1, 1], [0, 0]])
+    with pytest.raises(DegenerateGeometryError, match="collinear"):
+        pd.min_enclosing_triangle([[0, 0], [1, 1], [2, 2], [3, 3]])
+    with pytest.raises(InvalidInputError, match="NaN"):
+        pd.min_enclosing_triangle([[0, 0], [1, np.nan], [0, 1]])
+    with pytest.raises(InvalidInputError, match="shape"):
+        pd.min_enclosing_triangle([[0, 0, 0], [1, 0, 0], [0, 1, 0]])
+
+
+def test_dense_hulls_scale_linearly():
+    rng = np.random.default_rng(3)
+    for m in (1000, 20000):
+        a = np.sort(rng.uniform(0, 2 * np.pi, m))
+        t = pd.min_enclosing_triangle(np.c_[2 * np.cos(a), np.sin(a)])
+        assert t.method == "linear" and t.midpoint_gap < 1e-9
+        assert t.area <= 3 * np.sqrt(3) * 2 + 1e-9  # an inscribed polygon needs at most the ellipse's area
+
+
+def test_equals_opencv_where_opencv_works():
+    cv2 = pytest.importorskip("cv2", reason="opencv-python-headless (a test extra) is the independent peer")
+    rng = np.random.default_rng(11)
+    compared = 0
+    for _ in range(200):
+        p = _random_points(rng, int(rng.integers(4, 60)), 10.0)  # OpenCV's absolute tolerances want ~1-100
+        t = pd.min_enclosing_triangle(p)
+        h = ConvexHull(p)
+        area_cv, tri_cv = cv2.minEnclosingTriangle(p[h.vertices].astype(np.float32).reshape(-1, 1, 2))
+        if tri_cv is None or not area_cv > 0:
+            continue
+        compared += 1
+        # float32 input: compare to 1e-5; where OpenCV is worse, it is worse (larger), never better
+        assert t.area <= area_cv * (1 + 1e-5)
+        if abs(area_cv - t.area) > 1e-4 * t.area:
+            continue
+        assert area_cv == pytest.approx(t.area, rel=1e-5)
+    assert compared > 150
+
+
+# ---------------------------------------------------------------- theorems as properties
+
+
+@given(st.integers(0, 2**31 - 1), st.integers(4, 40))
+def test_klee_midpoints_touch_and_the_triangle_encloses(seed, m):
+    rng = np.random.default_rng(seed)
+    t = pd.min_enclosing_triangle(_random_points(rng, m))
+    assert t.midpoint_gap < 1e-8
+    # every hull vertex inside (or on) the triangle
+    T = t.vertices
+    for k in range(3):
+        e = T[(k + 1) % 3] - T[k]
+        s = e[0] * (t.hull[:, 1] - T[k, 1]) - e[1] * (t.hull[:, 0] - T[k, 0])
+        assert np.all(s >= -1e-9 * np.abs(t.hull).max() * np.linalg.norm(e))
+
+
+@given(st.integers(0, 2**31 - 1), st.floats(0.01, 100.0), st.floats(0, 2 * np.pi))
+def test_similarity_invariance(seed, s, ang):
+    rng = np.random.default_rng(seed)
+    p = _random_points(rng, 12)
+    R = np.array([[np.cos(ang), -np.sin(ang)], [np.sin(ang), np.cos(ang)]])
+    a = pd.min_enclosing_triangle(p).area
+    b = pd.min_enclosing_triangle(s * p @ R.T + rng.normal(size=2)).area
+    assert b == pytest.approx(s * s * a, rel=1e-9)
+
+
+@given(st.integers(0, 2**31 - 1))
+def test_midpoint_grasp_is_certified(seed):
+    rng = np.random.default_rng(seed)
+    t = pd.min_enclosing_triangle(_random_points(rng, 10))
+    eq, fc = t.grasp(mu=0.05)
+    assert eq.equilibrium and fc.closure
+    # the normal lines meet at the circumcentre
+    cc = t.circumcenter
+    for m, n in zip(t.midpoints, t.normals, strict=True):
+        r = cc - m
+        assert abs(r[0] * n[1] - r[1] * n[0]) < 1e-8 * np.abs(t.vertices).max()
+
+
+def test_cli_triangle(tmp_path, capsys):
+    png = tmp_path / "t.png"
+    assert main(["triangle", "regular-polygon:5", "--json", "--plot", str(png)]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert len(doc["vertices"]) == 3 and len(doc["midpoints"]) == 3 and doc["area"] > 0
+    assert doc["grasp"]["equilibrium"] and doc["grasp"]["force_closure"] and png.stat().st_size > 1000
+    assert main(["triangle", "box:1,1,1"]) == 2
