@@ -21,7 +21,9 @@ from numba import njit
 
 from ._typing import FloatArray
 
-__all__ = ["brute_force_triangle", "min_triangle_cw"]
+__all__ = ["brute_force_triangle", "convex_ccw", "midpoint_gap", "min_triangle_cw"]
+
+Line = tuple[float, float, float, float]  # (x0, y0, nx, ny) of line C
 
 _FLUSH = 0
 _A_TANGENT = 1
@@ -29,26 +31,33 @@ _B_TANGENT = 2
 
 
 @njit(cache=True)
-def _h(P: FloatArray, c: int, x: float, y: float) -> float:  # pragma: no cover - numba
-    """Signed height of (x, y) above line C (positive on the side of a clockwise polygon's interior)."""
+def _line(P: FloatArray, c: int) -> Line:  # pragma: no cover - numba
+    """Line C as (x0, y0, nx, ny): height = (x - x0) nx + (y - y0) ny, positive inside (clockwise P)."""
     n = P.shape[0]
     x0, y0 = P[(c - 1) % n, 0], P[(c - 1) % n, 1]
-    ex, ey = P[c, 0] - x0, P[c, 1] - y0
-    return ((x - x0) * ey - (y - y0) * ex) / np.sqrt(ex * ex + ey * ey)
+    ex, ey = P[c % n, 0] - x0, P[c % n, 1] - y0
+    ln = np.sqrt(ex * ex + ey * ey)
+    return x0, y0, ey / ln, -ex / ln
 
 
 @njit(cache=True)
-def _hi(P: FloatArray, c: int, i: int) -> float:  # pragma: no cover - numba
+def _h(L: Line, x: float, y: float) -> float:  # pragma: no cover - numba
+    """Signed height of (x, y) above line C."""
+    return (x - L[0]) * L[2] + (y - L[1]) * L[3]
+
+
+@njit(cache=True)
+def _hi(P: FloatArray, L: Line, i: int) -> float:  # pragma: no cover - numba
     n = P.shape[0]
-    return _h(P, c, P[i % n, 0], P[i % n, 1])
+    return _h(L, P[i % n, 0], P[i % n, 1])
 
 
 @njit(cache=True)
-def _point_at_height(P: FloatArray, c: int, x0: float, y0: float, x1: float, y1: float,
+def _point_at_height(L: Line, x0: float, y0: float, x1: float, y1: float,
                      target: float) -> tuple[bool, float, float]:  # pragma: no cover - numba
     """The point of the line through (x0, y0), (x1, y1) at signed height ``target`` above line C."""
-    h0 = _h(P, c, x0, y0)
-    h1 = _h(P, c, x1, y1)
+    h0 = _h(L, x0, y0)
+    h1 = _h(L, x1, y1)
     dh = h1 - h0
     scale = abs(h0) + abs(h1) + abs(target) + 1e-300
     if abs(dh) <= 1e-13 * scale:
@@ -60,14 +69,16 @@ def _point_at_height(P: FloatArray, c: int, x0: float, y0: float, x1: float, y1:
 
 
 @njit(cache=True)
-def _gamma(P: FloatArray, a: int, c: int, q: int) -> tuple[bool, float, float]:  # pragma: no cover - numba
+def _gamma(P: FloatArray, a: int, L: Line,
+           q: int) -> tuple[bool, float, float]:  # pragma: no cover - numba
     n = P.shape[0]
-    return _point_at_height(P, c, P[(a - 1) % n, 0], P[(a - 1) % n, 1], P[a % n, 0], P[a % n, 1],
-                            2.0 * _hi(P, c, q))
+    return _point_at_height(L, P[(a - 1) % n, 0], P[(a - 1) % n, 1], P[a % n, 0], P[a % n, 1],
+                            2.0 * _hi(P, L, q))
 
 
 @njit(cache=True)
-def _cuts(P: FloatArray, c: int, gx: float, gy: float, b: int, tol: float) -> int:  # pragma: no cover - numba
+def _cuts(P: FloatArray, L: Line, gx: float, gy: float, b: int,
+          tol: float) -> int:  # pragma: no cover - numba
     """Where the line through gamma and p[b] enters the polygon near p[b]: 1 below, -1 above, 0 tangent.
 
     The line runs down from gamma (on side A, higher) through p[b]; the polygon's interior is on its right
@@ -86,7 +97,7 @@ def _cuts(P: FloatArray, c: int, gx: float, gy: float, b: int, tol: float) -> in
         s = (dx * (P[nb, 1] - by) - dy * (P[nb, 0] - bx)) / ln  # > 0: left of the line, outside
         if s > best:
             best = s
-            res = 1 if _hi(P, c, nb) <= _hi(P, c, b) else -1
+            res = 1 if _hi(P, L, nb) <= _hi(P, L, b) else -1
     return res
 
 
@@ -131,16 +142,17 @@ def min_triangle_cw(P: FloatArray, tol: float,
     best = np.zeros((3, 2))
     valid_count = 0
     for c in range(n):
+        L = _line(P, c)
         # advance b to the right chain
         guard = 0
-        while _hi(P, c, b + 1) >= _hi(P, c, b) - ptol and guard < n:
+        while _hi(P, L, b + 1) >= _hi(P, L, b) - ptol and guard < n:
             b = (b + 1) % n
             guard += 1
         # move a if it is low and b if it is high
         guard = 0
-        while _hi(P, c, b) > _hi(P, c, a) + ptol and guard < 2 * n:
-            ok, gx, gy = _gamma(P, a, c, a)
-            if ok and _cuts(P, c, gx, gy, b, ptol) == 1:
+        while _hi(P, L, b) > _hi(P, L, a) + ptol and guard < 2 * n:
+            ok, gx, gy = _gamma(P, a, L, a)
+            if ok and _cuts(P, L, gx, gy, b, ptol) == 1:
                 b = (b + 1) % n
             else:
                 a = (a + 1) % n
@@ -148,8 +160,8 @@ def min_triangle_cw(P: FloatArray, tol: float,
         # search for the tangency of side B
         guard = 0
         while guard < n:
-            ok, gx, gy = _gamma(P, a, c, b)
-            if ok and _cuts(P, c, gx, gy, b, ptol) == 1 and _hi(P, c, b) >= _hi(P, c, a - 1) - ptol:
+            ok, gx, gy = _gamma(P, a, L, b)
+            if ok and _cuts(P, L, gx, gy, b, ptol) == 1 and _hi(P, L, b) >= _hi(P, L, a - 1) - ptol:
                 b = (b + 1) % n
                 guard += 1
             else:
@@ -158,8 +170,8 @@ def min_triangle_cw(P: FloatArray, tol: float,
         cx1, cy1 = P[c, 0], P[c, 1]
         ax0, ay0 = P[(a - 1) % n, 0], P[(a - 1) % n, 1]
         ax1, ay1 = P[a % n, 0], P[a % n, 1]
-        ok, gx, gy = _gamma(P, a, c, b)
-        not_tangent = (ok and _cuts(P, c, gx, gy, b, ptol) == -1) or _hi(P, c, b) < _hi(P, c, a - 1) - ptol
+        ok, gx, gy = _gamma(P, a, L, b)
+        not_tangent = (ok and _cuts(P, L, gx, gy, b, ptol) == -1) or _hi(P, L, b) < _hi(P, L, a - 1) - ptol
         if not_tangent:
             # side B flush with [b-1, b]
             bx0, by0 = P[(b - 1) % n, 0], P[(b - 1) % n, 1]
@@ -169,9 +181,9 @@ def min_triangle_cw(P: FloatArray, tol: float,
             ok2, vcx, vcy = _intersect(bx0, by0, bx1, by1, ax0, ay0, ax1, ay1)
             if ok1 and ok2:
                 mx, my = 0.5 * (vax + vcx), 0.5 * (vay + vcy)
-                if _h(P, c, mx, my) < _hi(P, c, a - 1) - ptol:
+                if _h(L, mx, my) < _hi(P, L, a - 1) - ptol:
                     # side A tangent at p[a-1]: through the point of B at twice its height
-                    ok3, qx, qy = _point_at_height(P, c, bx0, by0, bx1, by1, 2.0 * _hi(P, c, a - 1))
+                    ok3, qx, qy = _point_at_height(L, bx0, by0, bx1, by1, 2.0 * _hi(P, L, a - 1))
                     if ok3:
                         ax1, ay1 = qx, qy
                         flag = _A_TANGENT
@@ -241,6 +253,7 @@ def brute_force_triangle(P: FloatArray, tol: float) -> tuple[FloatArray, float]:
     best_area = np.inf
     T = np.empty((3, 2))
     for c in range(n):
+        L = _line(P, c)
         cx0, cy0 = P[(c - 1) % n, 0], P[(c - 1) % n, 1]
         cx1, cy1 = P[c, 0], P[c, 1]
         for a in range(n):
@@ -257,13 +270,13 @@ def brute_force_triangle(P: FloatArray, tol: float) -> tuple[FloatArray, float]:
                         bx1, by1 = P[k, 0], P[k, 1]
                         sx0, sy0, sx1, sy1 = ax0, ay0, ax1, ay1
                     elif mode == 1:  # A flush with edge a, B tangent at vertex k with midpoint k
-                        ok, gx, gy = _point_at_height(P, c, ax0, ay0, ax1, ay1, 2.0 * _hi(P, c, k))
+                        ok, gx, gy = _point_at_height(L, ax0, ay0, ax1, ay1, 2.0 * _hi(P, L, k))
                         if not ok:
                             continue
                         bx0, by0, bx1, by1 = gx, gy, P[k, 0], P[k, 1]
                         sx0, sy0, sx1, sy1 = ax0, ay0, ax1, ay1
                     else:  # B flush with edge a, A tangent at vertex k with midpoint k
-                        ok, gx, gy = _point_at_height(P, c, ax0, ay0, ax1, ay1, 2.0 * _hi(P, c, k))
+                        ok, gx, gy = _point_at_height(L, ax0, ay0, ax1, ay1, 2.0 * _hi(P, L, k))
                         if not ok:
                             continue
                         bx0, by0, bx1, by1 = ax0, ay0, ax1, ay1
@@ -281,3 +294,43 @@ def brute_force_triangle(P: FloatArray, tol: float) -> tuple[FloatArray, float]:
                         best_area = area
                         best[:] = T
     return best, best_area
+
+
+@njit(cache=True)
+def convex_ccw(Q: FloatArray) -> int:  # pragma: no cover - numba
+    """1 if ``Q`` is a strictly convex counter-clockwise polygon in order, -1 if clockwise, else 0."""
+    n = Q.shape[0]
+    sgn = 0
+    total = 0.0
+    for i in range(n):
+        ex, ey = Q[(i + 1) % n, 0] - Q[i, 0], Q[(i + 1) % n, 1] - Q[i, 1]
+        fx, fy = Q[(i + 2) % n, 0] - Q[(i + 1) % n, 0], Q[(i + 2) % n, 1] - Q[(i + 1) % n, 1]
+        cr = ex * fy - ey * fx
+        lim = 1e-12 * np.sqrt((ex * ex + ey * ey) * (fx * fx + fy * fy))
+        s = 1 if cr > lim else (-1 if cr < -lim else 0)
+        if s == 0 or (sgn != 0 and s != sgn):
+            return 0
+        sgn = s
+        total += np.arctan2(cr, ex * fx + ey * fy)
+    if abs(abs(total) - 2 * np.pi) > 1e-6:
+        return 0  # winds more than once: not simple
+    return sgn
+
+
+@njit(cache=True)
+def midpoint_gap(H: FloatArray, X: FloatArray) -> float:  # pragma: no cover - numba
+    """Largest distance from the points ``X`` to the boundary of the closed polygon ``H``."""
+    n = H.shape[0]
+    out = 0.0
+    for k in range(X.shape[0]):
+        best = np.inf
+        for i in range(n):
+            ax, ay = H[i, 0], H[i, 1]
+            ex, ey = H[(i + 1) % n, 0] - ax, H[(i + 1) % n, 1] - ay
+            t = ((X[k, 0] - ax) * ex + (X[k, 1] - ay) * ey) / (ex * ex + ey * ey)
+            t = min(max(t, 0.0), 1.0)
+            d = (ax + t * ex - X[k, 0]) ** 2 + (ay + t * ey - X[k, 1]) ** 2
+            if d < best:
+                best = d
+        out = max(out, np.sqrt(best))
+    return out

@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from ._triangle import brute_force_triangle, min_triangle_cw
+from ._triangle import brute_force_triangle, convex_ccw, midpoint_gap, min_triangle_cw
 from ._typing import FloatArray
 from .closure import ClosureResult, EquilibriumResult, equilibrium, force_closure
 from .errors import DegenerateGeometryError, InvalidInputError, SolverError
@@ -177,27 +177,31 @@ def min_enclosing_triangle(obj: Any, *, samples: int = 4096, tol: float = 1e-9) 
         raise InvalidInputError(f"points must have shape (m, 2), got {P.shape}")
     if not np.all(np.isfinite(P)):
         raise InvalidInputError("points contain NaN or inf; remove them")
-    uniq = np.unique(P, axis=0)
-    if len(uniq) < 3:
-        raise InvalidInputError(
-            f"an enclosing triangle needs at least 3 distinct points, got {len(uniq)}"
-        )
-    center = uniq.mean(axis=0)
-    Q = uniq - center
+    if len(P) < 3:
+        raise InvalidInputError(f"an enclosing triangle needs at least 3 distinct points, got {len(P)}")
+    center = P.mean(axis=0)
+    Q = P - center
     size = float(np.abs(Q).max())
-    try:
-        hull = ConvexHull(Q)
-    except QhullError:
-        raise DegenerateGeometryError(
-            "all points are collinear: every enclosing triangle is degenerate "
-            "(give points spanning the plane)"
-        ) from None
-    H = Q[hull.vertices]  # counter-clockwise, collinear points dropped
-    sv = np.linalg.svd(H - H.mean(axis=0), compute_uv=False)
-    if sv[-1] <= 1e-12 * sv[0]:
-        raise DegenerateGeometryError(
-            "all points are (numerically) collinear: no enclosing triangle is minimal"
-        )
+    orient = convex_ccw(np.ascontiguousarray(Q))  # already a convex polygon in order: no hull needed
+    if orient != 0:
+        H = Q if orient > 0 else Q[::-1]
+    else:
+        try:
+            H = Q[ConvexHull(Q).vertices]  # counter-clockwise, collinear points dropped
+        except QhullError:
+            if len(np.unique(P, axis=0)) < 3:
+                raise InvalidInputError(
+                    f"an enclosing triangle needs at least 3 distinct points, got {len(np.unique(P, axis=0))}"
+                ) from None
+            raise DegenerateGeometryError(
+                "all points are collinear: every enclosing triangle is degenerate "
+                "(give points spanning the plane)"
+            ) from None
+        sv = np.linalg.svd(H - H.mean(axis=0), compute_uv=False)
+        if sv[-1] <= 1e-12 * sv[0]:
+            raise DegenerateGeometryError(
+                "all points are (numerically) collinear: no enclosing triangle is minimal"
+            )
     if len(H) == 3:
         T, area, cand, method = H.copy(), 0.5 * abs(_cross2(H[1] - H[0], H[2] - H[0])), 0, "itself"
     else:
@@ -214,26 +218,17 @@ def min_enclosing_triangle(obj: Any, *, samples: int = 4096, tol: float = 1e-9) 
     # counter-clockwise vertices, sides k -> k+1
     if _cross2(T[1] - T[0], T[2] - T[0]) < 0:
         T = T[::-1].copy()
-    mids = 0.5 * (T + np.roll(T, -1, axis=0))
-    e = np.roll(T, -1, axis=0) - T
-    nrm = np.c_[-e[:, 1], e[:, 0]] / np.linalg.norm(e, axis=1, keepdims=True)  # left of a CCW side: inward
-    gap = _boundary_distance(H, mids) / size
+    T1 = T[[1, 2, 0]]
+    mids = 0.5 * (T + T1)
+    e = T1 - T
+    nrm = np.empty((3, 2))
+    nrm[:, 0] = -e[:, 1]
+    nrm[:, 1] = e[:, 0]
+    nrm /= np.sqrt(e[:, 0] ** 2 + e[:, 1] ** 2)[:, None]  # left of a counter-clockwise side: inward
+    gap = midpoint_gap(np.ascontiguousarray(H), mids) / size
     return EnclosingTriangle(T + center, float(area), mids + center, nrm, H + center, float(gap), int(cand),
                              method, source)
 
 
 def _cross2(u: FloatArray, v: FloatArray) -> float:
     return float(u[0] * v[1] - u[1] * v[0])
-
-
-def _boundary_distance(H: FloatArray, X: FloatArray) -> float:
-    """Largest distance from the points X to the boundary of the closed polygon H."""
-    A = H
-    B = np.roll(H, -1, axis=0)
-    E = B - A
-    out = 0.0
-    for x in X:
-        t = np.clip(np.einsum("ij,ij->i", x - A, E) / np.einsum("ij,ij->i", E, E), 0.0, 1.0)
-        d = np.linalg.norm(A + t[:, None] * E - x, axis=1).min()
-        out = max(out, float(d))
-    return out
