@@ -21,7 +21,7 @@ from numba import njit
 
 from ._typing import FloatArray
 
-__all__ = ["brute_force_triangle", "convex_ccw", "midpoint_gap", "min_triangle_cw"]
+__all__ = ["brute_force_triangle", "convex_ccw", "finish", "midpoint_gap", "min_triangle_cw", "prepare"]
 
 Line = tuple[float, float, float, float]  # (x0, y0, nx, ny) of line C
 
@@ -334,3 +334,39 @@ def midpoint_gap(H: FloatArray, X: FloatArray) -> float:  # pragma: no cover - n
                 best = d
         out = max(out, np.sqrt(best))
     return out
+
+
+@njit(cache=True)
+def prepare(P: FloatArray) -> tuple[bool, float, float, float]:  # pragma: no cover - numba
+    """One pass over the input: all finite?, centre (x, y), and size (largest |coordinate - centre|)."""
+    n = P.shape[0]
+    sx = 0.0
+    sy = 0.0
+    for i in range(n):
+        if not (np.isfinite(P[i, 0]) and np.isfinite(P[i, 1])):
+            return False, 0.0, 0.0, 0.0
+        sx += P[i, 0]
+        sy += P[i, 1]
+    cx, cy = sx / n, sy / n
+    size = 0.0
+    for i in range(n):
+        size = max(size, abs(P[i, 0] - cx), abs(P[i, 1] - cy))
+    return True, cx, cy, size
+
+
+@njit(cache=True)
+def finish(T: FloatArray,
+           H: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, float]:  # pragma: no cover - numba
+    """Counter-clockwise vertices, side midpoints, inward side normals and the midpoint gap."""
+    V = T.copy()
+    if (V[1, 0] - V[0, 0]) * (V[2, 1] - V[0, 1]) - (V[1, 1] - V[0, 1]) * (V[2, 0] - V[0, 0]) < 0:
+        for j in range(2):
+            V[1, j], V[2, j] = T[2, j], T[1, j]
+    M = np.empty((3, 2))
+    N = np.empty((3, 2))
+    for k in range(3):
+        ex, ey = V[(k + 1) % 3, 0] - V[k, 0], V[(k + 1) % 3, 1] - V[k, 1]
+        ln = np.sqrt(ex * ex + ey * ey)
+        M[k, 0], M[k, 1] = V[k, 0] + 0.5 * ex, V[k, 1] + 0.5 * ey
+        N[k, 0], N[k, 1] = -ey / ln, ex / ln
+    return V, M, N, midpoint_gap(H, M)

@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from ._triangle import brute_force_triangle, convex_ccw, midpoint_gap, min_triangle_cw
+from ._triangle import brute_force_triangle, convex_ccw, finish, min_triangle_cw, prepare
 from ._typing import FloatArray
 from .closure import ClosureResult, EquilibriumResult, equilibrium, force_closure
 from .errors import DegenerateGeometryError, InvalidInputError, SolverError
@@ -175,14 +175,15 @@ def min_enclosing_triangle(obj: Any, *, samples: int = 4096, tol: float = 1e-9) 
     P, source = _points_of(obj, int(samples))
     if P.ndim != 2 or P.shape[1] != 2:
         raise InvalidInputError(f"points must have shape (m, 2), got {P.shape}")
-    if not np.all(np.isfinite(P)):
-        raise InvalidInputError("points contain NaN or inf; remove them")
     if len(P) < 3:
         raise InvalidInputError(f"an enclosing triangle needs at least 3 distinct points, got {len(P)}")
-    center = P.mean(axis=0)
+    P = np.ascontiguousarray(P)
+    finite, cx, cy, size = prepare(P)
+    if not finite:
+        raise InvalidInputError("points contain NaN or inf; remove them")
+    center = np.array([cx, cy])
     Q = P - center
-    size = float(np.abs(Q).max())
-    orient = convex_ccw(np.ascontiguousarray(Q))  # already a convex polygon in order: no hull needed
+    orient = convex_ccw(Q)  # already a convex polygon in order: no hull needed
     if orient != 0:
         H = Q if orient > 0 else Q[::-1]
     else:
@@ -215,19 +216,9 @@ def min_enclosing_triangle(obj: Any, *, samples: int = 4096, tol: float = 1e-9) 
                 )
             T, area = brute_force_triangle(cw, tol * size)
             method = "brute-force"
-    # counter-clockwise vertices, sides k -> k+1
-    if _cross2(T[1] - T[0], T[2] - T[0]) < 0:
-        T = T[::-1].copy()
-    T1 = T[[1, 2, 0]]
-    mids = 0.5 * (T + T1)
-    e = T1 - T
-    nrm = np.empty((3, 2))
-    nrm[:, 0] = -e[:, 1]
-    nrm[:, 1] = e[:, 0]
-    nrm /= np.sqrt(e[:, 0] ** 2 + e[:, 1] ** 2)[:, None]  # left of a counter-clockwise side: inward
-    gap = midpoint_gap(np.ascontiguousarray(H), mids) / size
-    return EnclosingTriangle(T + center, float(area), mids + center, nrm, H + center, float(gap), int(cand),
-                             method, source)
+    V, mids, nrm, gap = finish(np.ascontiguousarray(T), np.ascontiguousarray(H))
+    return EnclosingTriangle(V + center, float(area), mids + center, nrm, H + center, float(gap) / size,
+                             int(cand), method, source)
 
 
 def _cross2(u: FloatArray, v: FloatArray) -> float:
