@@ -11,8 +11,9 @@ from their support function (so the triangle encloses the curve itself).
 perpendicular bisectors of the sides) meet at the circumcentre: a frictionless planar equilibrium whose
 forces positively span the plane of forces, and force closure for any ``mu > 0``.
 
-Not yet here (the reactive-grasping issue continues): the sensor-only groping hand and the reactive
-parallel-jaw gripper.
+**Groping.** :func:`grope` simulates the sensor-only three-finger hand; its controller receives only a
+:class:`Sensors` object (ray distances and nearest-point boundary angles), so "no a priori computation on a
+model" holds by construction.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from ._triangle import brute_force_triangle, convex_ccw, finish, min_triangle_cw, prepare
-from ._typing import FloatArray
+from ._typing import ArrayLike, FloatArray
 from .closure import ClosureResult, EquilibriumResult, equilibrium, force_closure
 from .errors import DegenerateGeometryError, InvalidInputError, SolverError
 
@@ -223,3 +224,338 @@ def min_enclosing_triangle(obj: Any, *, samples: int = 4096, tol: float = 1e-9) 
 
 def _cross2(u: FloatArray, v: FloatArray) -> float:
     return float(u[0] * v[1] - u[1] * v[0])
+
+
+# ----------------------------------------------------------------------------- sensor-only hands
+
+
+class Sensors:
+    """What a finger can sense of an object it cannot see: the only access the groping controllers get.
+
+    Built from the object (a convex polygon, or a smooth convex curve through a dense inscribed polygon of
+    ``samples`` vertices, i.e. sensing to about ``(pi / samples)^2 / 2`` of its size); the controllers
+    receive this object and call its methods, never the geometry.
+    """
+
+    def __init__(self, obj: Any, samples: int = 16384) -> None:
+        from scipy.spatial import ConvexHull
+
+        from .objects import load
+        from .objects.polygon import Polygon
+        from .objects.smooth import Curve
+
+        o = load(obj) if isinstance(obj, str) else obj
+        if isinstance(o, Curve):
+            V = np.asarray(o.point(np.linspace(0.0, o.period, samples, endpoint=False)), dtype=np.float64)
+        elif isinstance(o, Polygon):
+            V = np.asarray(o.vertices, dtype=np.float64)
+        else:
+            V = np.asarray(o, dtype=np.float64)
+        self.__V = V[ConvexHull(V).vertices]  # counter-clockwise; private to the sensors
+        self.name = str(getattr(o, "name", "points"))
+        self.readings = 0
+
+    @property
+    def size(self) -> float:
+        """The workspace scale the hand is told (the object's radius about its bounding-box centre)."""
+        V = self.__V
+        c = 0.5 * (V.max(axis=0) + V.min(axis=0))
+        return float(np.linalg.norm(V - c, axis=1).max())
+
+    def ray(self, origin: ArrayLike, direction: ArrayLike) -> float:
+        """Distance from ``origin`` along ``direction`` to the object's boundary (``inf``: no hit)."""
+        self.readings += 1
+        o = np.asarray(origin, dtype=np.float64)
+        d = np.asarray(direction, dtype=np.float64)
+        d = d / np.linalg.norm(d)
+        A = self.__V
+        E = np.roll(A, -1, axis=0) - A
+        den = d[0] * E[:, 1] - d[1] * E[:, 0]
+        w = A - o
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s = (w[:, 0] * E[:, 1] - w[:, 1] * E[:, 0]) / den
+            u = (w[:, 0] * d[1] - w[:, 1] * d[0]) / den
+        ok = (den != 0) & (u >= -1e-12) & (u <= 1 + 1e-12) & (s >= 0)
+        return float(s[ok].min()) if np.any(ok) else float("inf")
+
+    def nearest(self, point: ArrayLike) -> tuple[float, float]:
+        """Distance to the nearest boundary point and the boundary's angle there.
+
+        The angle is the counter-clockwise boundary direction; at a vertex, that of the supporting line
+        perpendicular to the direction from the vertex to ``point``.
+        """
+        self.readings += 1
+        x = np.asarray(point, dtype=np.float64)
+        A = self.__V
+        E = np.roll(A, -1, axis=0) - A
+        t = np.clip(np.einsum("ij,ij->i", x - A, E) / np.einsum("ij,ij->i", E, E), 0.0, 1.0)
+        Q = A + t[:, None] * E
+        dist = np.linalg.norm(Q - x, axis=1)
+        k = int(np.argmin(dist))
+        if 0.0 < t[k] < 1.0 or dist[k] == 0.0:
+            return float(dist[k]), float(np.arctan2(E[k, 1], E[k, 0]))
+        r = x - Q[k]
+        return float(dist[k]), float(np.arctan2(-r[0], r[1]))
+
+
+def _lines_triangle(C: FloatArray, ang: FloatArray) -> FloatArray | None:
+    """The triangle of the lines through ``C[k]`` at ``ang[k]`` (vertex k opposite line k; None: parallel)."""
+    T = np.empty((3, 2))
+    for k in range(3):
+        i, j = (k + 1) % 3, (k + 2) % 3
+        di = np.array([np.cos(ang[i]), np.sin(ang[i])])
+        dj = np.array([np.cos(ang[j]), np.sin(ang[j])])
+        den = di[0] * dj[1] - di[1] * dj[0]
+        if abs(den) < 1e-12:
+            return None
+        w = C[j] - C[i]
+        T[k] = C[i] + ((w[0] * dj[1] - w[1] * dj[0]) / den) * di
+    return T
+
+
+def _area(T: FloatArray) -> float:
+    return 0.5 * abs((T[1, 0] - T[0, 0]) * (T[2, 1] - T[0, 1]) - (T[1, 1] - T[0, 1]) * (T[2, 0] - T[0, 0]))
+
+
+@dataclass(frozen=True)
+class GropeResult:
+    """The trajectory of the groping hand.
+
+    Attributes
+    ----------
+    trajectory : list of dict
+        Per step: ``triangle (3, 2)``, ``area``, ``fingers (3, 2)`` (contacts), ``gaps (3,)`` (sensed distance
+        of each side's midpoint from the object, relative to the size).
+    final : dict
+        The last triangle, its area, the largest gap, whether it converged, the global minimum area and how
+        far above it the hand ended.
+    phase1_pivots : int
+        Pivots Phase 1 needed because its first triangle was unbounded.
+    readings : int
+        Sensor readings used.
+    schedule : str
+    """
+
+    trajectory: list[dict[str, Any]]
+    final: dict[str, Any]
+    phase1_pivots: int
+    readings: int
+    schedule: str
+
+    def to_dict(self) -> dict[str, Any]:
+        """``{"trajectory": [...], "final": {...}}`` (the CLI's document)."""
+        return {
+            "trajectory": [{"triangle": s["triangle"].tolist(), "area": s["area"],
+                            "fingers": s["fingers"].tolist()} for s in self.trajectory],
+            "final": self.final, "phase1_pivots": self.phase1_pivots, "readings": self.readings,
+            "schedule": self.schedule,
+        }
+
+
+class _Hand:
+    """The groping controller: it holds only contacts, side angles and a :class:`Sensors`."""
+
+    def __init__(self, sensors: Sensors, tol: float) -> None:
+        self.s = sensors
+        self.size = sensors.size
+        self.eps = 1e-7 * self.size
+        self.tol = tol
+
+    def supporting(self, c: FloatArray, ang: float) -> bool:
+        """Whether the line through contact c at angle ang is supporting (the object stays on its left)."""
+        t = np.array([np.cos(ang), np.sin(ang)])
+        n_out = np.array([t[1], -t[0]])
+        for sgn in (1.0, -1.0):
+            start = c + sgn * 4 * self.eps * t + 0.5 * self.eps * n_out
+            if np.isfinite(self.s.ray(start, sgn * t)):
+                return False
+        return True
+
+    def gaps(self, T: FloatArray) -> FloatArray:
+        return np.array([self.s.nearest(0.5 * (T[(k + 1) % 3] + T[(k + 2) % 3]))[0] for k in range(3)])
+
+    def candidates(self, C: FloatArray, ang: FloatArray, k: int, T: FloatArray,
+                   step: float) -> list[tuple[FloatArray, float]]:
+        """Moves of finger k toward its side's midpoint: slide-and-retouch, or pivot about a vertex."""
+        t = np.array([np.cos(ang[k]), np.sin(ang[k])])
+        inward = np.array([-t[1], t[0]])
+        m = 0.5 * (T[(k + 1) % 3] + T[(k + 2) % 3])
+        off = float((m - C[k]) @ t)
+        out: list[tuple[FloatArray, float]] = []
+        probe = C[k] + step * off * t - 0.02 * self.size * inward
+        d = self.s.ray(probe, inward)
+        if np.isfinite(d):
+            c2 = probe + d * inward
+            _, a2 = self.s.nearest(c2 - self.eps * inward)
+            if self.supporting(c2, a2):
+                out.append((c2, a2))
+        for sgn in (1.0, -1.0):  # pivot about the contact (only at a vertex does the line stay supporting)
+            a2 = ang[k] + sgn * step * 0.2
+            if self.supporting(C[k], a2):
+                out.append((C[k].copy(), a2))
+        return out
+
+    def slide_to_vertex(self, c: FloatArray, ang: float, direction: float, max_len: float) -> FloatArray:
+        """Slide a flush side's contact toward ``direction`` (+1/-1) to the end of its edge.
+
+        At most ``max_len``; bisection on 'the object is still right under the side'.
+        """
+        t = direction * np.array([np.cos(ang), np.sin(ang)])
+        inward = np.array([-np.sin(ang), np.cos(ang)])
+        stand = 0.02 * self.size
+        lo, hi = 0.0, max_len
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            d = self.s.ray(c + mid * t - stand * inward, inward)
+            if np.isfinite(d) and abs(d - stand) < 1e-9 * self.size:
+                lo = mid
+            else:
+                hi = mid
+        return c + lo * t
+
+
+def grope(obj: Any, *, center: ArrayLike | None = None, rotation: float = 0.0, schedule: str = "synchronous",
+          tol: float = 1e-6, max_steps: int = 2000, samples: int = 16384) -> GropeResult:
+    """Simulate the three-finger groping hand (Mishra–Teichmann) on an object it can only sense.
+
+    Phase 1: the fingers close along three lines 120 degrees apart through ``center`` (rotated by
+    ``rotation``) until they touch; the supporting lines at the contacts form the first triangle. If it is
+    unbounded (two contacts on parallel edges) one of those fingers slides along its edge to a vertex and
+    pivots there. Phase 2: each finger moves its side toward the midpoint of the side — sliding along the
+    side and re-touching the object, or pivoting about a vertex contact — keeping a move only when the area
+    shrinks and the side stays a supporting line; it stops when every side's midpoint touches the object
+    (sensed gaps at most ``tol`` of the size): a locally minimal triangle (Klee). The controller reads only
+    :class:`Sensors` (ray distances and nearest-point boundary angles), never the object.
+
+    Parameters
+    ----------
+    obj : Polygon, Curve, (m, 2) points or str
+        A convex object (non-convex input is sensed through its convex hull).
+    center : (2,) float, optional
+        Where the approach lines meet (inside the object); default the workspace centre the hand is told.
+    rotation : float
+        Angle of the first approach line, radians.
+    schedule : {"synchronous", "asynchronous"}
+        All fingers move each step, or one at a time in turn.
+    tol : float
+    max_steps : int
+    samples : int
+        Sensing resolution of smooth curves.
+
+    Returns
+    -------
+    GropeResult
+    """
+    if schedule not in ("synchronous", "asynchronous"):
+        raise InvalidInputError(f"schedule must be 'synchronous' or 'asynchronous', got {schedule!r}")
+    sensors = Sensors(obj, samples)
+    palm = None if center is None else np.asarray(center, dtype=np.float64)
+    res = _grope(_Hand(sensors, tol), palm, float(rotation), schedule, int(max_steps))
+    glob = min_enclosing_triangle(obj)
+    res.final["global_minimum_area"] = glob.area
+    res.final["above_global_minimum"] = res.final["area"] / glob.area - 1.0
+    return res
+
+
+def _grope(hand: _Hand, palm: FloatArray | None, rotation: float, schedule: str,
+           max_steps: int) -> GropeResult:
+    s = hand.s
+    size = hand.size
+    O = np.zeros(2) if palm is None else palm  # noqa: E741 - the paper's name for the hand's centre
+    R = 4.0 * size
+    C = np.empty((3, 2))
+    ang = np.empty(3)
+    for k in range(3):
+        d = np.array([np.cos(rotation + 2 * np.pi * k / 3), np.sin(rotation + 2 * np.pi * k / 3)])
+        dist = s.ray(O + R * d, -d)
+        if not np.isfinite(dist):
+            raise InvalidInputError(
+                "a finger closed without touching: the hand's centre is outside the object"
+            )
+        C[k] = O + (R - dist) * d
+        _, ang[k] = s.nearest(C[k] + hand.eps * d)
+    pivots = 0
+    T = _lines_triangle(C, ang)
+    while T is None or not _encloses_point(T, O):
+        # two sides parallel: slide the later finger of the pair along its edge to a vertex and pivot there
+        k = next(k for k in range(3) if abs(np.sin(ang[k] - ang[(k + 1) % 3])) < 1e-9
+                 or abs(np.sin(ang[k] - ang[(k + 2) % 3])) < 1e-9)
+        t = np.array([np.cos(ang[k]), np.sin(ang[k])])
+        inward = np.array([-t[1], t[0]])
+        lo, hi = 0.0, 2.0 * size
+        for _ in range(60):  # bisect for the end of the contact's edge along the side
+            mid = 0.5 * (lo + hi)
+            probe = C[k] + mid * t - 0.02 * size * inward
+            dd = s.ray(probe, inward)
+            if np.isfinite(dd) and abs(dd - 0.02 * size) < 1e-9 * size:
+                lo = mid
+            else:
+                hi = mid
+        C[k] = C[k] + lo * t
+        ang[k] += np.deg2rad(5.0)
+        if not hand.supporting(C[k], ang[k]):
+            ang[k] -= np.deg2rad(10.0)
+        pivots += 1
+        T = _lines_triangle(C, ang)
+        if pivots > 6:
+            raise SolverError("Phase 1 could not form a bounded enclosing triangle")
+    area = _area(T)
+    g = hand.gaps(T)
+    traj = [{"triangle": T.copy(), "area": area, "fingers": C.copy(), "gaps": g / size}]
+    step = np.ones(3)
+    turn = 0
+    for _ in range(max_steps):
+        if np.max(g) <= hand.tol * size:
+            break
+        movers = [k for k in range(3) if g[k] > hand.tol * size]
+        if schedule == "asynchronous":
+            movers = [movers[turn % len(movers)]]
+            turn += 1
+        moved = False
+        for k in movers:
+            for _ in range(30):
+                best = None
+                for c2, a2 in hand.candidates(C, ang, k, T, step[k]):
+                    C2, A2 = C.copy(), ang.copy()
+                    C2[k], A2[k] = c2, a2
+                    T2 = _lines_triangle(C2, A2)
+                    if T2 is None or not _encloses_point(T2, O):
+                        continue
+                    a_new = _area(T2)
+                    if a_new < area and (best is None or a_new < best[0]):
+                        best = (a_new, C2, A2, T2)
+                if best is not None:
+                    area, C, ang, T = best
+                    step[k] = min(1.0, 2 * step[k])
+                    moved = True
+                    break
+                # a flush side cannot pivot about an edge's interior point: first slide the contact along
+                # the edge toward the midpoint, to the vertex it ends at (the area does not change)
+                tk = np.array([np.cos(ang[k]), np.sin(ang[k])])
+                m = 0.5 * (T[(k + 1) % 3] + T[(k + 2) % 3])
+                off = float((m - C[k]) @ tk)
+                if not hand.supporting(C[k], ang[k] + 1e-4) and not hand.supporting(C[k], ang[k] - 1e-4):
+                    c2 = hand.slide_to_vertex(C[k], ang[k], np.sign(off), abs(off))
+                    if np.linalg.norm(c2 - C[k]) > 1e-9 * size:
+                        C = C.copy()
+                        C[k] = c2
+                        moved = True
+                        step[k] = 1.0
+                        break
+                step[k] *= 0.5
+                if step[k] < 1e-12:
+                    break
+        g = hand.gaps(T)
+        traj.append({"triangle": T.copy(), "area": area, "fingers": C.copy(), "gaps": g / size})
+        if not moved:
+            break
+    final = {"triangle": T.tolist(), "area": area, "fingers": C.tolist(),
+             "midpoint_gap": float(np.max(g) / size), "steps": len(traj) - 1,
+             "converged": bool(np.max(g) <= hand.tol * size)}
+    return GropeResult(traj, final, pivots, s.readings, schedule)
+
+
+def _encloses_point(T: FloatArray, p: FloatArray) -> bool:
+    v = [(T[(k + 1) % 3, 0] - T[k, 0]) * (p[1] - T[k, 1]) - (T[(k + 1) % 3, 1] - T[k, 1]) * (p[0] - T[k, 0])
+         for k in range(3)]
+    return bool(all(x > 0 for x in v) or all(x < 0 for x in v))
