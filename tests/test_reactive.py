@@ -148,3 +148,84 @@ def test_cli_triangle(tmp_path, capsys):
     assert len(doc["vertices"]) == 3 and len(doc["midpoints"]) == 3 and doc["area"] > 0
     assert doc["grasp"]["equilibrium"] and doc["grasp"]["force_closure"] and png.stat().st_size > 1000
     assert main(["triangle", "box:1,1,1"]) == 2
+
+
+# ---------------------------------------------------------------- the groping hand and the parallel jaw
+
+from polydactyl.reactive import _grope, _Hand, grope, parallel_jaw  # noqa: E402
+
+
+@pytest.mark.parametrize("spec", ["regular-polygon:5", "regular-polygon:8", "rectangle:2,1", "ellipse:2,1"])
+@pytest.mark.parametrize("schedule", ["synchronous", "asynchronous"])
+def test_groping_hand_ends_locally_minimal_with_shrinking_area(spec, schedule):
+    r = grope(spec, schedule=schedule, rotation=0.3)
+    areas = [s["area"] for s in r.trajectory]
+    assert all(b <= a for a, b in zip(areas, areas[1:], strict=False))  # monotone
+    if schedule == "asynchronous" or "polygon" in spec or "rectangle" in spec:
+        assert r.final["converged"] and r.final["midpoint_gap"] <= 1e-6
+    # a locally minimal triangle is never (beyond the sensing tolerance) below the global minimum
+    assert r.final["above_global_minimum"] > -1e-6
+    if "polygon" in spec:  # regular polygons: each local minimum is the global one (to sensing tolerance)
+        assert abs(r.final["above_global_minimum"]) < 1e-6
+
+
+class _Circle:
+    """Sensors of a unit circle in closed form: a hand that works with these sees no polygon at all."""
+
+    size = 1.0
+    readings = 0
+
+    def ray(self, origin, direction):
+        o = np.asarray(origin, float)
+        d = np.asarray(direction, float) / np.linalg.norm(direction)
+        b = o @ d
+        c = o @ o - 1.0
+        disc = b * b - c
+        if disc < 0:
+            return float("inf")
+        for s in (-b - np.sqrt(disc), -b + np.sqrt(disc)):
+            if s >= 0:
+                return float(s)
+        return float("inf")
+
+    def nearest(self, point):
+        p = np.asarray(point, float)
+        return abs(np.linalg.norm(p) - 1.0), float(np.arctan2(p[1], p[0]) + np.pi / 2)
+
+
+def test_the_controller_needs_only_sensors():
+    # the equilateral triangle around the unit circle has area 3 sqrt(3)
+    r = _grope(_Hand(_Circle(), 1e-6), None, 0.2, "asynchronous", 2000)
+    assert r.final["converged"]
+    assert r.final["area"] == pytest.approx(3 * np.sqrt(3), rel=1e-5)
+
+
+def test_groping_bad_input():
+    with pytest.raises(InvalidInputError, match="schedule"):
+        grope("regular-polygon:5", schedule="random")
+    with pytest.raises(InvalidInputError, match="outside the object"):
+        grope("regular-polygon:5", center=[10.0, 10.0])
+
+
+def _normal_cone_contains(poly, p, u, tol=1e-9):
+    """Is the outward direction u in the normal cone of the convex polygon at its boundary point p?"""
+    V = poly.vertices
+    h = V @ u
+    return bool(p @ u >= h.max() - tol * np.abs(V).max())  # u supports the polygon at p
+
+
+@pytest.mark.parametrize("spec", ["ellipse:2,1", "ellipse:3,1", "regular-polygon:5", "rectangle:2,1",
+                                  "superellipse:2,1,4"])
+@pytest.mark.parametrize("d0", [0.3, 1.2, 2.5])
+def test_parallel_jaw_finds_antipodal_points(spec, d0):
+    r = parallel_jaw(spec, direction=d0)
+    assert r.converged
+    p_plus, p_minus = r.points
+    u = (p_plus - p_minus) / np.linalg.norm(p_plus - p_minus)
+    obj = pd.load(spec)
+    poly = obj if isinstance(obj, pd.Polygon) else obj.to_polygon(4096)
+    # antipodal: the chord supports the object at both ends (outward at p+, inward at p-)
+    assert _normal_cone_contains(poly, p_plus, u, 1e-6) and _normal_cone_contains(poly, p_minus, -u, 1e-6)
+    assert pd.force_closure(r.points, r.normals, 0.05).closure
+    if spec.startswith("ellipse"):  # the major axis
+        np.testing.assert_allclose(np.abs(u), [1.0, 0.0], atol=1e-6)

@@ -278,6 +278,20 @@ class Sensors:
         ok = (den != 0) & (u >= -1e-12) & (u <= 1 + 1e-12) & (s >= 0)
         return float(s[ok].min()) if np.any(ok) else float("inf")
 
+    def jaw(self, direction: ArrayLike) -> FloatArray:
+        """Where a flat jaw closing against ``-direction`` (its pad perpendicular to it) first touches.
+
+        A vertex, or the middle of an edge the pad lies flush on.
+        """
+        self.readings += 1
+        d = np.asarray(direction, dtype=np.float64)
+        d = d / np.linalg.norm(d)
+        A = self.__V
+        h = A @ d
+        top = h.max()
+        on = np.flatnonzero(h >= top - 1e-12 * (np.abs(h).max() + 1e-300))
+        return np.asarray(A[on].mean(axis=0))
+
     def nearest(self, point: ArrayLike) -> tuple[float, float]:
         """Distance to the nearest boundary point and the boundary's angle there.
 
@@ -559,3 +573,79 @@ def _encloses_point(T: FloatArray, p: FloatArray) -> bool:
     v = [(T[(k + 1) % 3, 0] - T[k, 0]) * (p[1] - T[k, 1]) - (T[(k + 1) % 3, 1] - T[k, 1]) * (p[0] - T[k, 0])
          for k in range(3)]
     return bool(all(x > 0 for x in v) or all(x < 0 for x in v))
+
+
+@dataclass(frozen=True)
+class JawResult:
+    """The outcome of the reactive parallel-jaw gripper.
+
+    Attributes
+    ----------
+    points : (2, 2) float
+        The two jaw contacts.
+    normals : (2, 2) float
+        The jaws' pushing directions (inward normals of their pads).
+    direction : float
+        Final closing direction (radians).
+    directions : list of float
+        The closing direction at every step.
+    converged : bool
+        The chord between the contacts is parallel to the closing direction (within ``tol``).
+    readings : int
+    """
+
+    points: FloatArray
+    normals: FloatArray
+    direction: float
+    directions: list[float]
+    converged: bool
+    readings: int
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready."""
+        return {"points": self.points.tolist(), "normals": self.normals.tolist(), "direction": self.direction,
+                "directions": self.directions, "converged": self.converged, "readings": self.readings}
+
+
+def parallel_jaw(obj: Any, *, direction: float = 0.0, tol: float = 1e-9, max_steps: int = 500,
+                 samples: int = 16384) -> JawResult:
+    """The reactive parallel-jaw gripper: close, feel where the jaws touch, turn the jaws toward the chord.
+
+    Both jaws close along ``d``; their contacts ``p+`` (the jaw on the ``+d`` side) and ``p-`` are where the
+    pads first touch. If the chord ``p+ - p-`` is not along ``d`` the grip would twist, so the hand turns
+    ``d`` halfway toward the chord and closes again. A fixed point has the chord along the closing direction
+    with both pads perpendicular to it: an antipodal grip (on an ellipse, the major axis). Only
+    :class:`Sensors` readings are used.
+
+    Parameters
+    ----------
+    obj : Polygon, Curve, points or str
+    direction : float
+        Initial closing direction (radians).
+    tol : float
+        Angle (radians) between chord and closing direction accepted as parallel.
+    max_steps, samples : int
+
+    Returns
+    -------
+    JawResult
+    """
+    sensors = Sensors(obj, samples)
+    th = float(direction)
+    dirs = [th]
+    converged = False
+    for _ in range(int(max_steps)):
+        d = np.array([np.cos(th), np.sin(th)])
+        p_plus = sensors.jaw(d)
+        p_minus = sensors.jaw(-d)
+        ch = p_plus - p_minus
+        phi = float(np.arctan2(ch[1], ch[0]))
+        err = float(np.arctan2(np.sin(phi - th), np.cos(phi - th)))
+        if abs(err) <= tol:
+            converged = True
+            break
+        th = th + 0.5 * err
+        dirs.append(th)
+    d = np.array([np.cos(th), np.sin(th)])
+    pts = np.stack([sensors.jaw(d), sensors.jaw(-d)])
+    return JawResult(pts, np.stack([-d, d]), th, dirs, converged, sensors.readings)
