@@ -229,3 +229,15 @@ def test_parallel_jaw_finds_antipodal_points(spec, d0):
     assert pd.force_closure(r.points, r.normals, 0.05).closure
     if spec.startswith("ellipse"):  # the major axis
         np.testing.assert_allclose(np.abs(u), [1.0, 0.0], atol=1e-6)
+
+
+def test_cli_grope(tmp_path, capsys):
+    gif = tmp_path / "g.gif"
+    assert main(["grope", "regular-polygon:5", "--rotation", "20", "--json", "--animate", str(gif)]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["final"]["converged"] and len(doc["trajectory"]) >= 1 and gif.stat().st_size > 1000
+    areas = [s["area"] for s in doc["trajectory"]]
+    assert all(b <= a for a, b in zip(areas, areas[1:], strict=False))
+    assert main(["grope", "ellipse:2,1", "--fingers", "2", "--json"]) == 0
+    jaw = json.loads(capsys.readouterr().out)
+    assert jaw["final"]["converged"]

@@ -43,7 +43,7 @@ from .quality import (
     retention,
     volume,
 )
-from .reactive import EnclosingTriangle, min_enclosing_triangle
+from .reactive import EnclosingTriangle, grope, min_enclosing_triangle, parallel_jaw
 from .synthesis import Grip, Plan, PlannedGrasp, grip, plan
 from .wrench import cross2, hat, wrench, wrench_map
 
@@ -90,11 +90,13 @@ __all__ = [
     "force_closure",
     "friction_edges",
     "grasp_matrix",
+    "grope",
     "grip",
     "hat",
     "load",
     "min_enclosing_triangle",
     "min_singular_value",
+    "parallel_jaw",
     "plan",
     "resistance",
     "retention",

@@ -536,6 +536,81 @@ def triangle(obj: str, mu: float, as_json: bool, plot_path: str | None) -> None:
 
 
 @cli.command()
+@click.argument("obj", metavar="OBJECT")
+@click.option("--fingers", type=click.Choice(["3", "2"]), default="3", show_default=True,
+              help="3: the groping hand; 2: the reactive parallel-jaw gripper.")
+@click.option("--schedule", type=click.Choice(["synchronous", "asynchronous"]), default="synchronous",
+              show_default=True, help="Groping: all fingers move each step, or one at a time.")
+@click.option("--rotation", type=float, default=0.0, show_default=True,
+              help="Angle (degrees) of the first approach line (or the jaws' first closing direction).")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
+@click.option("--animate", "animate_path", default=None, metavar="FILE.gif",
+              help="Animate the trajectory (GIF).")
+def grope(obj: str, fingers: str, schedule: str, rotation: float, as_json: bool,
+          animate_path: str | None) -> None:
+    """Simulate the sensor-only groping hand (3 fingers) or reactive parallel jaws (2) on OBJECT."""
+    from .reactive import grope as grope_fn
+    from .reactive import parallel_jaw
+
+    if fingers == "2":
+        j = parallel_jaw(obj, direction=np.deg2rad(rotation))
+        doc: dict[str, Any] = {"trajectory": [{"direction": d} for d in j.directions], "final": j.to_dict()}
+        if as_json:
+            _echo_json(doc)
+            return
+        click.echo(f"parallel jaws on {obj}: converged {j.converged} after {len(j.directions) - 1} turns, "
+                   f"closing direction {np.degrees(j.direction) % 360:.6g} deg, contacts "
+                   + "; ".join(_short(p.tolist()) for p in j.points))
+        return
+    r = grope_fn(obj, schedule=schedule, rotation=np.deg2rad(rotation))
+    if animate_path is not None:
+        _animate_grope(obj, r, animate_path)
+    if as_json:
+        _echo_json(r.to_dict())
+        return
+    f = r.final
+    click.echo(f"groping hand on {obj} ({schedule}): {f['steps']} steps, converged {f['converged']}, "
+               f"area {f['area']:.8g} (global minimum {f['global_minimum_area']:.8g}, "
+               f"{100 * f['above_global_minimum']:.3g}% above), midpoint gap {f['midpoint_gap']:.2e}, "
+               f"{r.readings} sensor readings")
+    if animate_path:
+        click.echo(f"wrote {animate_path}")
+
+
+def _animate_grope(obj: str, r: Any, path: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    from .reactive import min_enclosing_triangle
+
+    hull = min_enclosing_triangle(obj).hull
+    fig, ax = plt.subplots(figsize=(4.5, 4))
+    allp = np.concatenate([s["triangle"] for s in r.trajectory] + [hull])
+    lo, hi = allp.min(axis=0), allp.max(axis=0)
+    pad = 0.05 * (hi - lo).max()
+
+    def draw(i: int) -> list[Any]:
+        ax.clear()
+        ax.fill(hull[:, 0], hull[:, 1], fc="0.85", ec="0.3")
+        s = r.trajectory[i]
+        T = np.vstack([s["triangle"], s["triangle"][:1]])
+        ax.plot(T[:, 0], T[:, 1], "-", color="C0")
+        ax.plot(s["fingers"][:, 0], s["fingers"][:, 1], "o", color="C3")
+        ax.set_xlim(lo[0] - pad, hi[0] + pad)
+        ax.set_ylim(lo[1] - pad, hi[1] + pad)
+        ax.set_aspect("equal")
+        ax.set_title(f"step {i}: area {s['area']:.6g}", fontsize=9)
+        return []
+
+    anim = FuncAnimation(fig, draw, frames=len(r.trajectory), interval=300)
+    anim.save(path, writer=PillowWriter(fps=4))
+    plt.close(fig)
+
+
+@cli.command()
 @click.option("--out", "out_dir", default="polydactyl-demo", show_default=True,
               help="Directory for report.json, report.md and grasps-2d.png.")
 @click.option("--no-figure", is_flag=True, help="Skip the figure.")
