@@ -479,40 +479,43 @@ def _grope(hand: _Hand, palm: FloatArray | None, rotation: float, schedule: str,
     R = 4.0 * size
     C = np.empty((3, 2))
     ang = np.empty(3)
-    for k in range(3):
-        d = np.array([np.cos(rotation + 2 * np.pi * k / 3), np.sin(rotation + 2 * np.pi * k / 3)])
-        dist = s.ray(O + R * d, -d)
-        if not np.isfinite(dist):
-            raise InvalidInputError(
-                "a finger closed without touching: the hand's centre is outside the object"
-            )
-        C[k] = O + (R - dist) * d
-        _, ang[k] = s.nearest(C[k] + hand.eps * d)
+
+    def close(rot: float) -> None:
+        for k in range(3):
+            d = np.array([np.cos(rot + 2 * np.pi * k / 3), np.sin(rot + 2 * np.pi * k / 3)])
+            dist = s.ray(O + R * d, -d)
+            if not np.isfinite(dist):
+                raise InvalidInputError(
+                    "a finger closed without touching: the hand's centre is outside the object"
+                )
+            C[k] = O + (R - dist) * d
+            _, ang[k] = s.nearest(C[k] + hand.eps * d)
+
+    close(rotation)
     pivots = 0
     T = _lines_triangle(C, ang)
-    while T is None or not _encloses_point(T, O):
-        # two sides parallel: slide the later finger of the pair along its edge to a vertex and pivot there
-        k = next(k for k in range(3) if abs(np.sin(ang[k] - ang[(k + 1) % 3])) < 1e-9
-                 or abs(np.sin(ang[k] - ang[(k + 2) % 3])) < 1e-9)
-        t = np.array([np.cos(ang[k]), np.sin(ang[k])])
-        inward = np.array([-t[1], t[0]])
-        lo, hi = 0.0, 2.0 * size
-        for _ in range(60):  # bisect for the end of the contact's edge along the side
-            mid = 0.5 * (lo + hi)
-            probe = C[k] + mid * t - 0.02 * size * inward
-            dd = s.ray(probe, inward)
-            if np.isfinite(dd) and abs(dd - 0.02 * size) < 1e-9 * size:
-                lo = mid
-            else:
-                hi = mid
-        C[k] = C[k] + lo * t
+    for _ in range(40):
+        if T is not None and _encloses_point(T, O):
+            break
+        par = [k for k in range(3) if abs(np.sin(ang[k] - ang[(k + 1) % 3])) < 1e-9
+               or abs(np.sin(ang[k] - ang[(k + 2) % 3])) < 1e-9]
+        if not par:
+            # a bounded triangle on the wrong side of the palm: turn the approach lines a little
+            rotation += np.deg2rad(10.0)
+            close(rotation)
+            T = _lines_triangle(C, ang)
+            pivots += 1
+            continue
+        # two sides parallel: slide one of those fingers along its edge to a vertex and pivot there
+        k = par[-1]
+        C[k] = hand.slide_to_vertex(C[k], ang[k], 1.0, 2.0 * size)
         ang[k] += np.deg2rad(5.0)
         if not hand.supporting(C[k], ang[k]):
             ang[k] -= np.deg2rad(10.0)
         pivots += 1
         T = _lines_triangle(C, ang)
-        if pivots > 6:
-            raise SolverError("Phase 1 could not form a bounded enclosing triangle")
+    if T is None or not _encloses_point(T, O):
+        raise SolverError("Phase 1 could not form a bounded enclosing triangle")
     area = _area(T)
     g = hand.gaps(T)
     traj = [{"triangle": T.copy(), "area": area, "fingers": C.copy(), "gaps": g / size}]
