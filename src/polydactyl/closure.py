@@ -35,6 +35,7 @@ per grasp), ``"socp"`` (default for exact 3D friction cones) is a second-order-c
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
@@ -351,7 +352,7 @@ def _view(a: Any, batched: bool) -> Any:
 
 
 @dataclass(frozen=True)
-class _ResultBase:
+class _ResultBase(ABC):
     margin: Any
     equilibrium_margin: Any
     boundary: Any
@@ -372,8 +373,9 @@ class _ResultBase:
     batched: bool
     tolerances: Tolerances = field(repr=False)
 
-    def _verdict(self) -> Any:  # pragma: no cover - overridden
-        raise NotImplementedError
+    @abstractmethod
+    def _verdict(self) -> Any:
+        """The decision's boolean (array): closure or equilibrium."""
 
     def __bool__(self) -> bool:
         if self.batched:
