@@ -4,7 +4,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from polydactyl.errors import InvalidInputError
-from polydactyl.passive import CompliantGrasp, rotation
+from polydactyl.passive import CompliantGrasp, decide, rotation
 
 
 def _random_grasp(rng, k, d):
@@ -88,3 +88,32 @@ def test_rotation_and_bad_input():
     g = CompliantGrasp.create([[1, 0]], np.eye(2), [[0, 0]])
     with pytest.raises(InvalidInputError, match="configuration"):
         g.hessian([0, 0])
+
+
+@pytest.mark.parametrize("mu", [0.1, 0.5])
+def test_proposition_2_1_on_a_two_finger_squeeze(mu):
+    r, k = 1.0, 2.0
+    normals = [[-1, 0], [1, 0]]
+    # below k r: equilibrium, inside the cones, stable -> passive force closure
+    g = CompliantGrasp.create([[r, 0], [-r, 0]], k * np.eye(2), [[-1.0, 0], [1.0, 0]])
+    d = decide(g, normals, mu)
+    assert d.equilibrium and d.non_marginal and d.stable and d.passive_force_closure
+    np.testing.assert_allclose(d.cone_margins, np.arctan(mu))
+    # above k r: unstable (the squeeze buckles), not passive force closure although still active closure
+    g = CompliantGrasp.create([[r, 0], [-r, 0]], k * np.eye(2), [[-3.0, 0], [3.0, 0]])
+    d = decide(g, normals, mu)
+    assert d.non_marginal and not d.stable and not d.passive_force_closure
+    # a preload tilted outside its friction cone is marginal
+    tilt = 1.2 * np.arctan(mu)
+    F = [[-np.cos(tilt), np.sin(tilt)], [np.cos(tilt), -np.sin(tilt)]]
+    d = decide(CompliantGrasp.create([[r, 0], [-r, 0]], k * np.eye(2), F), normals, mu)
+    assert not d.non_marginal and not d.passive_force_closure
+    # unbalanced preloads are no equilibrium
+    d = decide(CompliantGrasp.create([[r, 0], [-r, 0]], k * np.eye(2), [[-1.0, 0], [2.0, 0]]), normals, mu)
+    assert not d.equilibrium and d.residual == pytest.approx(1.0)
+
+
+def test_decide_bad_normals():
+    g = CompliantGrasp.create([[1, 0], [-1, 0]], np.eye(2), [[-1, 0], [1, 0]])
+    with pytest.raises(InvalidInputError, match="contact 1: the normal is not a unit vector"):
+        decide(g, [[-1, 0], [2, 0]], 0.3)

@@ -30,7 +30,7 @@ from ._typing import ArrayLike, FloatArray
 from .errors import InvalidInputError
 from .wrench import hat
 
-__all__ = ["CompliantGrasp", "rotation"]
+__all__ = ["CompliantGrasp", "PassiveDecision", "decide", "rotation"]
 
 
 def rotation(phi: ArrayLike) -> FloatArray:
@@ -185,3 +185,86 @@ class CompliantGrasp:
         x = self.points @ R2.T + t + dd[:3]
         u = x - self.points
         return float(0.5 * np.einsum("ki,kij,kj->", u, self.stiffness, u) - np.sum(self.preload * u))
+
+
+@dataclass(frozen=True)
+class PassiveDecision:
+    """Proposition 2.1 at the reference configuration ``q = 0``.
+
+    Attributes
+    ----------
+    equilibrium : bool
+        The preloads balance: ``|w(0)|`` at most ``tol`` times the preloads' scale.
+    non_marginal : bool
+        Every preload is non-zero and strictly inside its friction cone (and, in 3D, the contacts are not
+        collinear): the active-closure condition.
+    stable : bool
+        ``D^2 U(0)`` is positive definite (a non-degenerate local minimum of the potential).
+    passive_force_closure : bool
+        All three (sufficient, and necessary for generic grasps).
+    hessian : (n, n) float
+    hessian_eigenvalues : (n,) float
+    cone_margins : (k,) float
+        ``atan(mu_i)`` minus the angle between preload and inward normal (radians; > 0 inside).
+    residual : float
+        ``|w(0)|``.
+    """
+
+    equilibrium: bool
+    non_marginal: bool
+    stable: bool
+    passive_force_closure: bool
+    hessian: FloatArray
+    hessian_eigenvalues: FloatArray
+    cone_margins: FloatArray
+    residual: float
+
+
+def decide(grasp: CompliantGrasp, normals: ArrayLike, mu: ArrayLike, *, tol: float = 1e-9) -> PassiveDecision:
+    """Passive force closure of a compliant grasp at its reference configuration (Proposition 2.1).
+
+    Parameters
+    ----------
+    grasp : CompliantGrasp
+    normals : (k, d) float
+        Inward unit normals at the contacts.
+    mu : float or (k,) float
+        Friction coefficients.
+    tol : float
+        Relative tolerance of the equilibrium and eigenvalue tests.
+
+    Returns
+    -------
+    PassiveDecision
+    """
+    k, d = grasp.points.shape
+    n = np.array(normals, dtype=np.float64)
+    if n.shape != (k, d) or not np.all(np.isfinite(n)):
+        raise InvalidInputError(f"normals must be a finite ({k}, {d}) array")
+    ln = np.linalg.norm(n, axis=1)
+    if np.any(np.abs(ln - 1) > 1e-6):
+        bad = int(np.argmax(np.abs(ln - 1)))
+        raise InvalidInputError(f"contact {bad}: the normal is not a unit vector (length {ln[bad]:.6g})")
+    m = np.broadcast_to(np.asarray(mu, dtype=np.float64), (k,))
+    if np.any(~np.isfinite(m)) or np.any(m < 0):
+        raise InvalidInputError("mu must be finite and >= 0 for every contact")
+    q0 = np.zeros(3 if d == 2 else 6)
+    F = grasp.preload
+    w = grasp.wrench(q0)
+    scale = max(float(np.abs(F).max()), 1e-300) * max(1.0, float(np.abs(grasp.points).max()))
+    residual = float(np.linalg.norm(w))
+    fn = np.einsum("ij,ij->i", F, n)
+    ft = np.linalg.norm(F - fn[:, None] * n, axis=1)
+    ang = np.arctan2(ft, fn)
+    margins = np.arctan(m) - ang
+    non_marginal = bool(np.all(np.linalg.norm(F, axis=1) > 0) and np.all(margins > 0))
+    if d == 3 and k >= 2:
+        P = grasp.points - grasp.points.mean(axis=0)
+        sv = np.linalg.svd(P, compute_uv=False)
+        non_marginal = non_marginal and bool(len(sv) > 1 and sv[1] > 1e-9 * max(sv[0], 1e-300))
+    H = grasp.hessian(q0)
+    ev = np.asarray(np.linalg.eigvalsh(H), dtype=np.float64)
+    stable = bool(ev.min() > tol * max(float(np.abs(ev).max()), 1e-300))
+    eq = residual <= tol * scale
+    return PassiveDecision(eq, non_marginal, stable, bool(eq and non_marginal and stable), H, ev, margins,
+                           residual)
