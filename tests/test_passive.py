@@ -117,3 +117,16 @@ def test_decide_bad_normals():
     g = CompliantGrasp.create([[1, 0], [-1, 0]], np.eye(2), [[-1, 0], [1, 0]])
     with pytest.raises(InvalidInputError, match="contact 1: the normal is not a unit vector"):
         decide(g, [[-1, 0], [2, 0]], 0.3)
+
+
+def test_the_seeds_ellipse_example_is_unstable_and_a_fix():
+    # ellipse with axes 4 and 2, fingers at the ends of the major axis, K = I, preloads 50, mu 0.3
+    pts = [[2.0, 0.0], [-2.0, 0.0]]
+    nrm = [[-1.0, 0.0], [1.0, 0.0]]
+    seed = decide(CompliantGrasp.create(pts, np.eye(2), [[-50.0, 0], [50.0, 0]]), nrm, 0.3)
+    assert seed.equilibrium and seed.non_marginal and not seed.stable  # d2U/dtheta2 = 8 - 200 < 0
+    assert seed.hessian[2, 2] == pytest.approx(2 * 1 * 4 - 2 * 50 * 2)
+    # the same geometry is passive force closure with a preload below k r = 2, or a stiffness above P / r
+    for K, P in ((np.eye(2), 1.0), (30 * np.eye(2), 50.0)):
+        d = decide(CompliantGrasp.create(pts, K, [[-P, 0], [P, 0]]), nrm, 0.3)
+        assert d.passive_force_closure
