@@ -40,6 +40,18 @@ HULL_FAILED = 2  # numerical inconsistency: use Qhull
 
 
 @njit(cache=True)
+def _project_out(v: FloatArray, Q: FloatArray, k: int) -> None:  # pragma: no cover - numba
+    """Subtract from ``v`` (in place) its components along the orthonormal rows ``Q[:k]`` (modified G–S)."""
+    D = v.shape[0]
+    for q in range(k):
+        c = 0.0
+        for j in range(D):
+            c += Q[q, j] * v[j]
+        for j in range(D):
+            v[j] -= c * Q[q, j]
+
+
+@njit(cache=True)
 def _plane(P: FloatArray, verts: IntArray, inner: FloatArray) -> tuple[FloatArray, float]:  # pragma: no cover
     """Outward unit normal and offset of the plane through ``P[verts]`` (modified Gram–Schmidt, twice)."""
     D = P.shape[1]
@@ -50,12 +62,7 @@ def _plane(P: FloatArray, verts: IntArray, inner: FloatArray) -> tuple[FloatArra
         for j in range(D):
             v[j] = (P[verts[r], j] if r < D else inner[j]) - P[verts[0], j]
         for _ in range(2):
-            for q in range(k):
-                c = 0.0
-                for j in range(D):
-                    c += Q[q, j] * v[j]
-                for j in range(D):
-                    v[j] -= c * Q[q, j]
+            _project_out(v, Q, k)
         nv = np.sqrt(np.sum(v * v))
         for j in range(D):
             Q[k, j] = v[j] / nv
@@ -87,12 +94,7 @@ def _initial_simplex(P: FloatArray, tol: float) -> IntArray:  # pragma: no cover
         for i in range(N):
             for j in range(D):
                 r[j] = P[i, j] - P[i0, j]
-            for q in range(k):
-                c = 0.0
-                for j in range(D):
-                    c += Q[q, j] * r[j]
-                for j in range(D):
-                    r[j] -= c * Q[q, j]
+            _project_out(r, Q, k)
             nr = 0.0
             for j in range(D):
                 nr += r[j] * r[j]
@@ -104,12 +106,7 @@ def _initial_simplex(P: FloatArray, tol: float) -> IntArray:  # pragma: no cover
         for j in range(D):
             r[j] = P[bi, j] - P[i0, j]
         for _ in range(2):
-            for q in range(k):
-                c = 0.0
-                for j in range(D):
-                    c += Q[q, j] * r[j]
-                for j in range(D):
-                    r[j] -= c * Q[q, j]
+            _project_out(r, Q, k)
         nr = np.sqrt(np.sum(r * r))
         for j in range(D):
             Q[k, j] = r[j] / nr

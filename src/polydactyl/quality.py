@@ -210,6 +210,46 @@ def _mu_view(arr: ContactArrays, batched: bool) -> Any:
     return mu
 
 
+def _prepare(
+    points: ArrayLike, normals: ArrayLike, mu: ArrayLike, norm: Any, cone: str | ConeModel,
+    model: ContactModel | None, torsion: ArrayLike, torque_reference: ArrayLike | None,
+    torque_scale: ArrayLike | None, include_zero: bool, method: Any, normalize: bool, tolerances: Tolerances,
+) -> tuple[Norm, ContactArrays, ConeModel, list[FloatArray], FloatArray, FloatArray, FloatArray]:
+    """Validate the arguments shared by the wrench-space metrics and build their point sets."""
+    nrm = _norm_arg(norm)
+    if method not in ("auto", "hull", "qhull"):
+        raise InvalidInputError(f"method must be 'auto', 'hull' or 'qhull', got {method!r}")
+    arr = _contacts(points, normals, mu, model, torsion, normalize, tolerances)
+    c = _linear_cone(arr, cone)
+    sets, W, ref, rho = _wrench_sets(arr, c, nrm, include_zero, torque_reference, torque_scale)
+    return nrm, arr, c, sets, W, ref, rho
+
+
+def _pack(
+    arr: ContactArrays, value: FloatArray, metric: str, norm: str | None, reasons: list[str],
+    ref: FloatArray, rho: FloatArray, cone: str, method: str, *, closure: Any = None, direction: Any = None,
+    details: dict[str, Any] | None = None,
+) -> QualityResult:
+    """A :class:`QualityResult` over the batch, or for its single grasp when the input was not batched."""
+    b = arr.batched
+    return QualityResult(
+        value=value if b else float(value[0]),
+        metric=metric,
+        norm=norm,
+        closure=None if closure is None else (closure if b else bool(closure[0])),
+        reason=reasons if b else reasons[0],
+        weakest_direction=None if direction is None else (direction if b else direction[0]),
+        torque_reference=ref if b else ref[0],
+        torque_scale=rho if b else float(rho[0]),
+        cone=cone,
+        mu=_mu_view(arr, b),
+        dimension=arr.dimension,
+        method=method,
+        batched=b,
+        details=details or {},
+    )
+
+
 def _affine_vertices(S: FloatArray, tol: float) -> FloatArray:
     """The vertices of ``conv S``, computed in the affine hull of ``S`` (any dimension)."""
     if len(S) <= 1:
@@ -400,12 +440,10 @@ def epsilon(
     >>> round(float(pd.epsilon(p, -p, mu=0.5)), 6)
     0.5
     """
-    norm = _norm_arg(norm)
-    if method not in ("auto", "hull", "qhull"):
-        raise InvalidInputError(f"method must be 'auto', 'hull' or 'qhull', got {method!r}")
-    arr = _contacts(points, normals, mu, model, torsion, normalize, tolerances)
-    c = _linear_cone(arr, cone)
-    sets, W, ref, rho = _wrench_sets(arr, c, norm, include_zero, torque_reference, torque_scale)
+    norm, arr, c, sets, W, ref, rho = _prepare(
+        points, normals, mu, norm, cone, model, torsion, torque_reference, torque_scale, include_zero, method,
+        normalize, tolerances,
+    )
     B, _, D = W.shape
     fc = force_closure(
         arr.points, arr.normals, arr.mu, cone=c, model=arr.model, torsion=arr.torsion,
@@ -445,23 +483,8 @@ def epsilon(
             else:
                 value[i] = off[j]
                 direction[i] = nrm[j]
-    batched = arr.batched
-    return QualityResult(
-        value=value if batched else float(value[0]),
-        metric="epsilon",
-        norm=norm,
-        closure=closure if batched else bool(closure[0]),
-        reason=reasons if batched else reasons[0],
-        weakest_direction=direction if batched else direction[0],
-        torque_reference=ref if batched else ref[0],
-        torque_scale=rho if batched else float(rho[0]),
-        cone=_cone_name(arr, c),
-        mu=_mu_view(arr, batched),
-        dimension=arr.dimension,
-        method=used,
-        batched=batched,
-        details={} if norm == "l1" else {"include_zero": bool(include_zero)},
-    )
+    return _pack(arr, value, "epsilon", norm, reasons, ref, rho, _cone_name(arr, c), used, closure=closure,
+                 direction=direction, details={} if norm == "l1" else {"include_zero": bool(include_zero)})
 
 
 def volume(
@@ -490,12 +513,10 @@ def volume(
     QualityResult
         ``metric == "volume"``; units of wrench^D (torques divided by the torque scale).
     """
-    norm = _norm_arg(norm)
-    if method not in ("auto", "hull", "qhull"):
-        raise InvalidInputError(f"method must be 'auto', 'hull' or 'qhull', got {method!r}")
-    arr = _contacts(points, normals, mu, model, torsion, normalize, tolerances)
-    c = _linear_cone(arr, cone)
-    sets, W, ref, rho = _wrench_sets(arr, c, norm, include_zero, torque_reference, torque_scale)
+    norm, arr, c, sets, W, ref, rho = _prepare(
+        points, normals, mu, norm, cone, model, torsion, torque_reference, torque_scale, include_zero, method,
+        normalize, tolerances,
+    )
     B, _, D = W.shape
     value = np.zeros(B)
     reasons = [""] * B
@@ -512,14 +533,7 @@ def volume(
                 value[i] = vol[j]
             else:
                 reasons[i] = "the grasp wrench space has no interior"
-    batched = arr.batched
-    return QualityResult(
-        value=value if batched else float(value[0]), metric="volume", norm=norm, closure=None,
-        reason=reasons if batched else reasons[0], weakest_direction=None,
-        torque_reference=ref if batched else ref[0], torque_scale=rho if batched else float(rho[0]),
-        cone=_cone_name(arr, c), mu=_mu_view(arr, batched), dimension=arr.dimension, method=used,
-        batched=batched,
-    )
+    return _pack(arr, value, "volume", norm, reasons, ref, rho, _cone_name(arr, c), used)
 
 
 def resistance(
@@ -679,16 +693,10 @@ def min_singular_value(
     G3 = G if G.ndim == 3 else G[None]
     D = G3.shape[1]
     sv = np.linalg.svd(G3, compute_uv=False)
-    val = sv[:, D - 1] if sv.shape[1] >= D else np.zeros(len(G3))
-    batched = arr.batched
+    val = np.asarray(sv[:, D - 1] if sv.shape[1] >= D else np.zeros(len(G3)), dtype=np.float64)
     reason = ["" if v > 0 else "the grasp matrix has rank < D" for v in val]
-    return QualityResult(
-        value=val if batched else float(val[0]), metric="min_singular_value", norm=None, closure=None,
-        reason=reason if batched else reason[0], weakest_direction=None,
-        torque_reference=ref if batched else ref[0], torque_scale=rho if batched else float(rho[0]),
-        cone="frictionless" if arr.model == "frictionless" else "exact", mu=_mu_view(arr, batched),
-        dimension=arr.dimension, method="svd", batched=batched,
-    )
+    return _pack(arr, val, "min_singular_value", None, reason, ref, rho,
+                 "frictionless" if arr.model == "frictionless" else "exact", "svd")
 
 
 @dataclass(frozen=True)
