@@ -378,3 +378,33 @@ def test_spec_parsing_and_contacts_off_the_object():
     sq["contacts"][0]["normal"] = [-0.6, -0.8]
     assert parse_spec(sq).grasp.normals[0] == pytest.approx([-0.6, -0.8])
     json.dumps(decide(spec.grasp).to_dict())
+
+
+def test_cli_passive(tmp_path, capsys):
+    from pathlib import Path
+
+    from polydactyl.cli import main
+
+    ex = Path(__file__).resolve().parents[1] / "examples" / "passive"
+    assert main(["passive", str(ex / "three_fingers_stiff.json"), "--json", "--resolution", "16",
+                 "--plot", str(tmp_path / "sets.png")]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    for key in ("equilibrium", "stable", "passive_force_closure", "hessian", "hessian_eigenvalues", "sets"):
+        assert key in doc
+    assert doc["passive_force_closure"] and doc["sets"]["fq_and_p"]["volume"] > 0
+    assert (tmp_path / "sets.png").stat().st_size > 10000
+    assert main(["passive", str(ex / "seed_two_fingers.json"), "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert not doc["stable"] and doc["sets"] == {"empty": True, "reason": "q = 0 is unstable"}
+    assert doc["hessian"][2][2] == pytest.approx(8 - 200)
+    bad = tmp_path / "bad.json"
+    spec = _three_finger_spec(30.0)
+    spec["contacts"][0]["preload"] = [0, -20]
+    bad.write_text(json.dumps(spec))
+    assert main(["passive", str(bad), "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert not doc["equilibrium"] and doc["sets"]["reason"] == "the preloads are not in equilibrium"
+    spec["contacts"][0]["point"] = [3, 3]
+    bad.write_text(json.dumps(spec))
+    assert main(["passive", str(bad)]) == 2
+    assert "contact 0: the point [3.0, 3.0] is off the object" in capsys.readouterr().err

@@ -643,6 +643,90 @@ def demo(out_dir: str, no_figure: bool, as_json: bool) -> None:
         raise PolydactylError("some demo verdicts differ from the theory; please report this")
 
 
+
+@cli.command()
+@click.argument("spec_path", metavar="SPEC.json")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
+@click.option("--plot", "plot_path", default=None, metavar="FILE",
+              help="Draw the grasp, FQ ∩ P and W_passive (PNG, SVG, PDF).")
+@click.option("--resolution", type=int, default=None, help="Grid cells per axis (default 40 in 2D, 9 in 3D).")
+@click.option("--no-sets", is_flag=True, help="Only the decision at q = 0 (no sets).")
+@click.option("--simulate", "n_sim", type=int, default=0, show_default=True, metavar="N",
+              help="Check the sets against N damped simulations (ramped loads; about 1 s each).")
+def passive(spec_path: str, as_json: bool, plot_path: str | None, resolution: int | None, no_sets: bool,
+            n_sim: int) -> None:
+    """Passive force closure of a compliant grasp (SPEC.json: dimension, object, contacts)."""
+    from .passive import decide, dynamic_check, passive_sets, read_spec
+
+    spec = read_spec(spec_path)
+    g = spec.grasp
+    dec = decide(g)
+    doc: dict[str, Any] = {"spec": spec_path, "dimension": g.dimension,
+                           "kinds": list(g.kinds), **dec.to_dict()}
+    sets = None
+    if no_sets:
+        doc["sets"] = None
+    elif not dec.equilibrium:
+        doc["sets"] = {"empty": True, "reason": "the preloads are not in equilibrium"}
+    elif not (dec.stable and bool(np.all(g.cone_margins(np.zeros(g.n_coords)) > 0))):
+        why = "q = 0 is unstable" if not dec.stable else "a preload is outside its friction cone"
+        doc["sets"] = {"empty": True, "reason": why}
+    else:
+        sets = passive_sets(g, resolution=resolution)
+        doc["sets"] = {"empty": False, **sets.summary()}
+    if n_sim:
+        if sets is None:
+            raise PolydactylError("--simulate needs the sets (a passive force-closure grasp, no --no-sets)")
+        com = spec.center_of_mass
+        if float(np.linalg.norm(com)) > 1e-6 * g.scale:
+            raise PolydactylError(f"the dynamic check puts the centre of mass at the reference origin; the "
+                                  f"object's is at {com.round(9).tolist()}: translate the spec's points by "
+                                  f"{(-com).round(9).tolist()}")
+        with click.progressbar(length=n_sim, label="simulating", file=sys.stderr,
+                               hidden=as_json or not sys.stderr.isatty()) as bar:
+            chk = dynamic_check(sets, samples=n_sim, mass=spec.mass, inertia=spec.inertia,
+                                on_sample=lambda: bar.update(1))
+        doc["dynamic_check"] = chk.to_dict()
+    if plot_path is not None:
+        if sets is None:
+            raise PolydactylError("--plot draws the sets: the grasp has none (see the decision)")
+        from .viz import plot_passive_sets
+
+        outline = None
+        if spec.object is not None and g.dimension == 2:
+            o = spec.object
+            outline = o.vertices if hasattr(o, "vertices") else o.to_polygon(256).vertices
+        plot_passive_sets(sets, plot_path, outline=outline)
+    if as_json:
+        _echo_json(doc)
+        return
+    click.echo(f"{spec_path}: {len(g.points)} contacts ({', '.join(g.kinds)}), {g.dimension}D")
+    click.echo(f"  equilibrium {dec.equilibrium} (residual {dec.residual:.2e}), non-marginal "
+               f"{dec.non_marginal}, stable {dec.stable}")
+    click.echo(f"  passive force closure: {dec.passive_force_closure}")
+    click.echo(f"  Hessian eigenvalues {_short(dec.hessian_eigenvalues.tolist())}; stable for preloads below "
+               f"{dec.preload_limit:.4g}x and stiffnesses above {dec.stiffness_limit:.4g}x the given ones")
+    sd = doc["sets"]
+    if sd is None:
+        pass
+    elif sd["empty"]:
+        click.echo(f"  sets: empty ({sd['reason']})")
+    else:
+        fq = sd["fq_and_p"]
+        wp = sd["w_passive"]
+        click.echo(f"  FQ ∩ P: volume {fq['volume']:.5g} (bounds {fq['volume_bounds'][0]:.4g}..."
+                   f"{fq['volume_bounds'][1]:.4g}; grid {'x'.join(map(str, sd['resolution']['cells']))}), "
+                   f"displacement margin {fq['config_margin']:.4g}")
+        click.echo(f"  W_passive: volume {wp['volume']:.5g}, wrench margin {wp['wrench_margin']:.4g}, "
+                   f"box {_short(wp['lo'])} .. {_short(wp['hi'])}")
+    if "dynamic_check" in doc:
+        c = doc["dynamic_check"]
+        click.echo(f"  dynamic check: {c['n_inside'] + c['n_outside']} simulations, agreement "
+                   f"{c['agreement']:.1%} (image test {c['agreement_image']:.1%}); outcomes {c['outcomes']}")
+    if plot_path:
+        click.echo(f"wrote {plot_path}")
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; return the exit code (0 ok, 2 user error, 1 internal error)."""
     try:

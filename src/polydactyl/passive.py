@@ -1326,13 +1326,31 @@ def _check_on_object(obj: Any, points: FloatArray, normals: Sequence[FloatArray 
                                         f"by {gap:.3g}; put it on the boundary")
             out[i] = _normal_in_cone(i, cone, normals[i], nnls)
         return out
-    mesh = obj if hasattr(obj, "faces") else obj.to_mesh(5)
-    tm = mesh.trimesh
+    if not hasattr(obj, "faces"):  # a smooth surface: nearest (u, v) on a grid, refined
+        from scipy.optimize import minimize
+
+        U, V = np.meshgrid(np.linspace(0, 2 * np.pi, 721), np.linspace(0, np.pi, 361))
+        S = obj.point(U, V)
+        for i, x in enumerate(points):
+            ij = np.unravel_index(np.argmin(np.linalg.norm(S - x, axis=-1)), U.shape)
+
+            def dist2(uv: FloatArray, x: FloatArray = x) -> float:
+                return float(np.sum((obj.point(uv[0], uv[1]) - x) ** 2))
+
+            res = minimize(dist2, np.array([U[ij], V[ij]]), method="Nelder-Mead",
+                           options={"xatol": 1e-12, "fatol": 1e-24, "maxiter": 2000})
+            gap = float(np.linalg.norm(obj.point(*res.x) - x))
+            if gap > 1e-7 * r:
+                raise InvalidInputError(f"contact {i}: the point {x.tolist()} is off the object ({obj.name}) "
+                                        f"by {gap:.3g}; put it on the boundary")
+            out[i] = _normal_in_cone(i, obj.normal(*res.x)[None], normals[i], nnls, angle=1e-5)
+        return out
+    tm = obj.trimesh
     from trimesh.triangles import closest_point
 
     tri = tm.triangles
-    exact = hasattr(obj, "faces")
-    tol = (1e-9 if exact else 3e-3) * r
+    exact = True
+    tol = 1e-9 * r
     for i, x in enumerate(points):
         cp = closest_point(tri, np.broadcast_to(x, (len(tri), 3)))
         dist = np.linalg.norm(cp - x, axis=1)

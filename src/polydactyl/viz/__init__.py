@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
+from .passive import plot_passive_sets
 from .plot2d import plot_grasp_2d
 from .plot3d import plot_grasp_3d, plot_grip
 
-__all__ = ["plot_grasp_2d", "plot_grasp_3d", "plot_grip"]
+__all__ = ["plot_grasp_2d", "plot_grasp_3d", "plot_grip", "plot_passive_sets"]
