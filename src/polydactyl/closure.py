@@ -175,6 +175,14 @@ def _solve_lp(
             ok_sum = np.abs(alpha[ok].sum(axis=1) - 1.0) <= 1e-8
             bad = np.flatnonzero(ok)[(resid[ok] > 1e-8) | ~ok_sum]
             status[bad] = STATUS_FAILED
+        # ... and of every infeasibility claim: its Farkas certificate must separate 0 from every wrench
+        # (the tableau can lose phase one on highly degenerate sets, e.g. two exactly opposite frictional
+        # contacts: a closure grasp reported "0 not in the affine hull")
+        inf_ = np.flatnonzero(status == STATUS_INFEASIBLE)
+        if inf_.size:
+            cw = np.einsum("bnd,bd->bn", W[inf_], cert[inf_])
+            size = np.linalg.norm(cert[inf_], axis=1) * np.linalg.norm(W[inf_], axis=2).max(axis=1)
+            status[inf_[cw.min(axis=1) <= 1e-9 * np.maximum(size, 1e-300)]] = STATUS_FAILED
         for g in np.flatnonzero(status == STATUS_FAILED).tolist():
             try:
                 t[g], alpha[g], cert[g], rank[g], status[g] = _highs_one(W[g], tol)
