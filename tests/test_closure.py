@@ -438,7 +438,8 @@ def test_regression_degenerate_phase_one_falls_back_to_highs():
     # rounding-level asymmetry (found by the gait checker): the numba tableau once lost phase one and
     # reported "0 not in the affine hull" with an invalid Farkas certificate. Closure holds (chord inside
     # both cones); every claim of infeasibility is now verified and doubtful ones go to HiGHS.
-    P = np.array([[1.9993670164162072, -9.950147682823644e-11], [-1.9993670164123816, 1.1672640061068462e-11]])
+    P = np.array([[1.9993670164162072, -9.950147682823644e-11],
+                  [-1.9993670164123816, 1.1672640061068462e-11]])
     N = np.array([[-0.9990528233767572, -0.043513861043696735], [0.9990528233691353, 0.04351386121868949]])
     for method in ("simplex", "highs"):
         r = pd.force_closure(P, N, 0.3, method=method)
