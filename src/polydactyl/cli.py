@@ -727,6 +727,57 @@ def passive(spec_path: str, as_json: bool, plot_path: str | None, resolution: in
         click.echo(f"wrote {plot_path}")
 
 
+
+@cli.command()
+@click.argument("obj", metavar="OBJECT")
+@click.option("--fingers", type=click.Choice(["3", "4"]), default="3", show_default=True)
+@click.option("--rotate", "rotate_deg", type=float, default=720.0, show_default=True,
+              help="Target rotation in degrees (negative: clockwise).")
+@click.option("--range", "range_deg", type=float, default=None,
+              help="The hand's limit on every finger-pair direction, degrees (default 190 for 3 fingers, 100 "
+                   "for 4 by pairs, 180 for cyclic).")
+@click.option("--mu", type=float, default=0.3, show_default=True)
+@click.option("--style", type=click.Choice(["pairs", "cyclic"]), default=None,
+              help="4 fingers: by antipodal pairs (default) or cyclic replacement.")
+@click.option("--json", "as_json", is_flag=True, help="Print the gait as one JSON document on stdout.")
+@click.option("--animate", "animate_path", default=None, metavar="FILE",
+              help="Write an animation (.gif, or .mp4 with ffmpeg).")
+def gait(obj: str, fingers: str, rotate_deg: float, range_deg: float | None, mu: float, style: str | None,
+         as_json: bool, animate_path: str | None) -> None:
+    """Plan and check a finger gait turning OBJECT (a smooth convex curve) by --rotate degrees."""
+    import math
+
+    from .gaits import check, plan_gait
+
+    k = int(fingers)
+    st = "three" if k == 3 else (style or "pairs")
+    if k == 3 and style is not None:
+        raise PolydactylError("--style is for 4 fingers (3 fingers use the three-finger gait)")
+    default = {"three": 190.0, "pairs": 100.0, "cyclic": 180.0}[st]
+    g = plan_gait(obj, fingers=k, rotate=math.radians(rotate_deg),
+                  range=math.radians(range_deg if range_deg is not None else default), mu=mu, style=st)
+    chk = check(g)
+    if not chk.ok:  # the planner only returns checked gaits; this guards the guard
+        raise PolydactylError(f"internal: the planned gait fails its check: {chk.errors[0]}")
+    if animate_path is not None:
+        from .viz import animate_gait
+
+        animate_gait(g, animate_path)
+    if as_json:
+        _echo_json(g.to_dict())
+        return
+    click.echo(f"{st} gait on {g.object}: {k} fingers, mu {mu}, turns {rotate_deg:g} degrees in "
+               f"{len(g.states)} states")
+    click.echo(f"  needs a range of {math.degrees(g.needed_range):.2f} degrees (limit "
+               f"{math.degrees(g.range):g}); checked: contacts on the object, no sliding, force closure at "
+               f"every state, cyclic order, pair windows")
+    for pair, (lo, hi) in sorted(chk.pair_windows.items()):
+        click.echo(f"  fingers {pair}: direction within {math.degrees(hi - lo):7.2f} degrees while both "
+                   f"touch")
+    if animate_path:
+        click.echo(f"wrote {animate_path}")
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; return the exit code (0 ok, 2 user error, 1 internal error)."""
     try:
