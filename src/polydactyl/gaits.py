@@ -309,7 +309,7 @@ def _plan_cyclic(c: Any, rotate: float, gap: float, standoff: float, mu: float) 
 
     sg = 1 if rotate > 0 else -1
     out = []
-    for alpha in (1.0, 0.5, 0.25):
+    for alpha in (1.0, 0.75, 0.5, 0.25, 0.1):
         g = concurrent_grasp(c, alpha=alpha, mu=mu)
         if not g.closure:
             continue
