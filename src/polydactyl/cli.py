@@ -778,6 +778,72 @@ def gait(obj: str, fingers: str, rotate_deg: float, range_deg: float | None, mu:
         click.echo(f"wrote {animate_path}")
 
 
+
+@cli.command()
+@click.argument("obj", metavar="OBJECT")
+@click.option("--fingers", type=click.Choice(["3", "4"]), default="4", show_default=True)
+@click.option("--mu", type=float, default=0.2, show_default=True)
+@click.option("--pyramid", type=int, default=8, show_default=True, help="Sides of the inscribed pyramids.")
+@click.option("--top", type=int, default=5, show_default=True)
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
+@click.option("--plot", "plot_path", default=None, metavar="FILE",
+              help="Draw the best patches on the object.")
+def regions(obj: str, fingers: str, mu: float, pyramid: int, top: int, as_json: bool,
+            plot_path: str | None) -> None:
+    """Independent force-closure contact regions on the facets of a polyhedron (Ponce et al.)."""
+    from .regions import force_closure_regions
+
+    res = force_closure_regions(obj, fingers=int(fingers), mu=mu, pyramid=pyramid, top=top)
+    if plot_path is not None:
+        _plot_regions(obj, res, plot_path)
+    if as_json:
+        _echo_json(res.to_dict())
+        return
+    st = res.stats
+    click.echo(f"{obj}: {st['facets']} facets, {fingers} fingers, mu {mu}, {pyramid}-sided pyramids")
+    if "quadruples" in st:
+        click.echo(f"  {st['quadruples']} facet quadruples; {st['spanning']} with theta-positively spanning "
+                   f"normals; {st['with_region']} with a region; {st['seconds']:.2f} s")
+    if not res.results:
+        click.echo(f"  no region: {res.reason}")
+    for r in res.results:
+        click.echo(f"  facets {list(r.facets)}: smallest box side {r.min_side:.4g} ({r.method}); sides "
+                   f"{_short([float(x) for x in r.box_sides])}")
+    if plot_path:
+        click.echo(f"wrote {plot_path}")
+
+
+def _plot_regions(obj: str, res: Any, path: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    from .objects import load
+
+    o = load(obj)
+    fig = plt.figure(figsize=(6, 6))
+    ax = fig.add_subplot(projection="3d")
+    tri = o.vertices[o.faces]
+    ax.add_collection3d(Poly3DCollection(tri, facecolor="0.85", edgecolor="0.5", linewidths=0.3, alpha=0.35))
+    if res.results:
+        r = res.results[0]
+        for j, p in enumerate(r.patches):
+            ax.add_collection3d(Poly3DCollection([p], facecolor=f"C{j}", edgecolor="k", alpha=0.9))
+            c = p.mean(axis=0)
+            ax.quiver(*c, *(0.3 * o.largest_radius * r.normals[j]), color=f"C{j}")
+    lim = o.largest_radius
+    for f in (ax.set_xlim, ax.set_ylim, ax.set_zlim):
+        f(-lim, lim)
+    ax.set_box_aspect((1, 1, 1))
+    ax.set_title(f"{obj}: best region" + (f", smallest side {res.results[0].min_side:.3g}" if res.results
+                                          else f" - none ({res.reason})"), fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; return the exit code (0 ok, 2 user error, 1 internal error)."""
     try:

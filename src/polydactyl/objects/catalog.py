@@ -85,6 +85,14 @@ def _octa(name: str, r: float) -> Mesh:
     return _tm_mesh(tm, name, False)
 
 
+def _icosa(name: str, r: float) -> Mesh:
+    import trimesh
+
+    tm = trimesh.creation.icosahedron()
+    tm.apply_scale(r / float(np.linalg.norm(tm.vertices, axis=1).max()))
+    return _tm_mesh(tm, name, False)
+
+
 def _icosphere(name: str, sub: float, r: float) -> Mesh:
     import trimesh
 
@@ -115,6 +123,8 @@ SHAPES: dict[str, ShapeSpec] = {
                   lambda n, s: _tetra(n, s)),
         ShapeSpec("octahedron", ("radius",), (1.0,), 3, "mesh", "regular octahedron, vertices at radius",
                   lambda n, r: _octa(n, r)),
+        ShapeSpec("icosahedron", ("radius",), (1.0,), 3, "mesh",
+                  "regular icosahedron (20 facets), vertices at radius", lambda n, r: _icosa(n, r)),
         ShapeSpec("icosphere", ("subdivisions", "radius"), (2.0, 1.0), 3, "mesh",
                   "subdivided icosahedron approximating a sphere", _icosphere, ("subdivisions",)),
         ShapeSpec("cylinder", ("r", "h"), (1.0, 2.0), 3, "mesh",
