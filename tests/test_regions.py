@@ -201,3 +201,27 @@ def test_cli_regions(tmp_path, capsys):
     g = r["grasp"]["contacts"]
     assert pd.force_closure([c["point"] for c in g], [c["normal"] for c in g], 0.2).closure
     assert (tmp_path / "r.png").stat().st_size > 5000
+
+
+def test_the_box_vertices_lie_in_the_projection_of_the_lifted_polytope():
+    from scipy.optimize import linprog
+
+    from polydactyl.regions import region_polytope
+
+    mesh = load("icosahedron:1")
+    reg = force_closure_regions(mesh, mu=0.2, top=1).results[0]
+    A, b = region_polytope(mesh, reg.facets, 0.2)
+    assert A.shape[1] == 11
+    lo, hi = reg.box_lo, reg.box_hi
+    rng = np.random.default_rng(0)
+    for _ in range(20):  # random box vertices: some focus x0 satisfies every row
+        pick = rng.integers(0, 2, size=(4, 2))
+        uv = np.where(pick == 1, hi, lo).ravel()
+        res = linprog(np.zeros(3), A_ub=A[:, :3], b_ub=b - A[:, 3:] @ uv, bounds=[(None, None)] * 3,
+                      method="highs")
+        assert res.status == 0
+    # and a point well outside a facet is not in it
+    uv = (hi + 10.0).ravel()
+    res = linprog(np.zeros(3), A_ub=A[:, :3], b_ub=b - A[:, 3:] @ uv, bounds=[(None, None)] * 3,
+                  method="highs")
+    assert res.status == 2

@@ -50,6 +50,11 @@ __all__ = [
     "prop6",
     "prop7",
     "prop8",
+    "region_box",
+    "region_polytope",
+    "force_closure_regions",
+    "Region",
+    "RegionSearch",
     "theta_positively_span",
 ]
 
@@ -691,3 +696,37 @@ def force_closure_regions(obj: Any, *, fingers: int = 4, mu: float = 0.5, pyrami
     reason = "ok" if better else ("no facet quadruple's normals theta-positively span R^3" if not span else
                                   "no quadruple has a common focus region")
     return RegionSearch(better[:top], stats, reason)
+
+
+# --- the lifted polytope of a facet quadruple ---------------------------------------------------------
+
+
+def region_polytope(mesh: Any, facets: tuple[int, ...], mu: float, *, pyramid: int = 8
+                    ) -> tuple[FloatArray, FloatArray]:
+    """The Proposition 7 polytope of four facets in ``(x0, u_1, v_1, ..., u_4, v_4)``: ``A y <= b``.
+
+    Rows: every contact inside its (convex) facet, ``x0 - x_i`` in the inscribed pyramid of every contact.
+    Its projection onto the ``(u_i, v_i)`` is the force-closure region of the facets (when their normals
+    ``theta``-positively span); :func:`region_box` finds the largest box inside that projection without
+    computing it.
+    """
+    F = [mesh.facets[i] for i in facets]
+    k = len(F)
+    th = math.atan(mu)
+    rows, rhs = [], []
+    for i, f in enumerate(F):
+        Ap, bp = _facet_rows(f, facets[i])
+        for a, bb in zip(Ap, bp, strict=True):  # a . uv >= bb
+            r_ = np.zeros(3 + 2 * k)
+            r_[3 + 2 * i : 5 + 2 * i] = -a
+            rows.append(r_)
+            rhs.append(-bb)
+        _, Fm = _pyramid(f.inward_normal, th, pyramid, circumscribed=False)
+        for m in Fm:  # m . (x0 - o - u a - v b) >= 0
+            r_ = np.zeros(3 + 2 * k)
+            r_[:3] = -m
+            r_[3 + 2 * i] = m @ f.a
+            r_[4 + 2 * i] = m @ f.b
+            rows.append(r_)
+            rhs.append(-(m @ f.origin))
+    return np.array(rows), np.array(rhs)
