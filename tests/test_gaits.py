@@ -48,7 +48,8 @@ def test_range_too_small_names_the_smallest_that_works():
     g = plan_gait("ellipse:2,1", fingers=3, rotate=math.radians(400), range=math.radians(200))
     with pytest.raises(GaitRangeError, match="too small for the three gait .* at least") as e:
         plan_gait("ellipse:2,1", fingers=3, rotate=math.radians(400), range=math.radians(150))
-    assert e.value.needed == pytest.approx(g.needed_range)
+    # the smallest over the gaps tried (a smaller gap needs a little less than the default one)
+    assert math.pi - 1e-3 <= e.value.needed <= g.needed_range + 1e-12
     # and that range works
     ok = plan_gait("ellipse:2,1", fingers=3, rotate=math.radians(400), range=e.value.needed + 1e-6)
     assert check(ok).ok

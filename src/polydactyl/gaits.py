@@ -395,22 +395,30 @@ def plan_gait(
     if not (range > 0 and math.isfinite(range)):
         raise InvalidInputError("range must be > 0")
     L = float(c.arc_length)
-    g = 0.003 * L if gap is None else float(gap)
-    h = 0.002 * L if standoff is None else float(standoff)
-    if not (0 < g < 0.05 * L and 0 < h < 0.05 * L):
-        raise InvalidInputError("gap and standoff must be positive and below 5% of the perimeter")
+    # the gap is the slack "arbitrarily close" fingers need; the landings creep by about a gap per half turn
+    # in the three-finger gait, so long rotations need a smaller one: unless given, try 0.3%, 0.1%, 0.03% of
+    # the perimeter (standoff 2/3 of the gap) and keep the first that gives a valid gait within the range
+    gaps = [float(gap)] if gap is not None else [0.003 * L, 0.001 * L, 0.0003 * L]
+    for g in gaps:
+        h = (2 / 3) * g if standoff is None else float(standoff)
+        if not (0 < g < 0.05 * L and 0 < h < 0.05 * L):
+            raise InvalidInputError("gap and standoff must be positive and below 5% of the perimeter")
     planner = {"three": _plan_three, "pairs": _plan_pairs, "cyclic": _plan_cyclic}[st]
     best: tuple[float, Gait] | None = None
     failures = []
-    for b in planner(c, rotate, g, h, mu):
-        gait = Gait(name, fingers, float(mu), float(range), math.nan, st, float(rotate), 0.8 * g, h,
-                    b.states, c)
-        chk = check(gait, range_limit=math.inf)
-        if not chk.ok:
-            failures.append(chk.errors[0])
-            continue
-        if best is None or chk.needed_range < best[0]:
-            best = (chk.needed_range, gait)
+    for g in gaps:
+        h = (2 / 3) * g if standoff is None else float(standoff)
+        for b in planner(c, rotate, g, h, mu):
+            gait = Gait(name, fingers, float(mu), float(range), math.nan, st, float(rotate), 0.8 * g, h,
+                        b.states, c)
+            chk = check(gait, range_limit=math.inf)
+            if not chk.ok:
+                failures.append(chk.errors[0])
+                continue
+            if best is None or chk.needed_range < best[0]:
+                best = (chk.needed_range, gait)
+        if best is not None and best[0] <= range + 1e-9:
+            break
     if best is None:
         why = failures[0] if failures else "no candidate grasp"
         raise InvalidInputError(f"no valid {st} gait on {name} with mu={mu}: {why}")
@@ -419,8 +427,8 @@ def plan_gait(
         raise GaitRangeError(
             f"range {math.degrees(range):.1f} degrees is too small for the {st} gait on {name}: it needs at "
             f"least {math.degrees(needed):.2f} degrees", needed)
-    return Gait(name, fingers, float(mu), float(range), needed, st, float(rotate), gait.min_gap, h,
-                gait.states, c)
+    return Gait(name, fingers, float(mu), float(range), needed, st, float(rotate), gait.min_gap,
+                gait.standoff, gait.states, c)
 
 
 @dataclass(frozen=True)
