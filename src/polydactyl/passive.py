@@ -608,6 +608,7 @@ class PassiveSets:
     truncated: tuple[str, ...]
     refine: int
     _tree: Any = field(default=None, repr=False, compare=False)
+    _near: Any = field(default=None, repr=False, compare=False)
 
     def _scaled(self, w: FloatArray) -> FloatArray:
         d = self.grasp.dimension
@@ -687,7 +688,10 @@ class PassiveSets:
             return False
         if self.component[tuple(idx)]:
             return True
-        near = ndimage.binary_dilation(self.component, iterations=1)
+        near = self._near
+        if near is None:  # the component grown by one cell (its boundary cells), computed once
+            near = ndimage.binary_dilation(self.component, iterations=1)
+            object.__setattr__(self, "_near", near)
         return bool(near[tuple(idx)])
 
     def summary(self) -> dict[str, Any]:
