@@ -39,7 +39,7 @@ def plot_passive_sets(
     g = sets.grasp
     d = g.dimension
     fig = plt.figure(figsize=(13, 4.4))
-    ax0 = fig.add_subplot(1, 3, 1) if d == 2 else fig.add_subplot(1, 3, 1, projection="3d")
+    ax0: Any = fig.add_subplot(1, 3, 1) if d == 2 else fig.add_subplot(1, 3, 1, projection="3d")
     if d == 2:
         plot_grasp_2d(g.points, g.normals, g.mu, forces=g.preload, outline=outline, ax=ax0)
         ax0.set_title("grasp and preloads", fontsize=9)
@@ -47,7 +47,11 @@ def plot_passive_sets(
         ax0.scatter(*g.points.T, color="C3")
         sc = 0.3 * g.scale / max(float(np.linalg.norm(g.preload, axis=1).max()), 1e-300)
         for p, f in zip(g.points, g.preload, strict=True):
-            ax0.quiver(*(p - sc * f), *(sc * f), color="C3")
+            ax0.quiver(*(p - sc * f), *(sc * f), color="C3", arrow_length_ratio=0.2)
+        lim = 1.2 * g.scale
+        ax0.set_xlim(-lim, lim)
+        ax0.set_ylim(-lim, lim)
+        ax0.set_zlim(-lim, lim)
         ax0.set_title("contacts and preloads", fontsize=9)
     labels_q = ["$d_x$", "$d_y$", r"$\theta$"] if d == 2 else ["$d_x$", "$d_y$", "$d_z$"]
     labels_w = ["$f_x$", "$f_y$", r"$\tau$"] if d == 2 else ["$f_x$", "$f_y$", "$f_z$"]
