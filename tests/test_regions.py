@@ -168,7 +168,7 @@ def test_region_search_honest_empties_and_bad_input():
     assert not force_closure_regions("box:2,1.5,1", mu=0.2).results  # no 4 box normals span R^3
     r = force_closure_regions("icosahedron:1", mu=0.0)
     assert not r.results and "mu = 0" in r.reason
-    r = force_closure_regions("icosahedron:1", fingers=3)
+    r = force_closure_regions("icosahedron:1", fingers=3, mu=0.3)
     assert not r.results and "Proposition 4" in r.reason
     with pytest.raises(InvalidInputError, match="polyhedral mesh"):
         force_closure_regions("ellipse:2,1")
@@ -225,3 +225,26 @@ def test_the_box_vertices_lie_in_the_projection_of_the_lifted_polytope():
     res = linprog(np.zeros(3), A_ub=A[:, :3], b_ub=b - A[:, 3:] @ uv, bounds=[(None, None)] * 3,
                   method="highs")
     assert res.status == 2
+
+
+@pytest.mark.parametrize("sections", [3, 6])
+def test_three_finger_segments_on_prisms_are_force_closure(sections):
+    import trimesh
+
+    tm = trimesh.creation.cylinder(radius=1.0, height=1.0, sections=sections)
+    m = Mesh.create(tm.vertices, tm.faces, repair=True)
+    res = force_closure_regions(m, fingers=3, mu=0.3, top=2)
+    assert res.results
+    for reg in res.results:
+        assert reg.method == "segments" and reg.patches.shape == (3, 2, 3)
+        # the three segments lie in one plane parallel to Pi (a common height)
+        P = reg.patches.reshape(-1, 3)
+        sv = np.linalg.svd(P - P.mean(axis=0), compute_uv=False)
+        assert sv[2] < 1e-9 * sv[0]
+        G = reg.sample(1000, seed=2)
+        assert np.all(pd.force_closure(G, np.broadcast_to(reg.normals, G.shape), 0.3).closure)
+        # and every contact triple on them passes Proposition 4 itself
+        for g in G[:20]:
+            assert prop4(g, reg.normals, 0.3).holds
+    # mu large enough that the normals' angles exceed pi - 2 theta: no region, with the reason
+    assert not force_closure_regions(m, fingers=3, mu=0.6).results

@@ -830,7 +830,10 @@ def _plot_regions(obj: str, res: Any, path: str) -> None:
     if res.results:
         r = res.results[0]
         for j, p in enumerate(r.patches):
-            ax.add_collection3d(Poly3DCollection([p], facecolor=f"C{j}", edgecolor="k", alpha=0.9))
+            if len(p) == 2:  # a segment (three fingers in a common plane)
+                ax.plot(*p.T, color=f"C{j}", lw=4)
+            else:
+                ax.add_collection3d(Poly3DCollection([p], facecolor=f"C{j}", edgecolor="k", alpha=0.9))
             c = p.mean(axis=0)
             ax.quiver(*c, *(0.3 * o.largest_radius * r.normals[j]), color=f"C{j}")
     lim = o.largest_radius

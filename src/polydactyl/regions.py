@@ -52,6 +52,7 @@ __all__ = [
     "prop8",
     "region_box",
     "region_polytope",
+    "region_segments",
     "force_closure_regions",
     "Region",
     "RegionSearch",
@@ -516,6 +517,8 @@ class Region:
         rng = np.random.default_rng(seed)
         r = rng.random((count, len(self.facets), 2))
         P = self.patches
+        if P.shape[1] == 2:  # segments (three fingers in a common plane)
+            return np.asarray(P[None, :, 0] + r[..., :1] * (P[None, :, 1] - P[None, :, 0]))
         return np.asarray(P[None, :, 0] + r[..., :1] * (P[None, :, 1] - P[None, :, 0])
                           + r[..., 1:] * (P[None, :, 3] - P[None, :, 0]))
 
@@ -621,6 +624,117 @@ def region_box(mesh: Any, facets: tuple[int, ...], mu: float, *, pyramid: int = 
                   z[:3].copy() if method == "focus" else None, method, float(mu), int(pyramid))
 
 
+def region_segments(mesh: Any, facets: tuple[int, ...], mu: float, *, margin: float = 1e-7) -> Region | None:
+    """Three-finger independent regions by Proposition 4: segments on three facets in one common plane.
+
+    The plane direction ``Pi`` is fixed per triple (the direction most nearly containing the three normals:
+    the normal ``beta`` of ``Pi`` is the smallest singular vector of the normals). The contacts lie in the
+    plane ``beta . x = h``, each on the segment where it cuts its facet, ``x_i = base_i(h) + s_i t_i``. The
+    LP chooses ``h`` and an interval of ``s_i`` per facet, maximising the shortest, such that for each of the
+    eight interval vertices a focus in the plane has every ``x0 - x_i`` in the double-sided ``theta/3`` wedge
+    (one sign case for all vertices; all eight tried). Any contacts chosen on the three segments (at that
+    common height) are force closure. Returns None when the triple fails the angle or spanning conditions or
+    has no such segments.
+    """
+    from scipy.optimize import linprog
+
+    F = [mesh.facets[i] for i in facets]
+    if len(F) != 3:
+        raise InvalidInputError("three-finger regions take three facets")
+    polys = [_facet_rows(f, facets[i]) for i, f in enumerate(F)]
+    n = np.array([f.inward_normal for f in F])
+    th = math.atan(mu)
+    if mu <= 0:
+        return None
+    for i, j in ((0, 1), (0, 2), (1, 2)):
+        if math.acos(float(np.clip(n[i] @ n[j], -1, 1))) >= math.pi - 2 * th:
+            return None
+    beta = np.linalg.svd(n)[2][-1]
+    e1 = np.cross(beta, [1.0, 0, 0] if abs(beta[0]) < 0.9 else [0, 1.0, 0])
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(beta, e1)
+    P = np.stack([n @ e1, n @ e2], axis=1)
+    ok, _ = _spanning_in_plane(P, th / 3)
+    if not ok:
+        return None
+    size = float(mesh.largest_radius)
+    eps = margin * size
+    # per facet: x = o + u a + v b;  beta . x = h  ->  c . (u, v) = h - beta . o,  c = (beta . a, beta . b)
+    geo = []
+    for f in F:
+        c = np.array([beta @ f.a, beta @ f.b])
+        cc = float(c @ c)
+        if cc <= 1e-12:
+            return None  # facet parallel to the contact plane
+        t = np.array([c[1], -c[0]]) / math.sqrt(cc)
+        geo.append((c / cc, t, float(beta @ f.origin)))
+    # uv(h, s) = k (h - beta . o) + s t ; x(h, s) = o + uv_u a + uv_v b
+    # variables: h, lo (3), l (3), foci y (8 x 2), tau   -> 24
+    nv = 1 + 3 + 3 + 16 + 1
+    best: tuple[float, Any] | None = None
+    wedges = [[_wedge(sg * P[i], th / 3) for sg in (1, -1)] for i in range(3)]
+    for signs in itertools.product((0, 1), repeat=3):
+        if any(wedges[i][signs[i]] is None for i in range(3)):
+            continue
+        A_rows: list[FloatArray] = []
+        b_rows: list[float] = []
+
+        def row(coef: dict[int, float], rhs: float, A_rows: list[FloatArray] = A_rows,
+                b_rows: list[float] = b_rows) -> None:  # sum coef x >= rhs
+            r_ = np.zeros(nv)
+            for kk, vv in coef.items():
+                r_[kk] += vv
+            A_rows.append(r_)
+            b_rows.append(rhs)
+
+        for i, (A, bb) in enumerate(polys):  # segment ends inside the facet
+            k_, t_, bo = geo[i]
+            for end in (0.0, 1.0):
+                for a, b0 in zip(A, bb, strict=True):  # a . (k (h - bo) + (lo + end l) t) >= b0
+                    row({0: float(a @ k_), 1 + i: float(a @ t_), 4 + i: end * float(a @ t_)},
+                        b0 + float(a @ k_) * bo)
+        for vi, ends in enumerate(itertools.product((0.0, 1.0), repeat=3)):
+            for i in range(3):
+                k_, t_, bo = geo[i]
+                f = F[i]
+                # in-plane coordinates of x_i: y_i = E (o + (k (h - bo) + s t) . (a, b))
+                ea = np.array([e1 @ f.a, e2 @ f.a])
+                eb = np.array([e1 @ f.b, e2 @ f.b])
+                eo = np.array([e1 @ f.origin, e2 @ f.origin])
+                dh = k_[0] * ea + k_[1] * eb  # d y_i / d h
+                ds = t_[0] * ea + t_[1] * eb  # d y_i / d s
+                const = eo - bo * dh
+                wd = wedges[i][signs[i]]
+                assert wd is not None  # checked above
+                for w in wd:
+                    # w . (y_focus - y_i) >= eps
+                    row({7 + 2 * vi: w[0], 8 + 2 * vi: w[1], 0: -float(w @ dh), 1 + i: -float(w @ ds),
+                         4 + i: -ends[i] * float(w @ ds)}, float(w @ const) + eps)
+        for i in range(3):
+            row({4 + i: 1.0, nv - 1: -1.0}, 0.0)
+        c = np.zeros(nv)
+        c[-1] = -1.0
+        bounds = [(None, None)] * 4 + [(0, None)] * 3 + [(-1e3 * size, 1e3 * size)] * 16 + [(None, 4 * size)]
+        res: Any = linprog(c, A_ub=-np.array(A_rows), b_ub=-np.array(b_rows), bounds=bounds, method="highs")
+        if res.status == 0 and -res.fun > 1e-9 * size and (best is None or -res.fun > best[0]):
+            best = (-float(res.fun), np.asarray(res.x))
+    if best is None:
+        return None
+    z = best[1]
+    h = float(z[0])
+    lo_uv, hi_uv, segs, sides = [], [], [], []
+    for i in range(3):
+        k_, t_, bo = geo[i]
+        a_uv = k_ * (h - bo) + z[1 + i] * t_
+        b_uv = k_ * (h - bo) + (z[1 + i] + z[4 + i]) * t_
+        lo_uv.append(a_uv)
+        hi_uv.append(b_uv)
+        segs.append(np.stack([F[i].to_world(a_uv), F[i].to_world(b_uv)]))
+        sides.append(float(z[4 + i]))
+    return Region(tuple(facets), n, np.array(lo_uv), np.array(hi_uv), np.array(sides), float(min(sides)),
+                  np.array(segs), None, "segments", float(mu), 0)
+
+
 @dataclass(frozen=True)
 class RegionSearch:
     """The result of :func:`force_closure_regions`: the best regions and the pruning statistics."""
@@ -661,18 +775,22 @@ def force_closure_regions(obj: Any, *, fingers: int = 4, mu: float = 0.5, pyrami
         raise InvalidInputError("mu must be >= 0, pyramid >= 3 and top >= 1")
     facets = o.facets
     stats: dict[str, Any] = {"facets": len(facets), "fingers": fingers, "mu": mu, "pyramid": pyramid}
-    if fingers == 3:
-        return RegionSearch([], stats, "three-finger regions: the linear condition (Proposition 4) confines "
-                            "the contacts to one plane parallel to Pi, so no box of independent contacts has "
-                            "positive size; use --fingers 4")
     if mu == 0:
         return RegionSearch([], stats, "mu = 0: frictionless point contacts have no force-closure region "
                             "(the cones are single rays)")
-    if len(facets) < 4:
-        return RegionSearch([], stats, f"the object has {len(facets)} facets; four fingers need four")
+    if len(facets) < fingers:
+        return RegionSearch([], stats, f"the object has {len(facets)} facets; {fingers} fingers need "
+                            f"{fingers}")
     for i, f in enumerate(facets):
         _facet_rows(f, i)  # refuse non-convex facets up front, naming them
     t0 = time.perf_counter()
+    if fingers == 3:
+        triples = list(itertools.combinations(range(len(facets)), 3))
+        regs = [r for r in (region_segments(o, q, mu) for q in triples) if r is not None]
+        regs.sort(key=lambda r: -r.min_side)
+        stats.update(triples=len(triples), with_region=len(regs), seconds=time.perf_counter() - t0)
+        reason = "ok" if regs else "no facet triple passes Proposition 4 (angles, spanning, a common focus)"
+        return RegionSearch(regs[:top], stats, reason)
     th = math.atan(mu)
     normals = np.array([f.inward_normal for f in facets])
     quads = list(itertools.combinations(range(len(facets)), 4))
