@@ -14,7 +14,7 @@ HERE = Path(__file__).parent
 BENCHMARKS = [
     "closure_throughput", "objects_throughput", "grip_scaling", "finger_counts", "antipodal_pairs",
     "epsilon_throughput", "planner_vs_baseline", "grip_retention", "antipodal_face_pairs",
-    "enclosing_triangle", "groping", "passive_dynamics", "gait_acceptance", "regions",
+    "enclosing_triangle", "groping", "passive_dynamics", "gait_acceptance", "regions", "projection",
 ]
 
 

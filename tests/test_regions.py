@@ -248,3 +248,62 @@ def test_three_finger_segments_on_prisms_are_force_closure(sections):
             assert prop4(g, reg.normals, 0.3).holds
     # mu large enough that the normals' angles exceed pi - 2 theta: no region, with the reason
     assert not force_closure_regions(m, fingers=3, mu=0.6).results
+
+
+@pytest.mark.parametrize("n,d,m", [(4, 2, 20), (5, 3, 30), (6, 4, 24)])
+def test_projection_against_brute_force_vertex_enumeration(n, d, m):
+    from itertools import combinations
+
+    from scipy.spatial import ConvexHull
+
+    from polydactyl.regions import project_polytope
+
+    rng = np.random.default_rng(n * 100 + d)
+    A = rng.normal(size=(m, n))
+    A /= np.linalg.norm(A, axis=1, keepdims=True)
+    b = np.ones(m)
+    pr = project_polytope(A, b, range(d))
+    V = []
+    for S in combinations(range(m), n):  # every vertex of the polytope, projected
+        M = A[list(S)]
+        if abs(np.linalg.det(M)) < 1e-12:
+            continue
+        y = np.linalg.solve(M, b[list(S)])
+        if np.all(A @ y <= b + 1e-9):
+            V.append(y[:d])
+    H = ConvexHull(np.array(V))
+    assert len(pr.vertices) == len(H.vertices)
+    assert (pr.A @ np.array(V).T - pr.b[:, None]).max() < 1e-7  # H-rep contains every projected vertex
+    assert ConvexHull(pr.vertices).volume == pytest.approx(H.volume, rel=1e-9)
+    # output-sensitive: LPs about the size of the output, not of the vertex enumeration
+    assert pr.lps <= 3 * (len(pr.A) + len(pr.vertices)) + 3 * d
+
+
+def test_three_finger_region_projection_contains_the_segments_and_is_closure():
+    import trimesh
+    from scipy.optimize import linprog
+
+    from polydactyl.regions import project_polytope, segment_polytope
+
+    tm = trimesh.creation.cylinder(radius=1.0, height=1.0, sections=6)
+    m = Mesh.create(tm.vertices, tm.faces, repair=True)
+    reg = force_closure_regions(m, fingers=3, mu=0.3).results[0]
+    A, b = segment_polytope(m, reg.facets, 0.3, (0, 0, 0))
+    pr = project_polytope(A, b, range(4))
+    # every vertex of the projection has a focus (it is in the region) ...
+    for z in pr.vertices:
+        res = linprog(np.zeros(2), A_ub=A[:, 4:], b_ub=b - A[:, :4] @ z, bounds=[(None, None)] * 2,
+                      method="highs")
+        assert res.status == 0
+    # ... and random points of the projection (convex combinations of its vertices) are force closure
+    rng = np.random.default_rng(0)
+    F = [m.facets[i] for i in reg.facets]
+    from polydactyl.regions import _segment_setup
+
+    geo = _segment_setup(m, reg.facets, 0.3)[6]
+    for _ in range(200):
+        w = rng.dirichlet(np.ones(len(pr.vertices)))
+        h, *s = w @ pr.vertices
+        pts = [F[i].to_world(geo[i][0] * (h - geo[i][2]) + s[i] * geo[i][1]) for i in range(3)]
+        assert pd.force_closure(np.array(pts), reg.normals, 0.3).closure
+    assert np.all(pr.A @ pr.vertices.T <= pr.b[:, None] + 1e-7)

@@ -53,6 +53,9 @@ __all__ = [
     "region_box",
     "region_polytope",
     "region_segments",
+    "segment_polytope",
+    "project_polytope",
+    "Projection",
     "force_closure_regions",
     "Region",
     "RegionSearch",
@@ -624,20 +627,13 @@ def region_box(mesh: Any, facets: tuple[int, ...], mu: float, *, pyramid: int = 
                   z[:3].copy() if method == "focus" else None, method, float(mu), int(pyramid))
 
 
-def region_segments(mesh: Any, facets: tuple[int, ...], mu: float, *, margin: float = 1e-7) -> Region | None:
-    """Three-finger independent regions by Proposition 4: segments on three facets in one common plane.
+def _segment_setup(mesh: Any, facets: tuple[int, ...], mu: float) -> tuple[Any, ...] | None:
+    """Proposition 4's fixed-plane setting for a facet triple, or None if its facet-constant conditions fail.
 
-    The plane direction ``Pi`` is fixed per triple (the direction most nearly containing the three normals:
-    the normal ``beta`` of ``Pi`` is the smallest singular vector of the normals). The contacts lie in the
-    plane ``beta . x = h``, each on the segment where it cuts its facet, ``x_i = base_i(h) + s_i t_i``. The
-    LP chooses ``h`` and an interval of ``s_i`` per facet, maximising the shortest, such that for each of the
-    eight interval vertices a focus in the plane has every ``x0 - x_i`` in the double-sided ``theta/3`` wedge
-    (one sign case for all vertices; all eight tried). Any contacts chosen on the three segments (at that
-    common height) are force closure. Returns None when the triple fails the angle or spanning conditions or
-    has no such segments.
+    Returns the facets, their polygons' half-planes, normals, ``theta``, the plane's basis ``e1, e2``, per
+    facet the segment map ``(k, t, beta . o)`` (``uv(h, s) = k (h - beta . o) + s t``) and the in-plane
+    ``theta/3`` wedges for both signs, and the object's size.
     """
-    from scipy.optimize import linprog
-
     F = [mesh.facets[i] for i in facets]
     if len(F) != 3:
         raise InvalidInputError("three-finger regions take three facets")
@@ -657,8 +653,6 @@ def region_segments(mesh: Any, facets: tuple[int, ...], mu: float, *, margin: fl
     ok, _ = _spanning_in_plane(P, th / 3)
     if not ok:
         return None
-    size = float(mesh.largest_radius)
-    eps = margin * size
     # per facet: x = o + u a + v b;  beta . x = h  ->  c . (u, v) = h - beta . o,  c = (beta . a, beta . b)
     geo = []
     for f in F:
@@ -668,11 +662,79 @@ def region_segments(mesh: Any, facets: tuple[int, ...], mu: float, *, margin: fl
             return None  # facet parallel to the contact plane
         t = np.array([c[1], -c[0]]) / math.sqrt(cc)
         geo.append((c / cc, t, float(beta @ f.origin)))
+    wedges = [[_wedge(sg * P[i], th / 3) for sg in (1, -1)] for i in range(3)]
+    return F, polys, n, th, e1, e2, geo, wedges, float(mesh.largest_radius)
+
+
+def _in_plane_maps(f: Any, geo_i: tuple[FloatArray, FloatArray, float], e1: FloatArray, e2: FloatArray
+                   ) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """In-plane coordinates of a contact ``y_i = const + dh h + ds s`` on its segment."""
+    k_, t_, bo = geo_i
+    ea = np.array([e1 @ f.a, e2 @ f.a])
+    eb = np.array([e1 @ f.b, e2 @ f.b])
+    eo = np.array([e1 @ f.origin, e2 @ f.origin])
+    dh = k_[0] * ea + k_[1] * eb
+    ds = t_[0] * ea + t_[1] * eb
+    return eo - bo * dh, dh, ds
+
+
+def segment_polytope(mesh: Any, facets: tuple[int, ...], mu: float, signs: tuple[int, int, int]
+                     ) -> tuple[FloatArray, FloatArray] | None:
+    """Proposition 4's polytope of a facet triple and one sign case, in ``(h, s_1, s_2, s_3, y0)``.
+
+    ``A z <= b``: every contact on its facet's segment at height ``h``, and the in-plane focus ``y0`` with
+    every ``y0 - y_i`` in the double-sided ``theta/3`` wedge of sign ``signs[i]`` (0: internal, 1:
+    external). Its projection onto ``(h, s_1, s_2, s_3)`` (:func:`project_polytope`, ``keep=range(4)``) is the
+    three-finger force-closure region of that sign case. None if the triple fails the facet-constant
+    conditions or a wedge is empty.
+    """
+    st = _segment_setup(mesh, facets, mu)
+    if st is None:
+        return None
+    F, polys, n, th, e1, e2, geo, wedges, size = st
+    rows, rhs = [], []
+    for i, (A, bb) in enumerate(polys):
+        k_, t_, bo = geo[i]
+        for a, b0 in zip(A, bb, strict=True):  # a . (k (h - bo) + s t) >= b0
+            r_ = np.zeros(6)
+            r_[0], r_[1 + i] = a @ k_, a @ t_
+            rows.append(-r_)
+            rhs.append(-(b0 + (a @ k_) * bo))
+        wd = wedges[i][signs[i]]
+        if wd is None:
+            return None
+        const, dh, ds = _in_plane_maps(F[i], geo[i], e1, e2)
+        for w in wd:  # w . (y0 - const - dh h - ds s) >= 0
+            r_ = np.zeros(6)
+            r_[4:], r_[0], r_[1 + i] = w, -(w @ dh), -(w @ ds)
+            rows.append(-r_)
+            rhs.append(-(w @ const))
+    return np.array(rows), np.array(rhs)
+
+
+def region_segments(mesh: Any, facets: tuple[int, ...], mu: float, *, margin: float = 1e-7) -> Region | None:
+    """Three-finger independent regions by Proposition 4: segments on three facets in one common plane.
+
+    The plane direction ``Pi`` is fixed per triple (the direction most nearly containing the three normals:
+    the normal ``beta`` of ``Pi`` is the smallest singular vector of the normals). The contacts lie in the
+    plane ``beta . x = h``, each on the segment where it cuts its facet, ``x_i = base_i(h) + s_i t_i``. The
+    LP chooses ``h`` and an interval of ``s_i`` per facet, maximising the shortest, such that for each of the
+    eight interval vertices a focus in the plane has every ``x0 - x_i`` in the double-sided ``theta/3`` wedge
+    (one sign case for all vertices; all eight tried). Any contacts chosen on the three segments (at that
+    common height) are force closure. Returns None when the triple fails the angle or spanning conditions or
+    has no such segments.
+    """
+    from scipy.optimize import linprog
+
+    st = _segment_setup(mesh, facets, mu)
+    if st is None:
+        return None
+    F, polys, n, th, e1, e2, geo, wedges, size = st
+    eps = margin * size
     # uv(h, s) = k (h - beta . o) + s t ; x(h, s) = o + uv_u a + uv_v b
     # variables: h, lo (3), l (3), foci y (8 x 2), tau   -> 24
     nv = 1 + 3 + 3 + 16 + 1
     best: tuple[float, Any] | None = None
-    wedges = [[_wedge(sg * P[i], th / 3) for sg in (1, -1)] for i in range(3)]
     for signs in itertools.product((0, 1), repeat=3):
         if any(wedges[i][signs[i]] is None for i in range(3)):
             continue
@@ -695,15 +757,7 @@ def region_segments(mesh: Any, facets: tuple[int, ...], mu: float, *, margin: fl
                         b0 + float(a @ k_) * bo)
         for vi, ends in enumerate(itertools.product((0.0, 1.0), repeat=3)):
             for i in range(3):
-                k_, t_, bo = geo[i]
-                f = F[i]
-                # in-plane coordinates of x_i: y_i = E (o + (k (h - bo) + s t) . (a, b))
-                ea = np.array([e1 @ f.a, e2 @ f.a])
-                eb = np.array([e1 @ f.b, e2 @ f.b])
-                eo = np.array([e1 @ f.origin, e2 @ f.origin])
-                dh = k_[0] * ea + k_[1] * eb  # d y_i / d h
-                ds = t_[0] * ea + t_[1] * eb  # d y_i / d s
-                const = eo - bo * dh
+                const, dh, ds = _in_plane_maps(F[i], geo[i], e1, e2)
                 wd = wedges[i][signs[i]]
                 assert wd is not None  # checked above
                 for w in wd:
@@ -848,3 +902,93 @@ def region_polytope(mesh: Any, facets: tuple[int, ...], mu: float, *, pyramid: i
             rows.append(r_)
             rhs.append(-(m @ f.origin))
     return np.array(rows), np.array(rhs)
+
+
+# --- polytope projection (output-sensitive: an inner hull grown by support LPs) ----------------------------
+
+
+@dataclass(frozen=True)
+class Projection:
+    """The projection of a polytope onto some of its coordinates, in both representations.
+
+    Attributes
+    ----------
+    A, b : (m, d), (m,) float
+        Facets ``A z <= b`` (unit rows) of the projection in the kept coordinates.
+    vertices : (v, d) float
+    lps : int
+        Support LPs solved: about one per facet and one per vertex of the output.
+    """
+
+    A: FloatArray
+    b: FloatArray
+    vertices: FloatArray
+    lps: int
+
+
+def project_polytope(A: ArrayLike, b: ArrayLike, keep: ArrayLike, *, tol: float = 1e-9, seed: int = 0,
+                     max_lps: int = 20000) -> Projection:
+    """Project the bounded, full-dimensional-in-``keep`` polytope ``{y : A y <= b}`` onto ``keep``.
+
+    An inner polytope (the convex hull of support points, qhull) grows until every facet is confirmed: for
+    each unconfirmed facet ``a . z <= beta`` one LP maximises ``a . z`` over the projection; a value above
+    ``beta`` gives a new vertex, otherwise the facet is a facet of the projection. The work is proportional to
+    the output (facets plus vertices), not to the polytope projected — practical for outputs of a few
+    dimensions (the three-finger regions' 4); the four-finger regions' 8-dimensional projections have far too
+    many facets for it (see docs/regions.md).
+
+    Raises
+    ------
+    InvalidInputError
+        Empty, unbounded or lower-dimensional projections, or more than ``max_lps`` LPs.
+    """
+    from scipy.optimize import linprog
+    from scipy.spatial import ConvexHull
+
+    Am = np.asarray(A, dtype=np.float64)
+    bm = np.asarray(b, dtype=np.float64)
+    kp = np.asarray(keep, dtype=np.int64)
+    nvar = Am.shape[1]
+    d = len(kp)
+    lps = 0
+
+    def support(c: FloatArray) -> FloatArray:
+        nonlocal lps
+        if lps >= max_lps:
+            raise InvalidInputError(f"the projection needs more than {max_lps} LPs (too large an output)")
+        full = np.zeros(nvar)
+        full[kp] = c
+        res: Any = linprog(-full, A_ub=Am, b_ub=bm, bounds=[(None, None)] * nvar, method="highs")
+        lps += 1
+        if res.status == 3:
+            raise InvalidInputError("the polytope is unbounded in a kept direction")
+        if res.status != 0:
+            raise InvalidInputError("the polytope is empty")
+        return np.asarray(res.x)[kp]
+
+    rng = np.random.default_rng(seed)
+    pts = [support(s_ * np.eye(d)[j]) for j in range(d) for s_ in (1.0, -1.0)]
+    pts += [support(rng.normal(size=d)) for _ in range(d)]
+    W = np.array(pts)
+    scale = max(float(np.abs(W).max()), 1.0)
+    sv = np.linalg.svd(W - W.mean(axis=0), compute_uv=False)
+    if np.sum(sv > 1e-9 * max(sv[0], 1e-300)) < d:
+        raise InvalidInputError("the projection is not full-dimensional in the kept coordinates")
+    confirmed: list[FloatArray] = []
+    while True:
+        hull = ConvexHull(W)
+        new = []
+        for eq in hull.equations:  # a . z + off <= 0 inside
+            if any(np.abs(eq - c_).max() < 1e-7 * scale for c_ in confirmed):
+                continue
+            z = support(eq[:-1])
+            if eq[:-1] @ z + eq[-1] > tol * scale:
+                new.append(z)
+            else:
+                confirmed.append(eq)
+        if not new:
+            break
+        W = np.vstack([W, np.array(new)])
+    hull = ConvexHull(W)
+    eqs = np.unique(np.round(hull.equations / scale, 9), axis=0) * scale  # merge triangulated facets
+    return Projection(eqs[:, :-1], -eqs[:, -1], W[hull.vertices], lps)
