@@ -40,6 +40,7 @@ import numpy as np
 
 from ._typing import FloatArray
 from .errors import InvalidInputError
+from .wrench import rotation, rotations
 
 __all__ = ["Gait", "GaitCheck", "GaitRangeError", "check", "plan_gait", "STYLES"]
 
@@ -71,11 +72,6 @@ def _curve(obj: Any) -> tuple[Any, str]:
         raise InvalidInputError(f"{c.name}: the gaits here need a convex curve (its curvature is "
                                 f"{float(k.min()):.3g} somewhere)")
     return c, (obj if isinstance(obj, str) else c.name)
-
-
-def _rot(phi: float) -> FloatArray:
-    c, s = math.cos(phi), math.sin(phi)
-    return np.array([[c, -s], [s, c]])
 
 
 @dataclass(frozen=True)
@@ -152,7 +148,7 @@ class _Builder:
         p = self.c.point(t)
         if not self.contact[i]:
             p = p - self.h * self.c.normal(t)
-        return np.asarray(_rot(self.phi) @ p)
+        return np.asarray(rotation(self.phi) @ p)
 
     def emit(self) -> None:
         fs = []
@@ -399,15 +395,13 @@ def plan_gait(
     # in the three-finger gait, so long rotations need a smaller one: unless given, try 0.3%, 0.1%, 0.03% of
     # the perimeter (standoff 2/3 of the gap) and keep the first that gives a valid gait within the range
     gaps = [float(gap)] if gap is not None else [0.003 * L, 0.001 * L, 0.0003 * L]
-    for g in gaps:
-        h = (2 / 3) * g if standoff is None else float(standoff)
-        if not (0 < g < 0.05 * L and 0 < h < 0.05 * L):
-            raise InvalidInputError("gap and standoff must be positive and below 5% of the perimeter")
+    pairs = [(g, (2 / 3) * g if standoff is None else float(standoff)) for g in gaps]
+    if any(not (0 < g < 0.05 * L and 0 < h < 0.05 * L) for g, h in pairs):
+        raise InvalidInputError("gap and standoff must be positive and below 5% of the perimeter")
     planner = {"three": _plan_three, "pairs": _plan_pairs, "cyclic": _plan_cyclic}[st]
     best: tuple[float, Gait] | None = None
     failures = []
-    for g in gaps:
-        h = (2 / 3) * g if standoff is None else float(standoff)
+    for g, h in pairs:
         for b in planner(c, rotate, g, h, mu):
             gait = Gait(name, fingers, float(mu), float(range), math.nan, st, float(rotate), 0.8 * g, h,
                         b.states, c)
@@ -512,7 +506,7 @@ def check(gait: Gait | dict[str, Any], *, range_limit: float | None = None, tol:
     size = float(c.largest_radius)
     eps = tol * max(size, 1.0)
     # geometry: re-derive points
-    R = np.stack([np.stack([np.cos(ang), -np.sin(ang)], -1), np.stack([np.sin(ang), np.cos(ang)], -1)], -2)
+    R = rotations(ang)
     body = c.point(S)  # (n, k, 2)
     nb = c.normal(S)
     world = np.einsum("nij,nkj->nki", R, body) + pos[:, None, :]

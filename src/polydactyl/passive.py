@@ -45,7 +45,7 @@ import numpy as np
 
 from ._typing import ArrayLike, FloatArray
 from .errors import InvalidInputError
-from .wrench import hat
+from .wrench import hat, rotation, rotations
 
 __all__ = [
     "KINDS",
@@ -67,30 +67,6 @@ __all__ = [
 ]
 
 KINDS = ("compliant", "fixed", "rigid")
-
-
-def rotation(phi: ArrayLike) -> FloatArray:
-    """Rotation matrix of an angle (2D, scalar) or a rotation vector (3D, Rodrigues)."""
-    p = np.asarray(phi, dtype=np.float64)
-    if p.ndim == 0:
-        c, s = np.cos(p), np.sin(p)
-        return np.array([[c, -s], [s, c]])
-    return _rotations(p[None])[0]
-
-
-def _rotations(P: FloatArray) -> FloatArray:
-    """(N, d, d) rotations: angles ``(N,)`` in 2D, rotation vectors ``(N, 3)`` in 3D."""
-    if P.ndim == 1:
-        c, s = np.cos(P), np.sin(P)
-        return np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)
-    th = np.linalg.norm(P, axis=1)
-    Kx = hat(P)
-    K2 = Kx @ Kx
-    small = th < 1e-6
-    ths = np.where(small, 1.0, th)
-    a = np.where(small, 1 - th**2 / 6, np.sin(ths) / ths)
-    b = np.where(small, 0.5 - th**2 / 24, (1 - np.cos(ths)) / ths**2)
-    return np.asarray(np.eye(3) + a[:, None, None] * Kx + b[:, None, None] * K2)
 
 
 @dataclass(frozen=True)
@@ -256,7 +232,7 @@ class PassiveGrasp:
     def _state(self, Q: FloatArray, R: FloatArray | None = None) -> _State:
         d = self.dimension
         if R is None:
-            R = _rotations(Q[:, 2] if d == 2 else Q[:, 3:])
+            R = rotations(Q[:, 2] if d == 2 else Q[:, 3:])
         s = np.einsum("nij,kj->nki", R, self.points)
         u = s + Q[:, None, :d] - self.points
         N = len(Q)
@@ -1353,7 +1329,6 @@ def _check_on_object(obj: Any, points: FloatArray, normals: Sequence[FloatArray 
     from trimesh.triangles import closest_point
 
     tri = tm.triangles
-    exact = True
     tol = 1e-9 * r
     for i, x in enumerate(points):
         cp = closest_point(tri, np.broadcast_to(x, (len(tri), 3)))
@@ -1362,8 +1337,8 @@ def _check_on_object(obj: Any, points: FloatArray, normals: Sequence[FloatArray 
         if dist[j] > tol:
             raise InvalidInputError(f"contact {i}: the point {x.tolist()} is off the object ({obj.name}) by "
                                     f"{dist[j]:.3g}; put it on the boundary")
-        near = np.flatnonzero(dist <= dist[j] + (1e-9 * r if exact else tol))
-        out[i] = _normal_in_cone(i, -tm.face_normals[near], normals[i], nnls, angle=1e-6 if exact else 0.05)
+        near = np.flatnonzero(dist <= dist[j] + tol)  # every face at the point (an edge or vertex: several)
+        out[i] = _normal_in_cone(i, -tm.face_normals[near], normals[i], nnls)
     return out
 
 

@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 
 from ._typing import ArrayLike, FloatArray
-from .contact import tangent_basis
+from .contact import friction_edges
 from .errors import InvalidInputError
 
 __all__ = [
@@ -290,11 +290,7 @@ def prop4(points: ArrayLike, normals: ArrayLike, mu: float) -> Condition:
 
 def _pyramid(n: FloatArray, th: float, m: int, circumscribed: bool) -> tuple[FloatArray, FloatArray]:
     """Edges (m, 3) and inward unit face normals (m, 3) of a pyramid around the circular cone."""
-    t1, t2 = tangent_basis(n[None])
-    t1, t2 = t1[0], t2[0]
-    r = math.tan(th) / (math.cos(math.pi / m) if circumscribed else 1.0)
-    ph = 2 * math.pi * np.arange(m) / m
-    E = n + r * (np.cos(ph)[:, None] * t1 + np.sin(ph)[:, None] * t2)
+    E = friction_edges(n, math.tan(th), f"pyramid:{m}" + (":circumscribed" if circumscribed else ""))
     F = np.cross(E, np.roll(E, -1, axis=0))
     F /= np.linalg.norm(F, axis=1, keepdims=True)
     F *= np.sign(F @ n)[:, None]

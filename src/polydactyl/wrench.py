@@ -32,6 +32,8 @@ __all__ = [
     "default_torque_frame",
     "hat",
     "primitive_wrenches",
+    "rotation",
+    "rotations",
     "wrench",
     "wrench_map",
 ]
@@ -70,6 +72,31 @@ def hat(v: ArrayLike) -> FloatArray:
     return np.stack(
         [np.stack([z, -w, y], -1), np.stack([w, z, -x], -1), np.stack([-y, x, z], -1)], -2
     )
+
+
+def rotation(phi: ArrayLike) -> FloatArray:
+    """Rotation matrix of an angle (2D, scalar) or a rotation vector (3D, Rodrigues)."""
+    p = np.asarray(phi, dtype=np.float64)
+    if p.ndim == 0:
+        c, s = np.cos(p), np.sin(p)
+        return np.array([[c, -s], [s, c]])
+    return rotations(p[None])[0]
+
+
+def rotations(P: ArrayLike) -> FloatArray:
+    """(N, d, d) rotations: angles ``(N,)`` in 2D, rotation vectors ``(N, 3)`` in 3D."""
+    P = np.asarray(P, dtype=np.float64)
+    if P.ndim == 1:
+        c, s = np.cos(P), np.sin(P)
+        return np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)
+    th = np.linalg.norm(P, axis=1)
+    Kx = hat(P)
+    K2 = Kx @ Kx
+    small = th < 1e-6
+    ths = np.where(small, 1.0, th)
+    a = np.where(small, 1 - th**2 / 6, np.sin(ths) / ths)
+    b = np.where(small, 0.5 - th**2 / 24, (1 - np.cos(ths)) / ths**2)
+    return np.asarray(np.eye(3) + a[:, None, None] * Kx + b[:, None, None] * K2)
 
 
 def _torque(p: FloatArray, f: FloatArray) -> FloatArray:

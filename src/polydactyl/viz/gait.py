@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InvalidInputError
+from ..wrench import rotation
 
 __all__ = ["animate_gait"]
 
@@ -53,7 +54,7 @@ def animate_gait(gait: Any, path: str, *, frames: int = 240, fps: int = 20) -> N
         s = states[idx[j]]
         ax.clear()
         a = s["angle"]
-        R = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
+        R = rotation(a)
         o = outline @ R.T + np.asarray(s["position"])
         ax.fill(o[:, 0], o[:, 1], fc="0.88", ec="0.3")
         ax.plot([s["position"][0], s["position"][0] + 0.3 * r * math.cos(a)],
