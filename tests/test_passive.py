@@ -408,3 +408,22 @@ def test_cli_passive(tmp_path, capsys):
     bad.write_text(json.dumps(spec))
     assert main(["passive", str(bad)]) == 2
     assert "contact 0: the point [3.0, 3.0] is off the object" in capsys.readouterr().err
+
+
+def test_spec_contacts_on_a_mesh_face_edge_and_corner():
+    d = {"dimension": 3, "object": "box:2,2,2", "contacts": [
+        {"point": [1, 0, 0], "mu": 0.5, "stiffness": 5, "preload": [-1, 0, 0]},  # on a triangles' diagonal
+        {"point": [-1, 0.2, 0.1], "mu": 0.5, "stiffness": 5, "preload": [1, 0, 0]},
+        {"point": [1, 1, 0], "normal": [-0.6, -0.8, 0], "mu": 0.5, "stiffness": 5, "preload": [0, 0, 0]}]}
+    g = parse_spec(d).grasp
+    np.testing.assert_allclose(g.normals[:2], [[-1, 0, 0], [1, 0, 0]], atol=1e-12)
+    d["contacts"][2].pop("normal")  # an edge of the box needs an explicit normal
+    with pytest.raises(InvalidInputError, match="contact 2 is at a corner"):
+        parse_spec(d)
+    d["contacts"][2]["normal"] = [0.6, -0.8, 0]  # outside the edge's normal cone
+    with pytest.raises(InvalidInputError, match="contact 2: the normal .* is not the object's inward normal"):
+        parse_spec(d)
+    d["contacts"][2]["normal"] = [-0.6, -0.8, 0]
+    d["contacts"][0]["point"] = [1.1, 0, 0]
+    with pytest.raises(InvalidInputError, match="contact 0: the point .* is off the object"):
+        parse_spec(d)

@@ -1345,6 +1345,12 @@ def _check_on_object(obj: Any, points: FloatArray, normals: Sequence[FloatArray 
 def _normal_in_cone(
     i: int, cone: FloatArray, n: FloatArray | None, nnls: Any, angle: float = 1e-6
 ) -> FloatArray:
+    # faces of one flat facet (a point on a triangle's edge inside it) are one normal, not a corner
+    keep: list[FloatArray] = []
+    for c_ in cone:
+        if all(np.abs(c_ - k_).max() > 1e-9 for k_ in keep):
+            keep.append(c_)
+    cone = np.array(keep)
     if n is None:
         if len(cone) > 1:
             raise InvalidInputError(f"contact {i} is at a corner of the object: give its normal")
