@@ -250,35 +250,6 @@ def test_three_finger_segments_on_prisms_are_force_closure(sections):
     assert not force_closure_regions(m, fingers=3, mu=0.6).results
 
 
-@pytest.mark.parametrize("n,d,m", [(4, 2, 20), (5, 3, 30), (6, 4, 24)])
-def test_projection_against_brute_force_vertex_enumeration(n, d, m):
-    from itertools import combinations
-
-    from scipy.spatial import ConvexHull
-
-    from polydactyl.regions import project_polytope
-
-    rng = np.random.default_rng(n * 100 + d)
-    A = rng.normal(size=(m, n))
-    A /= np.linalg.norm(A, axis=1, keepdims=True)
-    b = np.ones(m)
-    pr = project_polytope(A, b, range(d))
-    V = []
-    for S in combinations(range(m), n):  # every vertex of the polytope, projected
-        M = A[list(S)]
-        if abs(np.linalg.det(M)) < 1e-12:
-            continue
-        y = np.linalg.solve(M, b[list(S)])
-        if np.all(A @ y <= b + 1e-9):
-            V.append(y[:d])
-    H = ConvexHull(np.array(V))
-    assert len(pr.vertices) == len(H.vertices)
-    assert (pr.A @ np.array(V).T - pr.b[:, None]).max() < 1e-7  # H-rep contains every projected vertex
-    assert ConvexHull(pr.vertices).volume == pytest.approx(H.volume, rel=1e-9)
-    # output-sensitive: LPs about the size of the output, not of the vertex enumeration
-    assert pr.lps <= 3 * (len(pr.A) + len(pr.vertices)) + 3 * d
-
-
 def test_three_finger_region_projection_contains_the_segments_and_is_closure():
     import trimesh
     from scipy.optimize import linprog

@@ -785,19 +785,30 @@ def gait(obj: str, fingers: str, rotate_deg: float, range_deg: float | None, mu:
 @click.option("--mu", type=float, default=0.2, show_default=True)
 @click.option("--pyramid", type=int, default=8, show_default=True, help="Sides of the inscribed pyramids.")
 @click.option("--top", type=int, default=5, show_default=True)
+@click.option("--projection", is_flag=True,
+              help="Also the whole region of each result in the eight contact parameters (H and V, 4 fingers).")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
 @click.option("--plot", "plot_path", default=None, metavar="FILE",
               help="Draw the best patches on the object.")
-def regions(obj: str, fingers: str, mu: float, pyramid: int, top: int, as_json: bool,
+def regions(obj: str, fingers: str, mu: float, pyramid: int, top: int, projection: bool, as_json: bool,
             plot_path: str | None) -> None:
     """Independent force-closure contact regions on the facets of a polyhedron (Ponce et al.)."""
-    from .regions import force_closure_regions
+    from .objects import load
+    from .regions import force_closure_regions, region_projection
 
+    if projection and fingers != "4":
+        raise click.UsageError("--projection is for --fingers 4 (three-finger regions are segments)")
     res = force_closure_regions(obj, fingers=int(fingers), mu=mu, pyramid=pyramid, top=top)
+    projs = [region_projection(load(obj), r.facets, mu, pyramid=pyramid) for r in res.results] if projection \
+        else []
     if plot_path is not None:
         _plot_regions(obj, res, plot_path)
     if as_json:
-        _echo_json(res.to_dict())
+        doc = res.to_dict()
+        for r, p in zip(doc["results"], projs, strict=False):
+            r["projection"] = {"coordinates": ["u1", "v1", "u2", "v2", "u3", "v3", "u4", "v4"],
+                               "A": p.A.tolist(), "b": p.b.tolist(), "vertices": p.vertices.tolist()}
+        _echo_json(doc)
         return
     st = res.stats
     click.echo(f"{obj}: {st['facets']} facets, {fingers} fingers, mu {mu}, {pyramid}-sided pyramids")
@@ -809,6 +820,9 @@ def regions(obj: str, fingers: str, mu: float, pyramid: int, top: int, as_json: 
     for r in res.results:
         click.echo(f"  facets {list(r.facets)}: smallest box side {r.min_side:.4g} ({r.method}); sides "
                    f"{_short([float(x) for x in r.box_sides])}")
+    for r, p in zip(res.results, projs, strict=False):
+        click.echo(f"  facets {list(r.facets)}: whole region {len(p.A)} facets, {len(p.vertices)} vertices "
+                   f"({p.lps} LPs)")
     if plot_path:
         click.echo(f"wrote {plot_path}")
 

@@ -37,6 +37,7 @@ from typing import Any
 
 import numpy as np
 
+from ._projection import Projection, project_polytope
 from ._typing import ArrayLike, FloatArray
 from .contact import friction_edges
 from .errors import InvalidInputError
@@ -52,6 +53,7 @@ __all__ = [
     "prop8",
     "region_box",
     "region_polytope",
+    "region_projection",
     "region_segments",
     "segment_polytope",
     "project_polytope",
@@ -900,91 +902,22 @@ def region_polytope(mesh: Any, facets: tuple[int, ...], mu: float, *, pyramid: i
     return np.array(rows), np.array(rhs)
 
 
-# --- polytope projection (output-sensitive: an inner hull grown by support LPs) ----------------------------
+def region_projection(mesh: Any, facets: tuple[int, ...], mu: float, *, pyramid: int = 8,
+                      max_lps: int = 200000) -> Projection:
+    """The whole four-finger force-closure region of ``facets`` in ``(u_1, v_1, ..., u_4, v_4)``.
 
-
-@dataclass(frozen=True)
-class Projection:
-    """The projection of a polytope onto some of its coordinates, in both representations.
-
-    Attributes
-    ----------
-    A, b : (m, d), (m,) float
-        Facets ``A z <= b`` (unit rows) of the projection in the kept coordinates.
-    vertices : (v, d) float
-    lps : int
-        Support LPs solved: about one per facet and one per vertex of the output.
-    """
-
-    A: FloatArray
-    b: FloatArray
-    vertices: FloatArray
-    lps: int
-
-
-def project_polytope(A: ArrayLike, b: ArrayLike, keep: ArrayLike, *, tol: float = 1e-9, seed: int = 0,
-                     max_lps: int = 20000) -> Projection:
-    """Project the bounded, full-dimensional-in-``keep`` polytope ``{y : A y <= b}`` onto ``keep``.
-
-    An inner polytope (the convex hull of support points, qhull) grows until every facet is confirmed: for
-    each unconfirmed facet ``a . z <= beta`` one LP maximises ``a . z`` over the projection; a value above
-    ``beta`` gives a new vertex, otherwise the facet is a facet of the projection. The work is proportional to
-    the output (facets plus vertices), not to the polytope projected — practical for outputs of a few
-    dimensions (the three-finger regions' 4); the four-finger regions' 8-dimensional projections have far too
-    many facets for it (see docs/regions.md).
+    The projection of :func:`region_polytope` onto the eight contact parameters, in both representations
+    (:func:`project_polytope`, outer method). Any contact parameters inside it give a force-closure grasp
+    when the facet normals ``theta``-positively span (:func:`theta_positively_span`). The output grows fast
+    with the pyramid: the best icosahedron quadruple at mu 0.2 has 152 facets and 6,556 vertices with
+    4-sided pyramids (docs/regions.md).
 
     Raises
     ------
     InvalidInputError
-        Empty, unbounded or lower-dimensional projections, or more than ``max_lps`` LPs.
+        Not four facets, a region without interior (e.g. ``mu = 0``), or more than ``max_lps`` LPs.
     """
-    from scipy.optimize import linprog
-    from scipy.spatial import ConvexHull
-
-    Am = np.asarray(A, dtype=np.float64)
-    bm = np.asarray(b, dtype=np.float64)
-    kp = np.asarray(keep, dtype=np.int64)
-    nvar = Am.shape[1]
-    d = len(kp)
-    lps = 0
-
-    def support(c: FloatArray) -> FloatArray:
-        nonlocal lps
-        if lps >= max_lps:
-            raise InvalidInputError(f"the projection needs more than {max_lps} LPs (too large an output)")
-        full = np.zeros(nvar)
-        full[kp] = c
-        res: Any = linprog(-full, A_ub=Am, b_ub=bm, bounds=[(None, None)] * nvar, method="highs")
-        lps += 1
-        if res.status == 3:
-            raise InvalidInputError("the polytope is unbounded in a kept direction")
-        if res.status != 0:
-            raise InvalidInputError("the polytope is empty")
-        return np.asarray(res.x)[kp]
-
-    rng = np.random.default_rng(seed)
-    pts = [support(s_ * np.eye(d)[j]) for j in range(d) for s_ in (1.0, -1.0)]
-    pts += [support(rng.normal(size=d)) for _ in range(d)]
-    W = np.array(pts)
-    scale = max(float(np.abs(W).max()), 1.0)
-    sv = np.linalg.svd(W - W.mean(axis=0), compute_uv=False)
-    if np.sum(sv > 1e-9 * max(sv[0], 1e-300)) < d:
-        raise InvalidInputError("the projection is not full-dimensional in the kept coordinates")
-    confirmed: list[FloatArray] = []
-    while True:
-        hull = ConvexHull(W)
-        new = []
-        for eq in hull.equations:  # a . z + off <= 0 inside
-            if any(np.abs(eq - c_).max() < 1e-7 * scale for c_ in confirmed):
-                continue
-            z = support(eq[:-1])
-            if eq[:-1] @ z + eq[-1] > tol * scale:
-                new.append(z)
-            else:
-                confirmed.append(eq)
-        if not new:
-            break
-        W = np.vstack([W, np.array(new)])
-    hull = ConvexHull(W)
-    eqs = np.unique(np.round(hull.equations / scale, 9), axis=0) * scale  # merge triangulated facets
-    return Projection(eqs[:, :-1], -eqs[:, -1], W[hull.vertices], lps)
+    if len(facets) != 4:
+        raise InvalidInputError(f"region_projection takes four facets, got {len(facets)}")
+    A, b = region_polytope(mesh, tuple(facets), mu, pyramid=pyramid)
+    return project_polytope(A, b, range(3, 11), max_lps=max_lps)

@@ -1,0 +1,475 @@
+r"""Output-sensitive polytope projection: the inner hull (low dimensions) and the outer cut method (any).
+
+Both project a bounded polytope ``{y : A y <= b}`` onto some of its coordinates ``z = y[keep]`` (the others,
+``w``, are eliminated) and return the projection ``P`` in both representations. Both work in proportion to
+the output, never enumerating the vertices of the polytope being projected (which is what makes cdd /
+pypoman's vertex route blow up on the Ponce regions: 113,016 lifted vertices for an icosahedron quadruple).
+
+``inner``
+    An inner polytope (the hull of support points, qhull) grows until every facet is confirmed by one support
+    LP. Qhull triangulates, so it suits outputs of up to about four dimensions.
+
+``outer``
+    An outer polytope ``O`` (first the bounding box), kept in both representations by the double-description
+    update, shrinks by cuts until every vertex of ``O`` lies in ``P``. For a vertex ``v`` of ``O`` one LP
+    shoots the ray from an interior point ``c`` of ``P`` towards ``v``:
+
+    .. math:: t^* = \max t \quad\text{s.t.}\quad A_w w + t\, A_z (v - c) \le b - A_z c,\ t \le 1.
+
+    ``t* = 1``: ``v`` is in ``P``, and being a vertex of ``O`` ⊇ ``P`` it is a vertex of ``P``. ``t* < 1``:
+    the LP's dual ``lambda >= 0`` has ``lambda^T A_w = 0`` — a valid inequality ``(A_z^T lambda) . z <=
+    lambda^T b`` of ``P`` (Farkas), tight at the exit point and violated by ``v``: the cut. When every vertex
+    of ``O`` is in ``P``, ``O = conv(vertices) ⊆ P ⊆ O``. The cuts that are not facets (the box's sides,
+    supporting planes through lower faces) are dropped at the end by the rank of their incident vertices.
+    Each LP has ``len(w) + 1`` variables, starts feasible at the lifted Chebyshev centre (no phase one) and is
+    solved by the numba tableau simplex; the double-description step finds the new vertices on the edges of
+    ``O`` crossing the cut, an edge being a pair whose common tight inequalities have rank ``d - 1``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+from ._simplex import _run_simplex
+from ._typing import ArrayLike, FloatArray, IntArray
+from .errors import InvalidInputError
+
+__all__ = ["Projection", "project_polytope"]
+
+
+@dataclass(frozen=True)
+class Projection:
+    """The projection of a polytope onto some of its coordinates, in both representations.
+
+    Attributes
+    ----------
+    A, b : (m, d), (m,) float
+        Facets ``A z <= b`` (unit rows) of the projection in the kept coordinates.
+    vertices : (v, d) float
+    lps : int
+        LPs solved: about one per facet and one per vertex of the output.
+    method : str
+        ``"inner"`` or ``"outer"``.
+    """
+
+    A: FloatArray
+    b: FloatArray
+    vertices: FloatArray
+    lps: int
+    method: str = "inner"
+
+
+# --- the ray LP (numba) ------------------------------------------------------------------------------------
+
+
+@njit(cache=True)
+def _ray_batch(Aw: FloatArray, G: FloatArray, h: FloatArray, piv_tol: float, opt_tol: float
+               ) -> tuple[FloatArray, FloatArray, IntArray]:  # pragma: no cover - numba
+    """For each row ``g`` of ``G``: max t s.t. ``Aw w + t g <= h`` (h >= 0), ``t <= 1``; (t*, lambda, status).
+
+    Columns: ``w+``, ``w-``, ``t``, the ``m + 1`` slacks; the slack basis is feasible. ``lambda`` are the
+    reduced costs of the first ``m`` slacks at the optimum (the duals of the rows).
+    """
+    m, e = Aw.shape
+    k = G.shape[0]
+    ncol = 2 * e + 1 + m + 1
+    tcol = 2 * e
+    ts = np.zeros(k)
+    lams = np.zeros((k, m))
+    status = np.zeros(k, dtype=np.int64)
+    T = np.zeros((m + 2, ncol + 1))
+    basis = np.zeros(m + 1, dtype=np.int64)
+    for r in range(k):
+        T[:, :] = 0.0
+        for i in range(m):
+            for j in range(e):
+                T[i, j] = Aw[i, j]
+                T[i, e + j] = -Aw[i, j]
+            T[i, tcol] = G[r, i]
+            T[i, tcol + 1 + i] = 1.0
+            T[i, ncol] = h[i]
+            basis[i] = tcol + 1 + i
+        T[m, tcol] = 1.0
+        T[m, tcol + 1 + m] = 1.0
+        T[m, ncol] = 1.0
+        basis[m] = tcol + 1 + m
+        T[m + 1, tcol] = -1.0  # minimise -t
+        st = _run_simplex(T, basis, m + 1, ncol, opt_tol, piv_tol, 50 * (m + ncol))
+        status[r] = st
+        t = 0.0
+        for i in range(m + 1):
+            if basis[i] == tcol:
+                t = T[i, ncol]
+        ts[r] = t
+        for i in range(m):
+            lams[r, i] = T[m + 1, tcol + 1 + i]
+    return ts, lams, status
+
+
+@njit(cache=True)
+def _lp_from_origin(M: FloatArray, h: FloatArray, C: FloatArray, piv_tol: float, opt_tol: float
+                    ) -> tuple[FloatArray, FloatArray, IntArray]:  # pragma: no cover - numba
+    """For each row ``c`` of ``C``: max ``c . x`` s.t. ``M x <= h`` (``h >= 0``: the origin is feasible),
+    ``x`` free; (x*, duals of the rows, status). The caller bounds the problem (cap rows) and checks the
+    answer by its duals."""
+    m, n = M.shape
+    k = C.shape[0]
+    ncol = 2 * n + m
+    xs = np.zeros((k, n))
+    lams = np.zeros((k, m))
+    status = np.zeros(k, dtype=np.int64)
+    T = np.zeros((m + 1, ncol + 1))
+    basis = np.zeros(m, dtype=np.int64)
+    for r in range(k):
+        T[:, :] = 0.0
+        for i in range(m):
+            for j in range(n):
+                T[i, j] = M[i, j]
+                T[i, n + j] = -M[i, j]
+            T[i, 2 * n + i] = 1.0
+            T[i, ncol] = h[i]
+            basis[i] = 2 * n + i
+        for j in range(n):
+            T[m, j] = -C[r, j]
+            T[m, n + j] = C[r, j]
+        status[r] = _run_simplex(T, basis, m, ncol, opt_tol, piv_tol, 50 * (m + ncol))
+        for i in range(m):
+            bj = basis[i]
+            if bj < n:
+                xs[r, bj] += T[i, ncol]
+            elif bj < 2 * n:
+                xs[r, bj - n] -= T[i, ncol]
+        for i in range(m):
+            lams[r, i] = T[m, 2 * n + i]
+    return xs, lams, status
+
+
+def _solve_from_origin(M: FloatArray, h: FloatArray, C: FloatArray) -> FloatArray:
+    """:func:`_lp_from_origin`, each answer checked by strong duality (else HiGHS): the maximisers."""
+    from scipy.optimize import linprog
+
+    xs, lams, st = _lp_from_origin(M, h, C, 1e-11, 1e-11)
+    sc = max(1.0, float(np.abs(h).max()))
+    for r in range(len(C)):
+        x, lam = xs[r], lams[r]
+        ok = st[r] == 0 and np.all(lam >= -1e-9) and np.all(M @ x <= h + 1e-9 * sc) and \
+            np.abs(lam @ M - C[r]).max() <= 1e-9 * max(1.0, float(np.abs(lam).sum())) and \
+            abs(lam @ h - C[r] @ x) <= 1e-9 * sc * max(1.0, float(np.abs(lam).sum()))
+        if not ok:
+            res: Any = linprog(-C[r], A_ub=M, b_ub=h, bounds=[(None, None)] * M.shape[1], method="highs")
+            if res.status != 0:
+                raise InvalidInputError("the polytope is empty or unbounded (the LP failed)")
+            xs[r] = res.x
+    return xs
+
+
+@njit(cache=True)
+def _popcount(x: np.uint64) -> int:  # pragma: no cover - numba
+    x = x - ((x >> np.uint64(1)) & np.uint64(0x5555555555555555))
+    x = (x & np.uint64(0x3333333333333333)) + ((x >> np.uint64(2)) & np.uint64(0x3333333333333333))
+    x = (x + (x >> np.uint64(4))) & np.uint64(0x0F0F0F0F0F0F0F0F)
+    return int((x * np.uint64(0x0101010101010101)) >> np.uint64(56))
+
+
+@njit(cache=True)
+def _edge_pairs(plus: IntArray, minus: IntArray, bits: Any, Z: Any, A_in: FloatArray, d: int, tol: float
+                ) -> tuple[IntArray, IntArray]:  # pragma: no cover - numba
+    """Pairs (p, n) whose common tight inequalities have rank d - 1: the edges of O crossing the cut.
+
+    ``bits`` packs the incidences 64 to a word: a pair needs ``d - 1`` common ones before the rank test
+    (modified Gram-Schmidt over the common rows, which are unit).
+    """
+    nz = Z.shape[1]
+    nw = bits.shape[1]
+    out_p = []
+    out_n = []
+    rows = np.empty((nz, d))
+    for a in range(len(plus)):
+        p = plus[a]
+        for c in range(len(minus)):
+            q = minus[c]
+            cnt = 0
+            for w in range(nw):
+                cnt += _popcount(bits[p, w] & bits[q, w])
+            if cnt < d - 1:
+                continue
+            rank = 0
+            for j in range(nz):
+                if Z[p, j] and Z[q, j]:
+                    for u in range(d):
+                        rows[rank, u] = A_in[j, u]
+                    for s in range(rank):
+                        dot = 0.0
+                        for u in range(d):
+                            dot += rows[rank, u] * rows[s, u]
+                        for u in range(d):
+                            rows[rank, u] -= dot * rows[s, u]
+                    nrm = 0.0
+                    for u in range(d):
+                        nrm += rows[rank, u] * rows[rank, u]
+                    nrm = np.sqrt(nrm)
+                    if nrm > tol:
+                        for u in range(d):
+                            rows[rank, u] /= nrm
+                        rank += 1
+                        if rank == d - 1:
+                            break
+            if rank >= d - 1:
+                out_p.append(p)
+                out_n.append(q)
+    return np.array(out_p, dtype=np.int64), np.array(out_n, dtype=np.int64)
+
+
+def _outer(A: FloatArray, b: FloatArray, kp: IntArray, tol: float, max_lps: int) -> Projection:
+    from scipy.optimize import linprog
+
+    m, nvar = A.shape
+    d = len(kp)
+    el = np.setdiff1d(np.arange(nvar), kp)
+    Az, Aw = A[:, kp], A[:, el]
+    lps = 0
+
+    def lp(c: FloatArray, A_ub: FloatArray, b_ub: FloatArray, bounds: Any = None) -> Any:
+        nonlocal lps
+        lps += 1
+        res: Any = linprog(c, A_ub=A_ub, b_ub=b_ub, bounds=bounds or [(None, None)] * len(c), method="highs")
+        if res.status == 3:
+            raise InvalidInputError("the polytope is unbounded in a kept direction")
+        if res.status != 0:
+            raise InvalidInputError("the polytope is empty")
+        return res
+
+    # the lifted Chebyshev centre (from the feasible point (0, min b)), then the bounding box from it;
+    # cap rows |y| <= big detect unboundedness
+    big = 1e6 * max(1.0, float(np.abs(b).max()))
+    r0 = min(float(b.min()), 0.0)
+    M = np.vstack([np.hstack([A, np.ones((m, 1))]), np.r_[np.zeros(nvar), 1.0][None, :],
+                   np.hstack([np.eye(nvar), np.zeros((nvar, 1))]), np.hstack([-np.eye(nvar), np.zeros((nvar, 1))])])
+    h0 = np.r_[b - r0, big - r0, np.full(2 * nvar, big)]
+    sol = _solve_from_origin(M, h0, np.r_[np.zeros(nvar), 1.0][None, :])[0]
+    lps += 1
+    if r0 + sol[-1] <= 1e-12 * max(1.0, float(np.abs(sol[:-1]).max())):
+        if r0 + sol[-1] < -1e-9:
+            raise InvalidInputError("the polytope is empty")
+        raise InvalidInputError("the polytope has no interior (implicit equalities): eliminate them first, or "
+                                 "use method='inner'")
+    y0 = sol[:nvar]
+    h = np.maximum(b - A @ y0, 0.0)
+    Mb = np.vstack([A, np.eye(nvar), -np.eye(nvar)])
+    hb = np.r_[h, np.full(2 * nvar, big)]
+    Cb = np.zeros((2 * d, nvar))
+    Cb[np.arange(d), kp] = 1.0
+    Cb[d + np.arange(d), kp] = -1.0
+    Y = _solve_from_origin(Mb, hb, Cb)
+    lps += 2 * d
+    if np.abs(Y).max() >= 0.5 * big:
+        raise InvalidInputError("the polytope is unbounded in a kept direction")
+    hi = y0[kp] + Y[np.arange(d), kp]
+    lo = y0[kp] + Y[d + np.arange(d), kp]
+    scale = max(float(np.abs(np.r_[lo, hi]).max()), 1.0)
+    if np.any(hi - lo <= 1e-9 * scale):
+        raise InvalidInputError("the projection is not full-dimensional in the kept coordinates")
+    cen = y0[kp]
+
+    # O = the box: its vertices, incidences and inequalities
+    corners = ((np.arange(2 ** d)[:, None] >> np.arange(d)) & 1).astype(bool)
+    O = _Outer(np.where(corners, hi, lo), np.hstack([corners, ~corners]), np.vstack([np.eye(d), -np.eye(d)]),
+               np.r_[hi, -lo], tol * scale)
+    while True:
+        todo = np.flatnonzero(~O.confirmed)
+        if len(todo) == 0:
+            break
+        if lps + len(todo) > max_lps:
+            raise InvalidInputError(f"the projection needs more than {max_lps} LPs (too large an output)")
+        V = O.X[todo]
+        G = (V - cen) @ Az.T
+        ts, lams, st = _ray_batch(Aw, G, h, 1e-11, 1e-11)
+        lps += len(todo)
+        cuts = []
+        for r, vi in enumerate(todo):
+            lam = lams[r]
+            ok = st[r] == 0 and np.all(lam >= -1e-9) and \
+                np.abs(lam @ Aw).max(initial=0.0) <= 1e-8 * max(1.0, float(np.abs(lam).sum()))
+            if not ok:  # the numba simplex failed: HiGHS, with the duals of the rows
+                r_ = lp(np.r_[np.zeros(len(el)), -1.0], np.hstack([Aw, G[r][:, None]]), h,
+                        [(None, None)] * len(el) + [(None, 1.0)])
+                ts[r] = -r_.fun
+                lam = -np.asarray(r_.ineqlin.marginals)
+            if (1.0 - ts[r]) * np.linalg.norm(V[r] - cen) <= 10 * O.eps:  # v is in P (to the tolerance)
+                O.confirmed[vi] = True
+                continue
+            lam = np.maximum(lam, 0.0)
+            a = Az.T @ lam
+            na = float(np.linalg.norm(a))
+            if na <= 1e-12:
+                raise InvalidInputError("numerical trouble: a degenerate cut (rescale the polytope)")
+            a, beta = a / na, float(lam @ b) / na
+            depth = float(V[r] @ a - beta)
+            if depth <= O.eps:  # the exit point is v itself, to within the tolerance
+                O.confirmed[vi] = True
+                continue
+            cuts.append((depth, int(O.vid[vi]), a, beta))
+        # deepest cuts first; a cut whose vertex an earlier one removed waits for the next round
+        for _, v_id, a, beta in sorted(cuts, key=lambda c_: -c_[0]):
+            if O.has(v_id):
+                O.cut(a, beta)
+    # facets: the inequalities whose incident vertices span a hyperplane
+    X, Z = O.X, O.Z
+    keep = []
+    for j in range(len(O.A)):
+        Pj = X[Z[:, j]]
+        if len(Pj) >= d and np.linalg.matrix_rank(Pj[1:] - Pj[0], tol=1e-7 * scale) == d - 1:
+            keep.append(j)
+    Af, bf = O.A[keep], O.b[keep]
+    o = np.lexsort(np.c_[Af, bf].T[::-1])
+    return Projection(Af[o], bf[o], X, lps, "outer")
+
+
+class _Outer:
+    """The outer polytope in both representations (double description), with vertex ids and confirmations."""
+
+    def __init__(self, X: FloatArray, Z: Any, A: FloatArray, b: FloatArray, eps: float) -> None:
+        self.X, self.Z, self.A, self.b, self.eps = X, Z, A, b, eps
+        self.confirmed = np.zeros(len(X), dtype=bool)
+        self.vid = np.arange(len(X))
+        self.next_id = len(X)
+        self.present = set(self.vid.tolist())
+
+    def has(self, v_id: int) -> bool:
+        return v_id in self.present
+
+    def cut(self, a: FloatArray, beta: float) -> None:
+        """One double-description step: ``O ∩ {a . z <= beta}``."""
+        X, Z, eps = self.X, self.Z, self.eps
+        s = X @ a - beta
+        plus = np.flatnonzero(s > eps)
+        if len(plus) == 0:
+            return
+        minus = np.flatnonzero(s < -eps)
+        zero = np.abs(s) <= eps
+        d = X.shape[1]
+        packed = np.packbits(Z, axis=1, bitorder="little")
+        pad = (-packed.shape[1]) % 8
+        bits = np.ascontiguousarray(np.pad(packed, ((0, 0), (0, pad)))).view(np.uint64)
+        p, n = _edge_pairs(plus, minus, bits, Z, self.A, d, 1e-6)
+        lam = (-s[n] / (s[p] - s[n]))[:, None]
+        newX = X[n] + lam * (X[p] - X[n])
+        newZ = Z[p] & Z[n]
+        keep = np.ones(len(X), dtype=bool)
+        keep[plus] = False
+        for v_id in self.vid[plus].tolist():
+            self.present.discard(v_id)
+        ids = np.arange(self.next_id, self.next_id + len(newX))
+        self.next_id += len(newX)
+        self.present.update(ids.tolist())
+        self.X = np.vstack([X[keep], newX])
+        self.Z = np.hstack([np.vstack([Z[keep], newZ]),
+                            np.r_[zero[keep], np.ones(len(newX), dtype=bool)][:, None]])
+        self.confirmed = np.r_[self.confirmed[keep], np.zeros(len(newX), dtype=bool)]
+        self.vid = np.r_[self.vid[keep], ids]
+        self.A = np.vstack([self.A, a])
+        self.b = np.r_[self.b, beta]
+
+
+def _inner(A: FloatArray, b: FloatArray, kp: IntArray, tol: float, seed: int, max_lps: int) -> Projection:
+    from scipy.optimize import linprog
+    from scipy.spatial import ConvexHull
+
+    nvar = A.shape[1]
+    d = len(kp)
+    lps = 0
+
+    def support(c: FloatArray) -> FloatArray:
+        nonlocal lps
+        if lps >= max_lps:
+            raise InvalidInputError(f"the projection needs more than {max_lps} LPs (too large an output)")
+        full = np.zeros(nvar)
+        full[kp] = c
+        res: Any = linprog(-full, A_ub=A, b_ub=b, bounds=[(None, None)] * nvar, method="highs")
+        lps += 1
+        if res.status == 3:
+            raise InvalidInputError("the polytope is unbounded in a kept direction")
+        if res.status != 0:
+            raise InvalidInputError("the polytope is empty")
+        return np.asarray(res.x)[kp]
+
+    rng = np.random.default_rng(seed)
+    pts = [support(s_ * np.eye(d)[j]) for j in range(d) for s_ in (1.0, -1.0)]
+    pts += [support(rng.normal(size=d)) for _ in range(d)]
+    W = np.array(pts)
+    scale = max(float(np.abs(W).max()), 1.0)
+    sv = np.linalg.svd(W - W.mean(axis=0), compute_uv=False)
+    if np.sum(sv > 1e-9 * max(sv[0], 1e-300)) < d:
+        raise InvalidInputError("the projection is not full-dimensional in the kept coordinates")
+    confirmed: list[FloatArray] = []
+    while True:
+        hull = ConvexHull(W)
+        new = []
+        for eq in hull.equations:  # a . z + off <= 0 inside
+            if any(np.abs(eq - c_).max() < 1e-7 * scale for c_ in confirmed):
+                continue
+            z = support(eq[:-1])
+            if eq[:-1] @ z + eq[-1] > tol * scale:
+                new.append(z)
+            else:
+                confirmed.append(eq)
+        if not new:
+            break
+        W = np.vstack([W, np.array(new)])
+    hull = ConvexHull(W)
+    eqs = np.unique(np.round(hull.equations / scale, 9), axis=0) * scale  # merge triangulated facets
+    return Projection(eqs[:, :-1], -eqs[:, -1], W[hull.vertices], lps, "inner")
+
+
+def project_polytope(A: ArrayLike, b: ArrayLike, keep: ArrayLike, *, method: str = "auto", tol: float = 1e-9,
+                     seed: int = 0, max_lps: int = 200000) -> Projection:
+    """Project the bounded, full-dimensional-in-``keep`` polytope ``{y : A y <= b}`` onto ``keep``.
+
+    Parameters
+    ----------
+    A, b : (m, n), (m,) array_like
+    keep : sequence of int
+        The coordinates kept (``d`` of them); the others are eliminated.
+    method : {"auto", "outer", "inner"}
+        ``"outer"`` (cuts on an outer polytope, any ``d``) or ``"inner"`` (a growing inner hull, qhull;
+        ``d <= 4``). ``"auto"`` takes ``"outer"``. Both are output-sensitive (see the module docstring).
+    tol : float
+        Relative tolerance of the membership and cut tests.
+    max_lps : int
+        Give up (with an error) beyond this many LPs.
+
+    Returns
+    -------
+    Projection
+
+    Raises
+    ------
+    InvalidInputError
+        Empty, unbounded or lower-dimensional projections, a polytope without interior (``outer``), or more
+        than ``max_lps`` LPs.
+    """
+    Am = np.asarray(A, dtype=np.float64)
+    bm = np.asarray(b, dtype=np.float64)
+    kp = np.asarray(keep, dtype=np.int64)
+    if Am.ndim != 2 or bm.shape != (Am.shape[0],):
+        raise InvalidInputError(f"A must be (m, n) and b (m,), got {Am.shape} and {bm.shape}")
+    if not (np.all(np.isfinite(Am)) and np.all(np.isfinite(bm))):
+        raise InvalidInputError("A and b must be finite")
+    if kp.ndim != 1 or len(kp) == 0 or len(set(kp.tolist())) != len(kp) or kp.min() < 0 or \
+            kp.max() >= Am.shape[1]:
+        raise InvalidInputError(f"keep must be distinct column indices of A (0..{Am.shape[1] - 1})")
+    nr = np.linalg.norm(Am, axis=1)
+    if np.any(nr == 0):
+        raise InvalidInputError("A has a zero row: drop it (0 <= b) before projecting")
+    Am, bm = Am / nr[:, None], bm / nr
+    if method not in ("auto", "outer", "inner"):
+        raise InvalidInputError(f"method must be 'auto', 'outer' or 'inner', got {method!r}")
+    if method == "inner":
+        return _inner(Am, bm, kp, tol, seed, max_lps)
+    if len(kp) == Am.shape[1]:  # nothing to eliminate: one zero column keeps the ray LP's shape
+        Am = np.hstack([Am, np.zeros((len(Am), 1))])
+    return _outer(Am, bm, kp, tol, max_lps)
