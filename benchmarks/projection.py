@@ -89,7 +89,8 @@ def run_cdd(cdd, A, b, keep) -> dict[str, Any]:
     sec = time.perf_counter() - t
     nr = np.linalg.norm(H[:, 1:], axis=1)
     return {"seconds": sec, "rows_after_elimination": rows_fm, "facets": len(H), "vertices": len(G),
-            "H": np.c_[-H[:, 1:], H[:, 0]] / nr[:, None], "V": G[:, 1:] if len(G) else np.zeros((0, len(keep)))}
+            "H": np.c_[-H[:, 1:], H[:, 0]] / nr[:, None],
+            "V": G[:, 1:] if len(G) else np.zeros((0, len(keep)))}
 
 
 def run_pypoman(pypoman, cdd, A, b, keep, hull: bool) -> dict[str, Any]:

@@ -113,9 +113,11 @@ def _ray_batch(Aw: FloatArray, G: FloatArray, h: FloatArray, piv_tol: float, opt
 @njit(cache=True)
 def _lp_from_origin(M: FloatArray, h: FloatArray, C: FloatArray, piv_tol: float, opt_tol: float
                     ) -> tuple[FloatArray, FloatArray, IntArray]:  # pragma: no cover - numba
-    """For each row ``c`` of ``C``: max ``c . x`` s.t. ``M x <= h`` (``h >= 0``: the origin is feasible),
-    ``x`` free; (x*, duals of the rows, status). The caller bounds the problem (cap rows) and checks the
-    answer by its duals."""
+    """For each row ``c`` of ``C``: max ``c . x`` s.t. ``M x <= h``, ``x`` free; (x*, row duals, status).
+
+    ``h >= 0``: the origin is feasible (no phase one). The caller bounds the problem (cap rows) and checks
+    the answer by its duals.
+    """
     m, n = M.shape
     k = C.shape[0]
     ncol = 2 * n + m
@@ -247,16 +249,16 @@ def _outer(A: FloatArray, b: FloatArray, kp: IntArray, tol: float, max_lps: int)
     # cap rows |y| <= big detect unboundedness
     big = 1e6 * max(1.0, float(np.abs(b).max()))
     r0 = min(float(b.min()), 0.0)
-    M = np.vstack([np.hstack([A, np.ones((m, 1))]), np.r_[np.zeros(nvar), 1.0][None, :],
-                   np.hstack([np.eye(nvar), np.zeros((nvar, 1))]), np.hstack([-np.eye(nvar), np.zeros((nvar, 1))])])
+    eye0 = np.hstack([np.eye(nvar), np.zeros((nvar, 1))])
+    M = np.vstack([np.hstack([A, np.ones((m, 1))]), np.r_[np.zeros(nvar), 1.0][None, :], eye0, -eye0])
     h0 = np.r_[b - r0, big - r0, np.full(2 * nvar, big)]
     sol = _solve_from_origin(M, h0, np.r_[np.zeros(nvar), 1.0][None, :])[0]
     lps += 1
     if r0 + sol[-1] <= 1e-12 * max(1.0, float(np.abs(sol[:-1]).max())):
         if r0 + sol[-1] < -1e-9:
             raise InvalidInputError("the polytope is empty")
-        raise InvalidInputError("the polytope has no interior (implicit equalities): eliminate them first, or "
-                                 "use method='inner'")
+        raise InvalidInputError("the polytope has no interior (implicit equalities): eliminate them "
+                                "first, or use method='inner'")
     y0 = sol[:nvar]
     h = np.maximum(b - A @ y0, 0.0)
     Mb = np.vstack([A, np.eye(nvar), -np.eye(nvar)])
@@ -277,15 +279,15 @@ def _outer(A: FloatArray, b: FloatArray, kp: IntArray, tol: float, max_lps: int)
 
     # O = the box: its vertices, incidences and inequalities
     corners = ((np.arange(2 ** d)[:, None] >> np.arange(d)) & 1).astype(bool)
-    O = _Outer(np.where(corners, hi, lo), np.hstack([corners, ~corners]), np.vstack([np.eye(d), -np.eye(d)]),
-               np.r_[hi, -lo], tol * scale)
+    outer = _Outer(np.where(corners, hi, lo), np.hstack([corners, ~corners]),
+                   np.vstack([np.eye(d), -np.eye(d)]), np.r_[hi, -lo], tol * scale)
     while True:
-        todo = np.flatnonzero(~O.confirmed)
+        todo = np.flatnonzero(~outer.confirmed)
         if len(todo) == 0:
             break
         if lps + len(todo) > max_lps:
             raise InvalidInputError(f"the projection needs more than {max_lps} LPs (too large an output)")
-        V = O.X[todo]
+        V = outer.X[todo]
         G = (V - cen) @ Az.T
         ts, lams, st = _ray_batch(Aw, G, h, 1e-11, 1e-11)
         lps += len(todo)
@@ -299,8 +301,8 @@ def _outer(A: FloatArray, b: FloatArray, kp: IntArray, tol: float, max_lps: int)
                         [(None, None)] * len(el) + [(None, 1.0)])
                 ts[r] = -r_.fun
                 lam = -np.asarray(r_.ineqlin.marginals)
-            if (1.0 - ts[r]) * np.linalg.norm(V[r] - cen) <= 10 * O.eps:  # v is in P (to the tolerance)
-                O.confirmed[vi] = True
+            if (1.0 - ts[r]) * np.linalg.norm(V[r] - cen) <= 10 * outer.eps:  # v is in P (to the tolerance)
+                outer.confirmed[vi] = True
                 continue
             lam = np.maximum(lam, 0.0)
             a = Az.T @ lam
@@ -309,22 +311,22 @@ def _outer(A: FloatArray, b: FloatArray, kp: IntArray, tol: float, max_lps: int)
                 raise InvalidInputError("numerical trouble: a degenerate cut (rescale the polytope)")
             a, beta = a / na, float(lam @ b) / na
             depth = float(V[r] @ a - beta)
-            if depth <= O.eps:  # the exit point is v itself, to within the tolerance
-                O.confirmed[vi] = True
+            if depth <= outer.eps:  # the exit point is v itself, to within the tolerance
+                outer.confirmed[vi] = True
                 continue
-            cuts.append((depth, int(O.vid[vi]), a, beta))
+            cuts.append((depth, int(outer.vid[vi]), a, beta))
         # deepest cuts first; a cut whose vertex an earlier one removed waits for the next round
         for _, v_id, a, beta in sorted(cuts, key=lambda c_: -c_[0]):
-            if O.has(v_id):
-                O.cut(a, beta)
+            if outer.has(v_id):
+                outer.cut(a, beta)
     # facets: the inequalities whose incident vertices span a hyperplane
-    X, Z = O.X, O.Z
+    X, Z = outer.X, outer.Z
     keep = []
-    for j in range(len(O.A)):
+    for j in range(len(outer.A)):
         Pj = X[Z[:, j]]
         if len(Pj) >= d and np.linalg.matrix_rank(Pj[1:] - Pj[0], tol=1e-7 * scale) == d - 1:
             keep.append(j)
-    Af, bf = O.A[keep], O.b[keep]
+    Af, bf = outer.A[keep], outer.b[keep]
     o = np.lexsort(np.c_[Af, bf].T[::-1])
     return Projection(Af[o], bf[o], X, lps, "outer")
 

@@ -786,7 +786,7 @@ def gait(obj: str, fingers: str, rotate_deg: float, range_deg: float | None, mu:
 @click.option("--pyramid", type=int, default=8, show_default=True, help="Sides of the inscribed pyramids.")
 @click.option("--top", type=int, default=5, show_default=True)
 @click.option("--projection", is_flag=True,
-              help="Also the whole region of each result in the eight contact parameters (H and V, 4 fingers).")
+              help="Also each result's whole region in the 8 contact parameters (H and V; 4 fingers).")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
 @click.option("--plot", "plot_path", default=None, metavar="FILE",
               help="Draw the best patches on the object.")
