@@ -157,7 +157,8 @@ def compare(name: str, A, b, keep, cdd, pypoman, *, inner: bool, pypoman_hull: b
 
 
 def main(argv: list[str]) -> None:
-    A0, b0 = np.vstack([np.eye(3), -np.eye(3)]), np.ones(6)
+    A0 = np.array([[sx, sy, sz] for sx in (1, -1) for sy in (1, -1) for sz in (1, -1)], dtype=float)
+    b0 = np.ones(8)  # an octahedron: its square shadow needs cuts
     project_polytope(A0, b0, range(2))  # load the compiled (cached) numba kernels before timing
     try:
         import cdd

@@ -178,52 +178,59 @@ def _popcount(x: np.uint64) -> int:  # pragma: no cover - numba
 
 
 @njit(cache=True)
-def _edge_pairs(plus: IntArray, minus: IntArray, bits: Any, Z: Any, A_in: FloatArray, d: int, tol: float
-                ) -> tuple[IntArray, IntArray]:  # pragma: no cover - numba
-    """Pairs (p, n) whose common tight inequalities have rank d - 1: the edges of O crossing the cut.
-
-    ``bits`` packs the incidences 64 to a word: a pair needs ``d - 1`` common ones before the rank test
-    (modified Gram-Schmidt over the common rows, which are unit).
-    """
-    nz = Z.shape[1]
+def _common_rank(bits: Any, p: int, q: int, A_in: FloatArray, d: int, tol: float, rows: FloatArray
+                 ) -> int:  # pragma: no cover - numba
+    """Rank (up to d - 1) of the inequalities tight at both p and q (modified Gram-Schmidt, unit rows)."""
     nw = bits.shape[1]
+    rank = 0
+    for w in range(nw):
+        x = bits[p, w] & bits[q, w]
+        j = 0
+        while x != np.uint64(0):
+            if x & np.uint64(1):
+                r = 64 * w + j
+                for u in range(d):
+                    rows[rank, u] = A_in[r, u]
+                for t in range(rank):
+                    dot = 0.0
+                    for u in range(d):
+                        dot += rows[rank, u] * rows[t, u]
+                    for u in range(d):
+                        rows[rank, u] -= dot * rows[t, u]
+                nrm = 0.0
+                for u in range(d):
+                    nrm += rows[rank, u] * rows[rank, u]
+                nrm = np.sqrt(nrm)
+                if nrm > tol:
+                    for u in range(d):
+                        rows[rank, u] /= nrm
+                    rank += 1
+                    if rank == d - 1:
+                        return rank
+            x = x >> np.uint64(1)
+            j += 1
+    return rank
+
+
+@njit(cache=True)
+def _new_edges(cand: IntArray, bits: Any, A_in: FloatArray, d: int, tol: float
+               ) -> tuple[IntArray, IntArray]:  # pragma: no cover - numba
+    """The pairs of ``cand`` that are edges: d - 1 common tight inequalities (popcount) of rank d - 1."""
+    nw = bits.shape[1]
+    rows = np.empty((d, d))
     out_p = []
-    out_n = []
-    rows = np.empty((nz, d))
-    for a in range(len(plus)):
-        p = plus[a]
-        for c in range(len(minus)):
-            q = minus[c]
+    out_q = []
+    for a in range(len(cand)):
+        p = cand[a]
+        for c in range(a + 1, len(cand)):
+            q = cand[c]
             cnt = 0
             for w in range(nw):
                 cnt += _popcount(bits[p, w] & bits[q, w])
-            if cnt < d - 1:
-                continue
-            rank = 0
-            for j in range(nz):
-                if Z[p, j] and Z[q, j]:
-                    for u in range(d):
-                        rows[rank, u] = A_in[j, u]
-                    for s in range(rank):
-                        dot = 0.0
-                        for u in range(d):
-                            dot += rows[rank, u] * rows[s, u]
-                        for u in range(d):
-                            rows[rank, u] -= dot * rows[s, u]
-                    nrm = 0.0
-                    for u in range(d):
-                        nrm += rows[rank, u] * rows[rank, u]
-                    nrm = np.sqrt(nrm)
-                    if nrm > tol:
-                        for u in range(d):
-                            rows[rank, u] /= nrm
-                        rank += 1
-                        if rank == d - 1:
-                            break
-            if rank >= d - 1:
+            if cnt >= d - 1 and _common_rank(bits, p, q, A_in, d, tol, rows) == d - 1:
                 out_p.append(p)
-                out_n.append(q)
-    return np.array(out_p, dtype=np.int64), np.array(out_n, dtype=np.int64)
+                out_q.append(q)
+    return np.array(out_p, dtype=np.int64), np.array(out_q, dtype=np.int64)
 
 
 def _outer(A: FloatArray, b: FloatArray, kp: IntArray, tol: float, max_lps: int) -> Projection:
@@ -277,12 +284,14 @@ def _outer(A: FloatArray, b: FloatArray, kp: IntArray, tol: float, max_lps: int)
         raise InvalidInputError("the projection is not full-dimensional in the kept coordinates")
     cen = y0[kp]
 
-    # O = the box: its vertices, incidences and inequalities
+    # O = the box: its vertices, incidences, inequalities and edges (corners one bit apart)
     corners = ((np.arange(2 ** d)[:, None] >> np.arange(d)) & 1).astype(bool)
     outer = _Outer(np.where(corners, hi, lo), np.hstack([corners, ~corners]),
                    np.vstack([np.eye(d), -np.eye(d)]), np.r_[hi, -lo], tol * scale)
+    for i in range(2 ** d):
+        outer.adj[i] = {i ^ (1 << j) for j in range(d)}
     while True:
-        todo = np.flatnonzero(~outer.confirmed)
+        todo = np.flatnonzero(outer.alive[:outer.n] & ~outer.confirmed[:outer.n])
         if len(todo) == 0:
             break
         if lps + len(todo) > max_lps:
@@ -291,38 +300,36 @@ def _outer(A: FloatArray, b: FloatArray, kp: IntArray, tol: float, max_lps: int)
         G = (V - cen) @ Az.T
         ts, lams, st = _ray_batch(Aw, G, h, 1e-11, 1e-11)
         lps += len(todo)
-        cuts = []
-        for r, vi in enumerate(todo):
-            lam = lams[r]
-            ok = st[r] == 0 and np.all(lam >= -1e-9) and \
-                np.abs(lam @ Aw).max(initial=0.0) <= 1e-8 * max(1.0, float(np.abs(lam).sum()))
-            if not ok:  # the numba simplex failed: HiGHS, with the duals of the rows
-                r_ = lp(np.r_[np.zeros(len(el)), -1.0], np.hstack([Aw, G[r][:, None]]), h,
-                        [(None, None)] * len(el) + [(None, 1.0)])
-                ts[r] = -r_.fun
-                lam = -np.asarray(r_.ineqlin.marginals)
-            if (1.0 - ts[r]) * np.linalg.norm(V[r] - cen) <= 10 * outer.eps:  # v is in P (to the tolerance)
-                outer.confirmed[vi] = True
-                continue
-            lam = np.maximum(lam, 0.0)
-            a = Az.T @ lam
-            na = float(np.linalg.norm(a))
-            if na <= 1e-12:
-                raise InvalidInputError("numerical trouble: a degenerate cut (rescale the polytope)")
-            a, beta = a / na, float(lam @ b) / na
-            depth = float(V[r] @ a - beta)
-            if depth <= outer.eps:  # the exit point is v itself, to within the tolerance
-                outer.confirmed[vi] = True
-                continue
-            cuts.append((depth, int(outer.vid[vi]), a, beta))
+        # checks and cuts, vectorised; rows the numba simplex got wrong go to HiGHS
+        lsum = np.maximum(1.0, np.abs(lams).sum(axis=1))
+        bad = (st != 0) | (lams.min(axis=1, initial=0.0) < -1e-9) | \
+            (np.abs(lams @ Aw).max(axis=1, initial=0.0) > 1e-8 * lsum)
+        for r in np.flatnonzero(bad):
+            r_ = lp(np.r_[np.zeros(len(el)), -1.0], np.hstack([Aw, G[r][:, None]]), h,
+                    [(None, None)] * len(el) + [(None, 1.0)])
+            ts[r] = -r_.fun
+            lams[r] = -np.asarray(r_.ineqlin.marginals)
+        inside = (1.0 - ts) * np.linalg.norm(V - cen, axis=1) <= 10 * outer.eps  # v is in P (tolerance)
+        lams = np.maximum(lams, 0.0)
+        Acut = lams @ Az
+        na = np.linalg.norm(Acut, axis=1)
+        if np.any(~inside & (na <= 1e-12)):
+            raise InvalidInputError("numerical trouble: a degenerate cut (rescale the polytope)")
+        na = np.where(inside, 1.0, na)
+        Acut /= na[:, None]
+        bcut = (lams @ b) / na
+        depth = np.einsum("ij,ij->i", V, Acut) - bcut
+        inside |= depth <= outer.eps  # the exit point is v itself, to within the tolerance
+        outer.confirmed[todo[inside]] = True
+        cuts = [(float(depth[r]), int(todo[r]), Acut[r], float(bcut[r])) for r in np.flatnonzero(~inside)]
         # deepest cuts first; a cut whose vertex an earlier one removed waits for the next round
         for _, v_id, a, beta in sorted(cuts, key=lambda c_: -c_[0]):
-            if outer.has(v_id):
+            if outer.alive[v_id]:
                 outer.cut(a, beta)
     # facets: the inequalities whose incident vertices span a hyperplane
-    X, Z = outer.X, outer.Z
+    X, Z = outer.vertices()
     keep = []
-    for j in range(len(outer.A)):
+    for j in range(outer.m):
         Pj = X[Z[:, j]]
         if len(Pj) >= d and np.linalg.matrix_rank(Pj[1:] - Pj[0], tol=1e-7 * scale) == d - 1:
             keep.append(j)
@@ -332,49 +339,99 @@ def _outer(A: FloatArray, b: FloatArray, kp: IntArray, tol: float, max_lps: int)
 
 
 class _Outer:
-    """The outer polytope in both representations (double description), with vertex ids and confirmations."""
+    """The outer polytope in both representations, with its edge graph (double description).
+
+    Vertices live in slots that are never reused (``alive`` marks the current ones); incidences are bitsets,
+    64 inequalities to a word; ``adj`` holds each vertex's neighbours. A cut removes the vertices beyond it,
+    puts a new vertex on every edge that crosses it, and finds the new edges among the vertices on the cut
+    (new ones and old ones it passes through) by the rank of their common tight inequalities: an edge of
+    ``O ∩ H`` between two vertices not both on ``H`` is an edge of ``O`` already.
+    """
 
     def __init__(self, X: FloatArray, Z: Any, A: FloatArray, b: FloatArray, eps: float) -> None:
-        self.X, self.Z, self.A, self.b, self.eps = X, Z, A, b, eps
-        self.confirmed = np.zeros(len(X), dtype=bool)
-        self.vid = np.arange(len(X))
-        self.next_id = len(X)
-        self.present = set(self.vid.tolist())
+        nv, d = X.shape
+        self.eps = eps
+        self.n = nv
+        self.X = np.zeros((max(1024, 4 * nv), d))
+        self.X[:nv] = X
+        self.bits = np.zeros((len(self.X), max(4, (Z.shape[1] + 63) // 64 * 2)), dtype=np.uint64)
+        packed = np.packbits(Z, axis=1, bitorder="little")
+        packed = np.pad(packed, ((0, 0), (0, (-packed.shape[1]) % 8)))
+        self.bits[:nv, : packed.shape[1] // 8] = np.ascontiguousarray(packed).view(np.uint64)
+        self.A = np.zeros((64 * self.bits.shape[1], d))
+        self.A[: len(A)] = A
+        self.b = np.zeros(len(self.A))
+        self.b[: len(b)] = b
+        self.m = len(A)
+        self.alive = np.zeros(len(self.X), dtype=bool)
+        self.alive[:nv] = True
+        self.confirmed = np.zeros(len(self.X), dtype=bool)
+        self.adj: dict[int, set[int]] = {}
 
-    def has(self, v_id: int) -> bool:
-        return v_id in self.present
+    def _grow(self, nv: int) -> None:
+        if self.n + nv > len(self.X):
+            cap = 2 * (self.n + nv)
+            for name in ("X", "bits", "alive", "confirmed"):
+                old = getattr(self, name)
+                new = np.zeros((cap, *old.shape[1:]), dtype=old.dtype)
+                new[: self.n] = old[: self.n]
+                setattr(self, name, new)
+        if self.m + 1 > len(self.A):
+            bits = np.zeros((len(self.bits), 2 * self.bits.shape[1]), dtype=np.uint64)
+            bits[:, : self.bits.shape[1]] = self.bits
+            self.bits = bits
+            self.A = np.vstack([self.A, np.zeros_like(self.A)])
+            self.b = np.r_[self.b, np.zeros_like(self.b)]
+
+    def vertices(self) -> tuple[FloatArray, Any]:
+        """The current vertices and their incidences (bool, one column per inequality)."""
+        idx = np.flatnonzero(self.alive[: self.n])
+        Z = np.unpackbits(self.bits[idx].view(np.uint8), axis=1, bitorder="little")[:, : self.m].astype(bool)
+        return self.X[idx].copy(), Z
 
     def cut(self, a: FloatArray, beta: float) -> None:
         """One double-description step: ``O ∩ {a . z <= beta}``."""
-        X, Z, eps = self.X, self.Z, self.eps
-        s = X @ a - beta
-        plus = np.flatnonzero(s > eps)
+        idx = np.flatnonzero(self.alive[: self.n])
+        s_alive = self.X[idx] @ a - beta
+        plus = idx[s_alive > self.eps]
         if len(plus) == 0:
             return
-        minus = np.flatnonzero(s < -eps)
-        zero = np.abs(s) <= eps
-        d = X.shape[1]
-        packed = np.packbits(Z, axis=1, bitorder="little")
-        pad = (-packed.shape[1]) % 8
-        bits = np.ascontiguousarray(np.pad(packed, ((0, 0), (0, pad)))).view(np.uint64)
-        p, n = _edge_pairs(plus, minus, bits, Z, self.A, d, 1e-6)
-        lam = (-s[n] / (s[p] - s[n]))[:, None]
-        newX = X[n] + lam * (X[p] - X[n])
-        newZ = Z[p] & Z[n]
-        keep = np.ones(len(X), dtype=bool)
-        keep[plus] = False
-        for v_id in self.vid[plus].tolist():
-            self.present.discard(v_id)
-        ids = np.arange(self.next_id, self.next_id + len(newX))
-        self.next_id += len(newX)
-        self.present.update(ids.tolist())
-        self.X = np.vstack([X[keep], newX])
-        self.Z = np.hstack([np.vstack([Z[keep], newZ]),
-                            np.r_[zero[keep], np.ones(len(newX), dtype=bool)][:, None]])
-        self.confirmed = np.r_[self.confirmed[keep], np.zeros(len(newX), dtype=bool)]
-        self.vid = np.r_[self.vid[keep], ids]
-        self.A = np.vstack([self.A, a])
-        self.b = np.r_[self.b, beta]
+        s = np.zeros(self.n)
+        s[idx] = s_alive
+        zero = idx[np.abs(s_alive) <= self.eps]
+        self._grow(sum(len(self.adj[p]) for p in plus.tolist()))
+        j = self.m
+        self.A[j], self.b[j] = a, beta
+        self.m += 1
+        word, bit = j // 64, np.uint64(1) << np.uint64(j % 64)
+        P_, Q_ = [], []
+        for p in plus.tolist():
+            for q in self.adj[p]:
+                if s[q] < -self.eps:  # the edge crosses the cut: a new vertex on it, joined to q
+                    P_.append(p)
+                    Q_.append(q)
+        P, Q = np.array(P_, dtype=np.int64), np.array(Q_, dtype=np.int64)
+        W = np.arange(self.n, self.n + len(P))
+        self.n += len(P)
+        t = (-s[Q] / (s[P] - s[Q]))[:, None]
+        self.X[W] = self.X[Q] + t * (self.X[P] - self.X[Q])
+        self.bits[W] = self.bits[P] & self.bits[Q]
+        self.bits[W, word] |= bit
+        self.alive[W] = True
+        for w, q in zip(W.tolist(), Q_, strict=True):
+            self.adj[w] = {q}
+            self.adj[q].add(w)
+        for p in plus.tolist():
+            for q in self.adj.pop(p):
+                if q in self.adj:
+                    self.adj[q].discard(p)
+            self.alive[p] = False
+        self.bits[zero, word] |= bit
+        cand = np.r_[zero, W]
+        ep, eq = _new_edges(cand, self.bits, self.A, self.X.shape[1], 1e-6)
+        for p, q in zip(ep.tolist(), eq.tolist(), strict=True):
+            self.adj[p].add(q)
+            self.adj[q].add(p)
 
 
 def _inner(A: FloatArray, b: FloatArray, kp: IntArray, tol: float, seed: int, max_lps: int) -> Projection:
