@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 import trimesh
 from scipy.optimize import linprog
-from scipy.spatial import ConvexHull
+from scipy.spatial import ConvexHull, cKDTree
 
 from polydactyl.io import write_json
 from polydactyl.objects import Mesh, load
@@ -61,16 +61,10 @@ def brute(A, b, d):
 
 
 def same_points(P, Q, tol=1e-6):
+    """The same point sets: every point of each has one of the other within tol (max norm)."""
     if len(P) != len(Q):
         return False
-    out = True
-    for chunk in range(0, len(P), 2000):  # nearest neighbour both ways, in chunks
-        D = np.abs(P[chunk:chunk + 2000, None, :] - Q[None, :, :]).max(axis=2)
-        out &= bool(np.all(D.min(axis=1) < tol))
-    for chunk in range(0, len(Q), 2000):
-        D = np.abs(Q[chunk:chunk + 2000, None, :] - P[None, :, :]).max(axis=2)
-        out &= bool(np.all(D.min(axis=1) < tol))
-    return out
+    return bool(cKDTree(Q).query(P, p=np.inf)[0].max() < tol and cKDTree(P).query(Q, p=np.inf)[0].max() < tol)
 
 
 def run_cdd(cdd, A, b, keep) -> dict[str, Any]:
@@ -145,8 +139,8 @@ def compare(name: str, A, b, keep, cdd, pypoman, *, inner: bool, pypoman_hull: b
         P = p.pop("P")
         row.update({f"pypoman_{k}": v for k, v in p.items()})
         row["pypoman_points_inside_ours"] = bool((pr.A @ P.T - pr.b[:, None]).max() < 1e-7)
-        D = [np.abs(P - v).max(axis=1).min() for v in pr.vertices]
-        row["ours_vertices_among_pypoman_points"] = bool(max(D) < 1e-6)
+        D, _ = cKDTree(P).query(pr.vertices, p=np.inf)
+        row["ours_vertices_among_pypoman_points"] = bool(D.max() < 1e-6)
         if len(keep) <= 5 or len(P) <= 500:  # the exact reference: qhull on pypoman's (superset) points
             H = ConvexHull(P)
             eq = np.unique(np.round(H.equations, 7), axis=0)
@@ -196,8 +190,8 @@ def main(argv: list[str]) -> None:
         reg = force_closure_regions(mesh, mu=mu, top=1, pyramid=pyr).results[0]
         A, b = region_polytope(mesh, reg.facets, mu, pyramid=pyr)
         rows.append(compare(f"{spec} 4 fingers mu={mu} pyramid={pyr} facets {list(reg.facets)}", A, b,
-                            range(3, 11), cdd, pypoman if pyr <= 4 else None, inner=False,
-                            pypoman_hull=spec.startswith("icosahedron")))
+                            range(3, 11), cdd, pypoman, inner=False,
+                            pypoman_hull=spec.startswith("icosahedron") and pyr <= 4))
     write_json(HERE / "results" / "projection.json",
                {"machine": platform.processor() or platform.machine(), "cases": rows})
 

@@ -191,3 +191,29 @@ def test_projection_bad_input():
     with pytest.raises(InvalidInputError, match="interior"):
         project_polytope(np.vstack([A, [0, 0, 0, 1], [0, 0, 0, -1]]), np.r_[b, 0.1, -0.1], [0, 1],
                          method="outer")
+
+
+def test_degenerate_polytopes_have_their_known_projections():
+    """Highly degenerate inputs (many inequalities through each vertex): closed-form answers."""
+    from itertools import product
+
+    cross = np.array(list(product((1.0, -1.0), repeat=5)))  # the 5-D cross-polytope -> the octahedron
+    pr = project_polytope(cross, np.ones(len(cross)), range(3))
+    assert (len(pr.A), len(pr.vertices)) == (8, 6)
+    assert _same_points(pr.vertices, np.vstack([np.eye(3), -np.eye(3)]))
+    ang = np.arange(6) * np.pi / 3
+    hexa = np.c_[np.cos(ang), np.sin(ang)]
+    A = np.zeros((12, 4))
+    A[:6, :2] = hexa
+    A[6:, 2:] = hexa
+    pr = project_polytope(A, np.ones(12), range(4))  # hexagon x hexagon, nothing eliminated
+    assert (len(pr.A), len(pr.vertices)) == (12, 36)
+    pr = project_polytope(A, np.ones(12), [0, 2, 3])  # onto a hexagonal prism
+    assert (len(pr.A), len(pr.vertices)) == (8, 12)
+    # the product in general position (a rotation of R^4), projected onto 3: qhull of its 36 vertices
+    Q = random_rotation(np.random.default_rng(0), 4)
+    pr = project_polytope(A @ Q.T, np.ones(12), range(3))
+    P = np.c_[np.cos(ang + np.pi / 6), np.sin(ang + np.pi / 6)] / np.cos(np.pi / 6)
+    pts = np.array([np.r_[P[i], P[j]] for i in range(6) for j in range(6)]) @ Q.T
+    H = ConvexHull(pts[:, :3])
+    assert _same_points(pr.vertices, pts[H.vertices, :3])

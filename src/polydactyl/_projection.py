@@ -22,8 +22,13 @@ pypoman's vertex route blow up on the Ponce regions: 113,016 lifted vertices for
     of ``O`` is in ``P``, ``O = conv(vertices) ⊆ P ⊆ O``. The cuts that are not facets (the box's sides,
     supporting planes through lower faces) are dropped at the end by the rank of their incident vertices.
     Each LP has ``len(w) + 1`` variables, starts feasible at the lifted Chebyshev centre (no phase one) and is
-    solved by the numba tableau simplex; the double-description step finds the new vertices on the edges of
-    ``O`` crossing the cut, an edge being a pair whose common tight inequalities have rank ``d - 1``.
+    solved by the numba tableau simplex, its dual checked (HiGHS if the check fails). ``O`` keeps its edge
+    graph: a cut puts a new vertex on every edge it crosses, and new edges appear only among the vertices on
+    the cut, a pair being an edge when its common tight inequalities have rank ``d - 1``.
+
+Measured (benchmarks/projection.py): the same facets and vertices as cdd, brute force and qhull on every
+case where those are right, faster than cdd from 2-D on; the icosahedron's four-finger region with 8-sided
+pyramids (934 facets, 50,753 vertices in 8-D) in about a minute, where cdd's redundancy removal fails.
 """
 
 from __future__ import annotations

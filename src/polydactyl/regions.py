@@ -910,7 +910,7 @@ def region_projection(mesh: Any, facets: tuple[int, ...], mu: float, *, pyramid:
     (:func:`project_polytope`, outer method). Any contact parameters inside it give a force-closure grasp
     when the facet normals ``theta``-positively span (:func:`theta_positively_span`). The output grows fast
     with the pyramid: the best icosahedron quadruple at mu 0.2 has 152 facets and 6,556 vertices with
-    4-sided pyramids (docs/regions.md).
+    4-sided pyramids (about 3 s), 934 facets and 50,753 vertices with 8-sided ones (about a minute).
 
     Raises
     ------
