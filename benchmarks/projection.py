@@ -36,7 +36,8 @@ from scipy.spatial import ConvexHull, cKDTree
 
 from polydactyl.io import write_json
 from polydactyl.objects import Mesh, load
-from polydactyl.regions import force_closure_regions, project_polytope, region_polytope, segment_polytope
+from polydactyl.polytope import project_polytope
+from polydactyl.regions import force_closure_regions, region_polytope, segment_polytope
 
 HERE = Path(__file__).parent
 

@@ -13,7 +13,8 @@ import polydactyl as pd
 from conftest import random_rotation
 from polydactyl.errors import InvalidInputError
 from polydactyl.objects import load
-from polydactyl.regions import force_closure_regions, project_polytope, region_polytope
+from polydactyl.polytope import project_polytope
+from polydactyl.regions import force_closure_regions, region_polytope
 
 
 def _random_polytope(n, m, seed):

@@ -37,10 +37,10 @@ from typing import Any
 
 import numpy as np
 
-from ._projection import Projection, project_polytope
 from ._typing import ArrayLike, FloatArray
 from .contact import friction_edges
 from .errors import InvalidInputError
+from .polytope import Projection, project_polytope
 
 __all__ = [
     "Condition",

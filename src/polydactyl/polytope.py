@@ -1,4 +1,4 @@
-r"""Output-sensitive polytope projection: the inner hull (low dimensions) and the outer cut method (any).
+r"""H-polytopes: output-sensitive projection by the outer cut method (any dimension) or the inner hull (low).
 
 Both project a bounded polytope ``{y : A y <= b}`` onto some of its coordinates ``z = y[keep]`` (the others,
 ``w``, are eliminated) and return the projection ``P`` in both representations. Both work in proportion to
