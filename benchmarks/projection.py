@@ -9,8 +9,9 @@ The same polytopes go to every method in one process:
 * brute force (every n-subset of rows) for the small random polytopes, and qhull on pypoman's points (the
   projected vertices of the lifted polytope, a superset of the projection's vertices) up to 5-D.
 
-"Same" means: the same facets (unit rows, to 1e-6) and the same vertices (to 1e-6) as cdd, and pypoman's
-points inside our H-representation with every one of our vertices among them.
+Times are the best of three runs for anything under half a second. "Same" means: the same facets (unit
+rows, to 1e-6) and the same vertices (to 1e-6) as cdd, and pypoman's points inside our H-representation
+with every one of our vertices among them.
 
 Cases: random polytopes ``{y : A y <= 1}`` in n dimensions projected onto d; the three-finger region
 polytopes of a hexagonal prism (onto 4); the four-finger Ponce regions onto all 8 contact parameters.
@@ -42,6 +43,19 @@ from polydactyl.regions import force_closure_regions, region_polytope, segment_p
 HERE = Path(__file__).parent
 
 
+def timed(fn):
+    """(result, seconds): the best of three runs when one takes under half a second (warm caches)."""
+    t = time.perf_counter()
+    out = fn()
+    best = time.perf_counter() - t
+    if best < 0.5:
+        for _ in range(2):
+            t = time.perf_counter()
+            out = fn()
+            best = min(best, time.perf_counter() - t)
+    return out, best
+
+
 def bounded(A, b):
     n = A.shape[1]
     return all(linprog(c, A_ub=A, b_ub=b, bounds=[(None, None)] * n, method="highs").status == 0
@@ -69,8 +83,7 @@ def same_points(P, Q, tol=1e-6):
 
 
 def run_cdd(cdd, A, b, keep) -> dict[str, Any]:
-    t = time.perf_counter()
-    try:
+    def go():
         M = cdd.matrix_from_array(np.hstack([b[:, None], -A]))
         M.rep_type = cdd.RepType.INEQUALITY
         elim = {int(j) + 1 for j in np.setdiff1d(np.arange(A.shape[1]), keep)}
@@ -79,9 +92,13 @@ def run_cdd(cdd, A, b, keep) -> dict[str, Any]:
         cdd.matrix_redundancy_remove(R)
         H = np.array(R.array)
         G = np.array(cdd.copy_generators(cdd.polyhedron_from_matrix(R)).array)
+        return rows_fm, H, G
+
+    t = time.perf_counter()
+    try:
+        (rows_fm, H, G), sec = timed(go)
     except RuntimeError as exc:  # cdd's floating-point LPs can cycle
         return {"seconds": time.perf_counter() - t, "error": str(exc).strip()}
-    sec = time.perf_counter() - t
     nr = np.linalg.norm(H[:, 1:], axis=1)
     return {"seconds": sec, "rows_after_elimination": rows_fm, "facets": len(H), "vertices": len(G),
             "H": np.c_[-H[:, 1:], H[:, 0]] / nr[:, None],
@@ -91,16 +108,17 @@ def run_cdd(cdd, A, b, keep) -> dict[str, Any]:
 def run_pypoman(pypoman, cdd, A, b, keep, hull: bool) -> dict[str, Any]:
     E = np.zeros((len(keep), A.shape[1]))
     E[np.arange(len(keep)), keep] = 1.0
-    t = time.perf_counter()
-    pts = np.array(pypoman.project_polytope((E, np.zeros(len(keep))), (A, b)))
-    out: dict[str, Any] = {"seconds_vertices_only": time.perf_counter() - t, "points": len(pts), "P": pts}
+    pts, sec = timed(lambda: np.array(pypoman.project_polytope((E, np.zeros(len(keep))), (A, b))))
+    out: dict[str, Any] = {"seconds_vertices_only": sec, "points": len(pts), "P": pts}
     if hull:  # its points to an H-representation with cdd, as pypoman's documentation suggests
-        t = time.perf_counter()
-        try:
+        def go():
             Mv = cdd.matrix_from_array(np.hstack([np.ones((len(pts), 1)), pts]))
             Mv.rep_type = cdd.RepType.GENERATOR
-            Hh = np.array(cdd.copy_inequalities(cdd.polyhedron_from_matrix(Mv)).array)
-            out["seconds_with_hull"] = out["seconds_vertices_only"] + time.perf_counter() - t
+            return np.array(cdd.copy_inequalities(cdd.polyhedron_from_matrix(Mv)).array)
+
+        try:
+            Hh, sec_h = timed(go)
+            out["seconds_with_hull"] = sec + sec_h
             out["hull_facets"] = len(Hh)
         except RuntimeError as exc:
             out["hull_error"] = str(exc).strip()
@@ -110,14 +128,10 @@ def run_pypoman(pypoman, cdd, A, b, keep, hull: bool) -> dict[str, Any]:
 def compare(name: str, A, b, keep, cdd, pypoman, *, inner: bool, pypoman_hull: bool, reference=None):
     keep = np.asarray(keep)
     row: dict[str, Any] = {"case": name, "n": A.shape[1], "d": len(keep), "m": len(A)}
-    t = time.perf_counter()
-    pr = project_polytope(A, b, keep)
-    row.update({"ours_s": time.perf_counter() - t, "lps": pr.lps, "facets": len(pr.A),
-                "vertices": len(pr.vertices)})
+    pr, sec = timed(lambda: project_polytope(A, b, keep))
+    row.update({"ours_s": sec, "lps": pr.lps, "facets": len(pr.A), "vertices": len(pr.vertices)})
     if inner:
-        t = time.perf_counter()
-        pi = project_polytope(A, b, keep, method="inner")
-        row["ours_inner_s"] = time.perf_counter() - t
+        pi, row["ours_inner_s"] = timed(lambda: project_polytope(A, b, keep, method="inner"))
         row["inner_same"] = same_points(pi.vertices, pr.vertices)
     if reference is not None:
         t = time.perf_counter()
