@@ -203,6 +203,28 @@ def test_cli_regions(tmp_path, capsys):
     assert (tmp_path / "r.png").stat().st_size > 5000
 
 
+def test_cli_regions_projection(capsys):
+    from polydactyl.cli import main
+
+    assert main(["regions", "tetrahedron:1", "--mu", "0.2", "--pyramid", "4", "--projection", "--json"]) == 0
+    out = capsys.readouterr()
+    assert "projecting the region" in out.err
+    r = json.loads(out.out)["results"][0]
+    p = r["projection"]
+    A, b, V = np.array(p["A"]), np.array(p["b"]), np.array(p["vertices"])
+    assert p["coordinates"][0] == "u1" and A.shape[1] == 8 and V.shape[1] == 8
+    assert np.all(A @ V.T <= b[:, None] + 1e-9)
+    # the representative grasp's contact parameters are inside the whole region
+    mesh = load("tetrahedron:1")
+    uv = np.concatenate([mesh.facets[f].to_uv(c["point"]) for f, c in zip(r["facets"], r["grasp"]["contacts"],
+                                                                             strict=True)])
+    assert np.all(A @ uv <= b + 1e-9)
+    assert main(["regions", "tetrahedron:1", "--mu", "0.2", "--pyramid", "4", "--projection"]) == 0
+    assert "whole region" in capsys.readouterr().out
+    assert main(["regions", "tetrahedron:1", "--fingers", "3", "--projection"]) == 2
+    assert "--fingers 4" in capsys.readouterr().err
+
+
 def test_the_box_vertices_lie_in_the_projection_of_the_lifted_polytope():
     from scipy.optimize import linprog
 

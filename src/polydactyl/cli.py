@@ -799,8 +799,11 @@ def regions(obj: str, fingers: str, mu: float, pyramid: int, top: int, projectio
     if projection and fingers != "4":
         raise click.UsageError("--projection is for --fingers 4 (three-finger regions are segments)")
     res = force_closure_regions(obj, fingers=int(fingers), mu=mu, pyramid=pyramid, top=top)
-    projs = [region_projection(load(obj), r.facets, mu, pyramid=pyramid) for r in res.results] if projection \
-        else []
+    projs = []
+    for i, r in enumerate(res.results if projection else []):
+        click.echo(f"projecting the region of facets {list(r.facets)} ({i + 1}/{len(res.results)}) ...",
+                   err=True)
+        projs.append(region_projection(load(obj), r.facets, mu, pyramid=pyramid))
     if plot_path is not None:
         _plot_regions(obj, res, plot_path)
     if as_json:

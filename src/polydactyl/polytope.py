@@ -490,7 +490,7 @@ def _inner(A: FloatArray, b: FloatArray, kp: IntArray, tol: float, seed: int, ma
 
 
 def project_polytope(A: ArrayLike, b: ArrayLike, keep: ArrayLike, *, method: str = "auto", tol: float = 1e-9,
-                     seed: int = 0, max_lps: int = 200000) -> Projection:
+                     seed: int = 0, max_lps: int = 2_000_000) -> Projection:
     """Project the bounded, full-dimensional-in-``keep`` polytope ``{y : A y <= b}`` onto ``keep``.
 
     Parameters

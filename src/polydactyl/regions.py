@@ -903,7 +903,7 @@ def region_polytope(mesh: Any, facets: tuple[int, ...], mu: float, *, pyramid: i
 
 
 def region_projection(mesh: Any, facets: tuple[int, ...], mu: float, *, pyramid: int = 8,
-                      max_lps: int = 200000) -> Projection:
+                      max_lps: int = 2_000_000) -> Projection:
     """The whole four-finger force-closure region of ``facets`` in ``(u_1, v_1, ..., u_4, v_4)``.
 
     The projection of :func:`region_polytope` onto the eight contact parameters, in both representations
