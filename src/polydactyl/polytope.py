@@ -72,86 +72,86 @@ class Projection:
 
 
 @njit(cache=True)
+def _origin_lp(M: FloatArray, h: FloatArray, c: FloatArray, T: FloatArray, basis: IntArray, x: FloatArray,
+               lam: FloatArray, piv_tol: float, opt_tol: float) -> int:  # pragma: no cover - numba
+    """Max ``c . x`` s.t. ``M x <= h`` (``h >= 0``: the origin is feasible, no phase one), ``x`` free.
+
+    Columns ``x+``, ``x-``, the slacks; the slack basis is feasible. Writes the maximiser into ``x`` and the
+    duals of the rows (the slacks' reduced costs) into ``lam``; returns the simplex status. ``T`` and
+    ``basis`` are work arrays of shape ``(m + 1, 2 n + m + 1)`` and ``(m,)``.
+    """
+    m, n = M.shape
+    ncol = 2 * n + m
+    T[:, :] = 0.0
+    for i in range(m):
+        for j in range(n):
+            T[i, j] = M[i, j]
+            T[i, n + j] = -M[i, j]
+        T[i, 2 * n + i] = 1.0
+        T[i, ncol] = h[i]
+        basis[i] = 2 * n + i
+    for j in range(n):
+        T[m, j] = -c[j]
+        T[m, n + j] = c[j]
+    st = _run_simplex(T, basis, m, ncol, opt_tol, piv_tol, 50 * (m + ncol))
+    x[:] = 0.0
+    for i in range(m):
+        bj = basis[i]
+        if bj < n:
+            x[bj] += T[i, ncol]
+        elif bj < 2 * n:
+            x[bj - n] -= T[i, ncol]
+    for i in range(m):
+        lam[i] = T[m, 2 * n + i]
+    return st
+
+
+@njit(cache=True)
 def _ray_batch(Aw: FloatArray, G: FloatArray, h: FloatArray, piv_tol: float, opt_tol: float
                ) -> tuple[FloatArray, FloatArray, IntArray]:  # pragma: no cover - numba
     """For each row ``g`` of ``G``: max t s.t. ``Aw w + t g <= h`` (h >= 0), ``t <= 1``; (t*, lambda, status).
 
-    Columns: ``w+``, ``w-``, ``t``, the ``m + 1`` slacks; the slack basis is feasible. ``lambda`` are the
-    reduced costs of the first ``m`` slacks at the optimum (the duals of the rows).
+    ``lambda`` are the duals of the ``Aw`` rows at the optimum.
     """
     m, e = Aw.shape
     k = G.shape[0]
-    ncol = 2 * e + 1 + m + 1
-    tcol = 2 * e
+    M = np.zeros((m + 1, e + 1))
+    M[:m, :e] = Aw
+    M[m, e] = 1.0
+    hh = np.zeros(m + 1)
+    hh[:m] = h
+    hh[m] = 1.0
+    c = np.zeros(e + 1)
+    c[e] = 1.0
+    T = np.zeros((m + 2, 2 * (e + 1) + m + 2))
+    basis = np.zeros(m + 1, dtype=np.int64)
+    x = np.zeros(e + 1)
+    lam = np.zeros(m + 1)
     ts = np.zeros(k)
     lams = np.zeros((k, m))
     status = np.zeros(k, dtype=np.int64)
-    T = np.zeros((m + 2, ncol + 1))
-    basis = np.zeros(m + 1, dtype=np.int64)
     for r in range(k):
-        T[:, :] = 0.0
         for i in range(m):
-            for j in range(e):
-                T[i, j] = Aw[i, j]
-                T[i, e + j] = -Aw[i, j]
-            T[i, tcol] = G[r, i]
-            T[i, tcol + 1 + i] = 1.0
-            T[i, ncol] = h[i]
-            basis[i] = tcol + 1 + i
-        T[m, tcol] = 1.0
-        T[m, tcol + 1 + m] = 1.0
-        T[m, ncol] = 1.0
-        basis[m] = tcol + 1 + m
-        T[m + 1, tcol] = -1.0  # minimise -t
-        st = _run_simplex(T, basis, m + 1, ncol, opt_tol, piv_tol, 50 * (m + ncol))
-        status[r] = st
-        t = 0.0
-        for i in range(m + 1):
-            if basis[i] == tcol:
-                t = T[i, ncol]
-        ts[r] = t
-        for i in range(m):
-            lams[r, i] = T[m + 1, tcol + 1 + i]
+            M[i, e] = G[r, i]
+        status[r] = _origin_lp(M, hh, c, T, basis, x, lam, piv_tol, opt_tol)
+        ts[r] = x[e]
+        lams[r] = lam[:m]
     return ts, lams, status
 
 
 @njit(cache=True)
 def _lp_from_origin(M: FloatArray, h: FloatArray, C: FloatArray, piv_tol: float, opt_tol: float
                     ) -> tuple[FloatArray, FloatArray, IntArray]:  # pragma: no cover - numba
-    """For each row ``c`` of ``C``: max ``c . x`` s.t. ``M x <= h``, ``x`` free; (x*, row duals, status).
-
-    ``h >= 0``: the origin is feasible (no phase one). The caller bounds the problem (cap rows) and checks
-    the answer by its duals.
-    """
+    """:func:`_origin_lp` for each row of ``C``: (maximisers, row duals, status)."""
     m, n = M.shape
     k = C.shape[0]
-    ncol = 2 * n + m
+    T = np.zeros((m + 1, 2 * n + m + 1))
+    basis = np.zeros(m, dtype=np.int64)
     xs = np.zeros((k, n))
     lams = np.zeros((k, m))
     status = np.zeros(k, dtype=np.int64)
-    T = np.zeros((m + 1, ncol + 1))
-    basis = np.zeros(m, dtype=np.int64)
     for r in range(k):
-        T[:, :] = 0.0
-        for i in range(m):
-            for j in range(n):
-                T[i, j] = M[i, j]
-                T[i, n + j] = -M[i, j]
-            T[i, 2 * n + i] = 1.0
-            T[i, ncol] = h[i]
-            basis[i] = 2 * n + i
-        for j in range(n):
-            T[m, j] = -C[r, j]
-            T[m, n + j] = C[r, j]
-        status[r] = _run_simplex(T, basis, m, ncol, opt_tol, piv_tol, 50 * (m + ncol))
-        for i in range(m):
-            bj = basis[i]
-            if bj < n:
-                xs[r, bj] += T[i, ncol]
-            elif bj < 2 * n:
-                xs[r, bj - n] -= T[i, ncol]
-        for i in range(m):
-            lams[r, i] = T[m, 2 * n + i]
+        status[r] = _origin_lp(M, h, C[r], T, basis, xs[r], lams[r], piv_tol, opt_tol)
     return xs, lams, status
 
 
