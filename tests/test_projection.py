@@ -138,6 +138,12 @@ def test_four_finger_region_projection_is_the_region():
     corners = np.array([np.where(np.array(bits).reshape(4, 2), reg.box_hi, reg.box_lo).ravel()
                         for bits in np.ndindex(*(2,) * 8)])
     assert (pr.A @ corners.T - pr.b[:, None]).max() < 1e-7
+    assert np.all(pr.contains(corners, tol=1e-7)) and pr.contains(W[0])
+    far = pr.vertices.mean(axis=0) + 10.0
+    assert not pr.contains(far)  # and a point far off is not in it (no focus either)
+    assert not _lifted_has(A, b, keep, far)
+    with pytest.raises(InvalidInputError, match="8 coordinates"):
+        pr.contains(np.zeros(3))
 
 
 def test_against_cdd():

@@ -67,6 +67,13 @@ class Projection:
     lps: int
     method: str = "inner"
 
+    def contains(self, z: ArrayLike, tol: float = 1e-9) -> Any:
+        """Whether the points ``z`` (``(d,)`` or ``(..., d)``) lie in the projection (``A z <= b + tol``)."""
+        q = np.asarray(z, dtype=np.float64)
+        if q.shape[-1:] != (self.A.shape[1],):
+            raise InvalidInputError(f"points must have {self.A.shape[1]} coordinates, got shape {q.shape}")
+        return np.all(q @ self.A.T <= self.b + tol * max(1.0, float(np.abs(self.b).max())), axis=-1)
+
 
 # --- the ray LP (numba) ------------------------------------------------------------------------------------
 
