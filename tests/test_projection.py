@@ -178,6 +178,8 @@ def test_projection_bad_input():
         project_polytope(A, b, [5])
     with pytest.raises(InvalidInputError, match="method"):
         project_polytope(A, b, [0, 1], method="cdd")
+    with pytest.raises(InvalidInputError, match="at most 16"):
+        project_polytope(np.vstack([np.eye(17), -np.eye(17)]), np.ones(34), range(17))
     with pytest.raises(InvalidInputError, match="zero row"):
         project_polytope(np.vstack([A, np.zeros(4)]), np.r_[b, 1.0], [0, 1])
     with pytest.raises(InvalidInputError, match="finite"):

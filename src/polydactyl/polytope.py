@@ -541,6 +541,9 @@ def project_polytope(A: ArrayLike, b: ArrayLike, keep: ArrayLike, *, method: str
         raise InvalidInputError(f"method must be 'auto', 'outer' or 'inner', got {method!r}")
     if method == "inner":
         return _inner(Am, bm, kp, tol, seed, max_lps)
+    if len(kp) > 16:
+        raise InvalidInputError(f"the outer method starts from the bounding box (2^d vertices): keep at most "
+                                f"16 coordinates, got {len(kp)}")
     if len(kp) == Am.shape[1]:  # nothing to eliminate: one zero column keeps the ray LP's shape
         Am = np.hstack([Am, np.zeros((len(Am), 1))])
     return _outer(Am, bm, kp, tol, max_lps)
