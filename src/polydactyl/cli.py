@@ -209,6 +209,29 @@ def analyze(target: str, grasp_path: str | None, mu: float | None, cone: str | N
         click.echo(f"  contact {i}: point {c['point']} force target {fs}")
 
 
+def _finger_options(f: Any) -> Any:
+    """``--finger-radius``, ``--clearance`` and ``--point-fingers`` (see :mod:`polydactyl.fingers`)."""
+    f = click.option("--point-fingers", is_flag=True,
+                     help="Ideal point fingers (radius and clearance 0: the papers' grasps, edge contacts "
+                          "allowed).")(f)
+    f = click.option("--clearance", type=float, default=None, metavar="D",
+                     help="Keep contacts D from the object's sharp edges [default: the finger radius].")(f)
+    f = click.option("--finger-radius", type=float, default=None, metavar="R",
+                     help="Fingertip radius: contacts at least 2R apart [default: 4% of the object's "
+                          "largest radius].")(f)
+    return f
+
+
+def _finger_size(o: Any, radius: float | None, clearance: float | None, point: bool) -> Any:
+    from .fingers import FingerSize
+
+    if point:
+        if radius is not None or clearance is not None:
+            raise click.UsageError("--point-fingers takes no --finger-radius or --clearance")
+        return FingerSize()
+    return FingerSize.auto(o, radius=radius, clearance=clearance)
+
+
 def _fmt(x: float | None) -> str:
     return "-inf (0 is not in the affine hull)" if x is None else f"{x:.6g}"
 
@@ -223,11 +246,21 @@ def _fmt(x: float | None) -> str:
               help="Seconds the minimal search may spend.")
 @click.option("--json", "as_json", is_flag=True, help="Print the grasp JSON document on stdout.")
 @click.option("--plot", "plot_path", default=None, metavar="FILE", help="Draw the grip (PNG, SVG, PDF).")
-def grip_cmd(obj: str, kind: str, budget: float, as_json: bool, plot_path: str | None) -> None:
-    """Synthesise a frictionless grip on OBJECT (Mishra-Schwartz-Sharir; minimal D+1-finger grips)."""
+@_finger_options
+def grip_cmd(obj: str, kind: str, budget: float, as_json: bool, plot_path: str | None,
+             finger_radius: float | None, clearance: float | None, point_fingers: bool) -> None:
+    """Synthesise a frictionless grip on OBJECT (Mishra-Schwartz-Sharir; minimal D+1-finger grips).
+
+    By default the fingers have a size (4% of the object's largest radius) and keep that far from sharp
+    edges; --point-fingers gives the papers' point-finger grips.
+    """
+    from .objects import load
     from .synthesis import grip
 
-    g = grip(obj, kind, budget=budget)  # type: ignore[arg-type]
+    o = load(obj)
+    size = _finger_size(o, finger_radius, clearance, point_fingers)
+    g = grip(o, kind, budget=budget, finger_radius=size.radius,  # type: ignore[arg-type]
+             clearance=size.clearance)
     if plot_path is not None:
         import matplotlib
 
@@ -242,6 +275,8 @@ def grip_cmd(obj: str, kind: str, budget: float, as_json: bool, plot_path: str |
                f"in {g.seconds:.3f} s")
     click.echo(f"equilibrium {g.equilibrium}  closure {g.closure}  margin {g.margin:.4g}  "
                f"conditioning {g.conditioning:.3g}  residual {g.residual:.2e}")
+    click.echo(f"finger radius {g.size.radius:.4g}  clearance {g.size.clearance:.4g}  "
+               f"nearest sharp edge {float(np.min(g._edge_distances())):.4g}")
     for p, n, f, i in zip(g.points, g.normals, g.forces, g.faces, strict=True):
         click.echo(f"  face {int(i):6d}  point {_short(p.tolist())}  normal {_short(n.tolist())}  "
                    f"force {f:.4g}")
@@ -257,7 +292,9 @@ def grip_cmd(obj: str, kind: str, budget: float, as_json: bool, plot_path: str |
 @click.option("--top", type=int, default=20, show_default=True,
               help="Polygons and meshes: how many edge / face pairs to list.")
 @click.option("--plot", "plot_path", default=None, metavar="FILE", help="Draw the pairs (PNG, SVG, PDF).")
-def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot_path: str | None) -> None:
+@_finger_options
+def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot_path: str | None,
+              finger_radius: float | None, clearance: float | None, point_fingers: bool) -> None:
     """Antipodal pairs: double normals of smooth shapes; edge or face pairs within atan(mu)."""
     from .objects import Polygon, load
     from .synthesis.antipodal import antipodal_edge_pairs, double_normals
@@ -283,12 +320,13 @@ def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot
     if isinstance(o, Mesh):
         from .synthesis.antipodal import antipodal_face_pairs
 
-        fp = antipodal_face_pairs(o, mu, top=top)
+        size = _finger_size(o, finger_radius, clearance, point_fingers)
+        fp = antipodal_face_pairs(o, mu, top=top, finger_radius=size.radius, clearance=size.clearance)
         fdocs = [{"points": fp.points[k].tolist(), "normals": fp.normals[k].tolist(),
                   "faces": fp.faces[k].tolist(), "kind": "face-pair", "antipodal": True,
-                  "margin": float(fp.margin[k])} for k in range(len(fp))]
+                  "margin": float(fp.margin[k])} for k in range(len(fp.points))]
         if as_json:
-            _echo_json({"object": obj, "mu": mu, "total": fp.total, "pairs": fdocs})
+            _echo_json({"object": obj, "mu": mu, "total": fp.total, **size.to_dict(), "pairs": fdocs})
             return
         click.echo(f"{fp.total} antipodal face pairs at mu={mu} ({fp.exact_tests} needed the exact test); "
                    f"best {len(fdocs)}:")
@@ -435,14 +473,21 @@ def quality(grasp: str, obj: str | None, mu: float | None, cone: str, task: str 
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
 @click.option("--plot", "plot_path", default=None, metavar="FILE",
               help="Draw the best grasp (PNG, SVG, PDF).")
+@_finger_options
 def plan_cmd(obj: str, fingers: int, mu: float, top: int, budget: float, norm: str, cone: str, seed: int,
-             as_json: bool, plot_path: str | None) -> None:
-    """Plan the k-finger frictional grasps of largest epsilon on OBJECT, certified force closure."""
+             as_json: bool, plot_path: str | None, finger_radius: float | None, clearance: float | None,
+             point_fingers: bool) -> None:
+    """Plan the k-finger frictional grasps of largest epsilon on OBJECT, certified force closure.
+
+    Fingers have a size by default (4% of the object's largest radius) and keep clear of sharp edges.
+    """
     from .objects import load
     from .synthesis import plan
 
     o = load(obj)
-    res = plan(o, fingers, mu, top=top, budget=budget, norm=norm, cone=cone, seed=seed)
+    size = _finger_size(o, finger_radius, clearance, point_fingers)
+    res = plan(o, fingers, mu, top=top, budget=budget, norm=norm, cone=cone, seed=seed,
+               finger_radius=size.radius, clearance=size.clearance)
     if plot_path is not None:
         _plot_plan(o, res, plot_path)
     if as_json:
@@ -790,15 +835,23 @@ def gait(obj: str, fingers: str, rotate_deg: float, range_deg: float | None, mu:
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
 @click.option("--plot", "plot_path", default=None, metavar="FILE",
               help="Draw the best patches on the object.")
+@_finger_options
 def regions(obj: str, fingers: str, mu: float, pyramid: int, top: int, projection: bool, as_json: bool,
-            plot_path: str | None) -> None:
-    """Independent force-closure contact regions on the facets of a polyhedron (Ponce et al.)."""
+            plot_path: str | None, finger_radius: float | None, clearance: float | None,
+            point_fingers: bool) -> None:
+    """Independent force-closure contact regions on the facets of a polyhedron (Ponce et al.).
+
+    Regions keep the finger clearance from sharp edges (default 4% of the largest radius).
+    """
     from .objects import load
     from .regions import force_closure_regions, region_projection
 
     if projection and fingers != "4":
         raise click.UsageError("--projection is for --fingers 4 (three-finger regions are segments)")
-    res = force_closure_regions(obj, fingers=int(fingers), mu=mu, pyramid=pyramid, top=top)
+    o = load(obj)
+    size = _finger_size(o, finger_radius, clearance, point_fingers)
+    res = force_closure_regions(o, fingers=int(fingers), mu=mu, pyramid=pyramid, top=top,
+                                finger_radius=size.radius, clearance=size.clearance)
     projs = []
     for i, r in enumerate(res.results if projection else []):
         click.echo(f"projecting the region of facets {list(r.facets)} ({i + 1}/{len(res.results)}) ...",
@@ -862,6 +915,82 @@ def _plot_regions(obj: str, res: Any, path: str) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def _read_grasps(path: str) -> list[Any]:
+    """A grasp document, a result with ``results`` (plan), or a JSON-lines file of grasp documents."""
+    import json
+
+    from .errors import InvalidInputError
+
+    try:
+        text = open(path, encoding="utf-8").read()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InvalidInputError(f"{path}: cannot read it as UTF-8 text ({exc})") from exc
+    docs: list[Any] = []
+    try:
+        if path.endswith((".jsonl", ".ndjson")):
+            docs = [json.loads(line) for line in text.splitlines() if line.strip()]
+        else:
+            d = json.loads(text)
+            docs = d["results"] if isinstance(d, dict) and isinstance(d.get("results"), list) else [d]
+    except json.JSONDecodeError as exc:
+        raise InvalidInputError(f"{path}: not valid JSON ({exc.msg}, line {exc.lineno})") from exc
+    if not docs:
+        raise InvalidInputError(f"{path}: no grasps in it")
+    return docs
+
+
+@cli.command("verify")
+@click.argument("obj", metavar="OBJECT")
+@click.argument("grasp_path", metavar="GRASP.json | GRASPS.jsonl")
+@click.option("--model", type=click.Choice(["frictionless", "hard", "soft"]), default=None,
+              help="Contact model (MuJoCo condim 1 / 3 / 4) [default: as the grasp says].")
+@click.option("--mu", type=float, default=None, help="Friction coefficient (overrides the grasp's).")
+@click.option("--gravity", is_flag=True, help="Gravity along -z (off by default).")
+@click.option("--preload", type=float, default=5.0, show_default=True, help="Mean finger preload, N.")
+@click.option("--workers", type=int, default=None, help="Processes for a batch [default: all cores].")
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the random load directions.")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
+def verify_cmd(obj: str, grasp_path: str, model: str | None, mu: float | None, gravity: bool, preload: float,
+               workers: int | None, seed: int, as_json: bool) -> None:
+    """Verify grasps on OBJECT in MuJoCo: spring fingertips, balanced preloads, a ladder of loads.
+
+    Needs the physics extra (pip install 'polydactyl[physics]'). A JSON-lines file (or a plan result) is
+    verified as a batch in a process pool, with progress on stderr.
+    """
+    from .physics import PhysicsSettings, verify, verify_many
+
+    settings = PhysicsSettings(preload=preload, gravity=gravity)
+    docs = _read_grasps(grasp_path)
+    kw: dict[str, Any] = {"settings": settings, "model": model, "mu": mu, "seed": seed}
+    if len(docs) == 1:
+        v = verify(obj, docs[0], **kw)
+        if as_json:
+            _echo_json({"object": obj, "grasp": grasp_path, **v.to_dict()})
+            return
+        c = v.counts()
+        click.echo(f"{obj}: {'HOLDS' if v.holds else 'DOES NOT HOLD'} ({v.model} contacts, "
+                   f"{len(v.preloads)} fingers, settled {v.settled}, {v.seconds:.2f} s)")
+        click.echo(f"  {len(v.directions)} directions x loads {_short(v.magnitudes.tolist())} N: "
+                   f"{c['held']} held, {c['soft']} soft, {c['escaped']} escaped")
+        click.echo(f"  weakest direction holds up to {float(v.strength.min()):.3g} N; largest displacement "
+                   f"at the smallest load {float(v.displacement[:, 0].max()) * 1e6:.3g} um")
+        return
+    res = verify_many(obj, docs, workers=workers, progress=True, **kw)
+    held = sum(1 for r in res if r["ok"] and r["result"]["holds"])
+    failed = sum(1 for r in res if not r["ok"])
+    if as_json:
+        _echo_json({"object": obj, "grasps": grasp_path, "holds": held, "failed": failed, "results": res})
+        return
+    click.echo(f"{obj}: {held} of {len(res)} grasps hold ({failed} could not be verified)")
+    for i, r in enumerate(res):
+        if r["ok"]:
+            c = r["result"]["counts"]
+            click.echo(f"  #{i + 1}: {'holds' if r['result']['holds'] else 'fails'}  {c['held']} held, "
+                       f"{c['soft']} soft, {c['escaped']} escaped")
+        else:
+            click.echo(f"  #{i + 1}: error: {r['error']}")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -534,8 +534,12 @@ class Region:
 _CORNERS = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=np.float64)
 
 
-def _facet_rows(f: Any, i: int) -> tuple[FloatArray, FloatArray]:
-    """Half-planes ``A uv >= b`` of a convex facet polygon (raises for a non-convex one)."""
+def _facet_rows(f: Any, i: int, mesh: Any = None, clearance: float = 0.0) -> tuple[FloatArray, FloatArray]:
+    """Half-planes ``A uv >= b`` of a convex facet polygon (raises for a non-convex one).
+
+    With a ``clearance`` (and the ``mesh``), every side lying on a sharp edge of the mesh
+    (:func:`polydactyl.fingers.sharp_edges`) moves inward by it.
+    """
     V = np.asarray(f.polygon.vertices, dtype=np.float64)
     if not f.polygon.is_convex or f.holes:
         raise InvalidInputError(f"facet {i} is not convex (or has holes); force-closure regions need convex "
@@ -543,11 +547,18 @@ def _facet_rows(f: Any, i: int) -> tuple[FloatArray, FloatArray]:
     E = np.roll(V, -1, axis=0) - V
     A = np.stack([-E[:, 1], E[:, 0]], axis=1)  # inward for a counter-clockwise polygon
     A /= np.linalg.norm(A, axis=1, keepdims=True)
-    return A, np.einsum("ij,ij->i", A, V)
+    b = np.einsum("ij,ij->i", A, V)
+    if clearance > 0 and mesh is not None:
+        from .fingers import edge_distance
+
+        mid = f.to_world(V + 0.5 * E)
+        scale = float(np.ptp(V, axis=0).max())
+        b = b + clearance * (edge_distance(mesh, mid) <= 1e-9 * scale)
+    return A, b
 
 
 def region_box(mesh: Any, facets: tuple[int, ...], mu: float, *, pyramid: int = 8, method: str = "vertices",
-               margin: float = 1e-7) -> Region | None:
+               margin: float = 1e-7, clearance: float = 0.0) -> Region | None:
     """The maximal independent contact region of four facets (Proposition 7), or None if there is none.
 
     The contacts ``x_i = o_i + u_i a_i + v_i b_i`` range over axis-aligned boxes in the facets' ``(u, v)``
@@ -555,7 +566,9 @@ def region_box(mesh: Any, facets: tuple[int, ...], mu: float, *, pyramid: int = 
     box vertex (``method="vertices"``, 256 of them) a focus in all four internal cones (inscribed pyramids,
     ``margin`` times the object's size inside them). By convexity of the region, the box's vertices suffice.
     ``method="focus"`` uses one focus for the whole box (a smaller LP, a sufficient variant). The facet
-    normals must ``theta``-positively span (else None).
+    normals must ``theta``-positively span (else None). With a ``clearance``, the boxes keep that distance
+    from the sharp edges (every facet side on one moves inward), so every grasp of the region can be made
+    by fingers that size.
     """
     from scipy.optimize import linprog
     from scipy.sparse import csr_matrix
@@ -566,7 +579,7 @@ def region_box(mesh: Any, facets: tuple[int, ...], mu: float, *, pyramid: int = 
         raise InvalidInputError("regions take four facets (Proposition 7)")
     n = np.array([f.inward_normal for f in F])
     th = math.atan(mu)
-    polys = [_facet_rows(f, facets[i]) for i, f in enumerate(F)]  # refuses non-convex facets first
+    polys = [_facet_rows(f, facets[i], mesh, clearance) for i, f in enumerate(F)]  # refuses non-convex first
     if mu <= 0 or not theta_positively_span(n, th):
         return None
     size = float(mesh.largest_radius)
@@ -625,7 +638,8 @@ def region_box(mesh: Any, facets: tuple[int, ...], mu: float, *, pyramid: int = 
                   z[:3].copy() if method == "focus" else None, method, float(mu), int(pyramid))
 
 
-def _segment_setup(mesh: Any, facets: tuple[int, ...], mu: float) -> tuple[Any, ...] | None:
+def _segment_setup(mesh: Any, facets: tuple[int, ...], mu: float, clearance: float = 0.0
+                   ) -> tuple[Any, ...] | None:
     """Proposition 4's fixed-plane setting for a facet triple, or None if its facet-constant conditions fail.
 
     Returns the facets, their polygons' half-planes, normals, ``theta``, the plane's basis ``e1, e2``, per
@@ -635,7 +649,7 @@ def _segment_setup(mesh: Any, facets: tuple[int, ...], mu: float) -> tuple[Any, 
     F = [mesh.facets[i] for i in facets]
     if len(F) != 3:
         raise InvalidInputError("three-finger regions take three facets")
-    polys = [_facet_rows(f, facets[i]) for i, f in enumerate(F)]
+    polys = [_facet_rows(f, facets[i], mesh, clearance) for i, f in enumerate(F)]
     n = np.array([f.inward_normal for f in F])
     th = math.atan(mu)
     if mu <= 0:
@@ -710,7 +724,8 @@ def segment_polytope(mesh: Any, facets: tuple[int, ...], mu: float, signs: tuple
     return np.array(rows), np.array(rhs)
 
 
-def region_segments(mesh: Any, facets: tuple[int, ...], mu: float, *, margin: float = 1e-7) -> Region | None:
+def region_segments(mesh: Any, facets: tuple[int, ...], mu: float, *, margin: float = 1e-7,
+                    clearance: float = 0.0) -> Region | None:
     """Three-finger independent regions by Proposition 4: segments on three facets in one common plane.
 
     The plane direction ``Pi`` is fixed per triple (the direction most nearly containing the three normals:
@@ -720,11 +735,11 @@ def region_segments(mesh: Any, facets: tuple[int, ...], mu: float, *, margin: fl
     eight interval vertices a focus in the plane has every ``x0 - x_i`` in the double-sided ``theta/3`` wedge
     (one sign case for all vertices; all eight tried). Any contacts chosen on the three segments (at that
     common height) are force closure. Returns None when the triple fails the angle or spanning conditions or
-    has no such segments.
+    has no such segments. ``clearance`` keeps the segments that far from the sharp edges.
     """
     from scipy.optimize import linprog
 
-    st = _segment_setup(mesh, facets, mu)
+    st = _segment_setup(mesh, facets, mu, clearance)
     if st is None:
         return None
     F, polys, n, th, e1, e2, geo, wedges, size = st
@@ -801,7 +816,8 @@ class RegionSearch:
 
 
 def force_closure_regions(obj: Any, *, fingers: int = 4, mu: float = 0.5, pyramid: int = 8, top: int = 5,
-                          refine: int | None = None) -> RegionSearch:
+                          refine: int | None = None, finger_radius: float = 0.0,
+                          clearance: float = 0.0) -> RegionSearch:
     """Search a polyhedron's facet quadruples for the largest independent force-closure regions.
 
     Every quadruple of facets is pruned unless its inward normals ``theta``-positively span ``R^3``
@@ -812,6 +828,10 @@ def force_closure_regions(obj: Any, *, fingers: int = 4, mu: float = 0.5, pyrami
     Three fingers: the linear sufficient condition (Proposition 4) puts the three contacts in one plane
     parallel to ``Pi``, so its region has no interior in the six contact parameters and there is no box of
     independent contacts; the search says so instead of returning empty boxes.
+
+    ``clearance`` keeps every region (hence every grasp drawn from it, the representative grasp included)
+    that far from the sharp edges; ``finger_radius`` is recorded, and representative grasps whose contacts
+    are closer than two radii are dropped (with a count in ``stats``).
     """
     import time
 
@@ -835,10 +855,23 @@ def force_closure_regions(obj: Any, *, fingers: int = 4, mu: float = 0.5, pyrami
                             f"{fingers}")
     for i, f in enumerate(facets):
         _facet_rows(f, i)  # refuse non-convex facets up front, naming them
+    from .fingers import FingerSize, min_spacing
+
+    size = FingerSize(finger_radius, clearance)
+    stats.update(size.to_dict())
+
+    def spaced(regs: list[Region]) -> list[Region]:
+        if size.radius <= 0:
+            return regs
+        ok = [r for r in regs if min_spacing(r.patches.mean(axis=1)) >= 2 * size.radius]
+        stats["too_close"] = stats.get("too_close", 0) + len(regs) - len(ok)
+        return ok
+
     t0 = time.perf_counter()
     if fingers == 3:
         triples = list(itertools.combinations(range(len(facets)), 3))
-        regs = [r for r in (region_segments(o, q, mu) for q in triples) if r is not None]
+        regs = [r for r in (region_segments(o, q, mu, clearance=clearance) for q in triples) if r is not None]
+        regs = spaced(regs)
         regs.sort(key=lambda r: -r.min_side)
         stats.update(triples=len(triples), with_region=len(regs), seconds=time.perf_counter() - t0)
         reason = "ok" if regs else "no facet triple passes Proposition 4 (angles, spanning, a common focus)"
@@ -850,15 +883,16 @@ def force_closure_regions(obj: Any, *, fingers: int = 4, mu: float = 0.5, pyrami
     stats.update(quadruples=len(quads), spanning=len(span))
     cand = []
     for q in span:
-        reg = region_box(o, q, mu, pyramid=pyramid, method="focus")
+        reg = region_box(o, q, mu, pyramid=pyramid, method="focus", clearance=clearance)
         if reg is not None:
             cand.append(reg)
+    cand = spaced(cand)
     stats["with_region"] = len(cand)
     cand.sort(key=lambda r: -r.min_side)
     nref = 2 * top if refine is None else refine
     better = []
     for reg in cand[:nref]:
-        full = region_box(o, reg.facets, mu, pyramid=pyramid, method="vertices")
+        full = region_box(o, reg.facets, mu, pyramid=pyramid, method="vertices", clearance=clearance)
         better.append(full if full is not None and full.min_side >= reg.min_side * (1 - 1e-9) else reg)
     better.sort(key=lambda r: -r.min_side)
     stats["refined"] = len(better)

@@ -1171,6 +1171,8 @@ class FacePairs:
         3D; with any torsional friction an antipodal pair is force closure (Nguyen).
     torsion : float
         The torsional friction length of that check (1% of the mesh's largest radius).
+    size : FingerSize
+        The fingertip radius and clearance the witness chords honour.
     """
 
     faces: IntArray
@@ -1182,12 +1184,14 @@ class FacePairs:
     exact_tests: int
     closure: Any = None
     torsion: float = 0.0
+    size: Any = None
 
     def __len__(self) -> int:
         return int(len(self.margin))
 
 
-def face_pair_witness(mesh: Any, i: int, j: int, mu: float) -> tuple[bool, FloatArray, float]:
+def face_pair_witness(mesh: Any, i: int, j: int, mu: float, triangles: FloatArray | None = None
+                      ) -> tuple[bool, FloatArray, float]:
     """Exact test of one face pair: whether a chord between faces ``i`` and ``j`` lies in both cones.
 
     Returns
@@ -1198,7 +1202,7 @@ def face_pair_witness(mesh: Any, i: int, j: int, mu: float) -> tuple[bool, Float
     margin : float
         ``atan(mu)`` minus the chord's larger angle to the cones' axes (radians).
     """
-    T = mesh._tri
+    T = mesh._tri if triangles is None else triangles
     N = mesh.inward_normals
     h, pa, pb = _face_pair_exact(np.ascontiguousarray(T[i]), np.ascontiguousarray(T[j]), N[i].copy(),
                                  N[j].copy())
@@ -1207,7 +1211,8 @@ def face_pair_witness(mesh: Any, i: int, j: int, mu: float) -> tuple[bool, Float
     return margin >= 0, np.stack([pa, pb]), margin
 
 
-def antipodal_face_pairs(mesh: Any, mu: float, *, top: int | None = None, cap: int = 5_000_000) -> FacePairs:
+def antipodal_face_pairs(mesh: Any, mu: float, *, top: int | None = None, cap: int = 5_000_000,
+                         finger_radius: float = 0.0, clearance: float = 0.0) -> FacePairs:
     """All face pairs of a mesh with a chord inside both friction cones (exact), ranked by margin.
 
     A pair (i, j) qualifies iff some chord ``b - a`` (``a`` on face i, ``b`` on face j) makes an angle of at
@@ -1228,6 +1233,12 @@ def antipodal_face_pairs(mesh: Any, mu: float, *, top: int | None = None, cap: i
         computed for the first ``top``, or 100 when ``top`` is None.
     cap : int
         Most pairs stored (all are counted in ``total``).
+    finger_radius : float
+        Fingertip radius: witness chords shorter than two radii are dropped.
+    clearance : float
+        Keep contacts this far from the sharp edges: each triangle is first drawn toward its centroid
+        (:func:`polydactyl.fingers.shrink_triangles`, conservative near corners), so every chord between two
+        shrunk triangles clears the edges; triangles too small for the clearance take no part.
 
     Returns
     -------
@@ -1240,11 +1251,21 @@ def antipodal_face_pairs(mesh: Any, mu: float, *, top: int | None = None, cap: i
         raise InvalidInputError(f"antipodal face pairs need a mesh, got {type(m).__name__}")
     if not (isinstance(mu, (int, float)) and np.isfinite(mu) and mu > 0):
         raise InvalidInputError(f"antipodal pairs within a friction angle need mu > 0, got {mu!r}")
+    from ..fingers import FingerSize, shrink_triangles
+
+    size = FingerSize(finger_radius, clearance)
     theta = float(np.arctan(mu))
     T = np.ascontiguousarray(m._tri, dtype=np.float64)
     N = np.ascontiguousarray(m.inward_normals, dtype=np.float64)
     F = np.ascontiguousarray(m.faces, dtype=np.int64)
-    oi, oj, om, total, exact = _face_pairs(T, N, F, theta, int(cap))
+    live = np.arange(len(F))
+    if size.clearance > 0:
+        T, fac = shrink_triangles(m, size.clearance, size.sharp_angle)
+        live = np.flatnonzero(fac > 1e-9)
+        T = np.ascontiguousarray(T)
+    oi, oj, om, total, exact = _face_pairs(np.ascontiguousarray(T[live]), np.ascontiguousarray(N[live]),
+                                           np.ascontiguousarray(F[live]), theta, int(cap))
+    oi, oj = live[oi], live[oj]
     rank = np.argsort(-om, kind="stable")
     if top is not None:
         rank = rank[:top]
@@ -1252,7 +1273,12 @@ def antipodal_face_pairs(mesh: Any, mu: float, *, top: int | None = None, cap: i
     nw = min(len(oi), top if top is not None else 100)
     pts = np.empty((nw, 2, 3))
     for t in range(nw):
-        _, pts[t], _ = face_pair_witness(m, int(oi[t]), int(oj[t]), mu)
+        _, pts[t], _ = face_pair_witness(m, int(oi[t]), int(oj[t]), mu, T)
+    if size.radius > 0 and nw:
+        long = np.linalg.norm(pts[:, 1] - pts[:, 0], axis=1) >= 2 * size.radius
+        oi, oj, om, pts = np.r_[oi[:nw][long], oi[nw:]], np.r_[oj[:nw][long], oj[nw:]], \
+            np.r_[om[:nw][long], om[nw:]], pts[long]
+        nw = len(pts)
     nrm = np.stack([N[oi[:nw]], N[oj[:nw]]], axis=1)
     gamma = 0.01 * float(m.largest_radius)
     closure = np.zeros(nw, dtype=bool)
@@ -1260,4 +1286,4 @@ def antipodal_face_pairs(mesh: Any, mu: float, *, top: int | None = None, cap: i
         fc = force_closure(pts, nrm, mu, model="soft", torsion=gamma, cone="exact")
         closure = np.asarray(fc.closure, dtype=bool)
     return FacePairs(np.stack([oi, oj], axis=1), om, pts, nrm, float(mu), int(total), int(exact), closure,
-                     gamma)
+                     gamma, size)

@@ -37,6 +37,7 @@ from .._typing import FloatArray, IntArray
 from ..closure import ClosureResult, force_closure
 from ..convex import caratheodory, steinitz
 from ..errors import DegenerateGeometryError, InfeasibleError, InvalidInputError, SolverError
+from ..fingers import FingerSize, edge_distance, min_spacing, sharp_edges
 from ..objects.mesh import Mesh
 from ..objects.polygon import Polygon
 from ..objects.smooth import Curve, Surface
@@ -84,6 +85,10 @@ class Grip:
         the largest radius). The margin is scale-free and cannot see a weak direction; this metric can: it is
         small for near-exceptional objects (a finely faceted cylinder resists torque about its axis only
         through facet-sized moment arms).
+    size : FingerSize
+        The fingertip radius and edge clearance the grip honours (zero: point fingers).
+    edge_distance : (k,) float
+        Each contact's distance to the nearest sharp edge (``inf`` if the object has none).
     """
 
     kind: str
@@ -103,6 +108,8 @@ class Grip:
     seconds: float = 0.0
     solid: Any = field(default=None, repr=False)
     conditioning: float = 0.0
+    size: FingerSize = field(default_factory=FingerSize)
+    edge_distance: FloatArray | None = field(default=None, repr=False)
 
     @property
     def fingers(self) -> int:
@@ -125,10 +132,14 @@ class Grip:
             "torque_reference": np.asarray(self.torque_reference).tolist(),
             "torque_scale": float(self.torque_scale),
             "contacts": [
-                {"point": p.tolist(), "normal": n.tolist(), "force": float(f), "face": int(i)}
-                for p, n, f, i in zip(self.points, self.normals, self.forces, self.faces, strict=True)
+                {"point": p.tolist(), "normal": n.tolist(), "force": float(f), "face": int(i),
+                 "edge_distance": _finite(e)}
+                for p, n, f, i, e in zip(self.points, self.normals, self.forces, self.faces,
+                                         self._edge_distances(), strict=True)
             ],
             "fingers": self.fingers,
+            **self.size.to_dict(),
+            "min_spacing": _finite(min_spacing(self.points)),
             "equilibrium": bool(self.equilibrium),
             "force_closure": bool(self.closure),
             "margin": float(self.margin) if np.isfinite(self.margin) else None,
@@ -138,6 +149,18 @@ class Grip:
             "candidates": int(self.candidates),
             "seconds": float(self.seconds),
         }
+
+    def _edge_distances(self) -> FloatArray:
+        if self.edge_distance is not None:
+            return self.edge_distance
+        if self.solid is None:
+            return np.full(self.fingers, np.nan)
+        return edge_distance(self.solid, self.points, self.size.sharp_angle)
+
+
+def _finite(x: float) -> float | None:
+    """JSON has no infinity: ``None`` for an object without sharp edges."""
+    return float(x) if np.isfinite(x) else None
 
 
 def _as_solid(obj: Any) -> tuple[Polygon | Mesh, str, str, bool | None]:
@@ -208,16 +231,19 @@ def boundary_wrenches(
 
 
 def _certify(kind: str, name: str, pts: FloatArray, nrm: FloatArray, forces: FloatArray, faces: IntArray,
-             c0: FloatArray, rho: float, candidates: int, t0: float, solid: Any = None) -> Grip:
+             c0: FloatArray, rho: float, candidates: int, t0: float, solid: Any = None,
+             size: FingerSize | None = None) -> Grip:
     cert = force_closure(pts, nrm, torque_reference=c0, torque_scale=rho)
     w = wrench(pts, nrm, torque_reference=c0, torque_scale=rho)
     residual = float(np.linalg.norm(forces @ w))
     sv = np.linalg.svd(w, compute_uv=False)
     D = w.shape[1]
     cond = float(sv[-1] / sv[0]) if len(sv) == D and sv[0] > 0 else 0.0
+    size = size or FingerSize()
+    ed = edge_distance(solid, pts, size.sharp_angle) if solid is not None else None
     return Grip(kind, name, pts, nrm, forces, faces, bool(cert.equilibrium), bool(cert.closure),
                 float(cert.margin), residual, cert, c0, rho, candidates, time.perf_counter() - t0, solid,
-                cond)
+                cond, size, ed)
 
 
 def _check_balance(residual: float, name: str) -> None:
@@ -252,6 +278,8 @@ def grip(
     *,
     budget: float = 10.0,
     seed: int = 0,
+    finger_radius: float = 0.0,
+    clearance: float = 0.0,
 ) -> Grip:
     """Synthesise a frictionless grip on a polygon, a mesh or a smooth shape.
 
@@ -267,6 +295,16 @@ def grip(
         Seconds the minimal search may spend on face tuples.
     seed : int
         Seed of the random face tuples of the minimal search.
+    finger_radius : float
+        Fingertip radius: no two contacts closer than ``2 finger_radius`` (see :mod:`polydactyl.fingers`).
+    clearance : float
+        No contact closer than this to a sharp edge of the object. With both zero (the default) the grips
+        are the papers' point-finger grips and keep their finger-count bounds. With a clearance, the
+        construction's boundary points are drawn toward their facet's centroid (a homothety, which keeps
+        the facet's integral of the wrench map, so the divergence argument still balances them); a facet
+        too small to hold a finger is left out, and the balancing weights then come from the closure LP.
+        Merging two fingers of one facet closer than ``2 finger_radius`` into their weighted mean keeps the
+        same net wrench (the wrench map is affine on a facet).
 
     Returns
     -------
@@ -275,7 +313,8 @@ def grip(
     Raises
     ------
     InfeasibleError
-        Exceptional objects (no closure grip exists), or no minimal grip found within the budget.
+        Exceptional objects (no closure grip exists), no minimal grip found within the budget, or no grip
+        whose contacts keep the clearance (the message says whether point fingers would do).
     DegenerateGeometryError
         A boundary whose weighted wrenches do not balance (not closed or not consistently oriented).
     SolverError
@@ -284,7 +323,12 @@ def grip(
     if kind not in ("equilibrium", "closure", "minimal"):
         raise InvalidInputError(f"kind must be 'equilibrium', 'closure' or 'minimal', got {kind!r}")
     solid, name, original, analytic = _as_solid(obj)
+    size = FingerSize(finger_radius, clearance)
     t0 = time.perf_counter()
+    if not size.point:
+        if kind != "equilibrium" and analytic:
+            raise InfeasibleError(_exceptional_reason(original, solid.dimension))
+        return _grip_reference(solid, name, kind, budget, seed, t0, size)
     if isinstance(solid, Mesh):
         if kind != "equilibrium" and analytic:
             raise InfeasibleError(_exceptional_reason(original, 3))
@@ -299,15 +343,19 @@ def grip(
 
 
 def _grip_reference(
-    solid: Polygon | Mesh, name: str, kind: str, budget: float, seed: int, t0: float
+    solid: Polygon | Mesh, name: str, kind: str, budget: float, seed: int, t0: float,
+    size: FingerSize | None = None,
 ) -> Grip:
     """MSS grips on the materialised wrench set (polygons always; meshes when the fused path fails)."""
+    size = size or FingerSize()
     pts, nrm, W, w, faces = boundary_wrenches(solid)
     c0, rho = solid.centroid, solid.largest_radius
     _check_balance(float(np.linalg.norm(w @ W) / w.sum()), name)
     if kind != "equilibrium":
         _check_full_rank(W[:: max(1, len(W) // 20000)], name)
     mode = "equilibrium" if kind == "equilibrium" else "closure"
+    if size.clearance > 0:
+        pts, nrm, W, w, faces = _clear_of_edges(solid, name, mode, pts, nrm, w, faces, size)
     reduce = caratheodory if mode == "equilibrium" else steinitz
     g: Grip | None = None
     # the fast reduction first; the seeds' pivot reduction (slow, robust) if its grip fails the certificate
@@ -317,15 +365,135 @@ def _grip_reference(
         except DegenerateGeometryError:
             continue
         i = red.indices
-        g = _certify(mode, name, pts[i], nrm[i], red.weights, faces[i], c0, rho, len(W), t0, solid)
+        g = _certify(mode, name, pts[i], nrm[i], red.weights, faces[i], c0, rho, len(W), t0, solid, size)
+        if size.radius > 0:
+            g = _spaced(g, solid, name, mode, t0, size)
         if g.equilibrium if mode == "equilibrium" else g.closure:
             break
     if g is None or not (g.equilibrium if mode == "equilibrium" else g.closure):
         margin = "" if g is None else f" (margin {g.margin:.3g})"
         raise SolverError(f"{name}: the {mode} grip failed its own certificate{margin}; not returned")
+    if size.clearance > 0 and g.edge_distance is not None and g.edge_distance.min() < size.clearance * (1 - 1e-9):
+        raise SolverError(f"{name}: the {mode} grip came {g.edge_distance.min():.3g} from a sharp edge, inside "
+                          f"the clearance {size.clearance:.3g}; not returned")
+    if size.radius > 0 and min_spacing(g.points) < 2 * size.radius * (1 - 1e-9):
+        raise InfeasibleError(
+            f"{name}: the {mode} grip has two fingers {min_spacing(g.points):.3g} apart, closer than two "
+            f"finger radii ({2 * size.radius:.3g}), on different facets; lower finger_radius"
+        )
     if kind != "minimal":
         return g
-    return _minimal(solid, name, g, budget, seed, t0)
+    return _minimal(solid, name, g, budget, seed, t0, size)
+
+
+_LADDER = (1.0, 0.75, 0.5, 0.3, 0.15, 0.0)
+
+
+def _cells(solid: Polygon | Mesh, faces: IntArray) -> tuple[IntArray, FloatArray]:
+    """The cell of every boundary point and the cells' centroids.
+
+    A cell is a convex facet (3D), a triangle of a non-convex facet, or an edge (2D); drawing a cell's points
+    toward its centroid keeps them inside the cell and keeps its area-weighted mean, hence the integral of the
+    (affine) wrench map over it.
+    """
+    if isinstance(solid, Polygon):
+        return faces, solid.vertices + 0.5 * solid.edge_vectors
+    cell_of_face = np.empty(len(solid.faces), dtype=np.int64)
+    centres: list[FloatArray] = []
+    tri_c = solid._tri.mean(axis=1)
+    for fc in solid.facets:
+        if fc.polygon.is_convex and not fc.holes:
+            a = solid.face_areas[fc.faces]
+            cell_of_face[fc.faces] = len(centres)
+            centres.append((tri_c[fc.faces] * a[:, None]).sum(axis=0) / a.sum())
+        else:
+            for f in fc.faces:
+                cell_of_face[f] = len(centres)
+                centres.append(tri_c[f])
+    return cell_of_face[faces], np.array(centres)
+
+
+def _clear_of_edges(
+    solid: Polygon | Mesh, name: str, mode: str, pts: FloatArray, nrm: FloatArray, w: FloatArray,
+    faces: IntArray, size: FingerSize,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, IntArray]:
+    """Draw the construction's points toward their cells' centroids until they clear the sharp edges."""
+    cl = size.clearance
+    c0, rho = solid.centroid, solid.largest_radius
+    S = sharp_edges(solid, size.sharp_angle)
+    cell, cen = _cells(solid, faces)
+    if len(S):
+        dc = edge_distance(solid, cen, edges=S)
+        off = pts - cen[cell]
+        reach = np.zeros(len(cen))
+        np.maximum.at(reach, cell, np.linalg.norm(off, axis=1))
+        # distance is 1-Lipschitz: a factor s <= (dc - cl) / reach is safe without looking
+        s = np.clip((dc - cl) / np.where(reach > 0, reach, 1.0), 0.0, 1.0)
+        s[dc < cl] = -1.0  # the centroid itself is too close: the cell cannot hold a finger
+        todo = np.flatnonzero((s >= 0) & (s < 1.0))
+        if len(todo):
+            sel = np.isin(cell, todo)
+            idx = np.flatnonzero(sel)
+            for lv in _LADDER:
+                if lv <= 0:
+                    break
+                q = cen[cell[idx]] + lv * off[idx]
+                ok_pt = edge_distance(solid, q, edges=S) >= cl
+                bad = np.zeros(len(cen), dtype=bool)
+                bad[cell[idx][~ok_pt]] = True
+                better = (~bad) & (s < lv)
+                better[np.setdiff1d(np.arange(len(cen)), todo)] = False
+                s[better] = lv
+        keep = s[cell] >= 0
+        pts = cen[cell] + np.maximum(s[cell], 0.0)[:, None] * off
+        pts, nrm, w, faces = pts[keep], nrm[keep], w[keep], faces[keep]
+        dropped = int(np.sum(~keep))
+    else:
+        dropped = 0
+    if len(pts) == 0:
+        raise InfeasibleError(
+            f"{name}: no facet can hold a finger {cl:.3g} from the sharp edges (the object is smaller than "
+            "the clearance); lower clearance"
+        )
+    W = wrench(pts, nrm, torque_reference=c0, torque_scale=rho)
+    if dropped:
+        # the divergence argument no longer balances the rest: the closure / equilibrium LP does
+        r = force_closure(pts, nrm, torque_reference=c0, torque_scale=rho)
+        ok = r.closure if mode == "closure" else r.equilibrium
+        if not ok:
+            raise InfeasibleError(
+                f"{name}: leaving out the {dropped // (2 if solid.dimension == 2 else 3)} cells that cannot hold "
+                f"a finger {cl:.3g} from the sharp edges, the rest admit no frictionless {mode} "
+                f"(margin {r.margin:.3g}); lower clearance"
+            )
+        alpha = np.asarray(r.combination, dtype=np.float64)
+        pos = alpha > 1e-14 * alpha.max()
+        pts, nrm, W, w, faces = pts[pos], nrm[pos], W[pos], alpha[pos], faces[pos]
+    return pts, nrm, W, w, faces
+
+
+def _spaced(g: Grip, solid: Polygon | Mesh, name: str, mode: str, t0: float, size: FingerSize) -> Grip:
+    """Merge fingers of one cell closer than two radii into their force-weighted mean (same net wrench)."""
+    pts, nrm, f, fa = g.points.copy(), g.normals.copy(), g.forces.copy(), g.faces.copy()
+    cell, _ = _cells(solid, fa)
+    merged = False
+    while True:
+        d = np.linalg.norm(pts[:, None] - pts[None], axis=-1)
+        d[np.diag_indices(len(pts))] = np.inf
+        same = cell[:, None] == cell[None, :]
+        i, j = np.unravel_index(np.argmin(np.where(same, d, np.inf)), d.shape)
+        if not (same[i, j] and d[i, j] < 2 * size.radius):
+            break
+        merged = True
+        fi, fj = f[i], f[j]
+        pts[i] = (fi * pts[i] + fj * pts[j]) / (fi + fj)
+        f[i] = fi + fj
+        keep = np.arange(len(pts)) != j
+        pts, nrm, f, fa, cell = pts[keep], nrm[keep], f[keep], fa[keep], cell[keep]
+    if not merged:
+        return g
+    return _certify(mode, name, pts, nrm, f / f.sum(), fa, solid.centroid, solid.largest_radius, g.candidates,
+                    t0, solid, size)
 
 
 def _mesh_fast(
@@ -392,16 +560,28 @@ class _Region:
     h: FloatArray
 
 
-def _regions(solid: Polygon | Mesh) -> tuple[list[_Region], IntArray, FloatArray]:
-    """One region per face / edge index, the map from mesh faces to regions, and region areas."""
+def _regions(solid: Polygon | Mesh, size: FingerSize | None = None
+             ) -> tuple[list[_Region], IntArray, FloatArray]:
+    """One region per face / edge index, the map from mesh faces to regions, and region areas.
+
+    With a clearance, every region side that lies on a sharp edge moves inward by the clearance (a region
+    with nothing left is kept with an empty polygon: its LPs are infeasible).
+    """
+    cl = 0.0 if size is None else size.clearance
+    S = sharp_edges(solid, size.sharp_angle) if cl > 0 and size is not None else None
     if isinstance(solid, Polygon):
         regs = []
         for i in range(solid.n):
             L = float(solid.edge_lengths[i])
             d = solid.edge_vectors[i] / L
-            # u in [eps, L - eps]
+            # u in [eps, L - eps], and the clearance from sharp corners
+            lo = hi = 0.0
+            if S is not None and len(S):
+                ends = np.stack([solid.vertices[i], solid.vertices[(i + 1) % solid.n]])
+                near = edge_distance(solid, ends, edges=S) <= 1e-9 * L
+                lo, hi = cl * near[0], cl * near[1]
             A = np.array([[-1.0], [1.0]])
-            h = np.array([-1e-6 * L, L * (1 - 1e-6)])
+            h = np.array([-1e-6 * L - lo, L * (1 - 1e-6) - hi])
             regs.append(_Region(i, solid.vertices[i], d, None, solid.inward_normals[i], A, h))
         return regs, np.arange(solid.n), solid.edge_lengths.copy()
     regs = []
@@ -419,11 +599,11 @@ def _regions(solid: Polygon | Mesh) -> tuple[list[_Region], IntArray, FloatArray
                 tri = fc.to_uv(solid.vertices[solid.faces[fi]])
                 if _signed_area(tri) < 0:
                     tri = tri[::-1]
-                regs.append(_make_region(int(fi), fc, tri))
+                regs.append(_make_region(int(fi), fc, tri, S, cl))
                 fmap[fi] = len(regs) - 1
                 areas.append(float(solid.face_areas[fi]))
         else:
-            regs.append(_make_region(int(fc.faces[0]), fc, poly))
+            regs.append(_make_region(int(fc.faces[0]), fc, poly, S, cl))
             fmap[fc.faces] = len(regs) - 1
             areas.append(fc.area)
     return regs, fmap, np.array(areas)
@@ -433,24 +613,49 @@ def _signed_area(q: FloatArray) -> float:
     return 0.5 * float(np.sum(q[:, 0] * np.roll(q[:, 1], -1) - np.roll(q[:, 0], -1) * q[:, 1]))
 
 
-def _make_region(face: int, fc: Any, poly: FloatArray) -> _Region:
+def _make_region(face: int, fc: Any, poly: FloatArray, S: FloatArray | None = None, cl: float = 0.0
+                 ) -> _Region:
     e = np.roll(poly, -1, axis=0) - poly
     # interior on the left of each CCW edge: cross(e, q - p) >= delta  <=>  (e_y, -e_x) . q <= ...
     nrm_out = np.stack([e[:, 1], -e[:, 0]], axis=1)
     nrm_out /= np.linalg.norm(nrm_out, axis=1, keepdims=True)
     size = float(np.ptp(poly, axis=0).max())
     h = np.einsum("ij,ij->i", nrm_out, poly) - 1e-6 * size
+    if S is not None and len(S) and cl > 0:
+        # a side on a sharp edge (its midpoint on one) moves inward by the clearance
+        mid = fc.to_world(poly + 0.5 * e)
+        on = np.min(np.linalg.norm(_seg_offsets(mid, S), axis=-1), axis=1) <= 1e-9 * max(size, 1e-300)
+        h = h - cl * on
     return _Region(face, fc.origin, fc.a, fc.b, fc.inward_normal, nrm_out, h)
+
+
+def _seg_offsets(P: FloatArray, S: FloatArray) -> FloatArray:
+    """(k, E, 3) vectors from each segment's nearest point to each point."""
+    a = S[None, :, 0]
+    d = S[None, :, 1] - a
+    t = np.clip(np.einsum("kej,kej->ke", P[:, None] - a, d) / np.maximum(np.einsum("kej,kej->ke", d, d),
+                                                                        1e-300), 0, 1)
+    return np.asarray(P[:, None] - (a + t[..., None] * d))
+
+
+def _shrunk(rg: _Region, z: FloatArray, lam: float) -> _Region:
+    """The region drawn toward its point ``z`` by the factor ``lam``: ``{A q <= lam h + (1 - lam) A z}``."""
+    d = z - rg.o
+    zq = np.array([d @ rg.a]) if rg.b is None else np.array([d @ rg.a, d @ rg.b])
+    return _Region(rg.face, rg.o, rg.a, rg.b, rg.n, rg.A, lam * rg.h + (1 - lam) * (rg.A @ zq))
 
 
 def _tuple_lp(
     regs: list[_Region], c0: FloatArray, rho: float, t_fixed: float | None = None,
-    rng: np.random.Generator | None = None,
+    rng: np.random.Generator | None = None, centre: bool = False, slack: float = 0.0,
 ) -> tuple[float, FloatArray, FloatArray] | None:
     """Maximise min alpha over positions in the regions: (t, points, alphas) or None if infeasible.
 
     With ``t_fixed``, ``t`` is held there and a random objective on the positions picks another vertex of
-    the feasible set (to leave a rank-deficient, symmetric optimum).
+    the feasible set (to leave a rank-deficient, symmetric optimum). With ``centre`` (and ``t_fixed``), the
+    objective instead pushes every contact as deep into its region as it can go (the smallest slack of the
+    region's sides, times ``t_fixed``, is maximised; the slack is returned in place of ``t``): away from
+    corners. ``slack`` keeps the random vertices that deep inside the regions.
     """
     from scipy.optimize import linprog
 
@@ -458,7 +663,8 @@ def _tuple_lp(
     planar = regs[0].b is None
     per = 2 if planar else 3
     D = 3 if planar else 6
-    nv = k * per + 1
+    centred = centre and t_fixed is not None
+    nv = k * per + 1 + int(centred)
     A_eq = np.zeros((D + 1, nv))
     rows_ub: list[FloatArray] = []
     b_ub: list[float] = []
@@ -482,10 +688,12 @@ def _tuple_lp(
             row = np.zeros(nv)
             row[base + 1: base + per] = rg.A[r]
             row[base] = -rg.h[r]
+            if centred:
+                row[-1] = float(t_fixed)  # type: ignore[arg-type]
             rows_ub.append(row)
-            b_ub.append(0.0)
+            b_ub.append(-slack * float(t_fixed) if t_fixed is not None else 0.0)
         row = np.zeros(nv)
-        row[-1] = 1.0
+        row[k * per] = 1.0
         row[base] = -1.0
         rows_ub.append(row)
         b_ub.append(0.0)
@@ -495,7 +703,10 @@ def _tuple_lp(
     bounds: list[tuple[float | None, float | None]] = []
     for _ in regs:
         bounds += [(0, None)] + [(None, None)] * (per - 1)
-    if t_fixed is None or rng is None:
+    if centred:
+        c[-1] = -1.0
+        bounds += [(t_fixed, t_fixed), (0, None)]
+    elif t_fixed is None or rng is None:
         c[-1] = -1.0
         bounds.append((None, None))
     else:
@@ -506,8 +717,8 @@ def _tuple_lp(
     if res.status != 0:
         return None
     x = np.asarray(res.x)
-    t = float(x[-1])
-    if t <= 1e-9:
+    t = float(x[-1] if centred else x[k * per])
+    if t <= 1e-9 and not centred:
         return None
     pts = []
     al = []
@@ -523,8 +734,11 @@ def _tuple_lp(
     return t, np.array(pts), np.array(al)
 
 
-def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: float, seed: int, t0: float) -> Grip:
-    regs, fmap, areas = _regions(solid)
+def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: float, seed: int, t0: float,
+             size: FingerSize | None = None) -> Grip:
+    size = size or FingerSize()
+    regs, fmap, areas = _regions(solid, size)
+    S = sharp_edges(solid, size.sharp_angle) if size.clearance > 0 else None
     D = 3 if solid.dimension == 2 else 6
     k = D + 1
     c0, rho = solid.centroid, solid.largest_radius
@@ -558,6 +772,10 @@ def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: float, see
 
     def certified(tup: tuple[int, ...], pts: FloatArray) -> float:
         nrm = np.array([regs[j].n for j in tup])
+        if size.radius > 0 and min_spacing(pts) < 2 * size.radius:
+            return -np.inf
+        if S is not None and len(S) and edge_distance(solid, pts, edges=S).min() < size.clearance * (1 - 1e-6):
+            return -np.inf
         try:
             r = force_closure(pts, nrm, torque_reference=c0, torque_scale=rho)
         except InvalidInputError:  # two fingers at one point of one face
@@ -575,10 +793,19 @@ def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: float, see
         margin = certified(tup, sol[1])
         # a symmetric optimum can be rank-deficient (e.g. all normals through the centroid): move to other
         # vertices of {positions : min alpha >= t*/2} along random objectives
-        for _ in range(6 if margin == -np.inf else 0):
-            alt = _tuple_lp(rs, c0, rho, t_fixed=0.5 * sol[0], rng=rng)
+        sub = rs
+        for j in range(8 if margin == -np.inf else 0):
+            # first the deepest positions (away from corners); then the optimum of each region shrunk toward
+            # its deepest point by a different random factor, which breaks the symmetry of the vertices
+            alt = _tuple_lp(sub, c0, rho, t_fixed=0.5 * sol[0] if j == 0 else None, rng=rng, centre=j == 0)
             if alt is None:
-                break
+                continue
+            if j == 0:
+                deep_pts = alt[1]
+            sub = [_shrunk(rg, z, lam) for rg, z, lam in zip(rs, deep_pts, rng.uniform(0.2, 0.9, len(rs)),
+                                                              strict=True)]
+            if j == 0:
+                continue
             m2 = certified(tup, alt[1])
             if m2 > margin:
                 margin, sol = m2, alt
@@ -586,15 +813,20 @@ def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: float, see
         if margin > -np.inf and (best is None or margin > best[0]):
             best = (margin, sol[1], sol[2], tup)
     if best is None:
+        sized = ""
+        if not size.point:
+            sized = (f" with fingers of radius {size.radius:.3g} kept {size.clearance:.3g} from the sharp "
+                     f"edges; a {k}-finger grip may need contacts on edges or corners (clearance 0 allows "
+                     "them, as in the papers' point-finger grips), or use the closure grip")
         raise InfeasibleError(
             f"{name}: no {k}-finger frictionless closure grip found in {tried} face tuples within the "
-            f"{budget:g} s budget (a {closure.fingers}-finger closure grip exists, margin "
+            f"{budget:g} s budget{sized} (a {closure.fingers}-finger closure grip exists, margin "
             f"{closure.margin:.3g}); raise --budget"
         )
     _, pts, al, tup = best
     nrm = np.array([regs[j].n for j in tup])
     faces = np.array([regs[j].face for j in tup])
-    g = _certify("minimal", name, pts, nrm, al / al.sum(), faces, c0, rho, tried, t0, solid)
+    g = _certify("minimal", name, pts, nrm, al / al.sum(), faces, c0, rho, tried, t0, solid, size)
     if not g.closure:
         raise InfeasibleError(
             f"{name}: the best {k}-finger candidate fails its own certificate (margin {g.margin:.3g}); "

@@ -28,6 +28,7 @@ import numpy as np
 from .._typing import FloatArray, IntArray
 from ..closure import ClosureResult, force_closure
 from ..errors import InfeasibleError, InvalidInputError
+from ..fingers import FingerSize, edge_distance, min_spacing
 from ..objects.base import make_rng
 from ..quality import QualityResult, epsilon
 
@@ -48,6 +49,8 @@ class PlannedGrasp:
         The foundation's decision on these contacts.
     pool_index : (k,) int
         The pool samples the contacts are.
+    edge_distance : (k,) float
+        Each contact's distance to the nearest sharp edge of the object (``inf``: none).
     """
 
     points: FloatArray
@@ -56,10 +59,12 @@ class PlannedGrasp:
     quality: QualityResult = field(repr=False)
     certificate: ClosureResult = field(repr=False)
     pool_index: IntArray = field(repr=False)
+    edge_distance: FloatArray | None = field(default=None, repr=False)
 
-    def to_dict(self, obj: str, mu: float) -> dict[str, Any]:
-        """The grasp JSON of DESIGN.md with the epsilon."""
+    def to_dict(self, obj: str, mu: float, size: FingerSize | None = None) -> dict[str, Any]:
+        """The grasp JSON of DESIGN.md with the epsilon (and the finger size it honours)."""
         c = self.certificate
+        ed = self.edge_distance if self.edge_distance is not None else np.full(len(self.points), np.inf)
         return {
             "dimension": int(self.points.shape[1]),
             "object": obj,
@@ -68,9 +73,12 @@ class PlannedGrasp:
             "torque_reference": np.asarray(self.quality.torque_reference).tolist(),
             "torque_scale": float(self.quality.torque_scale),
             "contacts": [
-                {"point": p.tolist(), "normal": n.tolist(), "force": np.asarray(f).tolist()}
-                for p, n, f in zip(self.points, self.normals, np.asarray(c.forces), strict=True)
+                {"point": p.tolist(), "normal": n.tolist(), "force": np.asarray(f).tolist(),
+                 "edge_distance": float(e) if np.isfinite(e) else None}
+                for p, n, f, e in zip(self.points, self.normals, np.asarray(c.forces), ed, strict=True)
             ],
+            **(size or FingerSize()).to_dict(),
+            "min_spacing": float(min_spacing(self.points)),
             "equilibrium": bool(c.equilibrium),
             "force_closure": bool(c.closure),
             "margin": float(c.margin),
@@ -99,6 +107,8 @@ class Plan:
         Surface samples in the pool.
     history : list of (float, float)
         ``(seconds, best epsilon so far)`` whenever the best improved.
+    size : FingerSize
+        The fingertip radius and edge clearance every grasp honours.
     """
 
     grasps: list[PlannedGrasp]
@@ -111,6 +121,7 @@ class Plan:
     seconds: float
     pool: int
     history: list[tuple[float, float]]
+    size: FingerSize = field(default_factory=FingerSize)
 
     @property
     def best(self) -> PlannedGrasp:
@@ -122,7 +133,8 @@ class Plan:
         return {
             "object": self.object, "fingers": self.fingers, "mu": self.mu, "norm": self.norm,
             "cone": self.cone, "evaluated": self.evaluated, "seconds": self.seconds, "pool": self.pool,
-            "results": [g.to_dict(self.object, self.mu) for g in self.grasps],
+            **self.size.to_dict(),
+            "results": [g.to_dict(self.object, self.mu, self.size) for g in self.grasps],
         }
 
 
@@ -191,6 +203,8 @@ def plan(
     cone: str = "pyramid:8",
     pool: int | None = None,
     seed: int = 0,
+    finger_radius: float = 0.0,
+    clearance: float = 0.0,
 ) -> Plan:
     """Plan the best k-finger frictional grasps on an object by epsilon.
 
@@ -213,6 +227,12 @@ def plan(
     pool : int, optional
         Surface samples; default 4,000 in 2D, 20,000 in 3D.
     seed : int
+    finger_radius : float
+        Fingertip radius: no two contacts of a grasp closer than ``2 finger_radius``.
+    clearance : float
+        No contact closer than this to a sharp edge (:mod:`polydactyl.fingers`): the pool keeps only the
+        samples that clear the edges. Zero (the default) lets epsilon-optimal contacts run to the faces'
+        borders, where torque arms are longest.
 
     Returns
     -------
@@ -238,7 +258,18 @@ def plan(
     rng = make_rng(seed)
     t0 = time.perf_counter()
     npool = int(pool) if pool is not None else (4000 if dim == 2 else 20000)
+    size = FingerSize(finger_radius, clearance)
     P, Nn = obj.sample_boundary(npool, seed=rng)
+    ed = edge_distance(obj, P, size.sharp_angle) if hasattr(obj, "vertices") else np.full(len(P), np.inf)
+    if size.clearance > 0:
+        ok = ed >= size.clearance
+        if not ok.any():
+            raise InfeasibleError(
+                f"no boundary point of {getattr(obj, 'name', 'the object')} is {size.clearance:.3g} from its "
+                "sharp edges; lower clearance"
+            )
+        P, Nn, ed = P[ok], Nn[ok], ed[ok]
+        npool = len(P)
     tree = cKDTree(P)
     c0 = np.asarray(obj.centroid, dtype=np.float64)
     rho = float(obj.largest_radius)
@@ -251,6 +282,11 @@ def plan(
         # a grasp using one pool sample twice is a duplicate contact: score it 0 instead of raising
         srt = np.sort(idx, axis=1)
         dup = np.any(srt[:, 1:] == srt[:, :-1], axis=1)
+        if size.radius > 0:
+            Q = P[idx]
+            gap = np.linalg.norm(Q[:, :, None] - Q[:, None, :], axis=-1)
+            gap[:, np.arange(k), np.arange(k)] = np.inf
+            dup |= gap.min(axis=(1, 2)) < 2 * size.radius
         val = np.zeros(len(idx))
         good = np.flatnonzero(~dup)
         if len(good):
@@ -332,11 +368,11 @@ def plan(
         cert = force_closure(P[idx], Nn[idx], mu, cone=cone, torque_reference=c0, torque_scale=rho)
         if not cert.closure or not q.value > 0:
             continue
-        grasps.append(PlannedGrasp(P[idx].copy(), Nn[idx].copy(), float(q.value), q, cert, idx))
+        grasps.append(PlannedGrasp(P[idx].copy(), Nn[idx].copy(), float(q.value), q, cert, idx, ed[idx].copy()))
     if not grasps:
         raise InfeasibleError(f"no certified force-closure grasp on {getattr(obj, 'name', 'the object')}")
     return Plan(
         grasps=grasps, object=str(getattr(obj, "name", "object")), fingers=k, mu=mu, norm=norm,
         cone=grasps[0].quality.cone, evaluated=evaluated, seconds=time.perf_counter() - t0, pool=npool,
-        history=history,
+        history=history, size=size,
     )

@@ -1,0 +1,257 @@
+r"""Finger size: the fingertip radius and the clearance of contacts from the object's sharp edges.
+
+The papers' grasps are for point fingers on ideal geometry: epsilon-optimal and minimal grips run to the
+faces' borders, where torque arms are longest, and a frictionless grip may put two fingers on one edge with
+different normals. A real fingertip has a size, is placed with an error, and rolls. Two numbers make a
+grasp executable:
+
+* ``radius`` — the fingertip (or contact-patch) radius: no two contacts closer than ``2 radius``;
+* ``clearance`` — no contact closer than ``clearance`` to a *sharp edge* of the object: a mesh edge whose
+  dihedral angle (between the two faces' normals) exceeds ``sharp_angle``, or a polygon vertex whose turning
+  angle does. Gentle edges of a finely tessellated smooth surface are not borders a finger must avoid.
+
+Distances are Euclidean (to the nearest sharp-edge segment in 3D, the nearest sharp corner in 2D).
+``FingerSize()`` (both zero) keeps the point-finger results of the papers and their finger-count bounds.
+``FingerSize.auto(obj)`` is the command line's default: radius and clearance 4% of the object's largest
+radius (the distance from its centroid to its farthest boundary point).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+from ._typing import FloatArray
+from .errors import InvalidInputError
+
+__all__ = ["AUTO_FRACTION", "FingerSize", "edge_distance", "min_spacing", "sharp_edges", "shrink_triangles"]
+
+AUTO_FRACTION = 0.04
+"""Default fingertip radius and clearance as a fraction of the object's largest radius."""
+
+
+@dataclass(frozen=True)
+class FingerSize:
+    """Fingertip radius and clearance from sharp edges (object units; metres for real-size meshes).
+
+    Parameters
+    ----------
+    radius : float
+        Fingertip radius ``>= 0``: contacts at least ``2 radius`` apart.
+    clearance : float
+        Distance ``>= 0`` every contact keeps from the object's sharp edges.
+    sharp_angle : float
+        Dihedral (3D) or turning (2D) angle in radians above which an edge or a corner is sharp. Default
+        20 degrees.
+    """
+
+    radius: float = 0.0
+    clearance: float = 0.0
+    sharp_angle: float = math.radians(20.0)
+
+    def __post_init__(self) -> None:
+        for name in ("radius", "clearance"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float, np.floating)) or not (
+                    math.isfinite(v) and v >= 0):
+                raise InvalidInputError(f"finger {name} must be a finite number >= 0, got {v!r}")
+        a = self.sharp_angle
+        if isinstance(a, bool) or not isinstance(a, (int, float, np.floating)) or not 0 < a < math.pi:
+            raise InvalidInputError(f"sharp_angle must be in (0, pi) radians, got {a!r}")
+
+    @property
+    def point(self) -> bool:
+        """True for point fingers (radius and clearance zero)."""
+        return self.radius == 0 and self.clearance == 0
+
+    @classmethod
+    def auto(cls, obj: Any, *, radius: float | None = None, clearance: float | None = None) -> FingerSize:
+        """The default for ``obj``: ``AUTO_FRACTION`` of its largest radius for whatever is not given.
+
+        A given ``radius`` without ``clearance`` sets the clearance equal to it.
+        """
+        rho = float(obj.largest_radius)
+        r = AUTO_FRACTION * rho if radius is None else float(radius)
+        c = r if clearance is None else float(clearance)
+        return cls(r, c)
+
+    @classmethod
+    def of(cls, value: Any) -> FingerSize:
+        """Coerce ``None`` (point fingers), a ``FingerSize`` or a ``(radius, clearance)`` pair."""
+        if value is None:
+            return cls()
+        if isinstance(value, FingerSize):
+            return value
+        if isinstance(value, (tuple, list)) and len(value) == 2:
+            return cls(float(value[0]), float(value[1]))
+        raise InvalidInputError(
+            f"fingers must be a FingerSize, a (radius, clearance) pair or None, got {value!r}"
+        )
+
+    def to_dict(self) -> dict[str, float]:
+        """``{"finger_radius", "clearance", "sharp_angle"}`` for grasp documents."""
+        return {"finger_radius": float(self.radius), "clearance": float(self.clearance),
+                "sharp_angle": float(self.sharp_angle)}
+
+
+def _sharp_pairs(solid: Any, angle: float) -> Any:
+    tm = solid.trimesh
+    ang = np.asarray(tm.face_adjacency_angles)
+    return np.sort(np.asarray(tm.face_adjacency_edges)[ang > angle], axis=1)
+
+
+def sharp_edges(solid: Any, angle: float = math.radians(20.0)) -> FloatArray:
+    """The sharp edges of a mesh, or the sharp corners of a polygon.
+
+    Parameters
+    ----------
+    solid : Mesh or Polygon
+    angle : float
+        Threshold (radians) on the angle between the two faces' normals (3D) or the turning angle (2D).
+
+    Returns
+    -------
+    (E, 2, 3) float or (E, 2) float
+        Edge segments (3D) or corner points (2D).
+    """
+    if int(solid.dimension) == 2:
+        n = solid.inward_normals
+        prev = np.roll(n, 1, axis=0)
+        turn = np.arccos(np.clip(np.einsum("ij,ij->i", n, prev), -1.0, 1.0))
+        return np.ascontiguousarray(solid.vertices[turn > angle], dtype=np.float64)
+    edges = _sharp_pairs(solid, angle)
+    return np.ascontiguousarray(solid.vertices[edges], dtype=np.float64).reshape(-1, 2, 3)
+
+
+@njit(cache=True)
+def _segment_distance(P: FloatArray, S: FloatArray, skip: Any = None) -> FloatArray:  # pragma: no cover
+    k = P.shape[0]
+    out = np.full(k, np.inf)
+    for i in range(k):
+        best = np.inf
+        for e in range(S.shape[0]):
+            if skip is not None and (skip[i, 0] == e or skip[i, 1] == e or skip[i, 2] == e):
+                continue
+            a0 = S[e, 0, 0]
+            a1 = S[e, 0, 1]
+            a2 = S[e, 0, 2]
+            d0 = S[e, 1, 0] - a0
+            d1 = S[e, 1, 1] - a1
+            d2 = S[e, 1, 2] - a2
+            w0 = P[i, 0] - a0
+            w1 = P[i, 1] - a1
+            w2 = P[i, 2] - a2
+            ll = d0 * d0 + d1 * d1 + d2 * d2
+            t = 0.0
+            if ll > 0:
+                t = (w0 * d0 + w1 * d1 + w2 * d2) / ll
+                t = min(1.0, max(0.0, t))
+            x0 = w0 - t * d0
+            x1 = w1 - t * d1
+            x2 = w2 - t * d2
+            dd = x0 * x0 + x1 * x1 + x2 * x2
+            if dd < best:
+                best = dd
+        out[i] = math.sqrt(best)
+    return out
+
+
+def edge_distance(solid: Any, points: Any, angle: float = math.radians(20.0),
+                  edges: FloatArray | None = None) -> FloatArray:
+    """Distance of each point to the nearest sharp edge (3D) or sharp corner (2D) of ``solid``.
+
+    Parameters
+    ----------
+    solid : Mesh or Polygon
+    points : (k, d) float
+    angle : float
+        Sharpness threshold, as in :func:`sharp_edges`.
+    edges : array, optional
+        Precomputed :func:`sharp_edges` (to reuse across calls).
+
+    Returns
+    -------
+    (k,) float
+        ``inf`` when the object has no sharp edge.
+    """
+    P = np.ascontiguousarray(np.asarray(points, dtype=np.float64))
+    S = sharp_edges(solid, angle) if edges is None else edges
+    if len(S) == 0 or len(P) == 0:
+        return np.full(len(P), np.inf)
+    if P.shape[1] == 2:
+        from scipy.spatial import cKDTree
+
+        return np.asarray(cKDTree(S).query(P)[0], dtype=np.float64)
+    return np.asarray(_segment_distance(P, np.ascontiguousarray(S)))
+
+
+def min_spacing(points: Any) -> float:
+    """Smallest distance between two of the points (``inf`` for fewer than two)."""
+    P = np.asarray(points, dtype=np.float64)
+    if len(P) < 2:
+        return math.inf
+    d = np.linalg.norm(P[:, None, :] - P[None, :, :], axis=-1)
+    d[np.diag_indices(len(P))] = np.inf
+    return float(d.min())
+
+
+def shrink_triangles(mesh: Any, clearance: float, angle: float = math.radians(20.0)
+                     ) -> tuple[FloatArray, FloatArray]:
+    """Each triangle of a mesh drawn toward its centroid until all of it clears the sharp edges.
+
+    The factor ``s`` of the homothety about the centroid ``c`` is exact for the triangle's own sharp edges
+    (the distance to an edge's line grows linearly toward ``c``: ``s <= 1 - clearance / d_e(c)``) and uses
+    the 1-Lipschitz bound for every other sharp edge (``s <= (d(c) - clearance) / R``, ``R`` the largest
+    distance from ``c`` to a vertex). So every point of the shrunk triangle is at least ``clearance`` from
+    every sharp edge.
+
+    Parameters
+    ----------
+    mesh : Mesh
+    clearance : float
+    angle : float
+        Sharpness threshold (radians).
+
+    Returns
+    -------
+    triangles : (m, 3, 3) float
+        The shrunk triangles (unchanged where ``s = 1``).
+    factor : (m,) float
+        ``s`` per triangle; ``<= 0`` where the triangle cannot hold a contact at all.
+    """
+    T = mesh._tri
+    c = T.mean(axis=1)
+    m = len(T)
+    pairs = _sharp_pairs(mesh, angle)
+    if clearance <= 0 or len(pairs) == 0:
+        return T.copy(), np.ones(m)
+    nv = len(mesh.vertices)
+    keys = pairs[:, 0].astype(np.int64) * nv + pairs[:, 1]
+    order = np.argsort(keys)
+    keys = keys[order]
+    F = mesh.faces
+    tri_e = np.stack([F, np.roll(F, -1, axis=1)], axis=-1)  # (m, 3, 2): edge j from vertex j to j + 1
+    tk = np.sort(tri_e, axis=-1)
+    tk = tk[..., 0].astype(np.int64) * nv + tk[..., 1]
+    pos = np.clip(np.searchsorted(keys, tk), 0, len(keys) - 1)
+    own = keys[pos] == tk
+    sidx = np.where(own, order[pos], -1)  # index into the sharp edge list, or -1
+    S = np.ascontiguousarray(mesh.vertices[pairs], dtype=np.float64)
+    d_other = np.asarray(_segment_distance(np.ascontiguousarray(c), S, np.ascontiguousarray(sidx)))
+    R = np.linalg.norm(T - c[:, None], axis=-1).max(axis=1)
+    s = np.minimum(1.0, (d_other - clearance) / R)
+    # own sharp edges: distance from c to the edge's line
+    a = T
+    b = np.roll(T, -1, axis=1)
+    e = b - a
+    w = c[:, None] - a
+    proj = np.einsum("mjk,mjk->mj", w, e) / np.einsum("mjk,mjk->mj", e, e)
+    d_line = np.linalg.norm(w - proj[..., None] * e, axis=-1)
+    s_own = np.where(own, 1.0 - clearance / d_line, 1.0).min(axis=1)
+    s = np.minimum(s, s_own)
+    Ts = c[:, None] + np.clip(s, 0.0, 1.0)[:, None, None] * (T - c[:, None])
+    return Ts, s

@@ -1,0 +1,173 @@
+"""Finger size: clearance from sharp edges and finger spacing, honoured by every synthesis."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import polydactyl as pd
+from conftest import random_rotation
+from polydactyl.cli import main
+from polydactyl.errors import InfeasibleError, InvalidInputError
+from polydactyl.fingers import FingerSize, edge_distance, min_spacing, sharp_edges, shrink_triangles
+from polydactyl.objects import Mesh
+from polydactyl.regions import force_closure_regions
+from polydactyl.synthesis.antipodal import antipodal_face_pairs
+
+BOX = "box:0.1,0.06,0.04"
+
+
+def _box_edge_distance(p, half):
+    """Closed form: distance from a point on the surface of an axis-aligned box to its 12 edges."""
+    p = np.atleast_2d(p)
+    out = []
+    for q in p:
+        face = int(np.argmax(np.abs(q) / half))  # the axis of the face the point lies on
+        others = [a for a in range(3) if a != face]
+        out.append(min(half[a] - abs(q[a]) for a in others))
+    return np.array(out)
+
+
+def test_sharp_edges_of_a_box_and_a_polygon():
+    m = pd.load(BOX)
+    S = sharp_edges(m)
+    # 12 box edges, each split in two by the triangulation's diagonals? no: diagonals are flat (0 degrees)
+    lengths = np.linalg.norm(S[:, 1] - S[:, 0], axis=1)
+    assert len(S) == 12 and sorted(np.round(lengths, 9)) == sorted([0.1] * 4 + [0.06] * 4 + [0.04] * 4)
+    assert len(sharp_edges(pd.load("rectangle:2,1"))) == 4
+    # a 512-gon approximating an ellipse has no sharp corner (each turns by well under a degree)
+    assert len(sharp_edges(pd.load("ellipse:2,1").to_polygon(512))) == 0
+
+
+def test_edge_distance_matches_the_closed_form_on_a_box(rng):
+    m = pd.load(BOX)
+    p, _ = m.sample_boundary(500, seed=rng)
+    half = np.array([0.05, 0.03, 0.02])
+    assert np.allclose(edge_distance(m, p), _box_edge_distance(p, half), atol=1e-12)
+
+
+@settings(max_examples=20)
+@given(st.integers(0, 10**6), st.floats(0.1, 10.0))
+def test_edge_distance_is_invariant_under_rigid_motion_and_scales(seed, scale):
+    rng = np.random.default_rng(seed)
+    m = pd.load("tetrahedron")
+    p, _ = m.sample_boundary(50, seed=rng)
+    R = random_rotation(rng, 3)
+    t = rng.normal(size=3)
+    m2 = Mesh.create(scale * m.vertices @ R.T + t, m.faces)
+    d1 = edge_distance(m, p)
+    d2 = edge_distance(m2, scale * p @ R.T + t)
+    assert np.allclose(scale * d1, d2, rtol=1e-9, atol=1e-12)
+
+
+@pytest.mark.parametrize("spec", ["box:0.1,0.06,0.04", "tetrahedron", "icosahedron:1"])
+def test_shrunk_triangles_clear_the_edges_everywhere(spec, rng):
+    m = pd.load(spec)
+    cl = 0.1 * m.largest_radius
+    T, s = shrink_triangles(m, cl)
+    live = np.flatnonzero(s > 0)
+    assert len(live) > 0
+    # uniform samples of every shrunk triangle: all at least the clearance from every sharp edge
+    r1 = np.sqrt(rng.uniform(size=(len(live), 200)))
+    r2 = rng.uniform(size=(len(live), 200))
+    t = T[live]
+    pts = ((1 - r1)[..., None] * t[:, None, 0] + (r1 * (1 - r2))[..., None] * t[:, None, 1]
+           + (r1 * r2)[..., None] * t[:, None, 2]).reshape(-1, 3)
+    assert edge_distance(m, pts).min() >= cl * (1 - 1e-9)
+
+
+@pytest.mark.parametrize("kind", ["equilibrium", "closure", "minimal"])
+@pytest.mark.parametrize("spec", [BOX, "tetrahedron", "rectangle:2,1", "regular-polygon:5"])
+def test_grips_keep_the_clearance_and_the_spacing(spec, kind):
+    o = pd.load(spec)
+    size = FingerSize.auto(o)
+    g = pd.grip(o, kind, budget=5, finger_radius=size.radius, clearance=size.clearance)
+    assert g.equilibrium
+    if kind != "equilibrium":
+        assert g.closure
+    assert edge_distance(o, g.points).min() >= size.clearance * (1 - 1e-6)
+    if g.fingers > 1:
+        assert min_spacing(g.points) >= 2 * size.radius * (1 - 1e-9)
+    # the certificate is independent: the foundation decides the returned contacts again
+    again = pd.force_closure(g.points, g.normals, torque_reference=g.torque_reference,
+                             torque_scale=g.torque_scale)
+    assert bool(again.closure) == g.closure
+    doc = g.to_dict()
+    assert doc["finger_radius"] == size.radius and doc["clearance"] == size.clearance
+    assert all(c["edge_distance"] >= size.clearance * (1 - 1e-6) for c in doc["contacts"])
+
+
+def test_minimal_grips_with_and_without_finger_size():
+    g = pd.grip(BOX, "minimal", budget=5)
+    assert g.fingers == 7 and g.closure and g.size.point
+    sized = pd.grip(BOX, "minimal", budget=5, finger_radius=0.004, clearance=0.004)
+    assert sized.fingers == 7 and sized.closure
+    assert edge_distance(pd.load(BOX), sized.points).min() >= 0.004 * (1 - 1e-6)
+
+
+def test_a_clearance_the_object_cannot_give_is_refused_with_the_reason():
+    with pytest.raises(InfeasibleError, match="lower clearance|clearance 0 allows"):
+        pd.grip(BOX, "closure", clearance=0.05)
+    with pytest.raises(InfeasibleError, match="clearance"):
+        pd.grip(BOX, "minimal", clearance=0.0201, budget=1)
+    with pytest.raises(InvalidInputError, match="finger clearance"):
+        pd.grip(BOX, "closure", clearance=-1.0)
+    with pytest.raises(InvalidInputError, match="finger radius"):
+        FingerSize(float("nan"), 0.0)
+
+
+def test_plan_keeps_contacts_clear_of_the_edges():
+    o = pd.load("box:2,1,0.5")
+    bare = pd.plan(o, 3, 0.5, budget=1.5, seed=1)
+    sized = pd.plan(o, 3, 0.5, budget=1.5, seed=1, finger_radius=0.05, clearance=0.1)
+    for g in sized.grasps:
+        assert edge_distance(o, g.points).min() >= 0.1
+        assert min_spacing(g.points) >= 0.1
+        assert pd.force_closure(g.points, g.normals, 0.5, cone="pyramid:8").closure
+    # epsilon-optimal point contacts run to the borders, where torque arms are longest
+    assert min(edge_distance(o, g.points).min() for g in bare.grasps) < 0.1
+    doc = sized.to_dict()
+    assert doc["clearance"] == 0.1 and doc["results"][0]["clearance"] == 0.1
+
+
+def test_antipodal_face_pairs_keep_the_clearance():
+    m = pd.load(BOX)
+    fp = antipodal_face_pairs(m, 0.3, clearance=0.005, finger_radius=0.005)
+    assert len(fp.points) == 12
+    assert edge_distance(m, fp.points.reshape(-1, 3)).min() >= 0.005 * (1 - 1e-9)
+    assert fp.closure.all()
+    with pytest.raises(InvalidInputError):
+        antipodal_face_pairs(m, 0.3, clearance=-1)
+
+
+def test_regions_keep_the_clearance(rng):
+    m = pd.load("tetrahedron")
+    big = force_closure_regions(m, fingers=4, mu=0.2, clearance=0.25)
+    assert big.results
+    for r in big.results:
+        assert edge_distance(m, r.sample(500, seed=1).reshape(-1, 3)).min() >= 0.25 * (1 - 1e-6)
+    assert not force_closure_regions(m, fingers=4, mu=0.2, clearance=0.3).results
+
+
+def test_auto_size_and_cli_defaults(capsys):
+    o = pd.load(BOX)
+    s = FingerSize.auto(o)
+    assert s.radius == pytest.approx(0.04 * o.largest_radius) and s.clearance == s.radius
+    assert FingerSize.auto(o, radius=0.01).clearance == 0.01
+    assert main(["grip", BOX, "--minimal", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["finger_radius"] == pytest.approx(s.radius) and doc["fingers"] == 7
+    assert min(c["edge_distance"] for c in doc["contacts"]) >= s.clearance * (1 - 1e-6)
+    assert main(["grip", BOX, "--minimal", "--json", "--point-fingers"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["finger_radius"] == 0 and doc["clearance"] == 0
+    assert main(["grip", BOX, "--point-fingers", "--clearance", "0.01"]) == 2
+    assert "point-fingers" in capsys.readouterr().err
+
+
+def test_sharp_angle_is_validated():
+    with pytest.raises(InvalidInputError, match="sharp_angle"):
+        FingerSize(0.0, 0.0, sharp_angle=math.pi)
