@@ -18,6 +18,7 @@ from .errors import (
     PolydactylError,
     SolverError,
 )
+from .fingers import FingerSize
 from .objects import (
     Ellipse,
     Ellipsoid,
@@ -33,6 +34,7 @@ from .objects import (
     SurfaceOfRevolution,
     load,
 )
+from .physics import PhysicsSettings, Verification, verify, verify_passive
 from .quality import (
     QualityResult,
     Retention,
@@ -55,11 +57,13 @@ __all__ = [
     "Ellipsoid",
     "EnclosingTriangle",
     "Facet",
+    "FingerSize",
     "FourierCurve",
     "Grip",
     "Mesh",
     "MultiBodyError",
     "PeriodicSpline",
+    "PhysicsSettings",
     "Polygon",
     "Sphere",
     "Superellipse",
@@ -81,6 +85,7 @@ __all__ = [
     "Reduction",
     "SolverError",
     "Tolerances",
+    "Verification",
     "__version__",
     "caratheodory",
     "conic_caratheodory",
@@ -103,6 +108,8 @@ __all__ = [
     "parse_cone",
     "steinitz",
     "tangent_basis",
+    "verify",
+    "verify_passive",
     "volume",
     "wrench",
     "wrench_map",

@@ -677,10 +677,17 @@ def demo(out_dir: str, no_figure: bool, as_json: bool) -> None:
             f"{str(r['equilibrium']):5s} {str(r['force_closure']):7s} {r['margin']:9.4g}  "
             f"{'yes' if r['as_expected'] else 'NO'}"
         )
-    click.echo("\nsynthesised frictionless grips (certified by the closure LP):")
+    click.echo("\nsynthesised frictionless grips with sized fingers (certified by the closure LP; MuJoCo "
+               "verification when the physics extra is installed):")
     for g in report["grips"]:
-        click.echo(f"  {g['object']:14s} {g['kind']:8s} {g['fingers']:2d} fingers  "
-                   f"closure {g['force_closure']}  margin {g['margin']:.3g}  ({g['seconds']:.2f} s)")
+        phys = ""
+        if "physics" in g:
+            p = g["physics"]
+            phys = (f"  MuJoCo: {'holds' if p['holds'] else 'FAILS'} ({p['held']} held, {p['soft']} soft, "
+                    f"{p['escaped']} escaped)")
+        click.echo(f"  {g['object']:18s} {g['kind']:8s} {g['fingers']:2d} fingers  "
+                   f"closure {g['force_closure']}  margin {g['margin']:.3g}  fingers r={g['finger_radius']:.3g} "
+                   f"({g['seconds']:.2f} s){phys}")
     click.echo("")
     for f in report["files"]:
         click.echo(f"wrote {f}")
@@ -698,8 +705,10 @@ def demo(out_dir: str, no_figure: bool, as_json: bool) -> None:
 @click.option("--no-sets", is_flag=True, help="Only the decision at q = 0 (no sets).")
 @click.option("--simulate", "n_sim", type=int, default=0, show_default=True, metavar="N",
               help="Check the sets against N damped simulations (ramped loads; about 1 s each).")
+@click.option("--mujoco", "use_mujoco", is_flag=True,
+              help="Also ask MuJoCo: small kicks from q = 0 die away or grow (needs the physics extra).")
 def passive(spec_path: str, as_json: bool, plot_path: str | None, resolution: int | None, no_sets: bool,
-            n_sim: int) -> None:
+            n_sim: int, use_mujoco: bool) -> None:
     """Passive force closure of a compliant grasp (SPEC.json: dimension, object, contacts)."""
     from .passive import decide, dynamic_check, passive_sets, read_spec
 
@@ -708,6 +717,10 @@ def passive(spec_path: str, as_json: bool, plot_path: str | None, resolution: in
     dec = decide(g)
     doc: dict[str, Any] = {"spec": spec_path, "dimension": g.dimension,
                            "kinds": list(g.kinds), **dec.to_dict()}
+    if use_mujoco:
+        from .physics import verify_passive
+
+        doc["mujoco"] = verify_passive(spec).to_dict()
     sets = None
     if no_sets:
         doc["sets"] = None
@@ -749,6 +762,11 @@ def passive(spec_path: str, as_json: bool, plot_path: str | None, resolution: in
     click.echo(f"  equilibrium {dec.equilibrium} (residual {dec.residual:.2e}), non-marginal "
                f"{dec.non_marginal}, stable {dec.stable}")
     click.echo(f"  passive force closure: {dec.passive_force_closure}")
+    if use_mujoco:
+        mj = doc["mujoco"]
+        click.echo(f"  MuJoCo: {'stable' if mj['stable'] else 'unstable'} (kicks grew at most "
+                   f"{max(mj['growth']):.3g}x){', a contact would slip' if mj['slipped'] else ''}; "
+                   f"{'agrees' if mj['agrees'] else 'DISAGREES'} with the decision")
     click.echo(f"  Hessian eigenvalues {_short(dec.hessian_eigenvalues.tolist())}; stable for preloads below "
                f"{dec.preload_limit:.4g}x and stiffnesses above {dec.stiffness_limit:.4g}x the given ones")
     sd = doc["sets"]

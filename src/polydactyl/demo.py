@@ -126,16 +126,30 @@ def run_demo(out_dir: str | os.PathLike[str] | None = "polydactyl-demo", *,
             "forces": np.asarray(r.forces).tolist(),
         })
     grips = []
-    for spec, kind in (("rectangle:2,1", "minimal"), ("box:2,1,0.5", "closure"), ("box:2,1,0.5", "minimal")):
-        from .synthesis import grip
+    from .fingers import FingerSize
+    from .objects import load
+    from .synthesis import grip
 
-        gr = grip(spec, kind, budget=5)  # type: ignore[arg-type]
-        grips.append({"object": spec, "kind": kind, "fingers": gr.fingers, "force_closure": gr.closure,
-                      "margin": gr.margin, "seconds": gr.seconds})
+    for spec, kind in (("rectangle:2,1", "minimal"), ("box:0.1,0.06,0.04", "closure"),
+                       ("box:0.1,0.06,0.04", "minimal")):
+        o = load(spec)
+        size = FingerSize.auto(o)  # the command line's default finger size
+        gr = grip(o, kind, budget=5, finger_radius=size.radius,  # type: ignore[arg-type]
+                  clearance=size.clearance)
+        row: dict[str, Any] = {"object": spec, "kind": kind, "fingers": gr.fingers,
+                               "force_closure": gr.closure, "margin": gr.margin, "seconds": gr.seconds,
+                               **size.to_dict(), "nearest_sharp_edge": float(np.min(gr._edge_distances()))}
+        if gr.dimension == 3 and _have_mujoco():
+            from .physics import verify
+
+            v = verify(o, gr)
+            row["physics"] = {"holds": v.holds, **v.counts(), "seconds": v.seconds}
+        grips.append(row)
     report: dict[str, Any] = {
         "grasps": rows,
         "grips": grips,
-        "all_as_expected": all(r["as_expected"] for r in rows) and all(x["force_closure"] for x in grips),
+        "all_as_expected": all(r["as_expected"] for r in rows) and all(x["force_closure"] for x in grips)
+        and all(x["physics"]["holds"] for x in grips if "physics" in x),
         "files": [],
     }
     if out_dir is not None:
@@ -148,6 +162,12 @@ def run_demo(out_dir: str | os.PathLike[str] | None = "polydactyl-demo", *,
             _figure(png)
             report["files"].append(str(png))
     return report
+
+
+def _have_mujoco() -> bool:
+    import importlib.util
+
+    return importlib.util.find_spec("mujoco") is not None
 
 
 def _markdown(rows: list[dict[str, Any]]) -> str:

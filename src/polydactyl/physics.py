@@ -112,7 +112,8 @@ class PhysicsSettings:
         if not self.ladder or any(not (isinstance(x, (int, float)) and x > 0) for x in self.ladder):
             raise InvalidInputError(f"PhysicsSettings.ladder must be positive fractions, got {self.ladder!r}")
         if not isinstance(self.random, int) or not 0 <= self.random <= 1000:
-            raise InvalidInputError(f"PhysicsSettings.random must be an integer in [0, 1000], got {self.random!r}")
+            raise InvalidInputError(
+                f"PhysicsSettings.random must be an integer in [0, 1000], got {self.random!r}")
         if not isinstance(self.noslip_iterations, int) or self.noslip_iterations < 0:
             raise InvalidInputError("PhysicsSettings.noslip_iterations must be an integer >= 0")
         if self.timestep > 0.01 or self.ramp < 2 * self.timestep:
@@ -195,7 +196,8 @@ class Verification:
             "displacement": self.displacement.tolist(), "strength": self.strength.tolist(),
             "preloads": self.preloads.tolist(), "settle_displacement": self.settle_displacement,
             "length": self.length, "tip_radius": self.tip_radius, "decomposed": self.decomposed,
-            "placement_shift": self.placement_shift, "seconds": self.seconds, "settings": asdict(self.settings),
+            "placement_shift": self.placement_shift, "seconds": self.seconds,
+            "settings": asdict(self.settings),
         }
 
 
@@ -218,7 +220,7 @@ def _grasp_arrays(grasp: Any) -> tuple[FloatArray, FloatArray, FloatArray, str, 
 
     radius = 0.0
     if isinstance(grasp, (str, bytes)) or hasattr(grasp, "__fspath__"):
-        grasp = read_grasp(grasp)  # type: ignore[arg-type]
+        grasp = read_grasp(grasp)
     if hasattr(grasp, "to_dict") and hasattr(grasp, "points") and not isinstance(grasp, GraspDocument):
         size = getattr(grasp, "size", None)
         radius = float(getattr(size, "radius", 0.0) or 0.0)
@@ -525,7 +527,8 @@ def verify(obj: Any, grasp: Any, *, settings: PhysicsSettings | None = None, mod
     return Verification(
         holds=bool(settled and held[:, 0].all()), settled=settled, directions=dirs, magnitudes=mags,
         verdicts=verdict, displacement=final.reshape(len(dirs), len(mags)), strength=strength,
-        traces=trace.reshape(len(dirs), len(mags), -1), times=(sample + 1) * s.timestep, preloads=pre,
+        traces=trace.reshape(len(dirs), len(mags), -1),
+        times=np.asarray((sample + 1) * s.timestep, dtype=np.float64), preloads=pre,
         settle_displacement=float(settle_disp), length=L, tip_radius=tip, model=mdl, decomposed=pieces,
         placement_shift=shift, seconds=time.perf_counter() - t0, settings=s,
     )
@@ -649,7 +652,8 @@ class PassiveVerification:
                 "decision_stable": bool(self.decision["stable"])}
 
 
-def verify_passive(spec: Any, *, kicks: int = 6, seed: int = 0, max_steps: int = 40_000) -> PassiveVerification:
+def verify_passive(spec: Any, *, kicks: int = 6, seed: int = 0, max_steps: int = 40_000
+                   ) -> PassiveVerification:
     """Simulate a compliant grasp in MuJoCo and decide its stability by small kicks.
 
     The model follows the passive-closure mechanics (compliant and fixed-force contacts at body-fixed
@@ -696,8 +700,8 @@ def verify_passive(spec: Any, *, kicks: int = 6, seed: int = 0, max_steps: int =
     g = spec.grasp
     if "rigid" in g.kinds:
         raise InvalidInputError(
-            "verify_passive builds compliant and fixed-force contacts; rigid (Hertz) contacts are not modelled "
-            "in MuJoCo here (decide them with polydactyl.passive.decide)"
+            "verify_passive builds compliant and fixed-force contacts; rigid (Hertz) contacts are not "
+            "modelled in MuJoCo here (decide them with polydactyl.passive.decide)"
         )
     dec = decide(g)
     d = g.points.shape[1]

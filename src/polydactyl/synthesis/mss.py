@@ -373,9 +373,10 @@ def _grip_reference(
     if g is None or not (g.equilibrium if mode == "equilibrium" else g.closure):
         margin = "" if g is None else f" (margin {g.margin:.3g})"
         raise SolverError(f"{name}: the {mode} grip failed its own certificate{margin}; not returned")
-    if size.clearance > 0 and g.edge_distance is not None and g.edge_distance.min() < size.clearance * (1 - 1e-9):
-        raise SolverError(f"{name}: the {mode} grip came {g.edge_distance.min():.3g} from a sharp edge, inside "
-                          f"the clearance {size.clearance:.3g}; not returned")
+    near = np.inf if g.edge_distance is None else float(g.edge_distance.min())
+    if size.clearance > 0 and near < size.clearance * (1 - 1e-9):
+        raise SolverError(f"{name}: the {mode} grip came {near:.3g} from a sharp edge, inside the clearance "
+                          f"{size.clearance:.3g}; not returned")
     if size.radius > 0 and min_spacing(g.points) < 2 * size.radius * (1 - 1e-9):
         raise InfeasibleError(
             f"{name}: the {mode} grip has two fingers {min_spacing(g.points):.3g} apart, closer than two "
@@ -462,8 +463,8 @@ def _clear_of_edges(
         ok = r.closure if mode == "closure" else r.equilibrium
         if not ok:
             raise InfeasibleError(
-                f"{name}: leaving out the {dropped // (2 if solid.dimension == 2 else 3)} cells that cannot hold "
-                f"a finger {cl:.3g} from the sharp edges, the rest admit no frictionless {mode} "
+                f"{name}: leaving out the {dropped // (2 if solid.dimension == 2 else 3)} cells that cannot "
+                f"hold a finger {cl:.3g} from the sharp edges, the rest admit no frictionless {mode} "
                 f"(margin {r.margin:.3g}); lower clearance"
             )
         alpha = np.asarray(r.combination, dtype=np.float64)
@@ -774,13 +775,22 @@ def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: float, see
         nrm = np.array([regs[j].n for j in tup])
         if size.radius > 0 and min_spacing(pts) < 2 * size.radius:
             return -np.inf
-        if S is not None and len(S) and edge_distance(solid, pts, edges=S).min() < size.clearance * (1 - 1e-6):
+        cl = size.clearance * (1 - 1e-6)
+        if S is not None and len(S) and edge_distance(solid, pts, edges=S).min() < cl:
             return -np.inf
         try:
             r = force_closure(pts, nrm, torque_reference=c0, torque_scale=rho)
         except InvalidInputError:  # two fingers at one point of one face
             return -np.inf
-        return float(r.margin) if r.closure else -np.inf
+        if not r.closure:
+            return -np.inf
+        if size.point:
+            return float(r.margin)
+        # sized fingers are ranked by epsilon: the scale-free margin cannot see a weak direction, and
+        # poorly conditioned grips are soft in simulation (spring fingertips yield along it)
+        from ..quality import epsilon
+
+        return float(epsilon(pts, nrm, 0.0, torque_reference=c0, torque_scale=rho).value)
 
     for tup in candidates():
         if time.perf_counter() - start > budget or (best is not None and tried >= len(tuples)):

@@ -368,7 +368,8 @@ def plan(
         cert = force_closure(P[idx], Nn[idx], mu, cone=cone, torque_reference=c0, torque_scale=rho)
         if not cert.closure or not q.value > 0:
             continue
-        grasps.append(PlannedGrasp(P[idx].copy(), Nn[idx].copy(), float(q.value), q, cert, idx, ed[idx].copy()))
+        grasps.append(PlannedGrasp(P[idx].copy(), Nn[idx].copy(), float(q.value), q, cert, idx,
+                                   ed[idx].copy()))
     if not grasps:
         raise InfeasibleError(f"no certified force-closure grasp on {getattr(obj, 'name', 'the object')}")
     return Plan(

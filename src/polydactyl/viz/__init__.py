@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from .gait import animate_gait
 from .passive import plot_passive_sets
+from .physics import plot_verification
 from .plot2d import plot_grasp_2d
 from .plot3d import plot_grasp_3d, plot_grip
 
-__all__ = ["animate_gait", "plot_grasp_2d", "plot_grasp_3d", "plot_grip", "plot_passive_sets"]
+__all__ = ["animate_gait", "plot_grasp_2d", "plot_grasp_3d", "plot_grip", "plot_passive_sets", "plot_verification"]
