@@ -13,8 +13,8 @@ the CLI's default finger size (radius = clearance = 4% of the largest radius) un
 
 Every grasp is decided by ``force_closure`` (its own contact model) and verified in MuJoCo with the default
 settings (docs/physics.md). Reported: the confusion table, agreement by source, by margin and by finger
-size, the issue's two targets, timings, and the disagreements. Run: ``python benchmarks/physics_agreement.py``;
-writes ``results/physics_agreement.json``.
+size, the issue's two targets, timings, and the disagreements.
+Run: ``python benchmarks/physics_agreement.py``; writes ``results/physics_agreement.json``.
 """
 
 from __future__ import annotations
@@ -87,7 +87,8 @@ def grasps_for(obj: pd.Mesh, rng: np.random.Generator) -> list[tuple[str, dict]]
 
     def grip(kind: str, s: FingerSize, tag: str) -> None:
         try:
-            g = pd.grip(obj, kind, budget=3, finger_radius=s.radius, clearance=s.clearance)  # type: ignore[arg-type]
+            g = pd.grip(obj, kind, budget=3, finger_radius=s.radius,  # type: ignore[arg-type]
+                        clearance=s.clearance)
         except pd.PolydactylError as exc:
             print(f"  {obj.name}: no {tag} ({exc})")
             return
@@ -101,14 +102,15 @@ def grasps_for(obj: pd.Mesh, rng: np.random.Generator) -> list[tuple[str, dict]]
     for k in (3, 4):
         for s, tag in ((size, ""), (point, ", point")):
             try:
-                p = pd.plan(obj, k, MU, budget=2.0, top=5, seed=k, finger_radius=s.radius, clearance=s.clearance)
+                p = pd.plan(obj, k, MU, budget=2.0, top=5, seed=k, finger_radius=s.radius,
+                            clearance=s.clearance)
             except pd.PolydactylError as exc:
                 print(f"  {obj.name}: no {k}-finger plan{tag} ({exc})")
                 continue
             for g in p.grasps[: 5 if not tag else 3]:
                 out.append((f"plan {k}{tag}", doc(g.points, g.normals, MU, "hard", s)))
             if not tag:
-                # negatives: move one contact of each planned grasp to random surface points until closure is lost
+                # negatives: move one contact of a planned grasp elsewhere until closure is lost
                 P, N = obj.sample_boundary(2000, seed=rng)
                 for g in p.grasps[:3]:
                     for _ in range(200):
@@ -134,7 +136,7 @@ def region_grasps(rng: np.random.Generator) -> list[tuple[pd.Mesh, str, dict]]:
         res = force_closure_regions(m, fingers=4, mu=mu, top=2, finger_radius=size.radius,
                                     clearance=size.clearance)
         for r in res.results:
-            for pts in r.sample(10, seed=int(rng.integers(1 << 30))):
+            for pts in r.sample(20, seed=int(rng.integers(1 << 30))):
                 out.append((m, f"region sample ({spec})", doc(pts, r.normals, mu, "hard", size)))
     return out
 
@@ -183,8 +185,8 @@ def main() -> None:
     def agreement(sel: list[dict]) -> float | None:
         return (sum(r["force_closure"] == r["holds"] for r in sel) / len(sel)) if sel else None
 
-    bins = [(-np.inf, 0.0, "margin <= 0"), (0.0, 0.05, "0 < margin < 0.05"), (0.05, 0.2, "0.05 <= margin < 0.2"),
-            (0.2, np.inf, "margin >= 0.2")]
+    bins = [(-np.inf, 0.0, "margin <= 0"), (0.0, 0.05, "0 < margin < 0.05"),
+            (0.05, 0.2, "0.05 <= margin < 0.2"), (0.2, np.inf, "margin >= 0.2")]
     by_margin = {name: {**table(s), "agreement": agreement(s)}
                  for lo, hi, name in bins for s in [[r for r in ok if lo < r["margin"] <= hi or
                                                       (lo == -np.inf and r["margin"] <= 0)]]}
@@ -226,7 +228,8 @@ def main() -> None:
     print({k: result[k] for k in ("grasps", "confusion", "agreement")})
     print("target 1:", {k: v for k, v in result["target_closure_margin_0.05_default_clearance_holds"].items()
                         if k != "failures"})
-    print("target 2:", {k: v for k, v in result["target_no_equilibrium_never_holds"].items() if k != "failures"})
+    print("target 2:", {k: v for k, v in result["target_no_equilibrium_never_holds"].items()
+                        if k != "failures"})
 
 
 if __name__ == "__main__":

@@ -51,7 +51,8 @@ def test_an_equilibrium_only_grip_escapes(box):
 def test_point_fingers_on_edges_do_not_hold_and_sized_fingers_do(box):
     # the report: two fingers at one edge point with different normals (one per face)
     e = np.array([-0.01, 0.03, 0.02])
-    edge = {"contacts": [{"point": e.tolist(), "normal": [0, -1, 0]}, {"point": e.tolist(), "normal": [0, 0, -1]},
+    edge = {"contacts": [{"point": e.tolist(), "normal": [0, -1, 0]},
+                         {"point": e.tolist(), "normal": [0, 0, -1]},
                          {"point": [0.02, -0.03, -0.01], "normal": [0, 1, 0]},
                          {"point": [0.0, 0.0, -0.02], "normal": [0, 0, 1]}], "mu": 0.0}
     assert not verify(box, edge).holds
@@ -68,7 +69,8 @@ def test_frictional_plans_and_soft_antipodal_pairs(box):
         v = verify(box, g.to_dict(BOX, 0.5, plan.size))
         assert v.model == "hard" and v.holds
     fp = antipodal_face_pairs(box, 0.5, clearance=R, finger_radius=R, top=1)
-    doc = {"contacts": [{"point": p.tolist(), "normal": n.tolist()} for p, n in zip(fp.points[0], fp.normals[0])],
+    doc = {"contacts": [{"point": p.tolist(), "normal": n.tolist()}
+                        for p, n in zip(fp.points[0], fp.normals[0], strict=True)],
            "mu": 0.5, "torsion": fp.torsion}
     soft = verify(box, doc, model="soft")
     hard = verify(box, doc, model="hard")

@@ -686,8 +686,8 @@ def demo(out_dir: str, no_figure: bool, as_json: bool) -> None:
             phys = (f"  MuJoCo: {'holds' if p['holds'] else 'FAILS'} ({p['held']} held, {p['soft']} soft, "
                     f"{p['escaped']} escaped)")
         click.echo(f"  {g['object']:18s} {g['kind']:8s} {g['fingers']:2d} fingers  "
-                   f"closure {g['force_closure']}  margin {g['margin']:.3g}  fingers r={g['finger_radius']:.3g} "
-                   f"({g['seconds']:.2f} s){phys}")
+                   f"closure {g['force_closure']}  margin {g['margin']:.3g}  "
+                   f"fingers r={g['finger_radius']:.3g} ({g['seconds']:.2f} s){phys}")
     click.echo("")
     for f in report["files"]:
         click.echo(f"wrote {f}")

@@ -15,7 +15,8 @@ silently simulated as its hull.
 
 **The test.** After settling, every test wrench is applied from the settled state: ramped over ``ramp``
 seconds, then held for ``hold`` seconds. The wrenches are the 12 signed axes of ``(F, tau / L)`` plus
-``random`` seeded random unit directions, each at the magnitudes ``ladder`` times the mean preload (torques
+``random`` seeded random unit directions (and, for a grasp that is not force closure, the wrench its
+certificate says it cannot resist), each at the magnitudes ``ladder`` times the mean preload (torques
 times ``L``, the largest distance from the centre of mass to a contact). The object's displacement is
 ``d = max(|dx|, L * angle)``. A test is
 
@@ -68,7 +69,8 @@ class PhysicsSettings:
         Post-solve no-slip iterations for frictional contacts (>= 10 keeps static friction from creeping;
         frictionless models skip them, having no friction to hold).
     settle : float
-        Seconds of settling before any load.
+        Seconds of settling before any load (up to three more when the object still moves: a weakly held
+        object settles slowly).
     ramp, hold : float
         Seconds the load ramps up over, and is then held.
     ladder : tuple of float
@@ -250,8 +252,11 @@ def _grasp_arrays(grasp: Any) -> tuple[FloatArray, FloatArray, FloatArray, str, 
 
 
 def _preloads(points: FloatArray, normals: FloatArray, mu: FloatArray, model: str, torsion: FloatArray,
-              ref: FloatArray, scale: float) -> tuple[FloatArray, bool]:
-    """Balanced normal forces (the certificate's), or uniform ones when no equilibrium exists."""
+              ref: FloatArray, scale: float) -> tuple[FloatArray, bool, FloatArray | None]:
+    """Balanced normal forces (the certificate's), or uniform ones when no equilibrium exists.
+
+    Also the unresisted wrench of a grasp that is not force closure (in ``(F, tau / scale)``), or None.
+    """
     from .closure import force_closure
 
     kw: dict[str, Any] = {"torque_reference": ref, "torque_scale": scale}
@@ -262,16 +267,17 @@ def _preloads(points: FloatArray, normals: FloatArray, mu: FloatArray, model: st
                           cone="pyramid:8", **kw)
     else:
         r = force_closure(points, normals, mu, cone="pyramid:8", **kw)
+    weak = None if r.closure else np.asarray(r.direction, dtype=np.float64)
     if not r.equilibrium:
-        return np.ones(len(points)), False
+        return np.ones(len(points)), False, weak
     f = np.asarray(r.forces, dtype=np.float64)
     fn = f if f.ndim == 1 else np.einsum("ij,ij->i", f[:, :3] if f.shape[1] > 3 else f, normals)
     fn = np.clip(fn, 0.0, None)
     if fn.max() <= 0:
-        return np.ones(len(points)), False
+        return np.ones(len(points)), False, weak
     # fingers the balance does not use still touch: a small floor keeps them in contact
     fn = np.maximum(fn, 0.05 * fn.max())
-    return fn, True
+    return fn, True, weak
 
 
 # ------------------------------------------------------------------------------------------ the model
@@ -390,10 +396,11 @@ def _on_collision_model(spec: Any, points: FloatArray, normals: FloatArray, size
     out = points.copy()
     gid = np.zeros(1, dtype=np.int32)
     mask = np.array([1, 0, 0, 0, 0, 0], dtype=np.uint8)
+    reach = 2.0 * COACD_THRESHOLD * size  # farther than the decomposition strays from the surface
     for i, (p, n) in enumerate(zip(points, normals, strict=True)):
-        start = p - 0.5 * size * n
+        start = p - reach * n
         dist = mujoco.mj_ray(m, d, start, n, mask, 1, -1, gid)
-        if dist >= 0:
+        if 0 <= dist <= 2 * reach:  # a hit near the contact (not another part of the object)
             out[i] = start + dist * n
     return out
 
@@ -478,16 +485,25 @@ def verify(obj: Any, grasp: Any, *, settings: PhysicsSettings | None = None, mod
     c0 = np.asarray(o.centroid, dtype=np.float64)
     L = float(np.linalg.norm(P - c0, axis=1).max())
     tip = radius if radius > 0 else min(s.tip_radius, 0.05 * float(o.largest_radius))
-    fn, balanced = _preloads(P, N, mus, mdl, tors, c0, L)
+    fn, balanced, weak = _preloads(P, N, mus, mdl, tors, c0, L)
     pre = fn * (s.preload / fn.mean())
     m, pieces, shift = build_model(o, P, N, pre, mu=mus, model=mdl, torsion=tors, tip_radius=tip, settings=s,
                             decompose=decompose)
     d = mujoco.MjData(m)
     n_settle = max(1, round(s.settle / s.timestep))
-    mujoco.mj_step(m, d, nstep=n_settle)
+    # settle; a weakly held object (a slow mode) gets up to three more settling periods to come to rest
+    speed_tol = s.escape * tip / 1.0  # would leave within a second at this speed
+    for _ in range(4):
+        mujoco.mj_step(m, d, nstep=n_settle)
+        speed = max(float(np.linalg.norm(d.qvel[:3])), L * float(np.linalg.norm(d.qvel[3:6])))
+        if speed < speed_tol:
+            break
     settle_disp = _disp(d.qpos[:7][None], L)[0]
-    settled = bool(settle_disp <= s.escape * tip and np.linalg.norm(d.qvel[:6]) < 1e-2 and balanced)
+    settled = bool(settle_disp <= s.escape * tip and speed < speed_tol and balanced)
     dirs = _directions(s.random, seed)
+    if weak is not None and np.all(np.isfinite(weak)) and weak.shape == (6,):
+        # the certificate names the one load a boundary grasp cannot resist: test it too
+        dirs = np.vstack([dirs, weak / np.linalg.norm(weak)])
     mags = np.array(s.ladder, dtype=np.float64) * s.preload
     n_ramp = max(2, round(s.ramp / s.timestep))
     n_hold = max(1, round(s.hold / s.timestep))

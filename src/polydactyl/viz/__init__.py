@@ -8,4 +8,5 @@ from .physics import plot_verification
 from .plot2d import plot_grasp_2d
 from .plot3d import plot_grasp_3d, plot_grip
 
-__all__ = ["animate_gait", "plot_grasp_2d", "plot_grasp_3d", "plot_grip", "plot_passive_sets", "plot_verification"]
+__all__ = ["animate_gait", "plot_grasp_2d", "plot_grasp_3d", "plot_grip", "plot_passive_sets",
+           "plot_verification"]
