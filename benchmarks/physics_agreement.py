@@ -67,17 +67,21 @@ def doc(points: Any, normals: Any, mu: float, model: str, size: FingerSize, tors
             "clearance": size.clearance}
 
 
-def decide(d: dict, obj: pd.Mesh) -> tuple[bool, bool, float]:
+def decide(d: dict, obj: pd.Mesh) -> tuple[bool, bool, float, float]:
+    """Equilibrium, closure, margin and Ferrari-Canny epsilon (L1, object frame) of a grasp document."""
     P = np.array([c["point"] for c in d["contacts"]])
     N = np.array([c["normal"] for c in d["contacts"]])
     kw = {"torque_reference": obj.centroid, "torque_scale": obj.largest_radius}
     if d["model"] == "frictionless":
         r = pd.force_closure(P, N, **kw)
+        e = pd.epsilon(P, N, 0.0, **kw)
     elif d["model"] == "soft":
         r = pd.force_closure(P, N, d["mu"], model="soft", torsion=d["torsion"], cone="pyramid:8", **kw)
+        e = pd.epsilon(P, N, d["mu"], model="soft", torsion=d["torsion"], **kw)
     else:
         r = pd.force_closure(P, N, d["mu"], cone="pyramid:8", **kw)
-    return bool(r.equilibrium), bool(r.closure), float(r.margin)
+        e = pd.epsilon(P, N, d["mu"], **kw)
+    return bool(r.equilibrium), bool(r.closure), float(r.margin), float(e.value)
 
 
 def grasps_for(obj: pd.Mesh, rng: np.random.Generator) -> list[tuple[str, dict]]:
@@ -161,10 +165,10 @@ def main() -> None:
         dt = time.perf_counter() - t
         print(f"{obj.name}: {len(gs)} verified in {dt:.1f} s")
         for (tag, d), r in zip(gs, res, strict=True):
-            eq, fc, margin = decide(d, obj)
+            eq, fc, margin, eps = decide(d, obj)
             row = {"object": obj.name, "source": tag, "model": d["model"], "fingers": len(d["contacts"]),
                    "finger_radius": d["finger_radius"], "equilibrium": eq, "force_closure": fc,
-                   "margin": margin}
+                   "margin": margin, "epsilon": eps}
             if r["ok"]:
                 v = r["result"]
                 row.update(holds=v["holds"], settled=v["settled"], counts=v["counts"], seconds=v["seconds"],
@@ -190,6 +194,11 @@ def main() -> None:
     by_margin = {name: {**table(s), "agreement": agreement(s)}
                  for lo, hi, name in bins for s in [[r for r in ok if lo < r["margin"] <= hi or
                                                       (lo == -np.inf and r["margin"] <= 0)]]}
+    ebins = [(0.0, 0.01, "closure, epsilon < 0.01"), (0.01, 0.02, "closure, 0.01 <= epsilon < 0.02"),
+             (0.02, np.inf, "closure, epsilon >= 0.02")]
+    by_epsilon = {name: {**table(s), "agreement": agreement(s)}
+                  for lo, hi, name in ebins for s in [[r for r in ok if r["force_closure"] and
+                                                       lo <= r["epsilon"] < hi]]}
     sources = sorted({r["source"] for r in ok})
     target1 = [r for r in ok if r["force_closure"] and r["margin"] >= 0.05 and r["finger_radius"] > 0]
     target2 = [r for r in ok if not r["equilibrium"]]
@@ -207,7 +216,7 @@ def main() -> None:
         "confusion": table(ok), "agreement": agreement(ok),
         "by_source": {s: {**table(sel), "agreement": agreement(sel)}
                       for s in sources for sel in [[r for r in ok if r["source"] == s]]},
-        "by_margin": by_margin,
+        "by_margin": by_margin, "by_epsilon": by_epsilon,
         "by_finger_size": {name: {**table(sel), "agreement": agreement(sel)}
                            for name, sel in (("default size", [r for r in ok if r["finger_radius"] > 0]),
                                              ("point fingers", [r for r in ok if r["finger_radius"] == 0]))},

@@ -223,12 +223,14 @@ def _grasp_arrays(grasp: Any) -> tuple[FloatArray, FloatArray, FloatArray, str, 
     radius = 0.0
     if isinstance(grasp, (str, bytes)) or hasattr(grasp, "__fspath__"):
         grasp = read_grasp(grasp)
+    if hasattr(grasp, "quality") and hasattr(grasp, "points"):  # a PlannedGrasp: hard contacts, its mu
+        mu_q = np.broadcast_to(np.asarray(grasp.quality.mu, dtype=np.float64), (len(grasp.points),))
+        return (np.asarray(grasp.points, dtype=np.float64), np.asarray(grasp.normals, dtype=np.float64),
+                mu_q.copy(), "hard", np.zeros(len(grasp.points)), 0.0)
     if hasattr(grasp, "to_dict") and hasattr(grasp, "points") and not isinstance(grasp, GraspDocument):
         size = getattr(grasp, "size", None)
         radius = float(getattr(size, "radius", 0.0) or 0.0)
-        mu = getattr(grasp, "mu", None)
-        d = grasp.to_dict() if mu is None else grasp.to_dict(getattr(grasp, "object", "object"), mu)
-        grasp = d
+        grasp = grasp.to_dict()
     if isinstance(grasp, dict):
         radius = float(grasp.get("finger_radius") or radius or 0.0)
         model = grasp.get("model")
