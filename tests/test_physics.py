@@ -32,6 +32,17 @@ def test_a_closure_grip_holds_every_load(box):
     assert v.decomposed == 1 and v.placement_shift == 0
 
 
+def test_figures_of_a_verification(box):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from polydactyl.viz import plot_load_response, plot_verification
+
+    v = verify(box, pd.grip(box, "closure", finger_radius=R, clearance=R))
+    assert len(plot_verification(v)) == len(v.directions)
+    assert len(plot_load_response(v)) == len(v.directions)
+
+
 def test_an_equilibrium_only_grip_escapes(box):
     g = pd.grip(box, "equilibrium")
     assert g.equilibrium and not g.closure
@@ -158,3 +169,20 @@ def test_batch_and_cli(tmp_path, capsys, box):
     assert main(["passive", "examples/passive/seed_two_fingers.json", "--no-sets", "--mujoco", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc["mujoco"]["stable"] is False and doc["mujoco"]["agrees"] is True
+
+
+def test_region_grasps_hold():
+    from polydactyl.regions import force_closure_regions
+
+    t = pd.load("tetrahedron")
+    m = pd.Mesh.create(t.vertices * 0.05, t.faces, name="tetrahedron 5 cm")
+    s = pd.FingerSize.auto(m)
+    res = force_closure_regions(m, fingers=4, mu=0.2, finger_radius=s.radius, clearance=s.clearance, top=1)
+    r = res.results[0]
+    doc = {**r.grasp(), "finger_radius": s.radius}
+    assert verify(m, doc, model="hard").holds
+    for pts in r.sample(2, seed=3):
+        g = {"contacts": [{"point": p.tolist(), "normal": n.tolist()}
+                          for p, n in zip(pts, r.normals, strict=True)], "mu": 0.2}
+        assert pd.force_closure(pts, r.normals, 0.2, cone="pyramid:8").closure
+        assert verify(m, g).holds

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from .gait import animate_gait
 from .passive import plot_passive_sets
-from .physics import plot_verification
+from .physics import plot_load_response, plot_verification
 from .plot2d import plot_grasp_2d
 from .plot3d import plot_grasp_3d, plot_grip
 
-__all__ = ["animate_gait", "plot_grasp_2d", "plot_grasp_3d", "plot_grip", "plot_passive_sets",
-           "plot_verification"]
+__all__ = ["animate_gait", "plot_grasp_2d", "plot_grasp_3d", "plot_grip", "plot_load_response",
+           "plot_passive_sets", "plot_verification"]
