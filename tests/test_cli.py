@@ -173,7 +173,16 @@ def test_info_multibody(tmp_path, capsys):
     trimesh.util.concatenate([a, b]).export(path)
     assert main(["info", str(path), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["bodies"] == 2 and out["valid_bodies"] == 2
+    # two valid bodies: their union, held as one rigid object, and info says so
+    assert out["model"].startswith("union of 2 bodies") and out["volume"] == pytest.approx(9.0)
+    # a body that is not a closed surface: described body by body
+    c = trimesh.creation.box(extents=(1, 1, 1))
+    c.apply_translation([0, 9, 0])
+    c.update_faces(np.arange(len(c.faces)) != 0)
+    trimesh.util.concatenate([a, b, c]).export(path)
+    assert main(["info", str(path), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["bodies"] == 3 and out["valid_bodies"] == 2
     assert main(["info", str(path), "--body", "largest", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["volume"] == pytest.approx(8.0)
     assert main(["info", str(path), "--body", "x"]) == 2

@@ -55,3 +55,31 @@ def test_pybullet_watertight_meshes_validate():
         assert os.path.basename(f) in msg
         assert any(w in msg for w in ("degenerate", "open", "non-manifold", "oriented", "volume",
                                       "crosses itself"))
+
+
+@pytest.mark.slow
+def test_pybullet_files_and_urdfs_load_with_default_options():
+    """Every mesh file and URDF of pybullet_data through ``load`` with default options.
+
+    Measured: 996 of 1,188 mesh files and 964 of 1,095 URDFs (85.9% in all; 7% of the mesh files loaded
+    before exact vertex merging and unions). The rest are refused with the reason (see docs/objects.md).
+    """
+    import polydactyl as pd
+
+    root = pybullet_data.getDataPath()
+    files = sorted(glob.glob(os.path.join(root, "**", "*.obj"), recursive=True)
+                   + glob.glob(os.path.join(root, "**", "*.stl"), recursive=True)
+                   + glob.glob(os.path.join(root, "**", "*.urdf"), recursive=True))
+    assert len(files) > 2200
+    ok, failures = 0, []
+    for f in files:
+        try:
+            pd.load(f)
+            ok += 1
+        except PolydactylError as exc:
+            failures.append((f, str(exc)))
+    assert ok / len(files) >= 0.85, failures[:10]
+    for f, msg in failures:
+        assert os.path.basename(f) in msg
+        assert any(w in msg for w in ("degenerate", "open", "non-manifold", "oriented", "volume", "intersect",
+                                      "bodies", "triangle", "URDF", "not found", "collision")), msg

@@ -227,9 +227,19 @@ def test_multibody():
     b = trimesh.creation.box(extents=(2, 2, 2))
     b.apply_translation([5, 0, 0])
     both = trimesh.util.concatenate([a, b])
-    with pytest.raises(MultiBodyError, match="2 separate bodies") as exc:
-        Mesh.create(both.vertices, both.faces, name="two")
-    assert [d["volume"] for d in exc.value.bodies] == pytest.approx([8.0, 1.0])
+    u = Mesh.create(both.vertices, both.faces, name="two")
+    assert u.model.startswith("union of 2 bodies") and u.volume == pytest.approx(9.0)
+    assert any("union" in r for r in u.repairs)
+    # with a body that is not a closed surface there is no union: the bodies are listed
+    c = trimesh.creation.box(extents=(1, 1, 1))
+    c.apply_translation([0, 9, 0])
+    c.update_faces(np.arange(len(c.faces)) != 0)
+    bad = trimesh.util.concatenate([a, b, c])
+    with pytest.raises(MultiBodyError, match="3 separate bodies") as exc:
+        Mesh.create(bad.vertices, bad.faces, name="three")
+    assert [d["volume"] for d in exc.value.bodies][:2] == pytest.approx([8.0, 1.0])
+    with pytest.raises(DegenerateGeometryError, match="open"):
+        Mesh.create(bad.vertices, bad.faces, name="three", body="union")
     assert Mesh.create(both.vertices, both.faces, body="largest").volume == pytest.approx(8.0)
     assert Mesh.create(both.vertices, both.faces, body=1).volume == pytest.approx(1.0)
     with pytest.raises(InvalidInputError, match="body must be"):

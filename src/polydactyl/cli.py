@@ -43,8 +43,9 @@ def shapes() -> None:
 @click.argument("obj", metavar="OBJECT")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
 @click.option("--repair", is_flag=True, help="Meshes: repair (merge vertices, fill holes, fix winding).")
-@click.option("--body", default=None, help="Meshes with several bodies: an index, or 'largest'. "
-              "Without it such files are described body by body.")
+@click.option("--body", default=None, help="Meshes with several bodies: an index, 'largest' or 'union'. "
+              "Without it their union is taken when every body is valid, else they are described body by "
+              "body.")
 @click.option("--clean", is_flag=True, help="Polygons: drop repeated and collinear vertices.")
 def info(obj: str, as_json: bool, repair: bool, body: str | None, clean: bool) -> None:
     """Describe OBJECT (a spec string such as box:2,1,0.5, or a file)."""
@@ -52,7 +53,7 @@ def info(obj: str, as_json: bool, repair: bool, body: str | None, clean: bool) -
 
     body_arg: int | str | None = None
     if body is not None:
-        body_arg = "largest" if body == "largest" else _int_option("--body", body)
+        body_arg = body if body in ("largest", "union") else _int_option("--body", body)
     try:
         out = load(obj, repair=repair, body=body_arg, clean=clean).info()
     except MultiBodyError:

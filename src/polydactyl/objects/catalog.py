@@ -252,12 +252,13 @@ def load(
     Parameters
     ----------
     spec_or_path : str or path-like
-        A built-in spec (``polydactyl shapes``), a mesh file (``.stl .obj .ply .off .glb``) or a ``.json``
+        A built-in spec (``polydactyl shapes``), a mesh file (``.stl .obj .ply .off .glb``), a ``.urdf``
+        (its collision geometry, scaled and placed; see :mod:`polydactyl.objects.urdf`) or a ``.json``
         polygon or smooth shape.
     repair : bool
         Meshes: repair instead of raising (see :meth:`polydactyl.objects.Mesh.create`).
-    body : int, "largest" or None
-        Meshes with several bodies.
+    body : int, "largest", "union" or None
+        Meshes with several bodies (default: their union; see :meth:`polydactyl.objects.Mesh.create`).
     clean : bool
         Polygons: drop repeated and collinear vertices instead of raising.
     tolerances : Tolerances
@@ -280,7 +281,7 @@ def load(
     else:
         if not isinstance(spec_or_path, str) or not spec_or_path.strip():
             raise InvalidInputError(f"an object must be a spec string or a path, got {spec_or_path!r}")
-        looks_like_file = Path(spec_or_path).suffix.lower() in (*MESH_EXTENSIONS, ".json") or (
+        looks_like_file = Path(spec_or_path).suffix.lower() in (*MESH_EXTENSIONS, ".json", ".urdf") or (
             os.sep in spec_or_path
         )
         path = Path(spec_or_path) if looks_like_file or Path(spec_or_path).is_file() else None
@@ -290,12 +291,13 @@ def load(
             if not path.is_file():
                 raise InvalidInputError(f"{path}: no such file")
             return _from_json(path, clean, tolerances)
-        if ext in MESH_EXTENSIONS:
+        if ext in MESH_EXTENSIONS or ext == ".urdf":
             return load_mesh(path, repair=repair, body=body, tolerances=tolerances,
                              check_self_intersection=check_self_intersection)
         if path.exists():
             raise InvalidInputError(
-                f"{path}: unknown file type {ext or '(none)'}; use {', '.join(MESH_EXTENSIONS)} or .json"
+                f"{path}: unknown file type {ext or '(none)'}; use {', '.join(MESH_EXTENSIONS)}, .urdf or "
+                ".json"
             )
         raise InvalidInputError(f"{path}: no such file")
     sh, vals = parse_spec(str(spec_or_path))

@@ -24,7 +24,7 @@ from numba import njit
 
 from .._tol import DEFAULT_TOLERANCES, Tolerances
 from .._typing import ArrayLike, FloatArray, IntArray
-from ..errors import DegenerateGeometryError, InvalidInputError, PolydactylError
+from ..errors import DegenerateGeometryError, InvalidInputError, MissingDependencyError, PolydactylError
 from ._selfx import first_self_intersection
 from .base import boundary_wrench_rank, check_count, make_rng
 from .polygon import Polygon
@@ -143,8 +143,15 @@ def _face_labels(f: IntArray, nv: int) -> tuple[IntArray, int]:  # pragma: no co
 
 
 @njit(cache=True)
-def _face_scan(v: FloatArray, f: IntArray, min_area2: float) -> tuple[int, float]:  # pragma: no cover
-    """Count faces with twice-area <= ``min_area2`` and sum the signed volume, in one pass."""
+def _face_scan(v: FloatArray, f: IntArray, rel: float,
+               min_len: float) -> tuple[int, float]:  # pragma: no cover - numba
+    """Count degenerate faces and sum the signed volume, in one pass.
+
+    A face is degenerate when its normal is not determined: twice its area is at most ``rel`` times its
+    longest edge squared (a height below ``rel`` of that edge: collinear vertices), or its longest edge is
+    at most ``min_len`` (collapsed to a point). Thin but well-defined slivers (a mesh boolean leaves them
+    where pieces touch) are valid faces.
+    """
     deg = 0
     vol = 0.0
     for i in range(f.shape[0]):
@@ -152,7 +159,9 @@ def _face_scan(v: FloatArray, f: IntArray, min_area2: float) -> tuple[int, float
         ux, uy, uz = v[b, 0] - v[a, 0], v[b, 1] - v[a, 1], v[b, 2] - v[a, 2]
         wx, wy, wz = v[c, 0] - v[a, 0], v[c, 1] - v[a, 1], v[c, 2] - v[a, 2]
         cx, cy, cz = uy * wz - uz * wy, uz * wx - ux * wz, ux * wy - uy * wx
-        if np.sqrt(cx * cx + cy * cy + cz * cz) <= min_area2:
+        ex, ey, ez = wx - ux, wy - uy, wz - uz
+        l2 = max(ux * ux + uy * uy + uz * uz, wx * wx + wy * wy + wz * wz, ex * ex + ey * ey + ez * ez)
+        if np.sqrt(cx * cx + cy * cy + cz * cz) <= rel * l2 or np.sqrt(l2) <= min_len:
             deg += 1
         vol += v[a, 0] * cx + v[a, 1] * cy + v[a, 2] * cz
     return deg, vol / 6.0
@@ -199,7 +208,7 @@ def validate_surface(vertices: FloatArray, faces: IntArray, tol: float) -> Surfa
     f = np.ascontiguousarray(faces, dtype=np.int64)
     boundary, nonmanifold, misoriented = _edge_scan(f, nv)
     diag = float(np.linalg.norm(np.ptp(vertices, axis=0))) if nv else 0.0
-    degenerate, volume = _face_scan(np.ascontiguousarray(vertices), f, 2 * tol * diag * diag)
+    degenerate, volume = _face_scan(np.ascontiguousarray(vertices), f, tol, tol * diag)
     labels, n_bodies = _face_labels(f, nv)
     return SurfaceReport(boundary, nonmanifold, misoriented, degenerate, volume, labels, n_bodies)
 
@@ -265,6 +274,8 @@ class Mesh:
         Which body of a multi-body file this is.
     self_intersection_checked : bool
         Whether validation looked for intersecting faces (see ``check_self_intersection``).
+    model : str
+        Which model of the input this is: ``"as given"``, ``"body K of N"`` or ``"union of N bodies"``.
     """
 
     vertices: FloatArray
@@ -274,6 +285,7 @@ class Mesh:
     body: int | None = None
     analytic_exceptional: bool | None = None
     self_intersection_checked: bool = False
+    model: str = "as given"
     dimension: int = field(default=3, init=False)
     kind: str = field(default="mesh", init=False)
 
@@ -289,6 +301,7 @@ class Mesh:
         tolerances: Tolerances = DEFAULT_TOLERANCES,
         analytic_exceptional: bool | None = None,
         check_self_intersection: bool | None = None,
+        merge: bool = True,
     ) -> Mesh:
         """Validate (and optionally repair) a triangle mesh.
 
@@ -301,8 +314,12 @@ class Mesh:
         repair : bool
             Merge nearby vertices, drop degenerate faces, fill small holes, fix winding and inversion;
             ``repairs`` lists what changed. Without it any defect raises.
-        body : int, "largest" or None
-            For multi-body input: which body (indices are largest-volume first).
+        body : int, "largest", "union" or None
+            For multi-body input: which body (indices are largest-volume first), or ``"union"``: the
+            bodies' union as one solid (manifold3d's mesh booleans; inward-facing bodies are turned outward
+            first). ``None`` (default) takes the union when it is one connected solid (overlapping convex
+            pieces, as VHACD writes them) and raises :class:`MultiBodyError` listing the bodies otherwise.
+            ``model`` records which was used.
         tolerances : Tolerances
         analytic_exceptional : bool, optional
             Set by the catalog for shapes known to be exceptional (e.g. a cylinder's mesh).
@@ -312,6 +329,10 @@ class Mesh:
             of up to ``SELF_INTERSECTION_AUTO_FACES`` (200,000) faces, where it costs well under a second,
             and skip larger ones (about 0.7 s per million faces); whether it ran is recorded in
             ``self_intersection_checked`` and reported by :meth:`info`.
+        merge : bool
+            Merge *exactly* coincident vertices first (default). Lossless: mesh exporters duplicate a vertex
+            per face group (normals, texture coordinates), which splits one solid into a triangle soup.
+            Recorded in ``repairs``.
 
         Returns
         -------
@@ -345,13 +366,21 @@ class Mesh:
         if f.min() < 0 or f.max() >= len(v):
             raise InvalidInputError(f"{name}: face indices must lie in [0, {len(v) - 1}]")
         repairs: list[str] = []
+        if merge:
+            v, f = _merge_exact(v, f, repairs)
         if repair:
             v, f = _repair(v, f, tolerances, repairs)
         rep = validate_surface(v, f, tolerances.geometry)
-        if rep.n_bodies > 1:
-            v, f, body_i, rep = _pick_body(v, f, rep, body, name, tolerances, repair, repairs)
+        model = "as given"
+        if rep.n_bodies > 1 and body in (None, "union"):
+            v, f, rep, model = _union(v, f, rep, name, tolerances, repairs, required=body == "union")
+        if rep.n_bodies > 1 and not model.startswith("union"):
+            n_in = int(rep.n_bodies)
+            v, f, body_i, rep = _pick_body(v, f, rep, None if body == "union" else body, name, tolerances,
+                                           repair, repairs)
+            model = f"body {body_i} of {n_in}"
         else:
-            if body not in (None, 0, "largest"):
+            if body not in (None, 0, "largest", "union"):
                 raise InvalidInputError(f"{name}: has one body; body={body!r} does not exist")
             body_i = None
         _raise_defects(rep, name, repair)
@@ -364,7 +393,8 @@ class Mesh:
                     f"{name}: faces {hit[0]} and {hit[1]} intersect: the surface crosses itself, so it "
                     "bounds no solid (repair cannot fix this; remesh or pick another body)"
                 )
-        return cls(v, f, name, tuple(repairs), body_i, analytic_exceptional, bool(check_self_intersection))
+        return cls(v, f, name, tuple(repairs), body_i, analytic_exceptional, bool(check_self_intersection),
+                   model)
 
     # ------------------------------------------------------------------ properties
 
@@ -508,7 +538,7 @@ class Mesh:
             "faces": int(len(self.faces)), "area": self.area, "volume": self.volume,
             "centroid": self.centroid.tolist(), "largest_radius": self.largest_radius,
             "exceptional": self.exceptional, "wrench_rank": self.wrench_rank(),
-            "repairs": list(self.repairs),
+            "repairs": list(self.repairs), "model": self.model,
             "self_intersection_checked": self.self_intersection_checked,
         }
         if facets:
@@ -569,6 +599,133 @@ def _raise_defects(rep: SurfaceReport, name: str, repaired: bool) -> None:
         raise DegenerateGeometryError(f"{name}: the closed surface encloses zero volume")
     if rep.volume < 0:
         raise DegenerateGeometryError(f"{name}: the faces are oriented inward (negative volume){hint}")
+
+
+def _merge_exact(v: FloatArray, f: IntArray, repairs: list[str]) -> tuple[FloatArray, IntArray]:
+    """Merge vertices with identical coordinates (order of first occurrence kept; lossless)."""
+    _, first, inv = np.unique(v, axis=0, return_index=True, return_inverse=True)
+    if len(first) == len(v):
+        return v, f
+    order = np.argsort(first, kind="stable")
+    rank = np.empty(len(order), dtype=np.int64)
+    rank[order] = np.arange(len(order))
+    f2 = rank[np.asarray(inv).reshape(-1)][f]
+    repairs.append(f"merged {len(v) - len(first)} exactly coincident vertices (lossless)")
+    return np.ascontiguousarray(v[first[order]]), f2
+
+
+def _union(v: FloatArray, f: IntArray, rep: SurfaceReport, name: str, tol: Tolerances, repairs: list[str],
+           required: bool) -> tuple[FloatArray, IntArray, SurfaceReport, str]:
+    """The union of a multi-body mesh's bodies (manifold3d).
+
+    Each body must be closed, consistently oriented and free of degenerate faces; an inside-out body is
+    turned outward first. When a body cannot take part, the input is returned unchanged (the caller lists
+    the bodies), unless ``required``, which raises the reason.
+    """
+    try:
+        import manifold3d
+    except ImportError as exc:  # pragma: no cover - a core dependency
+        raise MissingDependencyError(
+            "the union of a mesh's bodies needs manifold3d: pip install manifold3d") from exc
+    lab = rep.labels
+    parts = []
+    hulls = 0
+    for b in range(rep.n_bodies):
+        fb = f[lab == b]
+        used = np.unique(fb)
+        remap = np.full(len(v), -1, dtype=np.int64)
+        remap[used] = np.arange(len(used))
+        vb, fb2 = v[used], remap[fb]
+        sub = validate_surface(vb, fb2, tol.geometry)
+        why = None
+        if not sub.closed or not sub.oriented:
+            why = "is open" if not sub.closed else "is not consistently oriented"
+        elif sub.degenerate_faces:
+            why = f"has {sub.degenerate_faces} degenerate faces"
+        if why is not None or _crosses_itself(vb, fb2, tol):
+            hull = _hull_if_convex(vb, fb2, tol, strict=why is None)
+            if hull is not None:
+                # a convex piece (as VHACD writes them) with a defect is its hull, the same point set
+                vb, fb2 = hull
+                hulls += 1
+                sub = validate_surface(vb, fb2, tol.geometry)
+                why = None
+        if why is not None:
+            if required:
+                raise DegenerateGeometryError(f"{name}: body {b} {why}, so the bodies have no union")
+            return v, f, rep, "as given"
+        if sub.volume < 0:
+            fb2 = fb2[:, ::-1]
+        m = manifold3d.Manifold(manifold3d.Mesh64(vert_properties=np.ascontiguousarray(vb, dtype=np.float64),
+                                                  tri_verts=np.ascontiguousarray(fb2, dtype=np.uint32)))
+        if m.status() != manifold3d.Error.NoError or m.is_empty():
+            if required:
+                raise DegenerateGeometryError(f"{name}: body {b} is not a manifold solid ({m.status()})")
+            return v, f, rep, "as given"
+        parts.append(m)
+    u = manifold3d.Manifold.batch_boolean(parts, manifold3d.OpType.Add)
+    out = u.to_mesh64()
+    V = np.asarray(out.vert_properties, dtype=np.float64)[:, :3]
+    F = np.asarray(out.tri_verts, dtype=np.int64)
+    if len(F) < 4:
+        if required:
+            raise DegenerateGeometryError(f"{name}: the union of its bodies is empty")
+        return v, f, rep, "as given"
+    rep2 = validate_surface(V, F, tol.geometry)
+    parts_txt = "" if rep2.n_bodies == 1 else f", {rep2.n_bodies} disjoint parts held as one rigid object"
+    if hulls:
+        repairs.append(f"replaced {hulls} convex bodies with degenerate, non-manifold or crossing faces by "
+                       "their convex hulls (vertices in convex position: the intended solids)")
+    repairs.append(f"took the union of {rep.n_bodies} bodies (manifold3d){parts_txt}")
+    return V, F, rep2, f"union of {rep.n_bodies} bodies{parts_txt}"
+
+
+def _crosses_itself(v: FloatArray, f: IntArray, tol: Tolerances) -> bool:
+    return len(f) <= SELF_INTERSECTION_AUTO_FACES and first_self_intersection(v, f, tol.geometry) is not None
+
+
+def _hull_if_convex(v: FloatArray, f: IntArray, tol: Tolerances, strict: bool = False
+                    ) -> tuple[FloatArray, IntArray] | None:
+    """The convex hull of a body if the body is convex (every vertex on it and the same area), else None.
+
+    ``strict`` (a body whose surface crosses itself, e.g. a convex piece with a face turned inward across
+    another): every vertex must be a vertex of the hull, and the area may exceed the hull's by the crossing
+    faces.
+    """
+    from scipy.spatial import ConvexHull, QhullError
+
+    used = np.unique(f)
+    if len(used) < 4:
+        return None
+    P = v[used]
+    try:
+        h = ConvexHull(P)
+    except (QhullError, ValueError):
+        return None
+    diag = float(np.linalg.norm(np.ptp(P, axis=0)))
+    # every vertex on the hull's boundary ...
+    dist = np.max(P @ h.equations[:, :3].T + h.equations[:, 3], axis=1)
+    if np.any(dist < -1e3 * tol.geometry * diag):
+        return None
+    t = v[f]
+    area = 0.5 * float(np.linalg.norm(np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]), axis=1).sum())
+    if strict:
+        # the vertices are in convex position: the piece is the hull with faces misplaced
+        if len(h.vertices) != len(P) or area < float(h.area) * (1 - 1e-6):
+            return None
+    elif abs(area - float(h.area)) > 1e-6 * float(h.area):
+        # ... and the surface covers the hull once: equal areas (degenerate faces add nothing)
+        return None
+    F = np.asarray(h.simplices, dtype=np.int64)
+    # qhull's simplices are not oriented: outward by the facet normals
+    tri = P[F]
+    nrm = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    flip = np.einsum("ij,ij->i", nrm, h.equations[:, :3]) < 0
+    F[flip] = F[flip][:, ::-1]
+    keep = np.unique(F)
+    remap = np.full(len(P), -1, dtype=np.int64)
+    remap[keep] = np.arange(len(keep))
+    return np.ascontiguousarray(P[keep]), remap[F]
 
 
 def _pick_body(
@@ -651,6 +808,10 @@ def read_mesh_arrays(path: str | os.PathLike[str]) -> tuple[FloatArray, IntArray
     """
     p = Path(path)
     ext = p.suffix.lower()
+    if ext == ".urdf":
+        from .urdf import read_urdf_arrays
+
+        return read_urdf_arrays(p)
     if ext not in MESH_EXTENSIONS:
         raise InvalidInputError(
             f"{p}: unknown mesh extension {ext!r}; use one of {', '.join(MESH_EXTENSIONS)}"
@@ -713,7 +874,7 @@ def load_mesh(
     tolerances: Tolerances = DEFAULT_TOLERANCES,
     check_self_intersection: bool | None = None,
 ) -> Mesh:
-    """Load and validate a mesh file (``.stl .obj .ply .off .glb``) through trimesh.
+    """Load and validate a mesh file (``.stl .obj .ply .off .glb``, or a ``.urdf``'s collision geometry).
 
     Parameters
     ----------
