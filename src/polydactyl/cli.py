@@ -936,6 +936,45 @@ def _plot_regions(obj: str, res: Any, path: str) -> None:
     plt.close(fig)
 
 
+@cli.command("dataset")
+@click.argument("inputs", nargs=-1, required=True, metavar="INPUTS...")
+@click.option("--out", "out_dir", required=True, metavar="DIR", help="The dataset folder (Parquet tables).")
+@click.option("--tasks", default="grips,plan:3,antipodal", show_default=True,
+              help="Comma-separated: grips, minimal, plan:K, antipodal, verify.")
+@click.option("--mu", type=float, default=0.5, show_default=True, help="Friction of plans and pairs.")
+@click.option("--top", type=int, default=5, show_default=True, help="Grasps kept per planning task.")
+@click.option("--budget", type=float, default=1.0, show_default=True, help="Seconds per planning task.")
+@click.option("--time-limit", type=float, default=120.0, show_default=True, help="Seconds per object.")
+@click.option("--workers", type=int, default=None, help="Local processes [default: all cores].")
+@click.option("--scheduler", default=None, metavar="tcp://HOST:PORT",
+              help="Run on an existing Dask distributed cluster instead.")
+@click.option("--resume", is_flag=True, help="Continue a dataset: skip objects already finished.")
+@click.option("--json", "as_json", is_flag=True, help="Print the run's summary as JSON.")
+def dataset_cmd(inputs: tuple[str, ...], out_dir: str, tasks: str, mu: float, top: int, budget: float,
+                time_limit: float, workers: int | None, scheduler: str | None, resume: bool,
+                as_json: bool) -> None:
+    """Label objects (files, folders, globs) into a resumable Parquet grasp dataset.
+
+    Needs the scale extra (pip install 'polydactyl[scale]'); see docs/datasets.md for the tables.
+    """
+    from .dataset import DatasetOptions, build_dataset
+
+    if workers is not None and scheduler is not None:
+        raise click.UsageError("--workers and --scheduler exclude each other")
+    opts = DatasetOptions(tasks=tuple(t.strip() for t in tasks.split(",") if t.strip()), mu=mu, top=top,
+                          budget=budget, time_limit=time_limit)
+    summary = build_dataset(inputs, out_dir, opts, workers=workers, scheduler=scheduler, resume=resume)
+    if as_json:
+        _echo_json(summary.to_dict())
+        return
+    click.echo(f"{summary.out}: {summary.objects} objects: {summary.done} labelled, {summary.skipped} "
+               f"already done, {summary.failed} failed; {summary.grasps} grasps in {summary.seconds:.1f} s")
+    for f in summary.failures[:10]:
+        click.echo(f"  failed: {f['path']}: {f['error']}")
+    if len(summary.failures) > 10:
+        click.echo(f"  ... and {len(summary.failures) - 10} more (see {summary.out}/failures/)")
+
+
 def _read_grasps(path: str) -> list[Any]:
     """A grasp document, a result with ``results`` (plan), or a JSON-lines file of grasp documents."""
     import json

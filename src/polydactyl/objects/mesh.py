@@ -542,7 +542,9 @@ class Mesh:
             "self_intersection_checked": self.self_intersection_checked,
         }
         if facets:
-            d["facets"] = len(self.facets)
+            # counted from the coplanar groups (building each facet's polygon can fail on a pinched facet)
+            groups = self.trimesh.facets
+            d["facets"] = len(groups) + len(self.faces) - int(sum(len(g) for g in groups))
         if self.body is not None:
             d["body"] = self.body
         return d

@@ -449,6 +449,13 @@ def _clear_of_edges(
         pts = cen[cell] + np.maximum(s[cell], 0.0)[:, None] * off
         pts, nrm, w, faces = pts[keep], nrm[keep], w[keep], faces[keep]
         dropped = int(np.sum(~keep))
+        # a cell drawn all the way to its centroid (factor 0) puts its points on one spot (and two cells may
+        # meet at one): one candidate, with their summed weight
+        grid = np.c_[np.round((pts - c0) / (1e-8 * rho)), np.round(nrm / 1e-8)]
+        _, first, inv = np.unique(grid, axis=0, return_index=True, return_inverse=True)
+        if len(first) < len(pts):
+            w = np.asarray(np.bincount(np.asarray(inv).reshape(-1), weights=w), dtype=np.float64)
+            pts, nrm, faces = pts[first], nrm[first], faces[first]
     else:
         dropped = 0
     if len(pts) == 0:

@@ -1,0 +1,542 @@
+r"""Grasp datasets at scale: label a collection of objects into a Parquet dataset, resumably.
+
+:func:`build_dataset` takes files, folders and globs (meshes, URDFs, polygon and smooth-shape JSON), runs the
+requested tasks on every object — its ``info``; frictionless grips; planned k-finger grasps; antipodal face
+pairs; MuJoCo verification when the physics extra is there — in a local process pool (default) or on an
+existing Dask distributed cluster, and writes two Parquet tables under ``OUT/``:
+
+* ``objects/<key>.parquet``: one row per object (its info, content hash, options, timings, status);
+* ``grasps/<key>.parquet``: one row per grasp (contacts as list columns, certificate, margin, epsilon).
+
+``<key>`` is a digest of the file's content, the options and the package version. Each object's results are
+written by the driver alone, atomically (a temporary file beside the target, then a rename), grasps first and
+the object row last, so a finished object is exactly one whose object file exists. ``resume=True`` skips
+those and redoes the rest; a failure goes to ``failures/<key>.json`` with its reason and never stops the
+run; ``manifest.json`` summarises the run. Read the tables with pandas, pyarrow or DuckDB
+(``read_parquet('OUT/grasps/*.parquet')``); see docs/datasets.md for the schema.
+"""
+
+from __future__ import annotations
+
+import glob
+import hashlib
+import json
+import math
+import os
+import signal
+import sys
+import time
+from collections.abc import Iterable, Iterator
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .errors import InvalidInputError, MissingDependencyError
+
+__all__ = ["DatasetOptions", "build_dataset", "expand_inputs", "label_object", "read_dataset"]
+
+TASKS = ("grips", "minimal", "plan:3", "plan:4", "antipodal", "verify")
+DEFAULT_TASKS = ("grips", "plan:3", "antipodal")
+INPUT_EXTENSIONS = (".stl", ".obj", ".ply", ".off", ".glb", ".urdf", ".json")
+SCHEMA_VERSION = 1
+
+
+def _need(module: str) -> Any:
+    import importlib
+
+    try:
+        return importlib.import_module(module)
+    except ImportError as exc:
+        raise MissingDependencyError(
+            f"polydactyl dataset needs {module}: pip install 'polydactyl[scale]'"
+        ) from exc
+
+
+@dataclass(frozen=True)
+class DatasetOptions:
+    """What every object is labelled with.
+
+    Parameters
+    ----------
+    tasks : tuple of str
+        Any of ``grips`` (MSS equilibrium and closure grips), ``minimal`` (D + 1-finger closure grips),
+        ``plan:K`` (the ``top`` best K-finger hard-contact grasps by epsilon), ``antipodal`` (the ``top`` best
+        antipodal face pairs of a mesh as soft two-finger grasps) and ``verify`` (every grasp in MuJoCo).
+    mu : float
+        Friction of planned grasps and antipodal pairs.
+    top : int
+        Grasps kept per planning task.
+    budget : float
+        Seconds per planning task (planned grasps depend on it: the planner is time-budgeted).
+    time_limit : float
+        Seconds per object; tasks not started in time are skipped and the object is recorded as a failure.
+    finger_fraction : float
+        Finger radius and clearance as a fraction of the object's largest radius (0: point fingers).
+    seed : int
+    """
+
+    tasks: tuple[str, ...] = DEFAULT_TASKS
+    mu: float = 0.5
+    top: int = 5
+    budget: float = 1.0
+    time_limit: float = 120.0
+    finger_fraction: float = 0.04
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        bad = [t for t in self.tasks if t not in TASKS and not (t.startswith("plan:") and t[5:].isdigit())]
+        if bad or not self.tasks:
+            raise InvalidInputError(f"unknown tasks {bad}; choose from {', '.join(TASKS)} (plan:K, K = 2..5)")
+        for t in self.tasks:
+            if t.startswith("plan:") and not 2 <= int(t[5:]) <= 5:
+                raise InvalidInputError(f"{t}: planning takes 2 to 5 fingers")
+        if not (isinstance(self.mu, (int, float)) and math.isfinite(self.mu) and self.mu > 0):
+            raise InvalidInputError(f"mu must be a positive number, got {self.mu!r}")
+        if not (isinstance(self.top, int) and 1 <= self.top <= 1000):
+            raise InvalidInputError(f"top must be an integer in [1, 1000], got {self.top!r}")
+        for name in ("budget", "time_limit"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and 0 < v <= 86400):
+                raise InvalidInputError(f"{name} must be a number of seconds in (0, 86400], got {v!r}")
+        if not (isinstance(self.finger_fraction, (int, float)) and 0 <= self.finger_fraction < 0.5):
+            raise InvalidInputError(f"finger_fraction must be in [0, 0.5), got {self.finger_fraction!r}")
+
+
+def expand_inputs(inputs: Iterable[str | os.PathLike[str]]) -> list[Path]:
+    """Files, folders (searched recursively for object files) and globs, as a sorted list without repeats.
+
+    Raises
+    ------
+    InvalidInputError
+        An input that matches nothing.
+    """
+    out: set[Path] = set()
+    for item in inputs:
+        s = str(item)
+        p = Path(s)
+        if p.is_dir():
+            found = [q for q in p.rglob("*") if q.is_file() and q.suffix.lower() in INPUT_EXTENSIONS]
+        elif p.is_file():
+            found = [p]
+        else:
+            found = [Path(q) for q in glob.glob(s, recursive=True) if Path(q).is_file()]
+        if not found:
+            raise InvalidInputError(f"{s}: matches no object file ({', '.join(INPUT_EXTENSIONS)})")
+        out.update(q.resolve() for q in found)
+    return sorted(out)
+
+
+def _version() -> str:
+    from . import __version__
+
+    return __version__
+
+
+def object_key(path: Path, options: DatasetOptions) -> tuple[str, str]:
+    """``(key, content sha256)``: the key digests the content, the options and the package version."""
+    content = hashlib.sha256(path.read_bytes()).hexdigest()
+    h = hashlib.sha256()
+    h.update(content.encode())
+    h.update(json.dumps(asdict(options), sort_keys=True).encode())
+    h.update(_version().encode())
+    h.update(str(SCHEMA_VERSION).encode())
+    return h.hexdigest()[:24], content
+
+
+class _Timeout(Exception):
+    pass
+
+
+def _alarm(_signum: int, _frame: Any) -> None:
+    raise _Timeout
+
+
+def _grasp_row(key: str, task: str, rank: int, points: Any, normals: Any, *, mu: float, model: str,
+               cone: str, torsion: float, closure: Any, epsilon: float | None, ref: Any, scale: float,
+               size: Any, seconds: float, edge_distance: Any = None) -> dict[str, Any]:
+    P = np.asarray(points, dtype=np.float64)
+    forces = np.asarray(closure.forces, dtype=np.float64)
+    ed = None if edge_distance is None else np.asarray(edge_distance, dtype=np.float64)
+    return {
+        "object_key": key, "task": task, "rank": rank, "fingers": int(len(P)), "dimension": int(P.shape[1]),
+        "points": P.tolist(), "normals": np.asarray(normals, dtype=np.float64).tolist(),
+        "forces": (forces if forces.ndim == 2 else forces[:, None]).tolist(),
+        "mu": float(mu), "model": model, "cone": cone, "torsion": float(torsion),
+        "torque_reference": np.asarray(ref, dtype=np.float64).tolist(), "torque_scale": float(scale),
+        "equilibrium": bool(closure.equilibrium), "force_closure": bool(closure.closure),
+        "margin": float(closure.margin) if np.isfinite(closure.margin) else None,
+        "epsilon": None if epsilon is None else float(epsilon),
+        "finger_radius": float(size.radius), "clearance": float(size.clearance),
+        "min_edge_distance": None if ed is None or not np.isfinite(ed).any() else float(np.min(ed)),
+        "seconds": float(seconds), "verify_holds": None, "verify_held": None, "verify_escaped": None,
+    }
+
+
+def label_object(path: str | os.PathLike[str], options: DatasetOptions) -> dict[str, Any]:
+    """Run the tasks on one object: ``{"key", "object": row, "grasps": [rows], "error": str | None}``.
+
+    Pure (writes nothing); runs in a worker process. Task failures are recorded per task in the object row
+    (``task_errors``); an object that cannot be loaded, or runs out of time, sets ``error``.
+    """
+    from .closure import force_closure
+    from .fingers import FingerSize
+    from .objects import load
+    from .quality import epsilon
+
+    p = Path(path)
+    t0 = time.perf_counter()
+    key, content = object_key(p, options)
+    row: dict[str, Any] = {"object_key": key, "path": str(p), "sha256": content, "version": _version(),
+                           "options": json.dumps(asdict(options), sort_keys=True),
+                           "schema": SCHEMA_VERSION}
+    grasps: list[dict[str, Any]] = []
+    errors: dict[str, str] = {}
+    timings: dict[str, float] = {}
+    deadline = t0 + options.time_limit
+    use_alarm = hasattr(signal, "SIGALRM") and _in_main_thread()
+    if use_alarm:
+        old = signal.signal(signal.SIGALRM, _alarm)
+        signal.setitimer(signal.ITIMER_REAL, options.time_limit)
+    try:
+        try:
+            o = load(str(p))
+            info = o.info() if hasattr(o, "info") else {}
+        except Exception as exc:  # noqa: BLE001 - recorded, never raised
+            return {"key": key, "object": row, "grasps": [], "error": f"{type(exc).__name__}: {exc}"}
+        row.update(_object_columns(o, info))
+        timings["load"] = time.perf_counter() - t0
+        size = FingerSize.auto(o, radius=options.finger_fraction * float(o.largest_radius)) \
+            if options.finger_fraction > 0 else FingerSize()
+        row.update(finger_radius=size.radius, clearance=size.clearance)
+        ref = np.asarray(o.centroid, dtype=np.float64)
+        scale = float(o.largest_radius)
+        for task in options.tasks:
+            if task == "verify":
+                continue
+            if time.perf_counter() > deadline:
+                raise _Timeout
+            ts = time.perf_counter()
+            try:
+                grasps += _run_task(task, o, key, options, size, ref, scale, deadline, force_closure, epsilon)
+            except _Timeout:
+                raise
+            except Exception as exc:  # noqa: BLE001 - one task failing does not lose the others
+                errors[task] = f"{type(exc).__name__}: {exc}"
+            timings[task] = time.perf_counter() - ts
+        if "verify" in options.tasks:
+            ts = time.perf_counter()
+            try:
+                _verify_rows(o, grasps)
+            except _Timeout:
+                raise
+            except Exception as exc:  # noqa: BLE001
+                errors["verify"] = f"{type(exc).__name__}: {exc}"
+            timings["verify"] = time.perf_counter() - ts
+    except _Timeout:
+        row.update(task_errors=json.dumps(errors), timings=json.dumps(timings),
+                   seconds=time.perf_counter() - t0)
+        return {"key": key, "object": row, "grasps": [],
+                "error": f"time limit of {options.time_limit:g} s exceeded (finished: "
+                         f"{', '.join(k for k in timings if k != 'load') or 'none'})"}
+    finally:
+        if use_alarm:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+            signal.signal(signal.SIGALRM, old)
+    row.update(task_errors=json.dumps(errors), timings=json.dumps(timings), grasps=len(grasps),
+               seconds=time.perf_counter() - t0)
+    return {"key": key, "object": row, "grasps": grasps, "error": None}
+
+
+def _in_main_thread() -> bool:
+    import threading
+
+    return threading.current_thread() is threading.main_thread()
+
+
+def _object_columns(o: Any, info: dict[str, Any]) -> dict[str, Any]:
+    dim = int(o.dimension)
+    return {
+        "name": str(getattr(o, "name", "")), "kind": str(getattr(o, "kind", type(o).__name__)),
+        "dimension": dim, "vertices": int(info.get("vertices", 0) or 0),
+        "faces": int(info.get("faces", 0) or 0),
+        "volume": float(info.get("volume", info.get("area", 0.0)) or 0.0),
+        "area": float(info.get("area", info.get("perimeter", 0.0)) or 0.0),
+        "centroid": np.asarray(o.centroid, dtype=np.float64).tolist(),
+        "largest_radius": float(o.largest_radius), "exceptional": bool(info.get("exceptional", False)),
+        "wrench_rank": int(info.get("wrench_rank", 0) or 0), "model": str(info.get("model", "as given")),
+        "repairs": [str(r) for r in info.get("repairs", [])],
+        "units": "m" if str(getattr(o, "name", "")).lower().endswith(".urdf") else "as in the file",
+    }
+
+
+def _run_task(task: str, o: Any, key: str, opt: DatasetOptions, size: Any, ref: Any, scale: float,
+              deadline: float, force_closure: Any, epsilon: Any) -> list[dict[str, Any]]:
+    from .synthesis import grip, plan
+
+    rows: list[dict[str, Any]] = []
+    if task in ("grips", "minimal"):
+        kinds = ("equilibrium", "closure") if task == "grips" else ("minimal",)
+        for kind in kinds:
+            ts = time.perf_counter()
+            g = grip(o, kind, budget=max(0.1, min(opt.budget, deadline - time.perf_counter())),  # type: ignore[arg-type]
+                     seed=opt.seed, finger_radius=size.radius, clearance=size.clearance)
+            eps = epsilon(g.points, g.normals, 0.0, torque_reference=ref, torque_scale=scale).value \
+                if g.closure else 0.0
+            rows.append(_grasp_row(key, f"grip:{kind}", 0, g.points, g.normals, mu=0.0, model="frictionless",
+                                   cone="frictionless", torsion=0.0, closure=g.certificate, epsilon=eps,
+                                   ref=ref, scale=scale, size=size, seconds=time.perf_counter() - ts,
+                                   edge_distance=g.edge_distance))
+        return rows
+    if task.startswith("plan:"):
+        k = int(task[5:])
+        if int(o.dimension) == 3 and k == 2:
+            return rows
+        ts = time.perf_counter()
+        left = deadline - time.perf_counter()
+        res = plan(o, k, opt.mu, top=opt.top, budget=max(0.05, min(opt.budget, left)), seed=opt.seed,
+                   finger_radius=size.radius, clearance=size.clearance)
+        dt = (time.perf_counter() - ts) / max(1, len(res.grasps))
+        for r, pg in enumerate(res.grasps):
+            rows.append(_grasp_row(key, task, r, pg.points, pg.normals, mu=opt.mu, model="hard",
+                                   cone=res.cone, torsion=0.0, closure=pg.certificate, epsilon=pg.epsilon,
+                                   ref=ref, scale=scale, size=size, seconds=dt,
+                                   edge_distance=pg.edge_distance))
+        return rows
+    if task == "antipodal":
+        if getattr(o, "kind", None) != "mesh":
+            return rows
+        from .fingers import edge_distance
+        from .synthesis.antipodal import antipodal_face_pairs
+
+        ts = time.perf_counter()
+        fp = antipodal_face_pairs(o, opt.mu, top=opt.top, finger_radius=size.radius, clearance=size.clearance)
+        dt = (time.perf_counter() - ts) / max(1, len(fp.points))
+        for r in range(len(fp.points)):
+            P, N = fp.points[r], fp.normals[r]
+            c = force_closure(P, N, opt.mu, model="soft", torsion=fp.torsion, cone="pyramid:8",
+                              torque_reference=ref, torque_scale=scale)
+            e = epsilon(P, N, opt.mu, model="soft", torsion=fp.torsion, torque_reference=ref,
+                        torque_scale=scale).value
+            rows.append(_grasp_row(key, task, r, P, N, mu=opt.mu, model="soft", cone="pyramid:8",
+                                   torsion=fp.torsion, closure=c, epsilon=e, ref=ref, scale=scale, size=size,
+                                   seconds=dt, edge_distance=edge_distance(o, P)))
+        return rows
+    raise InvalidInputError(f"unknown task {task!r}")
+
+
+def _verify_rows(o: Any, rows: list[dict[str, Any]]) -> None:
+    from .physics import verify
+
+    for r in rows:
+        if r["dimension"] != 3:
+            continue
+        doc = {"contacts": [{"point": p, "normal": n}
+                            for p, n in zip(r["points"], r["normals"], strict=True)],
+               "mu": r["mu"], "torsion": r["torsion"], "model": r["model"],
+               "finger_radius": r["finger_radius"]}
+        v = verify(o, doc)
+        c = v.counts()
+        r.update(verify_holds=bool(v.holds), verify_held=c["held"], verify_escaped=c["escaped"])
+
+
+# ------------------------------------------------------------------------------------------ writing
+
+
+def _atomic_parquet(rows: list[dict[str, Any]], path: Path) -> None:
+    pa = _need("pyarrow")
+    pq = _need("pyarrow.parquet")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        pq.write_table(pa.Table.from_pylist(rows), tmp)
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+
+
+def _commit(out: Path, result: dict[str, Any]) -> None:
+    from .io import write_json
+
+    key = result["key"]
+    if result["error"] is not None:
+        write_json(out / "failures" / f"{key}.json", {"path": result["object"]["path"], "key": key,
+                                                        "error": result["error"]})
+        return
+    if result["grasps"]:
+        _atomic_parquet(result["grasps"], out / "grasps" / f"{key}.parquet")
+    _atomic_parquet([result["object"]], out / "objects" / f"{key}.parquet")
+    stale = out / "failures" / f"{key}.json"
+    if stale.exists():
+        stale.unlink()
+
+
+@dataclass
+class DatasetSummary:
+    """What :func:`build_dataset` did."""
+
+    out: str
+    objects: int
+    done: int
+    skipped: int
+    failed: int
+    grasps: int
+    seconds: float
+    workers: Any
+    failures: list[dict[str, str]] = field(default_factory=list)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready."""
+        return asdict(self)
+
+
+def build_dataset(
+    inputs: Iterable[str | os.PathLike[str]],
+    out: str | os.PathLike[str],
+    options: DatasetOptions | None = None,
+    *,
+    workers: int | None = None,
+    scheduler: str | Any = None,
+    resume: bool = False,
+    progress: bool | None = None,
+) -> DatasetSummary:
+    """Label every object of ``inputs`` into the Parquet dataset ``out``.
+
+    Parameters
+    ----------
+    inputs : iterable of str or path
+        Files, folders and globs.
+    out : path
+        The dataset folder (created).
+    options : DatasetOptions
+    workers : int, optional
+        Local processes (default: all cores; 1 runs in this process).
+    scheduler : str or dask.distributed.Client, optional
+        An existing Dask cluster (``tcp://host:port``, or a client): the same tasks run there instead.
+    resume : bool
+        Skip objects already finished with the same content and options. Without it, a folder that already
+        holds a dataset is refused (so nothing finished is overwritten by accident).
+    progress : bool, optional
+        A progress bar with rate and ETA on stderr (default: when stderr is a terminal).
+
+    Returns
+    -------
+    DatasetSummary
+    """
+    from .io import write_json
+
+    _need("pyarrow")
+    options = options or DatasetOptions()
+    outp = Path(out)
+    paths = expand_inputs(inputs)
+    if (outp / "objects").is_dir() and any((outp / "objects").iterdir()) and not resume:
+        raise InvalidInputError(f"{outp}: already holds a dataset; pass resume=True (--resume) to continue "
+                                "it or choose another folder")
+    (outp / "objects").mkdir(parents=True, exist_ok=True)
+    for stray in list(outp.rglob(".*.tmp")):  # a killed run's partial writes
+        stray.unlink()
+    todo: list[Path] = []
+    skipped = 0
+    for p in paths:
+        key, _ = object_key(p, options)
+        if resume and (outp / "objects" / f"{key}.parquet").exists():
+            skipped += 1
+        else:
+            todo.append(p)
+    t0 = time.perf_counter()
+    done = failed = ngrasps = 0
+    failures: list[dict[str, str]] = []
+    bar = _progress(len(todo), progress)
+    used_workers: Any = None
+    try:
+        for result in _execute(todo, options, workers, scheduler):
+            _commit(outp, result)
+            if result["error"] is None:
+                done += 1
+                ngrasps += len(result["grasps"])
+            else:
+                failed += 1
+                failures.append({"path": result["object"]["path"], "error": result["error"]})
+            bar.update(1)
+        used_workers = scheduler if isinstance(scheduler, str) else (
+            "dask" if scheduler is not None else (workers or os.cpu_count() or 1))
+    finally:
+        bar.close()
+    summary = DatasetSummary(str(outp), len(paths), done, skipped, failed, ngrasps,
+                             time.perf_counter() - t0, used_workers, failures)
+    fail_dir = outp / "failures"
+    recorded = sorted(q.name for q in fail_dir.glob("*.json")) if fail_dir.is_dir() else []
+    write_json(outp / "manifest.json", {**summary.to_dict(), "options": asdict(options),
+                                        "version": _version(), "schema": SCHEMA_VERSION,
+                                        "failure_files": recorded})
+    return summary
+
+
+def _progress(total: int, progress: bool | None) -> Any:
+    show = sys.stderr.isatty() if progress is None else progress
+    try:
+        from tqdm import tqdm
+    except ImportError:  # pragma: no cover - tqdm is in the scale extra
+        show = False
+    if not show:
+        class _Null:
+            def update(self, n: int) -> None:
+                pass
+
+            def close(self) -> None:
+                pass
+
+        return _Null()
+    return tqdm(total=total, unit="object", file=sys.stderr, dynamic_ncols=True)
+
+
+def _execute(paths: list[Path], options: DatasetOptions, workers: int | None, scheduler: Any
+             ) -> Iterator[dict[str, Any]]:
+    if not paths:
+        return
+    if scheduler is not None:
+        distributed = _need("distributed")
+        client = scheduler if hasattr(scheduler, "submit") else distributed.Client(scheduler)
+        try:
+            futures = [client.submit(label_object, str(p), options, pure=False) for p in paths]
+            for fut in distributed.as_completed(futures):
+                yield fut.result()
+        finally:
+            if client is not scheduler:
+                client.close()
+        return
+    n = os.cpu_count() or 1 if workers is None else int(workers)
+    if n < 1:
+        raise InvalidInputError(f"workers must be >= 1, got {workers}")
+    if n == 1:
+        for p in paths:
+            yield label_object(p, options)
+        return
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    with ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context("spawn")) as pool:
+        futs = [pool.submit(label_object, str(p), options) for p in paths]
+        for fut in as_completed(futs):
+            yield fut.result()
+
+
+def read_dataset(out: str | os.PathLike[str]) -> tuple[Any, Any]:
+    """The dataset's two tables as pandas DataFrames: ``(objects, grasps)``."""
+    pq = _need("pyarrow.parquet")
+    outp = Path(out)
+    tables = []
+    for name in ("objects", "grasps"):
+        files = sorted((outp / name).glob("*.parquet"))
+        if files:
+            import pyarrow as pa
+
+            tables.append(pa.concat_tables([pq.read_table(f) for f in files], promote_options="default")
+                          .to_pandas())
+        else:
+            import pandas as pd
+
+            tables.append(pd.DataFrame())
+    return tables[0], tables[1]

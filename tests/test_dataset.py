@@ -1,0 +1,159 @@
+"""Grasp datasets: Parquet tables, atomic per-object writes, resume after kill -9, failures, Dask."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+import polydactyl as pd
+from polydactyl.cli import main
+from polydactyl.dataset import DatasetOptions, build_dataset, expand_inputs, label_object, read_dataset
+from polydactyl.errors import InvalidInputError
+
+pytest.importorskip("pyarrow", reason="the scale extra (pip install -e '.[scale]') runs these")
+
+FAST = DatasetOptions(tasks=("grips", "antipodal"), top=3)  # deterministic tasks (no time budget)
+
+
+def _objects(tmp_path, n=6):
+    import trimesh
+
+    folder = tmp_path / "objects"
+    folder.mkdir()
+    rng = np.random.default_rng(0)
+    for i in range(n):
+        m = trimesh.creation.box(extents=rng.uniform(0.03, 0.1, size=3))
+        m.export(folder / f"box{i}.stl")
+    (folder / "bad.stl").write_bytes(b"solid x\nendsolid x\n")  # no faces: a failure, not a crash
+    return folder
+
+
+def _table(out):
+    objects, grasps = read_dataset(out)
+    drop = ["seconds", "timings"]
+    o = objects.drop(columns=[c for c in drop if c in objects])
+    o = o.sort_values("object_key").reset_index(drop=True)
+    g = grasps.drop(columns=[c for c in drop if c in grasps])
+    g = g.sort_values(["object_key", "task", "rank"]).reset_index(drop=True)
+    return o, g
+
+
+def test_a_dataset_of_objects(tmp_path):
+    folder = _objects(tmp_path)
+    out = tmp_path / "ds"
+    s = build_dataset([folder], out, FAST, workers=1)
+    assert s.objects == 7 and s.done == 6 and s.failed == 1 and s.grasps > 0
+    assert "bad.stl" in s.failures[0]["path"] and "faces" in s.failures[0]["error"]
+    assert len(list((out / "failures").glob("*.json"))) == 1
+    objects, grasps = read_dataset(out)
+    assert len(objects) == 6 and set(grasps["task"]) == {"grip:equilibrium", "grip:closure", "antipodal"}
+    # every stored grasp is what the foundation says of its contacts
+    for _, r in grasps.sample(10, random_state=0).iterrows():
+        P, N = np.array(r["points"].tolist()), np.array(r["normals"].tolist())
+        if r["model"] == "frictionless":
+            c = pd.force_closure(P, N, torque_reference=r["torque_reference"], torque_scale=r["torque_scale"])
+        else:
+            c = pd.force_closure(P, N, r["mu"], model="soft", torsion=r["torsion"], cone="pyramid:8")
+        assert bool(c.closure) == bool(r["force_closure"])
+        assert r["min_edge_distance"] >= r["clearance"] * (1 - 1e-6)
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["done"] == 6 and manifest["options"]["tasks"] == ["grips", "antipodal"]
+    # the folder holds a dataset: refused without resume, nothing redone with it
+    with pytest.raises(InvalidInputError, match="resume"):
+        build_dataset([folder], out, FAST, workers=1)
+    again = build_dataset([folder], out, FAST, workers=1, resume=True)
+    assert again.skipped == 6 and again.done == 0 and again.failed == 1
+    # other options are another dataset: nothing skipped
+    other = build_dataset([folder], out, DatasetOptions(tasks=("grips",)), workers=1, resume=True)
+    assert other.skipped == 0 and other.done == 6
+
+
+def test_kill_minus_nine_then_resume_gives_the_same_dataset(tmp_path):
+    folder = _objects(tmp_path, n=10)
+    ref = tmp_path / "ref"
+    build_dataset([folder], ref, FAST, workers=1)
+    out = tmp_path / "killed"
+    cmd = [sys.executable, "-m", "polydactyl", "dataset", str(folder), "--out", str(out), "--tasks",
+           "grips,antipodal", "--top", "3", "--workers", "1"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.time() + 120
+    while time.time() < deadline:
+        done = list((out / "objects").glob("*.parquet")) if (out / "objects").is_dir() else []
+        if len(done) >= 3:
+            break
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    finished = len(list((out / "objects").glob("*.parquet")))
+    assert 3 <= finished < 10, "the run should have been killed mid-way"
+    assert main(["dataset", str(folder), "--out", str(out), "--tasks", "grips,antipodal", "--top", "3",
+                 "--workers", "1", "--resume"]) == 0
+    assert not list(out.rglob(".*.tmp")), "a killed run's partial files are cleaned up"
+    o1, g1 = _table(ref)
+    o2, g2 = _table(out)
+    assert o1.drop(columns=["path"]).equals(o2.drop(columns=["path"]))
+    assert len(g1) == len(g2)
+    for col in ("task", "rank", "force_closure", "fingers"):
+        assert (g1[col] == g2[col]).all()
+    assert np.allclose(np.vstack(g1["margin"].fillna(0)), np.vstack(g2["margin"].fillna(0)))
+
+
+def test_a_local_dask_cluster_gives_the_same_dataset(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    folder = _objects(tmp_path, n=4)
+    local = tmp_path / "local"
+    build_dataset([folder], local, FAST, workers=2)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+        s = build_dataset([folder], tmp_path / "dask", FAST, scheduler=client)
+    assert s.done == 4 and s.failed == 1
+    o1, g1 = _table(local)
+    o2, g2 = _table(tmp_path / "dask")
+    assert o1.equals(o2) and len(g1) == len(g2) and (g1["force_closure"] == g2["force_closure"]).all()
+
+
+def test_time_limit_and_bad_options(tmp_path):
+    folder = _objects(tmp_path, n=1)
+    # each planning task gets at most what is left of the object's time; the next one then does not start
+    opts = DatasetOptions(tasks=("plan:3", "plan:4"), budget=5.0, time_limit=0.5)
+    t = time.perf_counter()
+    r = label_object(folder / "box0.stl", opts)
+    assert time.perf_counter() - t < 3.0
+    assert r["error"] is not None and "time limit" in r["error"] and "plan:3" in r["error"]
+    with pytest.raises(InvalidInputError, match="unknown tasks"):
+        DatasetOptions(tasks=("shake",))
+    with pytest.raises(InvalidInputError, match="2 to 5"):
+        DatasetOptions(tasks=("plan:9",))
+    with pytest.raises(InvalidInputError, match="matches no object"):
+        expand_inputs([str(tmp_path / "nothing-*.obj")])
+    assert main(["dataset", str(tmp_path / "none"), "--out", str(tmp_path / "x")]) == 2
+
+
+def test_cli_summary_and_globs(tmp_path, capsys):
+    folder = _objects(tmp_path, n=2)
+    assert main(["dataset", str(folder / "box*.stl"), "box:0.1,0.06,0.04", "--out", str(tmp_path / "ds"),
+                 "--tasks", "grips", "--workers", "1", "--json"]) == 2  # a spec string is not a file
+    capsys.readouterr()
+    assert main(["dataset", str(folder / "box*.stl"), "--out", str(tmp_path / "ds"), "--tasks", "grips",
+                 "--workers", "1", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["objects"] == 2 and doc["done"] == 2
+
+
+def test_the_documented_queries_run(tmp_path):
+    duckdb = pytest.importorskip("duckdb")
+    folder = _objects(tmp_path, n=3)
+    out = tmp_path / "grasps-ds"
+    build_dataset([folder], out, DatasetOptions(tasks=("plan:3",), budget=0.3, top=4), workers=1)
+    text = open(os.path.join(os.path.dirname(__file__), "..", "docs", "datasets.md")).read()
+    sql = text.split("```sql")[1].split("```")[0].replace("grasps-ds", str(out))
+    rows = duckdb.sql(sql).df()
+    objects, grasps = read_dataset(out)
+    expect = grasps[(grasps.task == "plan:3") & (grasps.epsilon > 0.05)]
+    assert len(rows) == len(expect.sort_values("epsilon").groupby("object_key").head(10))
+    assert (rows.epsilon > 0.05).all()
