@@ -61,7 +61,7 @@ def test_pybullet_watertight_meshes_validate():
 def test_pybullet_files_and_urdfs_load_with_default_options():
     """Every mesh file and URDF of pybullet_data through ``load`` with default options.
 
-    Measured: 996 of 1,188 mesh files and 964 of 1,095 URDFs (85.9% in all; 7% of the mesh files loaded
+    Measured: 1,066 of 1,188 mesh files and 1,031 of 1,095 URDFs (91.9% in all; 7% of the mesh files loaded
     before exact vertex merging and unions). The rest are refused with the reason (see docs/objects.md).
     """
     import polydactyl as pd
@@ -78,7 +78,7 @@ def test_pybullet_files_and_urdfs_load_with_default_options():
             ok += 1
         except PolydactylError as exc:
             failures.append((f, str(exc)))
-    assert ok / len(files) >= 0.85, failures[:10]
+    assert ok / len(files) >= 0.91, failures[:10]
     for f, msg in failures:
         assert os.path.basename(f) in msg
         assert any(w in msg for w in ("degenerate", "open", "non-manifold", "oriented", "volume", "intersect",

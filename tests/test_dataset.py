@@ -124,7 +124,8 @@ def test_time_limit_and_bad_options(tmp_path):
     t = time.perf_counter()
     r = label_object(folder / "box0.stl", opts)
     assert time.perf_counter() - t < 3.0
-    assert r["error"] is not None and "time limit" in r["error"] and "plan:3" in r["error"]
+    assert r["error"] is not None and "time limit of 0.5 s exceeded" in r["error"]
+    assert "plan:4" not in r["error"].split("finished:")[1]  # the second task never ran
     with pytest.raises(InvalidInputError, match="unknown tasks"):
         DatasetOptions(tasks=("shake",))
     with pytest.raises(InvalidInputError, match="2 to 5"):

@@ -372,7 +372,7 @@ class Mesh:
             v, f = _repair(v, f, tolerances, repairs)
         rep = validate_surface(v, f, tolerances.geometry)
         model = "as given"
-        if rep.n_bodies > 1 and body in (None, "union"):
+        if (rep.n_bodies > 1 or rep.nonmanifold_edges) and body in (None, "union"):
             v, f, rep, model = _union(v, f, rep, name, tolerances, repairs, required=body == "union")
         if rep.n_bodies > 1 and not model.startswith("union"):
             n_in = int(rep.n_bodies)
@@ -629,10 +629,73 @@ def _union(v: FloatArray, f: IntArray, rep: SurfaceReport, name: str, tol: Toler
     except ImportError as exc:  # pragma: no cover - a core dependency
         raise MissingDependencyError(
             "the union of a mesh's bodies needs manifold3d: pip install manifold3d") from exc
-    lab = rep.labels
+    # bodies by shared edges, not vertices: closed pieces touching at a vertex or an edge (merging exactly
+    # coincident vertices joins them) are separate pieces of the union; if that cuts a piece open (a piece
+    # with a non-manifold edge of its own), the vertex-connected bodies are the pieces instead
+    lab, n_pieces = _edge_components(f)
+    if n_pieces < 2 and rep.n_bodies < 2:
+        return v, f, rep, "as given"
+    built = _pieces(v, f, lab, n_pieces, tol, manifold3d)
+    if isinstance(built, str) and n_pieces != rep.n_bodies:
+        lab, n_pieces = rep.labels, rep.n_bodies
+        built = _pieces(v, f, lab, n_pieces, tol, manifold3d)
+    if isinstance(built, str):
+        if required:
+            raise DegenerateGeometryError(f"{name}: {built}, so the bodies have no union")
+        return v, f, rep, "as given"
+    parts, hulls = built
+    try:
+        V, F, rep2, collapsed = _boolean_union(parts, tol, manifold3d)
+    except manifold3d.ManifoldError as exc:
+        if required:
+            raise DegenerateGeometryError(f"{name}: the union of its bodies failed ({exc})") from None
+        return v, f, rep, "as given"
+    if len(F) < 4:
+        if required:
+            raise DegenerateGeometryError(f"{name}: the union of its bodies is empty")
+        return v, f, rep, "as given"
+    parts_txt = "" if rep2.n_bodies == 1 else f", {rep2.n_bodies} disjoint parts held as one rigid object"
+    if hulls:
+        repairs.append(f"replaced {hulls} convex bodies with degenerate, non-manifold or crossing faces by "
+                       "their convex hulls (vertices in convex position: the intended solids)")
+    repairs.append(f"took the union of {n_pieces} bodies (manifold3d){parts_txt}")
+    if collapsed:
+        repairs.append(f"collapsed the union's collinear slivers (vertices moved by at most {collapsed:g} of "
+                       "its size)")
+    return V, F, rep2, f"union of {n_pieces} bodies{parts_txt}"
+
+
+def _boolean_union(parts: list[Any], tol: Tolerances, manifold3d: Any
+                   ) -> tuple[FloatArray, IntArray, Any, float]:
+    """The union of manifold3d solids as arrays, collinear slivers collapsed (by at most 1e-5 of the size)."""
+    u = manifold3d.Manifold.batch_boolean(parts, manifold3d.OpType.Add)
+    out = u.to_mesh64()
+    V = np.asarray(out.vert_properties, dtype=np.float64)[:, :3]
+    F = np.asarray(out.tri_verts, dtype=np.int64)
+    if len(F) < 4:
+        return V, F, None, 0.0
+    rep2 = validate_surface(V, F, tol.geometry)
+    diag = float(np.linalg.norm(np.ptp(V, axis=0)))
+    used = 0.0
+    for eps in (1e-7, 1e-6, 1e-5):
+        if not rep2.degenerate_faces:
+            break
+        used = eps
+        # the boolean leaves collinear slivers where pieces touch: collapse them (moves nothing by more
+        # than eps of the size)
+        out = u.simplify(eps * diag).to_mesh64()
+        V = np.asarray(out.vert_properties, dtype=np.float64)[:, :3]
+        F = np.asarray(out.tri_verts, dtype=np.int64)
+        rep2 = validate_surface(V, F, tol.geometry)
+    return V, F, rep2, used
+
+
+def _pieces(v: FloatArray, f: IntArray, lab: IntArray, n: int, tol: Tolerances, manifold3d: Any
+            ) -> tuple[list[Any], int] | str:
+    """Each labelled piece as a manifold3d solid (defective convex pieces as hulls), or the reason not."""
     parts = []
     hulls = 0
-    for b in range(rep.n_bodies):
+    for b in range(n):
         fb = f[lab == b]
         used = np.unique(fb)
         remap = np.full(len(v), -1, dtype=np.int64)
@@ -653,37 +716,36 @@ def _union(v: FloatArray, f: IntArray, rep: SurfaceReport, name: str, tol: Toler
                 sub = validate_surface(vb, fb2, tol.geometry)
                 why = None
         if why is not None:
-            if required:
-                raise DegenerateGeometryError(f"{name}: body {b} {why}, so the bodies have no union")
-            return v, f, rep, "as given"
+            return f"body {b} {why}"
         if sub.volume < 0:
             fb2 = fb2[:, ::-1]
-        m = manifold3d.Manifold(manifold3d.Mesh64(vert_properties=np.ascontiguousarray(vb, dtype=np.float64),
-                                                  tri_verts=np.ascontiguousarray(fb2, dtype=np.uint32)))
+        try:
+            m = manifold3d.Manifold(manifold3d.Mesh64(
+                vert_properties=np.ascontiguousarray(vb, dtype=np.float64),
+                tri_verts=np.ascontiguousarray(fb2, dtype=np.uint32)))
+        except manifold3d.ManifoldError as exc:
+            return f"body {b} is not a manifold solid ({exc})"
         if m.status() != manifold3d.Error.NoError or m.is_empty():
-            if required:
-                raise DegenerateGeometryError(f"{name}: body {b} is not a manifold solid ({m.status()})")
-            return v, f, rep, "as given"
+            return f"body {b} is not a manifold solid ({m.status()})"
         parts.append(m)
-    u = manifold3d.Manifold.batch_boolean(parts, manifold3d.OpType.Add)
-    out = u.to_mesh64()
-    V = np.asarray(out.vert_properties, dtype=np.float64)[:, :3]
-    F = np.asarray(out.tri_verts, dtype=np.int64)
-    if len(F) < 4:
-        if required:
-            raise DegenerateGeometryError(f"{name}: the union of its bodies is empty")
-        return v, f, rep, "as given"
-    rep2 = validate_surface(V, F, tol.geometry)
-    parts_txt = "" if rep2.n_bodies == 1 else f", {rep2.n_bodies} disjoint parts held as one rigid object"
-    if hulls:
-        repairs.append(f"replaced {hulls} convex bodies with degenerate, non-manifold or crossing faces by "
-                       "their convex hulls (vertices in convex position: the intended solids)")
-    repairs.append(f"took the union of {rep.n_bodies} bodies (manifold3d){parts_txt}")
-    return V, F, rep2, f"union of {rep.n_bodies} bodies{parts_txt}"
+    return parts, hulls
 
 
 def _crosses_itself(v: FloatArray, f: IntArray, tol: Tolerances) -> bool:
     return len(f) <= SELF_INTERSECTION_AUTO_FACES and first_self_intersection(v, f, tol.geometry) is not None
+
+
+def _edge_components(f: IntArray) -> tuple[IntArray, int]:
+    """Face labels of the components connected through edges shared by exactly two faces."""
+    import trimesh
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    adj = np.asarray(trimesh.graph.face_adjacency(faces=f), dtype=np.int64).reshape(-1, 2)
+    m = len(f)
+    g = coo_matrix((np.ones(len(adj)), (adj[:, 0], adj[:, 1])), shape=(m, m))
+    n, lab = connected_components(g, directed=False)
+    return np.asarray(lab, dtype=np.int64), int(n)
 
 
 def _hull_if_convex(v: FloatArray, f: IntArray, tol: Tolerances, strict: bool = False
