@@ -198,7 +198,9 @@ def label_object(path: str | os.PathLike[str], options: DatasetOptions) -> dict[
     use_alarm = hasattr(signal, "SIGALRM") and _in_main_thread()
     if use_alarm:
         old = signal.signal(signal.SIGALRM, _alarm)
-        signal.setitimer(signal.ITIMER_REAL, options.time_limit)
+        # a backstop for code that overruns its budget; the deadline checks between tasks come first (an
+        # alarm can land anywhere, even in a finaliser, where its exception is lost)
+        signal.setitimer(signal.ITIMER_REAL, 1.5 * options.time_limit + 5.0)
     try:
         try:
             o = load(str(p))
