@@ -79,8 +79,8 @@ def test_frictional_plans_and_soft_antipodal_pairs(box):
     for g in plan.grasps:
         v = verify(box, g.to_dict(BOX, 0.5, plan.size))
         assert v.model == "hard" and v.holds
-    direct = verify(box, plan.grasps[0])  # a PlannedGrasp as it is: hard contacts with its friction
-    assert direct.model == "hard" and direct.holds
+    direct = verify(box, plan.grasps[0])  # a PlannedGrasp as it is: hard contacts, its friction and size
+    assert direct.model == "hard" and direct.holds and direct.tip_radius == R
     fp = antipodal_face_pairs(box, 0.5, clearance=R, finger_radius=R, top=1)
     doc = {"contacts": [{"point": p.tolist(), "normal": n.tolist()}
                         for p, n in zip(fp.points[0], fp.normals[0], strict=True)],

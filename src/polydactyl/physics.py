@@ -225,8 +225,9 @@ def _grasp_arrays(grasp: Any) -> tuple[FloatArray, FloatArray, FloatArray, str, 
         grasp = read_grasp(grasp)
     if hasattr(grasp, "quality") and hasattr(grasp, "points"):  # a PlannedGrasp: hard contacts, its mu
         mu_q = np.broadcast_to(np.asarray(grasp.quality.mu, dtype=np.float64), (len(grasp.points),))
+        r = float(getattr(getattr(grasp, "size", None), "radius", 0.0) or 0.0)
         return (np.asarray(grasp.points, dtype=np.float64), np.asarray(grasp.normals, dtype=np.float64),
-                mu_q.copy(), "hard", np.zeros(len(grasp.points)), 0.0)
+                mu_q.copy(), "hard", np.zeros(len(grasp.points)), r)
     if hasattr(grasp, "to_dict") and hasattr(grasp, "points") and not isinstance(grasp, GraspDocument):
         size = getattr(grasp, "size", None)
         radius = float(getattr(size, "radius", 0.0) or 0.0)

@@ -51,6 +51,8 @@ class PlannedGrasp:
         The pool samples the contacts are.
     edge_distance : (k,) float
         Each contact's distance to the nearest sharp edge of the object (``inf``: none).
+    size : FingerSize
+        The fingertip radius and clearance the grasp was planned with.
     """
 
     points: FloatArray
@@ -60,11 +62,13 @@ class PlannedGrasp:
     certificate: ClosureResult = field(repr=False)
     pool_index: IntArray = field(repr=False)
     edge_distance: FloatArray | None = field(default=None, repr=False)
+    size: FingerSize = field(default_factory=FingerSize)
 
     def to_dict(self, obj: str, mu: float, size: FingerSize | None = None) -> dict[str, Any]:
         """The grasp JSON of DESIGN.md with the epsilon (and the finger size it honours)."""
         c = self.certificate
         ed = self.edge_distance if self.edge_distance is not None else np.full(len(self.points), np.inf)
+        size = size or self.size
         return {
             "dimension": int(self.points.shape[1]),
             "object": obj,
@@ -77,7 +81,7 @@ class PlannedGrasp:
                  "edge_distance": float(e) if np.isfinite(e) else None}
                 for p, n, f, e in zip(self.points, self.normals, np.asarray(c.forces), ed, strict=True)
             ],
-            **(size or FingerSize()).to_dict(),
+            **size.to_dict(),
             "min_spacing": float(min_spacing(self.points)),
             "equilibrium": bool(c.equilibrium),
             "force_closure": bool(c.closure),
@@ -369,7 +373,7 @@ def plan(
         if not cert.closure or not q.value > 0:
             continue
         grasps.append(PlannedGrasp(P[idx].copy(), Nn[idx].copy(), float(q.value), q, cert, idx,
-                                   ed[idx].copy()))
+                                   ed[idx].copy(), size))
     if not grasps:
         raise InfeasibleError(f"no certified force-closure grasp on {getattr(obj, 'name', 'the object')}")
     return Plan(
