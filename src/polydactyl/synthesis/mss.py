@@ -632,18 +632,9 @@ def _make_region(face: int, fc: Any, poly: FloatArray, S: FloatArray | None = No
     if S is not None and len(S) and cl > 0:
         # a side on a sharp edge (its midpoint on one) moves inward by the clearance
         mid = fc.to_world(poly + 0.5 * e)
-        on = np.min(np.linalg.norm(_seg_offsets(mid, S), axis=-1), axis=1) <= 1e-9 * max(size, 1e-300)
+        on = edge_distance(None, mid, edges=S) <= 1e-9 * max(size, 1e-300)
         h = h - cl * on
     return _Region(face, fc.origin, fc.a, fc.b, fc.inward_normal, nrm_out, h)
-
-
-def _seg_offsets(P: FloatArray, S: FloatArray) -> FloatArray:
-    """(k, E, 3) vectors from each segment's nearest point to each point."""
-    a = S[None, :, 0]
-    d = S[None, :, 1] - a
-    t = np.clip(np.einsum("kej,kej->ke", P[:, None] - a, d) / np.maximum(np.einsum("kej,kej->ke", d, d),
-                                                                        1e-300), 0, 1)
-    return np.asarray(P[:, None] - (a + t[..., None] * d))
 
 
 def _shrunk(rg: _Region, z: FloatArray, lam: float) -> _Region:
