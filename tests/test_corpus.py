@@ -61,11 +61,13 @@ def test_pybullet_watertight_meshes_validate():
 def test_pybullet_files_and_urdfs_load_with_default_options():
     """Every mesh file and URDF of pybullet_data through ``load`` with default options.
 
-    Measured: 1,066 of 1,188 mesh files and 1,031 of 1,095 URDFs (91.9% in all; 7% of the mesh files loaded
-    before exact vertex merging and unions). The rest are refused with the reason (see docs/objects.md).
+    Measured: 1,128 of 1,188 mesh files and 1,069 of 1,095 URDFs (96.2% in all; 7% of the mesh files loaded
+    before exact vertex merging and unions, 91.9% with manifold3d's unions but without the exact union of
+    self-crossing surfaces). The rest are refused with the reason (see docs/objects.md).
     """
     import polydactyl as pd
 
+    pytest.importorskip("igl", reason="the exact union of self-crossing surfaces needs the meshes extra")
     root = pybullet_data.getDataPath()
     files = sorted(glob.glob(os.path.join(root, "**", "*.obj"), recursive=True)
                    + glob.glob(os.path.join(root, "**", "*.stl"), recursive=True)
@@ -78,7 +80,7 @@ def test_pybullet_files_and_urdfs_load_with_default_options():
             ok += 1
         except PolydactylError as exc:
             failures.append((f, str(exc)))
-    assert ok / len(files) >= 0.91, failures[:10]
+    assert ok / len(files) >= 0.96, failures[:10]
     for f, msg in failures:
         assert os.path.basename(f) in msg
         assert any(w in msg for w in ("degenerate", "open", "non-manifold", "oriented", "volume", "intersect",

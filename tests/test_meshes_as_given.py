@@ -104,3 +104,83 @@ def test_pybullet_objects_at_their_real_scale():
     raw = trimesh.load(os.path.join(root, "random_urdfs", "000", "000.obj"), force="mesh")
     # the URDF scales its mesh by 0.015
     assert np.ptp(obj.vertices, axis=0) == pytest.approx(0.015 * np.ptp(raw.vertices, axis=0), rel=1e-9)
+
+
+def _need_igl():
+    pytest.importorskip("igl", reason="the exact union needs the meshes extra (libigl)")
+
+
+def test_a_surface_listed_twice_is_its_solid_once():
+    _need_igl()
+    # winding number 2 inside: the solid is the cube itself (closed form: volume 1, 12 faces)
+    a = trimesh.creation.box(extents=(1, 1, 1))
+    v = np.vstack([a.vertices, a.vertices])
+    f = np.vstack([a.faces, a.faces + 8])
+    m = Mesh.create(v, f, name="twice")
+    assert m.model == "exact union of the solid it bounds"
+    assert m.volume == pytest.approx(1.0, rel=1e-12) and len(m.faces) == 12
+    assert any("winding number" in r for r in m.repairs)
+    # asked for one body, nothing is unioned: the defect is reported instead
+    with pytest.raises(pd.PolydactylError, match="non-manifold"):
+        Mesh.create(v, f, name="twice", body=0)
+
+
+def test_solids_touching_along_an_edge_are_split_by_index():
+    from polydactyl.objects.mesh import _split_nonmanifold, validate_surface
+
+    a = trimesh.creation.box(extents=(1, 1, 1))
+    b = trimesh.creation.box(extents=(1, 1, 1))
+    b.apply_translation([1, 1, 0])
+    c = trimesh.util.concatenate([a, b])
+    m = Mesh.create(c.vertices, c.faces, name="edge")
+    assert m.volume == pytest.approx(2.0, rel=1e-12)
+    v, f = m.vertices, m.faces
+    # the same surface with the two shared vertices merged has 4 faces at the shared edge ...
+    key = np.unique(np.round(v, 12), axis=0, return_inverse=True)[1].reshape(-1)
+    uv = np.zeros((key.max() + 1, 3))
+    uv[key] = v
+    fm = key[f]
+    assert validate_surface(uv, fm, 1e-9).nonmanifold_edges == 1
+    # ... and splitting gives each solid its own copy again
+    v2, f2, copies = _split_nonmanifold(uv, fm)
+    rep = validate_surface(v2, f2, 1e-9)
+    assert copies == 2 and rep.closed and rep.oriented and rep.volume == pytest.approx(2.0, rel=1e-12)
+
+
+def test_self_crossing_real_mesh_is_its_exact_union():
+    _need_igl()
+    pybullet_data = pytest.importorskip("pybullet_data")
+    from polydactyl.objects._selfx import first_self_intersection
+    from polydactyl.objects.mesh import read_mesh_arrays, validate_surface
+
+    path = os.path.join(pybullet_data.getDataPath(), "duck.obj")
+    v, f = read_mesh_arrays(path)
+    raw = validate_surface(*_merged(v, f), 1e-9)
+    assert raw.closed and raw.oriented  # it only crosses itself
+    m = pd.load(path)
+    assert m.model == "exact union of the solid it bounds"
+    # an independent check of the result: trimesh sees a closed, consistently wound surface, and no two
+    # faces cross
+    tm = trimesh.Trimesh(m.vertices, m.faces, process=False)
+    assert tm.is_watertight and tm.is_winding_consistent
+    assert first_self_intersection(m.vertices, m.faces, 1e-9) is None
+    # the crossings are small: the solid's volume is the signed volume up to the overlap
+    assert m.volume == pytest.approx(raw.volume, rel=1e-2)
+
+
+def _merged(v, f):
+    from polydactyl.objects.mesh import _merge_exact
+
+    return _merge_exact(v, f, [])
+
+
+def test_without_the_meshes_extra_the_refusal_names_it(monkeypatch):
+    import sys
+
+    a = trimesh.creation.box(extents=(1, 1, 1))
+    v = np.vstack([a.vertices, a.vertices])
+    f = np.vstack([a.faces, a.faces + 8])
+    monkeypatch.setitem(sys.modules, "igl", None)
+    monkeypatch.setitem(sys.modules, "igl.copyleft", None)
+    with pytest.raises(pd.PolydactylError, match=r"polydactyl\[meshes\]"):
+        Mesh.create(v, f, name="twice")

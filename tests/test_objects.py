@@ -190,7 +190,12 @@ def test_degenerate_face_detected():
     # split face (a, b, c) at the midpoint m of a-b and close the seam with the sliver (a, b, m)
     f2 = np.vstack([f[1:], [[a, m, c], [m, b, c], [a, b, m]]])
     with pytest.raises(DegenerateGeometryError, match="1 degenerate"):
-        Mesh.create(v2, f2)
+        Mesh.create(v2, f2, exact_union=False)
+    pytest.importorskip("igl")
+    # by default the solid it bounds (the box: the sliver has no area) is taken exactly
+    box = Mesh.create(v2, f2)
+    assert box.model == "exact union of the solid it bounds"
+    assert box.volume == pytest.approx(float(tm.volume), rel=1e-12)
 
 
 def test_self_intersection_detected():
@@ -198,10 +203,39 @@ def test_self_intersection_detected():
     v = np.asarray(ico.vertices).copy()
     v[0] = -1.5 * v[0]  # pull one vertex through the far side: its fan crosses the surface
     with pytest.raises(DegenerateGeometryError, match="crosses itself"):
-        Mesh.create(v, ico.faces)
+        Mesh.create(v, ico.faces, exact_union=False)
     m = Mesh.create(v, ico.faces, check_self_intersection=False)
     assert not m.self_intersection_checked
     assert pd.load("icosphere:3").self_intersection_checked
+
+
+def _winding_numbers(p, v, f):
+    """Generalised winding number of points w.r.t. a triangle surface (Van Oosterom-Strackee solid angles)."""
+    a, b, c = (v[f[:, k]][None] - p[:, None] for k in range(3))
+    la, lb, lc = (np.linalg.norm(x, axis=2) for x in (a, b, c))
+    num = np.einsum("pfi,pfi->pf", a, np.cross(b, c))
+    den = (la * lb * lc + np.einsum("pfi,pfi->pf", a, b) * lc + np.einsum("pfi,pfi->pf", b, c) * la
+           + np.einsum("pfi,pfi->pf", c, a) * lb)
+    return (2 * np.arctan2(num, den)).sum(axis=1) / (4 * np.pi)
+
+
+def test_self_crossing_surface_becomes_the_solid_of_winding_number_at_least_one():
+    pytest.importorskip("igl")
+    ico = trimesh.creation.icosphere(2)
+    v = np.asarray(ico.vertices).copy()
+    v[0] = -1.5 * v[0]
+    m = Mesh.create(v, ico.faces)
+    assert m.model.startswith("exact union")
+    # independent check: points inside the result (trimesh's ray test on the valid surface) are exactly
+    # those of winding number >= 1 about the crossing input (solid angles), away from the surface
+    rng = np.random.default_rng(0)
+    p = rng.uniform(-1.6, 1.6, size=(3000, 3))
+    w = _winding_numbers(p, v, np.asarray(ico.faces))
+    clear = np.abs(w - np.round(w)) < 1e-6
+    inside = trimesh.Trimesh(m.vertices, m.faces, process=False).contains(p)
+    assert clear.mean() > 0.95
+    assert np.array_equal(inside[clear], np.round(w[clear]) >= 1)
+    assert np.any(np.round(w) != 0) and np.any(np.round(w) >= 1)
 
 
 def test_tri_tri_cases():
@@ -220,6 +254,17 @@ def test_tri_tri_cases():
     assert tri_tri(T, coplanar_overlap, 1e-12)
     assert not tri_tri(T, coplanar_apart, 1e-12)
     assert not tri_tri(T, touching_edge + [1e-3, 1e-3, 0], 1e-12)
+    # coplanar and facing the other way: solids touching face to face, not a crossing
+    assert not tri_tri(T, coplanar_overlap[::-1], 1e-12)
+    # a face cutting through T's plane along T's edge x = 0, in the plane x = x0 + (x1 - x0) y: each face is
+    # strictly on both sides of the other's plane and their intervals on the common line overlap, but the
+    # cut runs 2.5e-8 outside T (rounding after an exact boolean): touching, not crossing; 1e-3 inside, it
+    # crosses
+    def cut(x0, x1):
+        return np.array([[x0 + (x1 - x0) * 0.2, 0.2, -1], [x0 + (x1 - x0) * 0.8, 0.8, 1], [-1, 0.5, 0.2]])
+
+    assert not tri_tri(T, cut(1e-13, -5e-8), 1e-8) and not tri_tri(cut(1e-13, -5e-8), T, 1e-8)
+    assert tri_tri(T, cut(2e-3, 1e-3), 1e-8) and tri_tri(cut(2e-3, 1e-3), T, 1e-8)
 
 
 def test_multibody():

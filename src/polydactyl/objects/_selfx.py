@@ -1,9 +1,11 @@
 """Self-intersection of triangle meshes: a uniform-grid broad phase and Moller's triangle-triangle test.
 
-Two faces *cross* when each has vertices strictly on both sides of the other's plane and their intervals on
-the common line overlap, or when they are coplanar and overlap. Faces that merely touch (a vertex or an edge
-lying on the other face) do not count. Pairs of faces that share a vertex are not tested (adjacent faces
-meet by construction; a fold through a shared vertex is not detected). Pairs are tested once, in the grid
+Two faces *cross* when each has vertices strictly on both sides of the other's plane, their intervals on the
+common line overlap, and the cut reaches more than the tolerance inside both faces; or when they are coplanar,
+face the same way and overlap. Faces that merely touch (a vertex or an edge lying on the other face, within
+rounding; coplanar faces facing opposite ways, as where two solids touch face to face) do not count. Pairs
+of faces that share a vertex are not tested (adjacent faces meet by construction; a fold through a shared
+vertex is not detected). Pairs are tested once, in the grid
 cell that holds the lower corner of the intersection of their bounding boxes.
 """
 
@@ -109,6 +111,9 @@ def tri_tri(V: FloatArray, U: FloatArray, eps: float) -> bool:  # pragma: no cov
     if (du0 > 0 and du1 > 0 and du2 > 0) or (du0 < 0 and du1 < 0 and du2 < 0):
         return False
     if (dv0 == 0 and dv1 == 0 and dv2 == 0) or (du0 == 0 and du1 == 0 and du2 == 0):
+        # coplanar faces facing opposite ways are solids touching face to face, not a crossing
+        if n1x * n2x + n1y * n2y + n1z * n2z < 0:
+            return False
         return _coplanar(V, U, np.array([n1x, n1y, n1z]), eps * eps)
     # a crossing needs each triangle strictly on both sides of the other's plane; touching (a vertex or
     # an edge lying on the other face) is contact, not a crossing
@@ -122,7 +127,97 @@ def tri_tri(V: FloatArray, U: FloatArray, eps: float) -> bool:  # pragma: no cov
         ax = 2
     a0, a1 = _ordered3(V[0, ax], V[1, ax], V[2, ax], dv0, dv1, dv2)
     b0, b1 = _ordered3(U[0, ax], U[1, ax], U[2, ax], du0, du1, du2)
-    return min(a1, b1) - max(a0, b0) > eps
+    if min(a1, b1) - max(a0, b0) <= eps:
+        return False
+    # the intervals overlap; a crossing must also reach more than eps inside both faces (faces that only
+    # touch along an edge, crossing by rounding, overlap on the line but have no depth)
+    return max(_depth(V, U), _depth(U, V)) > eps
+
+
+@njit(cache=True)
+def _inward_margins(T: FloatArray) -> tuple[FloatArray, FloatArray]:  # pragma: no cover - numba
+    """In-plane inward unit normals ``m[k]`` of T's edges ``k -> k+1``, and offsets ``c[k]``.
+
+    The margin of a point p of T's plane inside edge k is ``m[k] . p - c[k]``.
+    """
+    n = np.cross(T[1] - T[0], T[2] - T[0])
+    m = np.empty((3, 3))
+    c = np.empty(3)
+    for k in range(3):
+        a, b = T[k], T[(k + 1) % 3]
+        w = np.cross(n, b - a)
+        lw = np.sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2])
+        if lw > 0:
+            w = w / lw
+        m[k] = w
+        c[k] = w[0] * a[0] + w[1] * a[1] + w[2] * a[2]
+    return m, c
+
+
+@njit(cache=True)
+def _depth(V: FloatArray, U: FloatArray) -> float:  # pragma: no cover - numba
+    """How deep V's cut through U's plane reaches inside both V and U.
+
+    The largest, over the segment ``V ∩ plane(U)``, of the smallest margin of the point inside the edges
+    of V and of U.
+    """
+    n = np.cross(U[1] - U[0], U[2] - U[0])
+    ln = np.sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])
+    if ln == 0:
+        return 0.0
+    n = n / ln
+    d = np.empty(3)
+    for k in range(3):
+        d[k] = (V[k, 0] - U[0, 0]) * n[0] + (V[k, 1] - U[0, 1]) * n[1] + (V[k, 2] - U[0, 2]) * n[2]
+    pts = np.empty((6, 3))
+    npts = 0
+    for k in range(3):
+        j = (k + 1) % 3
+        if d[k] == 0:
+            pts[npts] = V[k]
+            npts += 1
+        elif d[k] * d[j] < 0:
+            pts[npts] = V[k] + (V[j] - V[k]) * (d[k] / (d[k] - d[j]))
+            npts += 1
+    if npts < 2:
+        return 0.0
+    # the two points farthest apart bound the segment
+    bi, bj, best = 0, 1, -1.0
+    for i in range(npts):
+        for j in range(i + 1, npts):
+            e = pts[i] - pts[j]
+            q = e[0] * e[0] + e[1] * e[1] + e[2] * e[2]
+            if q > best:
+                bi, bj, best = i, j, q
+    P, Q = pts[bi], pts[bj]
+    mv, cv = _inward_margins(V)
+    mu, cu = _inward_margins(U)
+    f0 = np.empty(6)
+    f1 = np.empty(6)
+    for k in range(3):
+        f0[k] = mv[k, 0] * P[0] + mv[k, 1] * P[1] + mv[k, 2] * P[2] - cv[k]
+        f1[k] = mv[k, 0] * Q[0] + mv[k, 1] * Q[1] + mv[k, 2] * Q[2] - cv[k]
+        f0[k + 3] = mu[k, 0] * P[0] + mu[k, 1] * P[1] + mu[k, 2] * P[2] - cu[k]
+        f1[k + 3] = mu[k, 0] * Q[0] + mu[k, 1] * Q[1] + mu[k, 2] * Q[2] - cu[k]
+    # the smallest margin is concave in t: its maximum is at an end or where two margins cross
+    ts = np.empty(17)
+    ts[0], ts[1] = 0.0, 1.0
+    nt = 2
+    for a in range(6):
+        for b in range(a + 1, 6):
+            da, db = f1[a] - f0[a], f1[b] - f0[b]
+            if da != db:
+                t = (f0[b] - f0[a]) / (da - db)
+                if 0.0 < t < 1.0:
+                    ts[nt] = t
+                    nt += 1
+    best = -np.inf
+    for i in range(nt):
+        lo = np.inf
+        for k in range(6):
+            lo = min(lo, f0[k] + ts[i] * (f1[k] - f0[k]))
+        best = max(best, lo)
+    return best
 
 
 @njit(cache=True)

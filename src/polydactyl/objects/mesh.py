@@ -275,7 +275,8 @@ class Mesh:
     self_intersection_checked : bool
         Whether validation looked for intersecting faces (see ``check_self_intersection``).
     model : str
-        Which model of the input this is: ``"as given"``, ``"body K of N"`` or ``"union of N bodies"``.
+        Which model of the input this is: ``"as given"``, ``"body K of N"``, ``"union of N bodies"`` or
+        ``"exact union of the solid it bounds"`` (see ``exact_union`` of :meth:`create`).
     """
 
     vertices: FloatArray
@@ -302,6 +303,7 @@ class Mesh:
         analytic_exceptional: bool | None = None,
         check_self_intersection: bool | None = None,
         merge: bool = True,
+        exact_union: bool = True,
     ) -> Mesh:
         """Validate (and optionally repair) a triangle mesh.
 
@@ -333,6 +335,13 @@ class Mesh:
             Merge *exactly* coincident vertices first (default). Lossless: mesh exporters duplicate a vertex
             per face group (normals, texture coordinates), which splits one solid into a triangle soup.
             Recorded in ``repairs``.
+        exact_union : bool
+            When the surface is refused as given (it crosses itself, has degenerate faces, or bodies that
+            manifold3d cannot unite) but its directed edges pair up (so its winding number is defined
+            everywhere), take the solid it bounds, the points of winding number >= 1, computed in exact
+            arithmetic (libigl's CGAL booleans, the ``meshes`` extra); touching solids of the result get
+            their own vertex copies, rounding slivers are collapsed, cavities filled. Recorded in ``repairs``
+            and ``model``. Only with ``body`` None or "union", and up to 200,000 faces. ``False`` refuses.
 
         Returns
         -------
@@ -370,11 +379,52 @@ class Mesh:
             v, f = _merge_exact(v, f, repairs)
         if repair:
             v, f = _repair(v, f, tolerances, repairs)
+        try:
+            return cls._validated(v, f, name, repair, body, tolerances, analytic_exceptional,
+                                  check_self_intersection, list(repairs))
+        except (DegenerateGeometryError, MultiBodyError) as exc:
+            # a surface whose directed edges pair up bounds a solid (the points of winding number >= 1)
+            # even when it crosses itself: take that solid exactly (libigl's CGAL booleans)
+            if (not exact_union or body not in (None, "union") or len(f) > SELF_INTERSECTION_AUTO_FACES
+                    or not _winding_closed(f)):
+                raise
+            V, F, note = _exact_union(v, f)
+            if V is None:
+                exc.args = (f"{exc}; {note}",)
+                raise
+            inner: list[str] = []
+            try:
+                V, F = _clean_exact(V, F, tolerances, inner)
+                m = cls._validated(V, F, name, repair, body, tolerances, analytic_exceptional,
+                                   check_self_intersection, inner, parts_ok=True)
+            except PolydactylError as exc2:
+                reason = str(exc2)[len(name) + 2:] if str(exc2).startswith(f"{name}: ") else str(exc2)
+                exc.args = (f"{exc}; the exact union of the solid it bounds is no valid solid either: "
+                            f"{reason}",)
+                raise exc from None
+        extra = [f"took the exact union of the solid the surface bounds (points of winding number >= 1; "
+                 f"libigl's CGAL booleans): crossings and degenerate faces resolved, {len(f)} -> "
+                 f"{len(m.faces)} faces" + (f"; {note}" if note else "")]
+        model = "exact union of the solid it bounds"
+        if m.model != "as given":
+            model += f" ({m.model})"
+        object.__setattr__(m, "repairs", tuple(repairs + extra) + m.repairs)
+        object.__setattr__(m, "model", model)
+        return m
+
+    @classmethod
+    def _validated(cls, v: FloatArray, f: IntArray, name: str, repair: bool, body: int | str | None,
+                   tolerances: Tolerances, analytic_exceptional: bool | None,
+                   check_self_intersection: bool | None, repairs: list[str], parts_ok: bool = False
+                   ) -> Mesh:
         rep = validate_surface(v, f, tolerances.geometry)
         model = "as given"
-        if (rep.n_bodies > 1 or rep.nonmanifold_edges) and body in (None, "union"):
+        if parts_ok and rep.n_bodies > 1:
+            # the exact union's disjoint parts (solids apart, or touching at a vertex or an edge)
+            model = f"{rep.n_bodies} disjoint parts held as one rigid object"
+        elif (rep.n_bodies > 1 or rep.nonmanifold_edges) and body in (None, "union"):
             v, f, rep, model = _union(v, f, rep, name, tolerances, repairs, required=body == "union")
-        if rep.n_bodies > 1 and not model.startswith("union"):
+        if rep.n_bodies > 1 and not model.startswith("union") and not parts_ok:
             n_in = int(rep.n_bodies)
             v, f, body_i, rep = _pick_body(v, f, rep, None if body == "union" else body, name, tolerances,
                                            repair, repairs)
@@ -632,7 +682,7 @@ def _union(v: FloatArray, f: IntArray, rep: SurfaceReport, name: str, tol: Toler
     # bodies by shared edges, not vertices: closed pieces touching at a vertex or an edge (merging exactly
     # coincident vertices joins them) are separate pieces of the union; if that cuts a piece open (a piece
     # with a non-manifold edge of its own), the vertex-connected bodies are the pieces instead
-    lab, n_pieces = _edge_components(f)
+    lab, n_pieces = _edge_components(f, v)
     if n_pieces < 2 and rep.n_bodies < 2:
         return v, f, rep, "as given"
     built = _pieces(v, f, lab, n_pieces, tol, manifold3d)
@@ -667,7 +717,12 @@ def _union(v: FloatArray, f: IntArray, rep: SurfaceReport, name: str, tol: Toler
 
 def _boolean_union(parts: list[Any], tol: Tolerances, manifold3d: Any
                    ) -> tuple[FloatArray, IntArray, Any, float]:
-    """The union of manifold3d solids as arrays, collinear slivers collapsed (by at most 1e-5 of the size)."""
+    """The union of manifold3d solids as arrays, collinear slivers collapsed (by at most 1e-4 of the size).
+
+    Where pieces touch, the boolean can leave collinear slivers (degenerate faces) or faces that cross at the
+    scale of rounding; both are collapsed by manifold3d's ``simplify`` at the smallest tolerance (1e-7,
+    1e-6, 1e-5, 1e-4 of the size) that removes them. The tolerance used is returned (0: none needed).
+    """
     u = manifold3d.Manifold.batch_boolean(parts, manifold3d.OpType.Add)
     out = u.to_mesh64()
     V = np.asarray(out.vert_properties, dtype=np.float64)[:, :3]
@@ -677,15 +732,15 @@ def _boolean_union(parts: list[Any], tol: Tolerances, manifold3d: Any
     rep2 = validate_surface(V, F, tol.geometry)
     diag = float(np.linalg.norm(np.ptp(V, axis=0)))
     used = 0.0
-    for eps in (1e-7, 1e-6, 1e-5):
-        if not rep2.degenerate_faces:
+    for eps in (1e-7, 1e-6, 1e-5, 1e-4):
+        if not rep2.degenerate_faces and not _crosses_itself(V, F, tol):
             break
         used = eps
-        # the boolean leaves collinear slivers where pieces touch: collapse them (moves nothing by more
-        # than eps of the size)
         out = u.simplify(eps * diag).to_mesh64()
         V = np.asarray(out.vert_properties, dtype=np.float64)[:, :3]
         F = np.asarray(out.tri_verts, dtype=np.int64)
+        if len(F) < 4:
+            return V, F, None, used
         rep2 = validate_surface(V, F, tol.geometry)
     return V, F, rep2, used
 
@@ -705,10 +760,9 @@ def _pieces(v: FloatArray, f: IntArray, lab: IntArray, n: int, tol: Tolerances, 
         why = None
         if not sub.closed or not sub.oriented:
             why = "is open" if not sub.closed else "is not consistently oriented"
-        elif sub.degenerate_faces:
-            why = f"has {sub.degenerate_faces} degenerate faces"
-        if why is not None or _crosses_itself(vb, fb2, tol):
-            hull = _hull_if_convex(vb, fb2, tol, strict=why is None)
+        degenerate = sub.degenerate_faces > 0
+        if why is not None or degenerate or _crosses_itself(vb, fb2, tol):
+            hull = _hull_if_convex(vb, fb2, tol, strict=why is None and not degenerate)
             if hull is not None:
                 # a convex piece (as VHACD writes them) with a defect is its hull, the same point set
                 vb, fb2 = hull
@@ -717,6 +771,7 @@ def _pieces(v: FloatArray, f: IntArray, lab: IntArray, n: int, tol: Tolerances, 
                 why = None
         if why is not None:
             return f"body {b} {why}"
+        # degenerate faces of a closed piece are collapsed by manifold3d (see _boolean_union)
         if sub.volume < 0:
             fb2 = fb2[:, ::-1]
         try:
@@ -731,21 +786,181 @@ def _pieces(v: FloatArray, f: IntArray, lab: IntArray, n: int, tol: Tolerances, 
     return parts, hulls
 
 
+def _winding_closed(f: IntArray) -> bool:
+    """Every directed edge is matched by as many reversed ones: the winding number is piecewise constant."""
+    fwd = np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]])
+    nv = int(f.max()) + 1
+    a = np.sort(fwd[:, 0] * nv + fwd[:, 1])
+    b = np.sort(fwd[:, 1] * nv + fwd[:, 0])
+    return bool(np.array_equal(a, b))
+
+
+def _exact_union(v: FloatArray, f: IntArray) -> tuple[FloatArray | None, IntArray, str]:
+    """The solid a winding-closed surface bounds (winding number >= 1), by libigl's exact CGAL booleans.
+
+    Returns ``(V, F, note)`` (``note`` says what was filled, or is empty) or ``(None, f, reason)`` (the
+    ``meshes`` extra missing, or the boolean failed).
+    """
+    try:
+        from igl.copyleft import cgal
+    except ImportError:
+        return None, f, ("the exact union of the solid it bounds would resolve this: pip install "
+                         "'polydactyl[meshes]' (libigl, whose CGAL booleans are GPL-licensed)")
+    try:
+        V, F, _ = cgal.mesh_boolean(np.ascontiguousarray(v, dtype=np.float64),
+                                    np.ascontiguousarray(f, dtype=np.int64),
+                                    np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64), "union")
+    except Exception as exc:  # noqa: BLE001 - CGAL reports failures as RuntimeError or ValueError
+        return None, f, f"the exact union of the solid it bounds failed too (libigl: {exc})"
+    V = np.asarray(V, dtype=np.float64)
+    F = np.asarray(F, dtype=np.int64)
+    if len(F) < 4:
+        return None, f, "the exact union of the solid it bounds is empty"
+    # the union's boundary shells of negative volume are cavities inside the solid: no finger reaches them
+    lab, n = _face_labels(F, len(V))
+    if n > 1:
+        tri = V[F]
+        det = np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])) / 6.0
+        vols = np.bincount(lab, weights=det, minlength=n)
+        cav = vols < 0
+        if cav.any() and not cav.all():
+            keep = ~cav[lab]
+            used = np.unique(F[keep])
+            remap = np.full(len(V), -1, dtype=np.int64)
+            remap[used] = np.arange(len(used))
+            V, F = np.ascontiguousarray(V[used]), remap[F[keep]]
+            return V, F, (f"filled {int(cav.sum())} cavities inside it (volume "
+                          f"{-float(vols[cav].sum()):.3g}): no finger reaches them")
+    return V, F, ""
+
+
 def _crosses_itself(v: FloatArray, f: IntArray, tol: Tolerances) -> bool:
     return len(f) <= SELF_INTERSECTION_AUTO_FACES and first_self_intersection(v, f, tol.geometry) is not None
 
 
-def _edge_components(f: IntArray) -> tuple[IntArray, int]:
-    """Face labels of the components connected through edges shared by exactly two faces."""
+def _edge_components(f: IntArray, v: FloatArray | None = None) -> tuple[IntArray, int]:
+    """Face labels of the components connected through edges shared by exactly two faces.
+
+    With ``v``, an edge shared by more faces (solids touching along it) also connects faces in pairs: around
+    the edge, each face with the edge reversed meets the next face counter-clockwise, across the wedge of
+    solid between them, so closed solids touching along an edge come apart as closed pieces.
+    """
     import trimesh
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
     adj = np.asarray(trimesh.graph.face_adjacency(faces=f), dtype=np.int64).reshape(-1, 2)
+    if v is not None:
+        adj = np.concatenate([adj, _radial_pairs(v, f)[:, :2]])
     m = len(f)
     g = coo_matrix((np.ones(len(adj)), (adj[:, 0], adj[:, 1])), shape=(m, m))
     n, lab = connected_components(g, directed=False)
     return np.asarray(lab, dtype=np.int64), int(n)
+
+
+def _radial_pairs(v: FloatArray, f: IntArray) -> IntArray:
+    """Pairs of faces across the solid wedges at edges shared by more than two faces.
+
+    Rows ``(face, face, a, b)``, with ``(a, b)`` the edge.
+    """
+    e = np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]])
+    third = np.concatenate([f[:, 2], f[:, 0], f[:, 1]])
+    face = np.tile(np.arange(len(f)), 3)
+    key = np.sort(e, axis=1)
+    _, inv, cnt = np.unique(key, axis=0, return_inverse=True, return_counts=True)
+    inv = np.asarray(inv).reshape(-1)
+    out = []
+    for k in np.flatnonzero(cnt > 2):
+        idx = np.flatnonzero(inv == k)
+        if len(idx) % 2:
+            continue
+        a, b = key[idx[0]]
+        d = v[b] - v[a]
+        if not np.linalg.norm(d) > 0:
+            continue
+        d = d / np.linalg.norm(d)
+        w = v[third[idx]] - v[a]
+        w = w - np.outer(w @ d, d)
+        if not np.linalg.norm(w[0]) > 0:
+            continue
+        ref = w[0] / np.linalg.norm(w[0])
+        ang = np.arctan2(np.cross(ref, w) @ d, w @ ref)
+        order = idx[np.argsort(ang, kind="stable")]
+        # the solid lies at smaller angles of a face running a -> b and at larger angles of one running b -> a
+        fwd = e[order, 0] == a
+        for i in range(len(order)):
+            j = (i + 1) % len(order)
+            if not fwd[i] and fwd[j]:
+                out.append((face[order[i]], face[order[j]], a, b))
+    return np.asarray(out, dtype=np.int64).reshape(-1, 4)
+
+
+def _clean_exact(V: FloatArray, F: IntArray, tol: Tolerances, repairs: list[str]
+                 ) -> tuple[FloatArray, IntArray]:
+    """An exact union's output, rounded to doubles, as a valid surface.
+
+    Touching solids are split apart by index, then the surface goes through manifold3d, whose ``simplify``
+    collapses rounding slivers (see ``_boolean_union``).
+    """
+    import manifold3d
+
+    V, F, copies = _split_nonmanifold(V, F)
+    if copies:
+        repairs.append(f"split {copies} vertices where solids touch (same coordinates, one copy per solid)")
+    try:
+        m = manifold3d.Manifold(manifold3d.Mesh64(vert_properties=np.ascontiguousarray(V, dtype=np.float64),
+                                                  tri_verts=np.ascontiguousarray(F, dtype=np.uint32)))
+    except manifold3d.ManifoldError as exc:
+        raise DegenerateGeometryError(f"it is not a manifold solid ({exc})") from None
+    if m.status() != manifold3d.Error.NoError or m.is_empty():
+        raise DegenerateGeometryError(f"it is not a manifold solid ({m.status()})")
+    V2, F2, _, collapsed = _boolean_union([m], tol, manifold3d)
+    if len(F2) < 4:
+        raise DegenerateGeometryError("it is empty after collapsing slivers")
+    if collapsed:
+        repairs.append(f"collapsed rounding slivers (vertices moved by at most {collapsed:g} of its size)")
+    return V2, F2
+
+
+def _split_nonmanifold(v: FloatArray, f: IntArray) -> tuple[FloatArray, IntArray, int]:
+    """Make a winding-closed surface manifold by index.
+
+    Solids touching along an edge or at a vertex get their own copies of the shared vertices (same
+    coordinates): around each vertex of an edge shared by more than two faces, the faces form one fan per
+    solid (connected across edges, those edges paired as in ``_radial_pairs``). Returns
+    ``(v, f, copies made)``.
+    """
+    import trimesh
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    radial = _radial_pairs(v, f)
+    if not len(radial):
+        return v, f, 0
+    adj, edges = trimesh.graph.face_adjacency(faces=f, return_edges=True)
+    pairs = np.concatenate([np.asarray(adj, dtype=np.int64).reshape(-1, 2), radial[:, :2]])
+    pedges = np.concatenate([np.asarray(edges, dtype=np.int64).reshape(-1, 2), radial[:, 2:]])
+    f = f.copy()
+    verts = [v]
+    nv = len(v)
+    copies = 0
+    for x in np.unique(radial[:, 2:]):
+        inc = np.flatnonzero((f == x).any(axis=1))
+        local = np.full(len(f), -1, dtype=np.int64)
+        local[inc] = np.arange(len(inc))
+        sel = pairs[(pedges == x).any(axis=1)]
+        sel = sel[(local[sel[:, 0]] >= 0) & (local[sel[:, 1]] >= 0)]
+        g = coo_matrix((np.ones(len(sel)), (local[sel[:, 0]], local[sel[:, 1]])), shape=(len(inc), len(inc)))
+        n_fans, fan_of = connected_components(g, directed=False)
+        for r in range(1, n_fans):
+            fan = inc[fan_of == r]
+            rows = f[fan]
+            rows[rows == x] = nv
+            f[fan] = rows
+            verts.append(v[x][None])
+            nv += 1
+            copies += 1
+    return np.concatenate(verts), f, copies
 
 
 def _hull_if_convex(v: FloatArray, f: IntArray, tol: Tolerances, strict: bool = False
