@@ -19,6 +19,7 @@ from .errors import (
     SolverError,
 )
 from .fingers import FingerSize
+from .grippers import GripperPoses, GripperSpec, HandSpec, gripper_poses, hand_poses, load_gripper
 from .objects import (
     Ellipse,
     Ellipsoid,
@@ -58,6 +59,9 @@ __all__ = [
     "EnclosingTriangle",
     "Facet",
     "FingerSize",
+    "GripperPoses",
+    "GripperSpec",
+    "HandSpec",
     "FourierCurve",
     "Grip",
     "Mesh",
@@ -78,6 +82,9 @@ __all__ = [
     "InvalidInputError",
     "MissingDependencyError",
     "Plan",
+    "gripper_poses",
+    "hand_poses",
+    "load_gripper",
     "PlannedGrasp",
     "PolydactylError",
     "QualityResult",

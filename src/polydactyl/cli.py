@@ -1051,6 +1051,71 @@ def verify_cmd(obj: str, grasp_path: str, model: str | None, mu: float | None, g
             click.echo(f"  #{i + 1}: error: {r['error']}")
 
 
+@cli.command("poses")
+@click.argument("obj", metavar="OBJECT")
+@click.option("--gripper", default="franka", show_default=True,
+              help="franka, robotiq_2f85, hand3, or a spec JSON file (see docs/grippers.md).")
+@click.option("--mu", type=float, default=0.5, show_default=True, help="Friction coefficient.")
+@click.option("--top", type=int, default=10, show_default=True, help="How many poses to report.")
+@click.option("--angles", type=int, default=24, show_default=True, help="Approach directions per chord.")
+@click.option("--shake", is_flag=True, help="Shake-test the reported poses in MuJoCo (the physics extra).")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
+@click.option("--plot", "plot_path", default=None, metavar="FILE",
+              help="Draw the best poses (PNG, SVG, PDF).")
+def poses_cmd(obj: str, gripper: str, mu: float, top: int, angles: int, shake: bool, as_json: bool,
+              plot_path: str | None) -> None:
+    """Collision-free gripper poses on OBJECT (a mesh or URDF at its real size, in metres).
+
+    Parallel jaws: poses from the exact antipodal face pairs, the approach swept about each chord, checked
+    free of collision (FCL; the grippers extra), ranked by epsilon x robustness to 5 mm / 5 degree pose
+    errors. A hand spec (kind "hand"): palm poses from which every fingertip reaches the planner's contacts.
+    """
+    from .grippers import GripperSpec, gripper_poses, hand_poses, load_gripper
+    from .objects import load
+
+    g = load_gripper(gripper)
+    o = load(obj)
+    if not isinstance(g, GripperSpec):
+        hp = hand_poses(o, g, mu=mu)
+        doc = {"object": obj, **hp.to_dict()}
+        doc["poses"] = doc["poses"][:top]
+        if as_json:
+            _echo_json(doc)
+            return
+        click.echo(f"{obj}: {len(hp)} palm poses for {g.name} ({g.fingers} fingertips, reach {g.reach:g} m) "
+                   f"over {hp.grasps_reached} of {hp.grasps} planned grasps, {hp.seconds:.2f} s")
+        for i, hpose in enumerate(hp.poses[:top]):
+            click.echo(f"  #{i + 1}: palm at {_short(hpose.pose[:3, 3].tolist())}  approach "
+                       f"{_short(hpose.pose[:3, 2].tolist())}  epsilon {hpose.epsilon:.4g}")
+        return
+    res = gripper_poses(o, g, mu=mu, top=top, angles=angles)
+    shaken: list[Any] = []
+    if shake:
+        from .physics import shake_test
+
+        shaken = [shake_test(o, p, g, mu=mu) for p in res.poses]
+    if plot_path:
+        from .viz.grippers import plot_gripper_poses
+
+        plot_gripper_poses(o, res, g, plot_path)
+    if as_json:
+        doc = {"object": obj, **res.to_dict()}
+        if shaken:
+            for d, r in zip(doc["poses"], shaken, strict=True):
+                d["shake"] = r.to_dict()
+        _echo_json(doc)
+        return
+    click.echo(f"{obj}: {res.collision_free} collision-free {g.name} poses from {res.chords} antipodal "
+               f"chords ({res.checked} checked) in {res.seconds:.2f} s; best {len(res)}:")
+    for i, p in enumerate(res.poses):
+        extra = f"  shake {'held' if shaken[i].held else 'lost at ' + shaken[i].stage}" if shaken else ""
+        click.echo(f"  #{i + 1}: width {p.width * 1000:.1f} mm  quality {p.quality:.4g} "
+                   f"(epsilon {p.epsilon:.4g}, robustness {p.robustness:.2f})  "
+                   f"TCP {_short(p.pose[:3, 3].tolist())}  approach {_short(p.pose[:3, 2].tolist())}{extra}")
+    if plot_path:
+        click.echo(f"wrote {plot_path}")
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; return the exit code (0 ok, 2 user error, 1 internal error)."""
     try:
