@@ -158,3 +158,19 @@ def test_the_documented_queries_run(tmp_path):
     expect = grasps[(grasps.task == "plan:3") & (grasps.epsilon > 0.05)]
     assert len(rows) == len(expect.sort_values("epsilon").groupby("object_key").head(10))
     assert (rows.epsilon > 0.05).all()
+
+
+def test_the_poses_task_writes_gripper_poses(tmp_path):
+    pytest.importorskip("fcl")
+    folder = _objects(tmp_path, n=2)
+    out = tmp_path / "ds"
+    s = build_dataset([folder], out, DatasetOptions(tasks=("poses",), top=4, gripper="franka"), workers=1)
+    assert s.done == 2
+    _, grasps = read_dataset(out)
+    poses = grasps[grasps.task == "poses"]
+    assert len(poses) > 0 and set(poses.gripper) == {"franka"}
+    for _, r in poses.iterrows():
+        T = np.array([list(row) for row in r.pose])
+        P = np.array([list(p) for p in r.points])
+        assert T.shape == (4, 4) and np.allclose(T[:3, 3], P.mean(axis=0))
+        assert r.width <= 0.08 and 0 <= r.robustness <= 1 and r.force_closure

@@ -130,7 +130,7 @@ def test_robustness_falls_with_the_pose_error():
     small = pd.Mesh.create(m.vertices * 0.03, m.faces, name="sphere 6 cm")
     rob = []
     for err in (1e-9, 0.005, 0.02):
-        res = gripper_poses(small, g, mu=0.3, angles=4, pairs=20, robust_top=1000,
+        res = gripper_poses(small, g, mu=0.3, angles=4, pairs=20, robust_top=1000, chords_per_pair=1,
                             pose_error=(err, math.radians(5) * err / 0.005))
         rob.append(np.mean([p.robustness for p in res.poses if p.epsilon > 0]))
     # a perfectly placed gripper keeps the antipodal contacts; a sloppier one loses some

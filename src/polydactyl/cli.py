@@ -940,7 +940,8 @@ def _plot_regions(obj: str, res: Any, path: str) -> None:
 @click.argument("inputs", nargs=-1, required=True, metavar="INPUTS...")
 @click.option("--out", "out_dir", required=True, metavar="DIR", help="The dataset folder (Parquet tables).")
 @click.option("--tasks", default="grips,plan:3,antipodal", show_default=True,
-              help="Comma-separated: grips, minimal, plan:K, antipodal, verify.")
+              help="Comma-separated: grips, minimal, plan:K, antipodal, poses, verify.")
+@click.option("--gripper", default="franka", show_default=True, help="The gripper of the poses task.")
 @click.option("--mu", type=float, default=0.5, show_default=True, help="Friction of plans and pairs.")
 @click.option("--top", type=int, default=5, show_default=True, help="Grasps kept per planning task.")
 @click.option("--budget", type=float, default=1.0, show_default=True, help="Seconds per planning task.")
@@ -950,8 +951,8 @@ def _plot_regions(obj: str, res: Any, path: str) -> None:
               help="Run on an existing Dask distributed cluster instead.")
 @click.option("--resume", is_flag=True, help="Continue a dataset: skip objects already finished.")
 @click.option("--json", "as_json", is_flag=True, help="Print the run's summary as JSON.")
-def dataset_cmd(inputs: tuple[str, ...], out_dir: str, tasks: str, mu: float, top: int, budget: float,
-                time_limit: float, workers: int | None, scheduler: str | None, resume: bool,
+def dataset_cmd(inputs: tuple[str, ...], out_dir: str, tasks: str, gripper: str, mu: float, top: int,
+                budget: float, time_limit: float, workers: int | None, scheduler: str | None, resume: bool,
                 as_json: bool) -> None:
     """Label objects (files, folders, globs) into a resumable Parquet grasp dataset.
 
@@ -962,7 +963,7 @@ def dataset_cmd(inputs: tuple[str, ...], out_dir: str, tasks: str, mu: float, to
     if workers is not None and scheduler is not None:
         raise click.UsageError("--workers and --scheduler exclude each other")
     opts = DatasetOptions(tasks=tuple(t.strip() for t in tasks.split(",") if t.strip()), mu=mu, top=top,
-                          budget=budget, time_limit=time_limit)
+                          budget=budget, time_limit=time_limit, gripper=gripper)
     summary = build_dataset(inputs, out_dir, opts, workers=workers, scheduler=scheduler, resume=resume)
     if as_json:
         _echo_json(summary.to_dict())

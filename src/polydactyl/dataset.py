@@ -37,7 +37,7 @@ from .errors import InvalidInputError, MissingDependencyError
 
 __all__ = ["DatasetOptions", "build_dataset", "expand_inputs", "label_object", "read_dataset"]
 
-TASKS = ("grips", "minimal", "plan:3", "plan:4", "antipodal", "verify")
+TASKS = ("grips", "minimal", "plan:3", "plan:4", "antipodal", "poses", "verify")
 DEFAULT_TASKS = ("grips", "plan:3", "antipodal")
 INPUT_EXTENSIONS = (".stl", ".obj", ".ply", ".off", ".glb", ".urdf", ".json")
 SCHEMA_VERSION = 1
@@ -63,7 +63,9 @@ class DatasetOptions:
     tasks : tuple of str
         Any of ``grips`` (MSS equilibrium and closure grips), ``minimal`` (D + 1-finger closure grips),
         ``plan:K`` (the ``top`` best K-finger hard-contact grasps by epsilon), ``antipodal`` (the ``top`` best
-        antipodal face pairs of a mesh as soft two-finger grasps) and ``verify`` (every grasp in MuJoCo).
+        antipodal face pairs of a mesh as soft two-finger grasps), ``poses`` (the ``top`` best collision-free
+        poses of ``gripper`` on a mesh, :func:`polydactyl.gripper_poses`) and ``verify`` (every grasp in
+        MuJoCo).
     mu : float
         Friction of planned grasps and antipodal pairs.
     top : int
@@ -74,6 +76,8 @@ class DatasetOptions:
         Seconds per object; tasks not started in time are skipped and the object is recorded as a failure.
     finger_fraction : float
         Finger radius and clearance as a fraction of the object's largest radius (0: point fingers).
+    gripper : str
+        The gripper of the ``poses`` task (a built-in name or a spec file).
     seed : int
     """
 
@@ -84,6 +88,7 @@ class DatasetOptions:
     time_limit: float = 120.0
     finger_fraction: float = 0.04
     seed: int = 0
+    gripper: str = "franka"
 
     def __post_init__(self) -> None:
         bad = [t for t in self.tasks if t not in TASKS and not (t.startswith("plan:") and t[5:].isdigit())]
@@ -171,6 +176,7 @@ def _grasp_row(key: str, task: str, rank: int, points: Any, normals: Any, *, mu:
         "finger_radius": float(size.radius), "clearance": float(size.clearance),
         "min_edge_distance": None if ed is None or not np.isfinite(ed).any() else float(np.min(ed)),
         "seconds": float(seconds), "verify_holds": None, "verify_held": None, "verify_escaped": None,
+        "gripper": None, "pose": None, "width": None, "opening": None, "robustness": None,
     }
 
 
@@ -324,6 +330,27 @@ def _run_task(task: str, o: Any, key: str, opt: DatasetOptions, size: Any, ref: 
             rows.append(_grasp_row(key, task, r, P, N, mu=opt.mu, model="soft", cone="pyramid:8",
                                    torsion=fp.torsion, closure=c, epsilon=e, ref=ref, scale=scale, size=size,
                                    seconds=dt, edge_distance=edge_distance(o, P)))
+        return rows
+    if task == "poses":
+        if getattr(o, "kind", None) != "mesh":
+            return rows
+        from .fingers import FingerSize, edge_distance
+        from .grippers import gripper_poses
+
+        ts = time.perf_counter()
+        gp = gripper_poses(o, opt.gripper, mu=opt.mu, top=opt.top, seed=opt.seed)
+        dt = (time.perf_counter() - ts) / max(1, len(gp))
+        torsion = float(gp.settings["torsion"])
+        for r, p in enumerate(gp.poses):
+            c = force_closure(p.contacts, p.normals, opt.mu, model="soft", torsion=torsion, cone="pyramid:8",
+                              torque_reference=ref, torque_scale=scale)
+            row = _grasp_row(key, task, r, p.contacts, p.normals, mu=opt.mu, model="soft", cone="pyramid:8",
+                             torsion=torsion, closure=c, epsilon=p.epsilon, ref=ref, scale=scale,
+                             size=FingerSize(0.0, float(gp.settings["pad_clearance"])), seconds=dt,
+                             edge_distance=edge_distance(o, p.contacts))
+            row.update(gripper=gp.gripper.name, pose=p.pose.tolist(), width=p.width, opening=p.opening,
+                       robustness=p.robustness)
+            rows.append(row)
         return rows
     raise InvalidInputError(f"unknown task {task!r}")
 

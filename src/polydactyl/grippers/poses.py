@@ -3,10 +3,12 @@ r"""Collision-free gripper poses from the exact antipodal face pairs of a mesh, 
 Parallel jaws (:func:`gripper_poses`):
 
 1. **Contacts.** The mesh's antipodal face pairs within the friction angle (exact,
-   :func:`polydactyl.antipodal_face_pairs`), with every contact kept half a pad from sharp edges so the pad
-   fits on its face; the pairs whose centroid chord fits the stroke are taken best margin first and given
-   their witness chord (the chord deepest inside both cones). A chord wider than ``max_opening`` or narrower
-   than ``min_opening`` is dropped.
+   :func:`polydactyl.synthesis.antipodal.antipodal_face_pairs`), with every contact kept a quarter of the
+   pad's smaller side from sharp edges so the pad's central half rests on its face; the pairs whose centroid
+   chord fits the stroke are taken best margin first and given their witness chord (the chord deepest inside
+   both cones) and more chords parallel to it (the same direction, so inside both cones too; about 2,000
+   chords in all). Half the pairs are the best margins, half drawn at random from the rest, so poses
+   spread over the object. A chord wider than ``max_opening`` or narrower than ``min_opening`` is dropped.
 2. **Poses.** The closing axis x is the chord, the TCP its midpoint; the approach direction z is swept about
    x in ``angles`` equal steps. The gripper is checked open to ``width + 2 margin`` (at most its stroke).
 3. **Collision.** The palm and finger boxes against the mesh, by FCL (python-fcl's bounding-volume
@@ -217,6 +219,39 @@ def _first_hits(T: FloatArray, orig: FloatArray, dirs: FloatArray, tmax: float
     return face, dist
 
 
+def _parallel_chords(T: FloatArray, chords: FloatArray, faces: IntArray, n: int, lo: float, hi: float,
+                     seed: int) -> tuple[FloatArray, IntArray]:
+    """More chords of each face pair, parallel to its witness chord (so inside both cones, exactly).
+
+    From ``n`` random points of the (shrunk) first face along the witness direction to the second face's
+    plane; kept where they land inside the (shrunk) second face, at a width within ``[lo, hi]``.
+    """
+    rng = np.random.default_rng(seed)
+    k = len(chords)
+    d = chords[:, 1] - chords[:, 0]
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    A, B = T[faces[:, 0]], T[faces[:, 1]]
+    r1, r2 = rng.uniform(size=(2, k, n))
+    s1 = np.sqrt(r1)
+    w0, w1, w2 = 1 - s1, s1 * (1 - r2), s1 * r2
+    a = w0[..., None] * A[:, None, 0] + w1[..., None] * A[:, None, 1] + w2[..., None] * A[:, None, 2]
+    nb = np.cross(B[:, 1] - B[:, 0], B[:, 2] - B[:, 0])
+    den = np.einsum("ki,ki->k", d, nb)
+    t = np.einsum("kni,ki->kn", B[:, None, 0] - a, nb) / np.where(den == 0, np.inf, den)[:, None]
+    b = a + t[..., None] * d[:, None]
+    # barycentric coordinates of b in B
+    e0, e1 = B[:, 1] - B[:, 0], B[:, 2] - B[:, 0]
+    q = b - B[:, None, 0]
+    d00, d01, d11 = (np.einsum("ki,ki->k", x, y) for x, y in ((e0, e0), (e0, e1), (e1, e1)))
+    d20, d21 = np.einsum("kni,ki->kn", q, e0), np.einsum("kni,ki->kn", q, e1)
+    det = (d00 * d11 - d01 * d01)[:, None]
+    v = (d11[:, None] * d20 - d01[:, None] * d21) / det
+    u = (d00[:, None] * d21 - d01[:, None] * d20) / det
+    ok = (v >= 0) & (u >= 0) & (u + v <= 1) & (t >= lo) & (t <= hi) & (t > 0)
+    kk, nn = np.nonzero(ok)
+    return np.stack([a[kk, nn], b[kk, nn]], axis=1), faces[kk]
+
+
 def _random_rotations(rng: np.random.Generator, n: int, max_angle: float) -> FloatArray:
     axis = rng.normal(size=(n, 3))
     axis /= np.linalg.norm(axis, axis=1, keepdims=True)
@@ -228,9 +263,31 @@ def _random_rotations(rng: np.random.Generator, n: int, max_angle: float) -> Flo
     return np.eye(3)[None] + s * K + (1 - c) * (K @ K)
 
 
+def _on_face(h: FloatArray, T: FloatArray, tol: float) -> bool:
+    """Whether point ``h`` lies on triangle ``T`` within ``tol``."""
+    e0, e1 = T[1] - T[0], T[2] - T[0]
+    n = np.cross(e0, e1)
+    ln = float(np.linalg.norm(n))
+    if ln == 0 or abs(float((h - T[0]) @ n)) / ln > tol:
+        return False
+    q = h - T[0]
+    d00, d01, d11, d20, d21 = e0 @ e0, e0 @ e1, e1 @ e1, q @ e0, q @ e1
+    det = d00 * d11 - d01 * d01
+    v = (d11 * d20 - d01 * d21) / det
+    w = (d00 * d21 - d01 * d20) / det
+    slack = tol / max(float(np.sqrt(min(d00, d11))), 1e-300)
+    return bool(v >= -slack and w >= -slack and v + w <= 1 + slack)
+
+
 def _robustness(tri: FloatArray, inward: FloatArray, R: FloatArray, c: FloatArray, opening: float,
-                theta: float, dR: FloatArray, dt: FloatArray) -> float:
-    """Fraction of perturbed poses whose closing fingers meet the object inside both friction cones."""
+                theta: float, dR: FloatArray, dt: FloatArray, faces: IntArray | None = None,
+                vf: tuple[IntArray, IntArray] | None = None) -> float:
+    """Fraction of perturbed poses whose closing fingers meet the object inside both friction cones.
+
+    A finger that meets the surface on an edge or a vertex (as the witness chords of a tessellated curved
+    surface often do) may take the contact normal of any face there: it passes if one of those faces has its
+    normal inside the cone (``faces`` and the vertex-face incidence ``vf`` give the faces at a point).
+    """
     Rp = dR @ R
     cp = c[None] + dt
     x = Rp[:, :, 0]
@@ -246,20 +303,39 @@ def _robustness(tri: FloatArray, inward: FloatArray, R: FloatArray, c: FloatArra
     dirs = np.concatenate([x, -x])
     f, d = _first_hits(T, np.ascontiguousarray(orig), np.ascontiguousarray(dirs), 2.0 * half)
     n = len(dt)
-    fa, fb = f[:n], f[n:]
-    ok = (fa >= 0) & (fb >= 0) & (d[:n] + d[n:] < 2.0 * half)
+    hit = f >= 0
+    ok = hit[:n] & hit[n:] & (d[:n] + d[n:] < 2.0 * half)
     ca = np.cos(theta)
-    na = inward[near[np.maximum(fa, 0)]]
-    nb = inward[near[np.maximum(fb, 0)]]
-    ok &= np.einsum("ij,ij->i", na, x) >= ca
-    ok &= np.einsum("ij,ij->i", nb, -x) >= ca
+    face = np.where(hit, near[np.maximum(f, 0)], -1)
+    cone = np.einsum("ij,ij->i", inward[np.maximum(face, 0)], dirs) >= ca
+    if faces is not None and vf is not None:
+        ptr, idx = vf
+        tol = 1e-7 * opening
+        for r in np.flatnonzero(hit & ~cone):
+            h = orig[r] + d[r] * dirs[r]
+            ring = np.unique(np.concatenate([idx[ptr[v]:ptr[v + 1]] for v in faces[face[r]]]))
+            for gface in ring:
+                if inward[gface] @ dirs[r] >= ca and _on_face(h, tri[gface], tol):
+                    cone[r] = True
+                    break
+    ok &= cone[:n] & cone[n:]
     return float(ok.mean())
+
+
+def _vertex_faces(faces: IntArray, nv: int) -> tuple[IntArray, IntArray]:
+    """CSR incidence: the faces at vertex v are ``idx[ptr[v]:ptr[v + 1]]``."""
+    v = faces.reshape(-1)
+    order = np.argsort(v, kind="stable")
+    ptr = np.zeros(nv + 1, dtype=np.int64)
+    np.add.at(ptr, v + 1, 1)
+    return np.cumsum(ptr), (order // 3).astype(np.int64)
 
 
 def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: int | None = None,
                   pairs: int = 400, angles: int = 24, margin: float = 0.01, perturbations: int = 32,
                   pose_error: tuple[float, float] = (0.005, math.radians(5.0)), robust_top: int = 300,
-                  seed: int = 0) -> GripperPoses:
+                  chords_per_pair: int | None = None, target_chords: int = 2000,
+                  pad_clearance: float | None = None, seed: int = 0) -> GripperPoses:
     """Collision-free parallel-jaw poses on a mesh, ranked by quality (see the module docstring).
 
     Parameters
@@ -274,6 +350,14 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
         Keep the best ``top`` poses (default: all collision-free poses).
     pairs : int
         Antipodal face pairs (best margin first, fitting the stroke) given witness chords.
+    chords_per_pair : int, optional
+        Chords tried per face pair: the witness and ``chords_per_pair - 1`` parallel to it (same direction,
+        so inside both cones too) from random points of the first face, kept where they land on the second.
+        Default: enough for about ``target_chords`` in all (1 to 200 per pair).
+    target_chords : int
+    pad_clearance : float, optional
+        How far contacts keep from sharp edges (default: a quarter of the pad's smaller side, so the
+        central half of the pad rests on the face).
     angles : int
         Approach directions about each chord.
     margin : float
@@ -319,7 +403,15 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
         raise InvalidInputError(f"top must be a positive integer, got {top!r}")
     if not (math.isfinite(margin) and margin >= 0):
         raise InvalidInputError(f"margin must be >= 0, got {margin!r}")
-    size = FingerSize(0.0, g.pad_clearance)
+    if pad_clearance is None:
+        pad_clearance = 0.5 * g.pad_clearance
+    if not (isinstance(pad_clearance, (int, float)) and math.isfinite(pad_clearance) and pad_clearance >= 0):
+        raise InvalidInputError(f"pad_clearance must be >= 0, got {pad_clearance!r}")
+    for name, val in (("chords_per_pair", 1 if chords_per_pair is None else chords_per_pair),
+                      ("target_chords", target_chords)):
+        if isinstance(val, bool) or not isinstance(val, int) or not 1 <= val <= 100_000:
+            raise InvalidInputError(f"{name} must be an integer in [1, 100000], got {val!r}")
+    size = FingerSize(0.0, float(pad_clearance))
     fp = antipodal_face_pairs(m, mu, clearance=size.clearance)
     if len(fp) == 0:
         raise InvalidInputError(f"{m.name}: no antipodal face pair within the friction angle atan({mu:g}) "
@@ -333,18 +425,31 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
         raise InvalidInputError(
             f"{m.name}: no antipodal pair narrower than {g.max_opening * 1000:g} mm (the {g.name} stroke); "
             f"the narrowest is {cw.min() * 1000:.4g} mm: is the mesh in metres?")
+    if len(fits) > pairs:
+        # half the best margins, half drawn at random from the rest: poses all over the object
+        rng0 = np.random.default_rng(seed)
+        rest = rng0.choice(fits[pairs // 2:], size=pairs - pairs // 2, replace=False)
+        fits = np.concatenate([fits[: pairs // 2], np.sort(rest)])
     chords, faces = [], []
-    for k in fits[:pairs]:
-        i, j = (int(x) for x in fp.faces[k])
+    for fk in fits:
+        i, j = (int(x) for x in fp.faces[fk])
         ok, ch, _ = face_pair_witness(m, i, j, mu, T)
         w = float(np.linalg.norm(ch[1] - ch[0]))
         if ok and g.min_opening <= w <= g.max_opening and w > 0:
             chords.append(ch)
             faces.append((i, j))
+    per_pair = chords_per_pair if chords_per_pair is not None else int(
+        np.clip(np.ceil(target_chords / max(len(chords), 1)), 1, 200))
+    if chords and per_pair > 1:
+        extra_c, extra_f = _parallel_chords(T, np.asarray(chords), np.asarray(faces, dtype=np.int64),
+                                            per_pair - 1, g.min_opening, g.max_opening, seed)
+        chords += list(extra_c)
+        faces += [tuple(x) for x in extra_f]
     torsion = 0.01 * float(m.largest_radius)
     settings: dict[str, Any] = {
                 "pairs": pairs, "angles": angles, "margin": margin, "perturbations": perturbations,
                 "pose_error": [float(pose_error[0]), float(pose_error[1])], "seed": seed,
+                "chords_per_pair": chords_per_pair, "target_chords": target_chords,
                 "pad_clearance": size.clearance, "torsion": torsion,
                 "cone": "pyramid:8", "quality": "epsilon (L1, soft fingers) x robustness"}
     if not chords:
@@ -358,6 +463,7 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
     C = 0.5 * (P[:, 0] + P[:, 1])
     ang = np.arange(angles, dtype=np.float64) * (2 * np.pi / angles)
     Rs = _frames(X, ang)
+    t_pairs = time.perf_counter() - t0
     col = _Collider(m.vertices, m.faces)
     free: list[tuple[int, int, float]] = []
     for k in range(len(P)):
@@ -369,6 +475,7 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
             if not any(col.box_hits(R, C[k] + R @ boxes[b][1], boxes[b][2]) for b in order):
                 free.append((k, a, opening))
     checked = len(P) * angles
+    t_collision = time.perf_counter() - t0 - t_pairs
     eps = np.zeros(len(P))
     if free:
         used = sorted({k for k, _, _ in free})
@@ -386,9 +493,10 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
     rob = np.zeros(len(free))
     tri = m._tri
     inward = m.inward_normals
+    vf = _vertex_faces(np.asarray(m.faces, dtype=np.int64), len(m.vertices))
     for t in order_free[:robust_top]:
         k, a, opening = free[t]
-        rob[t] = _robustness(tri, inward, Rs[k, a], C[k], opening, theta, dR, dt)
+        rob[t] = _robustness(tri, inward, Rs[k, a], C[k], opening, theta, dR, dt, m.faces, vf)
     out = []
     for t, (k, a, opening) in enumerate(free):
         pose = np.eye(4)
@@ -398,6 +506,8 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
                                float(eps[k]), float(rob[t]), float(eps[k] * rob[t]), float(ang[a])))
     out.sort(key=lambda p: (-p.quality, -p.epsilon))
     n_free = len(out)
+    settings["timings"] = {"pairs": t_pairs, "collision": t_collision,
+                           "quality": time.perf_counter() - t0 - t_pairs - t_collision}
     if top is not None:
         out = out[:top]
     return GripperPoses(out, g, float(mu), len(P), checked, n_free, time.perf_counter() - t0, settings)
