@@ -399,6 +399,10 @@ def test_infeasible_affine_hull():
 def test_tolerances_validation():
     with pytest.raises(InvalidInputError):
         pd.Tolerances(boundary=-1)
+    # relative tolerances have ranges: rank 1.0 used to give a failure certificate that failed its own check
+    for name, bad in (("rank", 1.0), ("boundary", 1.0), ("pivot", 0.1), ("geometry", 0.5), ("rank", True)):
+        with pytest.raises(InvalidInputError, match=f"Tolerances.{name}"):
+            pd.Tolerances(**{name: bad})
     wide = pd.Tolerances(boundary=0.9)
     p = [[1, 0.2], [-1, -0.2], [0.5, 0.5], [-0.5, -0.5]]
     n = [[-1, 0], [1, 0], [0, -1], [0, 1]]

@@ -2,7 +2,7 @@ import json
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from matplotlib.path import Path as MplPath
 from scipy.special import ellipe
@@ -558,3 +558,17 @@ def test_triangle_soup_is_refused_quickly(tmp_path):
     trimesh.util.concatenate(tets).export(path)
     out = mesh_bodies(path)
     assert len(out) == 1 and "triangle soup" in str(out[0])
+
+
+@given(st.sampled_from([1.0, 1e3, 1e4, 1e6, -1e6]), st.integers(0, 2))
+@settings(max_examples=15, deadline=None)
+def test_mass_properties_are_invariant_under_translation_far_from_the_origin(offset, axis):
+    # about the origin a 0.8-volume bunny at +1e6 read volume -335 and a centroid off by 7.5e5 (cancellation)
+    ico = trimesh.creation.icosphere(2)
+    base = Mesh.create(ico.vertices * 0.1, ico.faces, name="small")
+    shift = np.zeros(3)
+    shift[axis] = offset
+    far = Mesh.create(ico.vertices * 0.1 + shift, ico.faces, name="far")
+    assert far.volume == pytest.approx(base.volume, rel=1e-6)
+    assert np.allclose(far.centroid - shift, base.centroid, atol=1e-6 * 0.1)
+    assert far.info()["exceptional"] == base.info()["exceptional"]

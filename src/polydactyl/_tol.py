@@ -54,10 +54,23 @@ class Tolerances:
     def __post_init__(self) -> None:
         for f in fields(self):
             v = getattr(self, f.name)
-            if not isinstance(v, (int, float)) or not (v >= 0.0) or v != v or v == float("inf"):
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (v >= 0.0) or v != v \
+                    or v == float("inf"):
                 raise InvalidInputError(
                     f"Tolerances.{f.name} must be a finite non-negative number, got {v!r}"
                 )
+            hi = _UPPER[f.name]
+            if v > hi or (f.name == "boundary" and v >= hi):
+                raise InvalidInputError(
+                    f"Tolerances.{f.name} = {v!r} is out of range: it is relative, so it must be "
+                    f"{'below' if f.name == 'boundary' else 'at most'} {hi:g} (default {f.default!r}); a "
+                    "tolerance that large would make decisions (and their certificates) meaningless"
+                )
+
+
+# the largest meaningful value of each (relative) tolerance
+_UPPER = {"boundary": 1.0, "rank": 1e-3, "unit_normal": 0.1, "duplicate": 1e-3, "pivot": 1e-6,
+          "optimality": 1e-6, "feasibility": 1e-4, "geometry": 1e-3}
 
 
 DEFAULT_TOLERANCES = Tolerances()

@@ -208,7 +208,9 @@ def validate_surface(vertices: FloatArray, faces: IntArray, tol: float) -> Surfa
     f = np.ascontiguousarray(faces, dtype=np.int64)
     boundary, nonmanifold, misoriented = _edge_scan(f, nv)
     diag = float(np.linalg.norm(np.ptp(vertices, axis=0))) if nv else 0.0
-    degenerate, volume = _face_scan(np.ascontiguousarray(vertices), f, tol, tol * diag)
+    # signed volume about the bounding box's centre (about the origin it cancels away far from it)
+    centre = 0.5 * (vertices.min(axis=0) + vertices.max(axis=0)) if nv else np.zeros(3)
+    degenerate, volume = _face_scan(np.ascontiguousarray(vertices - centre), f, tol, tol * diag)
     labels, n_bodies = _face_labels(f, nv)
     return SurfaceReport(boundary, nonmanifold, misoriented, degenerate, volume, labels, n_bodies)
 
@@ -477,11 +479,14 @@ class Mesh:
 
     @cached_property
     def _mass(self) -> tuple[float, FloatArray]:
-        t = self._tri
+        # about the bounding box's centre: about the origin, a mesh far from it loses every digit of its
+        # volume to cancellation (a 0.8 cm^3 bunny at 1e6 read -335)
+        o = 0.5 * (self.vertices.min(axis=0) + self.vertices.max(axis=0))
+        t = self._tri - o
         det = np.einsum("ij,ij->i", t[:, 0], np.cross(t[:, 1], t[:, 2]))
         vol = det.sum() / 6.0
         com = (det[:, None] * t.sum(axis=1)).sum(axis=0) / (24.0 * vol)
-        return float(vol), np.asarray(com)
+        return float(vol), np.asarray(com + o)
 
     @property
     def volume(self) -> float:
@@ -1012,7 +1017,7 @@ def _pick_body(
     tol: Tolerances, repair: bool, repairs: list[str],
 ) -> tuple[FloatArray, IntArray, int, SurfaceReport]:
     lab = rep.labels
-    tri = v[f]
+    tri = v[f] - 0.5 * (v.min(axis=0) + v.max(axis=0))
     det = np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])) / 6.0
     vols = np.bincount(lab, weights=det, minlength=rep.n_bodies)
     nfaces = np.bincount(lab, minlength=rep.n_bodies)
