@@ -71,6 +71,12 @@ def test_triangle_returns_itself_and_bad_input():
         pd.min_enclosing_triangle([[0, 0], [1, np.nan], [0, 1]])
     with pytest.raises(InvalidInputError, match="shape"):
         pd.min_enclosing_triangle([[0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    # a NaN tolerance returned a degenerate triangle that did not enclose the hexagon
+    for tol in (float("nan"), -1.0, 0.5):
+        with pytest.raises(InvalidInputError, match="tol"):
+            pd.min_enclosing_triangle("regular-polygon:6", tol=tol)
+    with pytest.raises(InvalidInputError, match="samples"):
+        pd.min_enclosing_triangle("ellipse:2,1", samples=10**12)
 
 
 def test_dense_hulls_scale_linearly():

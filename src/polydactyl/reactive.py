@@ -173,6 +173,11 @@ def min_enclosing_triangle(obj: Any, *, samples: int = 4096, tol: float = 1e-9) 
     """
     from scipy.spatial import ConvexHull, QhullError
 
+    if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not (0 <= tol <= 1e-3):
+        # a NaN tolerance passed every validation and returned a triangle that did not enclose the points
+        raise InvalidInputError(f"tol must be a relative tolerance in [0, 1e-3], got {tol!r}")
+    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or not 8 <= samples <= 10**6:
+        raise InvalidInputError(f"samples must be an integer in [8, 1000000], got {samples!r}")
     P, source = _points_of(obj, int(samples))
     if P.ndim != 2 or P.shape[1] != 2:
         raise InvalidInputError(f"points must have shape (m, 2), got {P.shape}")
