@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from hypothesis import assume, given
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import polydactyl as pd
@@ -450,3 +450,25 @@ def test_regression_degenerate_phase_one_falls_back_to_highs():
         assert r.closure and r.margin > 0.8
     r = pd.force_closure(np.stack([P, P]), np.stack([N, N]), 0.3)
     assert np.all(r.closure)
+
+
+@given(st.floats(-90, 90))
+@settings(max_examples=30, deadline=None)
+def test_decisions_are_scale_invariant_over_the_supported_range(e):
+    # three 2D contacts at 120 degrees with friction: closure at every scale (it broke past 1e154)
+    a = np.deg2rad([0, 120, 240])
+    P = np.c_[np.cos(a), np.sin(a)]
+    assert pd.force_closure(P * 10.0 ** e, -P, 0.3).closure
+
+
+def test_out_of_range_scales_are_refused_and_huge_normals_normalise():
+    a = np.deg2rad([0, 120, 240])
+    P = np.c_[np.cos(a), np.sin(a)]
+    for s in (1e156, 1e-162):
+        with pytest.raises(InvalidInputError, match="other units"):
+            pd.force_closure(P * s, -P, 0.3)
+    # normals of length 1e155 used to overflow to zero normals and still get a verdict
+    r = pd.force_closure(P, -P * 1e155, 0.3, normalize=True)
+    assert r.closure
+    with pytest.raises(InvalidInputError, match="not 1"):
+        pd.force_closure(P, -P * 1e155, 0.3)

@@ -38,6 +38,11 @@ __all__ = [
     "tangent_basis",
 ]
 
+MAX_COORDINATE = 1e100
+"""Largest contact coordinate magnitude accepted (squares must stay finite)."""
+MIN_COORDINATE = 1e-100
+"""Smallest non-zero largest coordinate magnitude accepted (squares must not underflow)."""
+
 ContactModel = Literal["frictionless", "hard", "soft"]
 _MODELS = ("frictionless", "hard", "soft")
 
@@ -298,7 +303,17 @@ def as_contact_arrays(
         raise InvalidInputError("a grasp needs at least one contact; got an empty contact list")
     _finite("points", p)
     _finite("normals", n)
-    lengths = np.linalg.norm(n, axis=-1)
+    amax = float(np.max(np.abs(p)))
+    if amax > MAX_COORDINATE or 0 < amax < MIN_COORDINATE:
+        # squared distances over- or underflow beyond these: torque scales became inf or 0 and closure
+        # grasps were decided "not closure"
+        raise InvalidInputError(
+            f"contact coordinates reach {amax:.3g}, outside the supported magnitudes [{MIN_COORDINATE:g}, "
+            f"{MAX_COORDINATE:g}]: express the points in other units (every decision is scale-invariant)")
+    # normal lengths without overflow: scale each row by its largest component first
+    big = np.max(np.abs(n), axis=-1)
+    unit = n / np.where(big > 0, big, 1.0)[..., None]
+    lengths = big * np.linalg.norm(unit, axis=-1)
     if np.any(lengths <= 1e-12):
         bad = np.argwhere(lengths <= 1e-12)[0]
         raise InvalidInputError(
@@ -312,7 +327,7 @@ def as_contact_arrays(
                 f"normal at index {tuple(int(i) for i in bad)} has length "
                 f"{lengths[tuple(bad)]:.6g}, not 1; pass unit normals or normalize=True"
             )
-        n = n / lengths[..., None]
+        n = unit / np.linalg.norm(unit, axis=-1)[..., None]
 
     mu_a = _per_contact("mu", mu, b, k, batched)
     tor_a = _per_contact("torsion", torsion, b, k, batched)
