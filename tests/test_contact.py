@@ -154,3 +154,18 @@ def test_contactset():
 def test_model_default():
     assert as_contact_arrays(P2, N2).model == "frictionless"
     assert as_contact_arrays(P2, N2, mu=[0.0, 0.1]).model == "hard"
+
+
+def test_unbounded_work_is_refused_up_front():
+    # each of these ran for minutes or exhausted memory before being validated
+    import polydactyl as pd
+    from polydactyl.errors import InvalidInputError
+    from polydactyl.synthesis.antipodal import double_normals
+
+    with pytest.raises(InvalidInputError, match="at most 1024 edges"):
+        pd.parse_cone("pyramid:100000")
+    assert pd.parse_cone("pyramid:1024").edges == 1024
+    with pytest.raises(InvalidInputError, match="at most a day"):
+        pd.plan("box:2,1,1", fingers=3, mu=0.5, budget=1e12)
+    with pytest.raises(InvalidInputError, match="grid"):
+        double_normals(pd.load("ellipse:2,1"), grid=10**9)

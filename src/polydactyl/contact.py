@@ -38,6 +38,8 @@ __all__ = [
     "tangent_basis",
 ]
 
+MAX_PYRAMID_EDGES = 1024
+"""Most edges of a friction pyramid (its error is already below 5e-6 of the cone at 1,024)."""
 MAX_COORDINATE = 1e100
 """Largest contact coordinate magnitude accepted (squares must stay finite)."""
 MIN_COORDINATE = 1e-100
@@ -78,6 +80,12 @@ class ConeModel:
         if self.kind == "pyramid" and self.edges < 3:
             raise InvalidInputError(
                 f"a friction pyramid needs at least 3 edges, got {self.edges}; use e.g. 'pyramid:8'"
+            )
+        if self.kind == "pyramid" and self.edges > MAX_PYRAMID_EDGES:
+            # pyramid:100000 made every decision build 100,000 wrenches per contact and run for minutes
+            raise InvalidInputError(
+                f"a friction pyramid has at most {MAX_PYRAMID_EDGES} edges, got {self.edges}; for the "
+                "circular cone itself use cone='exact'"
             )
 
     def describe(self) -> str:

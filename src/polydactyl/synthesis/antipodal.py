@@ -145,6 +145,9 @@ def double_normals(
         Sorted: maxima, saddles, minima; by distance within each. For a circle (every diameter is a double
         normal) one representative of the degenerate family is returned with ``kind="degenerate"``.
     """
+    if isinstance(grid, bool) or not isinstance(grid, (int, np.integer)) or not 8 <= grid <= 4096:
+        # grid=10**9 asked for a 10^18-point seed grid (MemoryError)
+        raise InvalidInputError(f"grid must be an integer in [8, 4096] (grid^2 seed points), got {grid!r}")
     c = _curve(curve)
     T = c.period
     if c.exceptional:

@@ -189,6 +189,8 @@ def _validate(fingers: Any, mu: Any, top: Any, budget: Any, dim: int) -> None:
         raise InvalidInputError(f"top must be a positive integer, got {top!r}")
     if not isinstance(budget, (int, float)) or not np.isfinite(budget) or budget <= 0:
         raise InvalidInputError(f"budget must be a positive number of seconds, got {budget!r}")
+    if budget > 86_400:
+        raise InvalidInputError(f"budget is at most a day (86400 s), got {budget!r}: split the work")
     if dim == 3 and fingers == 2:
         raise InvalidInputError(
             "two hard point contacts are never force closure in 3D (nothing resists torque about the line "
