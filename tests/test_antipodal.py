@@ -317,3 +317,14 @@ def test_superellipse_axis_pairs_are_found(n):
     dists = sorted(p.distance for p in pairs)
     assert any(abs(d - 4.0) < 1e-9 for d in dists) and any(abs(d - 2.0) < 1e-9 for d in dists)
     assert all(p.antipodal for p in pairs)
+
+
+def test_tiny_friction_finds_the_exactly_opposite_faces_without_exhausting_memory():
+    # mu 1e-12 built a 2003^3 cell index (MemoryError); the icosahedron's 20 faces form 10 parallel pairs
+    from polydactyl.synthesis.antipodal import antipodal_face_pairs
+
+    ico = pd.load("icosahedron:1")
+    fp = antipodal_face_pairs(ico, 1e-12)
+    assert fp.total == 10
+    n = ico.inward_normals[fp.faces]
+    assert np.allclose(n[:, 0], -n[:, 1], atol=1e-12)

@@ -1062,7 +1062,7 @@ def _face_pairs(T: FloatArray, N: FloatArray, F: IntArray, theta: float,
     cos_t = np.cos(theta)
     sin_t = np.sin(theta)
     cos_2t = np.cos(2 * theta)
-    cell = max(2 * sin_t, 1e-3)
+    cell = max(2 * sin_t, 0.02)  # a coarser cell is still a superset; a finer one made G^3 explode
     G = int(np.ceil(2.0 / cell)) + 3
     cid = np.empty(nf, dtype=np.int64)
     for f in range(nf):
