@@ -39,8 +39,9 @@ from polydactyl.grippers.poses import (
     _Collider,
     _first_hits,
     _frames,
-    _random_rotations,
+    _perturbations,
     _robustness,
+    _two_finger_epsilon,
 )
 from polydactyl.io import write_json
 from polydactyl.physics import shake_test
@@ -104,19 +105,10 @@ def score(m, found, perturbations: int = 32, top: int = 10):
     """The same quality as gripper_poses (epsilon x robustness), for the sampler's poses."""
     if not found:
         return []
-    from polydactyl import quality
-
     P = np.stack([x[0] for x in found])
     N = np.stack([x[1] for x in found])
-    q = quality.epsilon(P, N, MU, model="soft", torsion=0.01 * float(m.largest_radius), cone="pyramid:8",
-                        torque_reference=np.broadcast_to(m.centroid, (len(P), 3)),
-                        torque_scale=np.full(len(P), float(m.largest_radius)))
-    eps = np.asarray(q.value, dtype=np.float64).reshape(-1)
-    rng = np.random.default_rng(0)
-    dR = _random_rotations(rng, perturbations, math.radians(5.0))
-    dirs = rng.normal(size=(perturbations, 3))
-    dirs /= np.linalg.norm(dirs, axis=1, keepdims=True)
-    dt = dirs * (0.005 * rng.uniform(size=(perturbations, 1)) ** (1 / 3))
+    eps = _two_finger_epsilon(m, P, N, MU, 0.01 * float(m.largest_radius))
+    dR, dt = _perturbations(0, perturbations, (0.005, math.radians(5.0)))
     order = np.argsort(-eps, kind="stable")[:300]
     out = []
     for i in order:

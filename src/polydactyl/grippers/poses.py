@@ -252,6 +252,46 @@ def _parallel_chords(T: FloatArray, chords: FloatArray, faces: IntArray, n: int,
     return np.stack([a[kk, nn], b[kk, nn]], axis=1), faces[kk]
 
 
+def _perturbations(seed: int, n: int, pose_error: tuple[float, float]) -> tuple[FloatArray, FloatArray]:
+    """``n`` pose errors: rotations (n, 3, 3) within ``pose_error[1]``, translations (n, 3) in a ball.
+
+    The translations are uniform in the ball of radius ``pose_error[0]``.
+    """
+    rng = np.random.default_rng(seed)
+    dR = _random_rotations(rng, n, float(pose_error[1]))
+    dirs = rng.normal(size=(n, 3))
+    dirs /= np.linalg.norm(dirs, axis=1, keepdims=True)
+    return dR, dirs * (float(pose_error[0]) * rng.uniform(size=(n, 1)) ** (1 / 3))
+
+
+def _two_finger_epsilon(m: Any, P: FloatArray, N: FloatArray, mu: float, torsion: float) -> FloatArray:
+    """Epsilon (L1) of two-contact grasps as soft fingers (8-sided pyramids).
+
+    Torques about the centroid, over the largest radius.
+    """
+    from .. import quality
+
+    q = quality.epsilon(P, N, mu, model="soft", torsion=torsion, cone="pyramid:8",
+                        torque_reference=np.broadcast_to(m.centroid, (len(P), 3)),
+                        torque_scale=np.full(len(P), float(m.largest_radius)))
+    return np.asarray(q.value, dtype=np.float64).reshape(-1)
+
+
+def _spec_and_mesh(obj: Any, spec: Any, want: type, what: str) -> tuple[Any, Any]:
+    """The gripper or hand spec (of type ``want``) and the mesh, or a clear error."""
+    from ..objects import Mesh, load
+
+    g = load_gripper(spec)
+    if not isinstance(g, want):
+        other = "a hand spec; use hand_poses" if isinstance(g, HandSpec) else \
+            "a parallel-jaw gripper; use gripper_poses"
+        raise InvalidInputError(f"{g.name} is {other} (CLI: polydactyl poses --gripper {g.name})")
+    m = load(obj) if isinstance(obj, str) else obj
+    if not isinstance(m, Mesh):
+        raise InvalidInputError(f"{what} need a 3D mesh, got {type(m).__name__}")
+    return g, m
+
+
 def _random_rotations(rng: np.random.Generator, n: int, max_angle: float) -> FloatArray:
     axis = rng.normal(size=(n, 3))
     axis /= np.linalg.norm(axis, axis=1, keepdims=True)
@@ -380,18 +420,11 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
         Not a mesh, bad parameters, a hand spec, or no antipodal pair that fits the stroke (the message
         gives the narrowest width found).
     """
-    from .. import quality
     from ..fingers import FingerSize, shrink_triangles
-    from ..objects import Mesh, load
     from ..synthesis.antipodal import antipodal_face_pairs, face_pair_witness
 
     t0 = time.perf_counter()
-    g = load_gripper(gripper)
-    if not isinstance(g, GripperSpec):
-        raise InvalidInputError(f"{g.name} is a hand spec; use hand_poses (CLI: polydactyl poses --hand)")
-    m = load(obj) if isinstance(obj, str) else obj
-    if not isinstance(m, Mesh):
-        raise InvalidInputError(f"gripper poses need a 3D mesh, got {type(m).__name__}")
+    g, m = _spec_and_mesh(obj, gripper, GripperSpec, "gripper poses")
     if not (isinstance(mu, (int, float)) and math.isfinite(mu) and mu > 0):
         raise InvalidInputError(f"mu must be > 0, got {mu!r}")
     for name, val, lo_, hi_ in (("pairs", pairs, 1, 100_000), ("angles", angles, 1, 360),
@@ -479,15 +512,8 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
     eps = np.zeros(len(P))
     if free:
         used = sorted({k for k, _, _ in free})
-        q = quality.epsilon(P[used], N[used], mu, model="soft", torsion=torsion, cone="pyramid:8",
-                            torque_reference=np.broadcast_to(m.centroid, (len(used), 3)),
-                            torque_scale=np.full(len(used), float(m.largest_radius)))
-        eps[used] = np.asarray(q.value, dtype=np.float64).reshape(-1)
-    rng = np.random.default_rng(seed)
-    dR = _random_rotations(rng, perturbations, float(pose_error[1]))
-    dirs = rng.normal(size=(perturbations, 3))
-    dirs /= np.linalg.norm(dirs, axis=1, keepdims=True)
-    dt = dirs * (float(pose_error[0]) * rng.uniform(size=(perturbations, 1)) ** (1 / 3))
+        eps[used] = _two_finger_epsilon(m, P[used], N[used], mu, torsion)
+    dR, dt = _perturbations(seed, perturbations, pose_error)
     theta = float(np.arctan(mu))
     order_free = sorted(range(len(free)), key=lambda t: -eps[free[t][0]])
     rob = np.zeros(len(free))
@@ -606,16 +632,10 @@ def hand_poses(obj: Any, hand: Any = "hand3", mu: float = 0.5, *, grasps: int = 
     -------
     HandPoses
     """
-    from ..objects import Mesh, load
     from ..synthesis.planner import plan
 
     t0 = time.perf_counter()
-    h = load_gripper(hand)
-    if not isinstance(h, HandSpec):
-        raise InvalidInputError(f"{h.name} is a parallel-jaw gripper; use gripper_poses")
-    m = load(obj) if isinstance(obj, str) else obj
-    if not isinstance(m, Mesh):
-        raise InvalidInputError(f"hand poses need a 3D mesh, got {type(m).__name__}")
+    h, m = _spec_and_mesh(obj, hand, HandSpec, "hand poses")
     for name, val in (("grasps", grasps), ("directions", directions), ("rolls", rolls)):
         if isinstance(val, bool) or not isinstance(val, int) or not 1 <= val <= 10_000:
             raise InvalidInputError(f"{name} must be an integer in [1, 10000], got {val!r}")
