@@ -29,7 +29,8 @@ class Tolerances:
     unit_normal : float
         Accepted deviation of ``|n|`` from 1 before a normal counts as non-unit. Default ``1e-6``.
     duplicate : float
-        Two contacts closer than ``duplicate * scale`` (scale = largest distance between contact points) with
+        Two contacts closer than ``duplicate * scale`` (scale = largest distance between contact points; the
+        bounding-box diagonal beyond 64 contacts) with
         normals closer than ``duplicate`` are duplicates. Default ``1e-9``.
     pivot : float
         Smallest magnitude accepted as a simplex pivot, on whitened data. Default ``1e-11``.

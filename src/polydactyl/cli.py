@@ -18,6 +18,68 @@ from .errors import PolydactylError
 __all__ = ["main"]
 
 
+class _Output(click.ParamType):
+    """An output file or folder, checked when the command line is parsed (before any work is done)."""
+
+    name = "output"
+
+    def __init__(self, kind: str) -> None:
+        self.kind = kind
+
+    def convert(self, value: Any, param: Any, ctx: Any) -> str:
+        from ._output import ANIMATION_FORMATS, FIGURE_FORMATS, check_output, check_output_dir
+        from .errors import InvalidInputError
+
+        opt = param.opts[0] if param is not None and param.opts else "output"
+        try:
+            if self.kind == "dir":
+                check_output_dir(value, opt)
+            else:
+                check_output(value, FIGURE_FORMATS if self.kind == "figure" else ANIMATION_FORMATS, opt)
+        except InvalidInputError as exc:
+            raise click.UsageError(str(exc), ctx) from None
+        return str(value)
+
+
+class _Real(click.ParamType):
+    """A finite real number in a range (click's FloatRange lets NaN and infinity through)."""
+
+    name = "number"
+
+    def __init__(self, lo: float | None = None, hi: float | None = None, *, lo_open: bool = False) -> None:
+        self.lo, self.hi, self.lo_open = lo, hi, lo_open
+
+    def convert(self, value: Any, param: Any, ctx: Any) -> float:
+        import math
+
+        try:
+            x = float(value)
+        except (TypeError, ValueError):
+            self.fail(f"{value!r} is not a number", param, ctx)
+        if not math.isfinite(x):
+            self.fail(f"{value!r} is not a finite number", param, ctx)
+        if self.lo is not None and (x <= self.lo if self.lo_open else x < self.lo):
+            self.fail(f"{value} must be {'>' if self.lo_open else '>='} {self.lo:g}", param, ctx)
+        if self.hi is not None and x > self.hi:
+            self.fail(f"{value} must be <= {self.hi:g}", param, ctx)
+        return x
+
+
+_MU = _Real(0.0)
+_SECONDS = _Real(0.0, 86400.0, lo_open=True)
+_ANGLE = _Real(-1e6, 1e6)
+_COUNT = click.IntRange(1, 10**6)
+_FIGURE = _Output("figure")
+_ANIMATION = _Output("animation")
+_FOLDER = _Output("dir")
+
+
+def _save(fig: Any, path: str) -> None:
+    from ._output import save_figure
+
+    save_figure(fig, path)
+
+
 def _echo_json(obj: Any) -> None:
     from .io import dumps
 
@@ -26,6 +88,8 @@ def _echo_json(obj: Any) -> None:
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="polydactyl")
+@click.option("--debug", is_flag=True, expose_value=False, is_eager=True,
+              help="Show the full traceback of an unexpected error (for bug reports).")
 def cli() -> None:
     """Decide, measure and synthesise multi-finger grasps (certified equilibrium and force closure)."""
 
@@ -102,8 +166,7 @@ def _plot_pairs(outline: Any, pairs: list[Any], kinds: list[str], path: str, tit
     ax.autoscale_view()
     ax.set_title(title, fontsize=9)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def _plot_triples(outline: Any, grasps: list[Any], path: str, title: str) -> None:
@@ -126,8 +189,7 @@ def _plot_triples(outline: Any, grasps: list[Any], path: str, title: str) -> Non
     ax.autoscale_view()
     ax.set_title(title, fontsize=9)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def _int_option(name: str, value: str) -> int:
@@ -150,7 +212,7 @@ def _short(v: Any) -> str:
 @click.option("--grasp", "grasp_path", default=None, metavar="FILE.json",
               help="The grasp document, when the first argument is the OBJECT it grasps (its centroid and "
               "largest radius become the torque reference and scale).")
-@click.option("--mu", type=float, default=None, help="Friction coefficient for every contact "
+@click.option("--mu", type=_MU, default=None, help="Friction coefficient for every contact "
               "(overrides the document).")
 @click.option("--cone", default=None, help="exact | pyramid:M | pyramid:M:circumscribed "
               "(default: the document's, else exact).")
@@ -243,10 +305,11 @@ def _fmt(x: float | None) -> str:
 @click.option("--closure", "kind", flag_value="closure", default=True,
               help="At most 2D fingers in force closure (default).")
 @click.option("--minimal", "kind", flag_value="minimal", help="D+1 fingers in force closure, best margin.")
-@click.option("--budget", type=float, default=10.0, show_default=True,
+@click.option("--budget", type=_SECONDS, default=10.0, show_default=True,
               help="Seconds the minimal search may spend.")
 @click.option("--json", "as_json", is_flag=True, help="Print the grasp JSON document on stdout.")
-@click.option("--plot", "plot_path", default=None, metavar="FILE", help="Draw the grip (PNG, SVG, PDF).")
+@click.option("--plot", "plot_path", default=None, metavar="FILE", type=_FIGURE,
+              help="Draw the grip (PNG, SVG, PDF).")
 @_finger_options
 def grip_cmd(obj: str, kind: str, budget: float, as_json: bool, plot_path: str | None,
              finger_radius: float | None, clearance: float | None, point_fingers: bool) -> None:
@@ -288,11 +351,12 @@ def grip_cmd(obj: str, kind: str, budget: float, as_json: bool, plot_path: str |
 @cli.command()
 @click.argument("obj", metavar="OBJECT")
 @click.option("--all", "show_all", is_flag=True, help="Every double normal, not only the antipodal ones.")
-@click.option("--mu", type=float, default=0.1, show_default=True, help="Friction of the closure check.")
+@click.option("--mu", type=_MU, default=0.1, show_default=True, help="Friction of the closure check.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
-@click.option("--top", type=int, default=20, show_default=True,
+@click.option("--top", type=_COUNT, default=20, show_default=True,
               help="Polygons and meshes: how many edge / face pairs to list.")
-@click.option("--plot", "plot_path", default=None, metavar="FILE", help="Draw the pairs (PNG, SVG, PDF).")
+@click.option("--plot", "plot_path", default=None, metavar="FILE", type=_FIGURE,
+              help="Draw the pairs (PNG, SVG, PDF).")
 @_finger_options
 def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot_path: str | None,
               finger_radius: float | None, clearance: float | None, point_fingers: bool) -> None:
@@ -367,11 +431,14 @@ def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot
 
 @cli.command()
 @click.argument("obj", metavar="OBJECT")
-@click.option("--alpha", type=float, default=1.0, show_default=True, help="psi(x) = x^alpha, 0 < alpha <= 1.")
-@click.option("--family", type=int, default=None, help="A family of N triples for alpha from 1 down to 1/N.")
-@click.option("--mu", type=float, default=0.01, show_default=True, help="Friction of the closure check.")
+@click.option("--alpha", type=_Real(0.0, 1.0, lo_open=True), default=1.0, show_default=True,
+              help="psi(x) = x^alpha, 0 < alpha <= 1.")
+@click.option("--family", type=click.IntRange(1, 1000), default=None,
+              help="A family of N triples for alpha from 1 down to 1/N.")
+@click.option("--mu", type=_MU, default=0.01, show_default=True, help="Friction of the closure check.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
-@click.option("--plot", "plot_path", default=None, metavar="FILE", help="Draw the triples (PNG, SVG, PDF).")
+@click.option("--plot", "plot_path", default=None, metavar="FILE", type=_FIGURE,
+              help="Draw the triples (PNG, SVG, PDF).")
 def concurrent(obj: str, alpha: float, family: int | None, mu: float, as_json: bool,
                plot_path: str | None) -> None:
     """Three-finger grasps whose inward normals meet inside the triangle (smooth curves and surfaces)."""
@@ -411,7 +478,7 @@ def concurrent(obj: str, alpha: float, family: int | None, mu: float, as_json: b
 @click.option("--object", "obj", default=None, metavar="OBJECT",
               help="The grasped object: its centroid and largest radius become the torque reference and "
               "scale (unless the document fixes them).")
-@click.option("--mu", type=float, default=None, help="Friction coefficient for every contact (overrides).")
+@click.option("--mu", type=_MU, default=None, help="Friction coefficient for every contact (overrides).")
 @click.option("--cone", default="pyramid:8", show_default=True,
               help="3D pyramid model: pyramid:M or pyramid:M:circumscribed (2D cones are exact).")
 @click.option("--task", default=None, metavar="W1,W2,...",
@@ -463,16 +530,17 @@ def quality(grasp: str, obj: str | None, mu: float | None, cone: str, task: str 
 
 @cli.command("plan")
 @click.argument("obj", metavar="OBJECT")
-@click.option("--fingers", type=int, default=3, show_default=True, help="Number of fingers, 2 to 5.")
-@click.option("--mu", type=float, default=0.5, show_default=True, help="Friction coefficient.")
-@click.option("--top", type=int, default=5, show_default=True, help="How many distinct grasps to return.")
-@click.option("--budget", type=float, default=5.0, show_default=True, help="Seconds to spend.")
+@click.option("--fingers", type=click.IntRange(2, 5), default=3, show_default=True,
+              help="Number of fingers, 2 to 5.")
+@click.option("--mu", type=_MU, default=0.5, show_default=True, help="Friction coefficient.")
+@click.option("--top", type=_COUNT, default=5, show_default=True, help="How many distinct grasps to return.")
+@click.option("--budget", type=_SECONDS, default=5.0, show_default=True, help="Seconds to spend.")
 @click.option("--norm", type=click.Choice(["l1", "linf"]), default="l1", show_default=True,
               help="The epsilon to maximise.")
 @click.option("--cone", default="pyramid:8", show_default=True, help="3D pyramid model.")
-@click.option("--seed", type=int, default=0, show_default=True)
+@click.option("--seed", type=click.IntRange(0, 2**32 - 1), default=0, show_default=True)
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
-@click.option("--plot", "plot_path", default=None, metavar="FILE",
+@click.option("--plot", "plot_path", default=None, metavar="FILE", type=_FIGURE,
               help="Draw the best grasp (PNG, SVG, PDF).")
 @_finger_options
 def plan_cmd(obj: str, fingers: int, mu: float, top: int, budget: float, norm: str, cone: str, seed: int,
@@ -530,16 +598,16 @@ def _plot_plan(o: Any, res: Any, path: str) -> None:
         F = np.asarray(g.certificate.forces)
         plot_grasp_3d(g.points, g.normals, forces=np.einsum("ij,ij->i", F, g.normals), vertices=m.vertices,
                       faces=m.faces, ax=ax, title=title)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path)
 
 
 @cli.command()
 @click.argument("obj", metavar="OBJECT")
-@click.option("--mu", type=float, default=0.1, show_default=True,
+@click.option("--mu", type=_MU, default=0.1, show_default=True,
               help="Friction of the midpoint grasp's closure check.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
-@click.option("--plot", "plot_path", default=None, metavar="FILE", help="Draw the triangle (PNG, SVG, PDF).")
+@click.option("--plot", "plot_path", default=None, metavar="FILE", type=_FIGURE,
+              help="Draw the triangle (PNG, SVG, PDF).")
 def triangle(obj: str, mu: float, as_json: bool, plot_path: str | None) -> None:
     """Minimal-area enclosing triangle of OBJECT (2D) and its midpoint grasp (Klee)."""
     from .reactive import min_enclosing_triangle
@@ -564,8 +632,7 @@ def triangle(obj: str, mu: float, as_json: bool, plot_path: str | None) -> None:
         ax.autoscale_view()
         ax.set_title(f"{obj}: minimal enclosing triangle, area {t.area:.5g}", fontsize=9)
         fig.tight_layout()
-        fig.savefig(plot_path, dpi=110)
-        plt.close(fig)
+        _save(fig, plot_path)
     if as_json:
         _echo_json(doc)
         return
@@ -587,10 +654,10 @@ def triangle(obj: str, mu: float, as_json: bool, plot_path: str | None) -> None:
               help="3: the groping hand; 2: the reactive parallel-jaw gripper.")
 @click.option("--schedule", type=click.Choice(["synchronous", "asynchronous"]), default="synchronous",
               show_default=True, help="Groping: all fingers move each step, or one at a time.")
-@click.option("--rotation", type=float, default=0.0, show_default=True,
+@click.option("--rotation", type=_ANGLE, default=0.0, show_default=True,
               help="Angle (degrees) of the first approach line (or the jaws' first closing direction).")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
-@click.option("--animate", "animate_path", default=None, metavar="FILE.gif",
+@click.option("--animate", "animate_path", default=None, metavar="FILE.gif", type=_ANIMATION,
               help="Animate the trajectory (GIF).")
 def grope(obj: str, fingers: str, schedule: str, rotation: float, as_json: bool,
           animate_path: str | None) -> None:
@@ -628,7 +695,7 @@ def _animate_grope(obj: str, r: Any, path: str) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.animation import FuncAnimation, PillowWriter
+    from matplotlib.animation import FuncAnimation
 
     from .reactive import min_enclosing_triangle
 
@@ -652,12 +719,16 @@ def _animate_grope(obj: str, r: Any, path: str) -> None:
         return []
 
     anim = FuncAnimation(fig, draw, frames=len(r.trajectory), interval=300)
-    anim.save(path, writer=PillowWriter(fps=4))
-    plt.close(fig)
+    from ._output import save_animation
+
+    try:
+        save_animation(anim, path, 4)
+    finally:
+        plt.close(fig)
 
 
 @cli.command()
-@click.option("--out", "out_dir", default="polydactyl-demo", show_default=True,
+@click.option("--out", "out_dir", default="polydactyl-demo", show_default=True, type=_FOLDER,
               help="Directory for report.json, report.md and grasps-2d.png.")
 @click.option("--no-figure", is_flag=True, help="Skip the figure.")
 @click.option("--json", "as_json", is_flag=True, help="Print the report as JSON on stdout.")
@@ -700,11 +771,12 @@ def demo(out_dir: str, no_figure: bool, as_json: bool) -> None:
 @cli.command()
 @click.argument("spec_path", metavar="SPEC.json")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
-@click.option("--plot", "plot_path", default=None, metavar="FILE",
+@click.option("--plot", "plot_path", default=None, metavar="FILE", type=_FIGURE,
               help="Draw the grasp, FQ ∩ P and W_passive (PNG, SVG, PDF).")
-@click.option("--resolution", type=int, default=None, help="Grid cells per axis (default 40 in 2D, 9 in 3D).")
+@click.option("--resolution", type=click.IntRange(2, 400), default=None,
+              help="Grid cells per axis (default 40 in 2D, 9 in 3D).")
 @click.option("--no-sets", is_flag=True, help="Only the decision at q = 0 (no sets).")
-@click.option("--simulate", "n_sim", type=int, default=0, show_default=True, metavar="N",
+@click.option("--simulate", "n_sim", type=click.IntRange(0, 10**5), default=0, show_default=True, metavar="N",
               help="Check the sets against N damped simulations (ramped loads; about 1 s each).")
 @click.option("--mujoco", "use_mujoco", is_flag=True,
               help="Also ask MuJoCo: small kicks from q = 0 die away or grow (needs the physics extra).")
@@ -795,16 +867,16 @@ def passive(spec_path: str, as_json: bool, plot_path: str | None, resolution: in
 @cli.command()
 @click.argument("obj", metavar="OBJECT")
 @click.option("--fingers", type=click.Choice(["3", "4"]), default="3", show_default=True)
-@click.option("--rotate", "rotate_deg", type=float, default=720.0, show_default=True,
+@click.option("--rotate", "rotate_deg", type=_ANGLE, default=720.0, show_default=True,
               help="Target rotation in degrees (negative: clockwise).")
-@click.option("--range", "range_deg", type=float, default=None,
+@click.option("--range", "range_deg", type=_ANGLE, default=None,
               help="The hand's limit on every finger-pair direction, degrees (default 190 for 3 fingers, 100 "
                    "for 4 by pairs, 180 for cyclic).")
-@click.option("--mu", type=float, default=0.3, show_default=True)
+@click.option("--mu", type=_MU, default=0.3, show_default=True)
 @click.option("--style", type=click.Choice(["pairs", "cyclic"]), default=None,
               help="4 fingers: by antipodal pairs (default) or cyclic replacement.")
 @click.option("--json", "as_json", is_flag=True, help="Print the gait as one JSON document on stdout.")
-@click.option("--animate", "animate_path", default=None, metavar="FILE",
+@click.option("--animate", "animate_path", default=None, metavar="FILE", type=_ANIMATION,
               help="Write an animation (.gif, or .mp4 with ffmpeg).")
 def gait(obj: str, fingers: str, rotate_deg: float, range_deg: float | None, mu: float, style: str | None,
          as_json: bool, animate_path: str | None) -> None:
@@ -846,13 +918,14 @@ def gait(obj: str, fingers: str, rotate_deg: float, range_deg: float | None, mu:
 @cli.command()
 @click.argument("obj", metavar="OBJECT")
 @click.option("--fingers", type=click.Choice(["3", "4"]), default="4", show_default=True)
-@click.option("--mu", type=float, default=0.2, show_default=True)
-@click.option("--pyramid", type=int, default=8, show_default=True, help="Sides of the inscribed pyramids.")
-@click.option("--top", type=int, default=5, show_default=True)
+@click.option("--mu", type=_MU, default=0.2, show_default=True)
+@click.option("--pyramid", type=click.IntRange(3, 1024), default=8, show_default=True,
+              help="Sides of the inscribed pyramids.")
+@click.option("--top", type=_COUNT, default=5, show_default=True)
 @click.option("--projection", is_flag=True,
               help="Also each result's whole region in the 8 contact parameters (H and V; 4 fingers).")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
-@click.option("--plot", "plot_path", default=None, metavar="FILE",
+@click.option("--plot", "plot_path", default=None, metavar="FILE", type=_FIGURE,
               help="Draw the best patches on the object.")
 @_finger_options
 def regions(obj: str, fingers: str, mu: float, pyramid: int, top: int, projection: bool, as_json: bool,
@@ -932,21 +1005,22 @@ def _plot_regions(obj: str, res: Any, path: str) -> None:
     ax.set_title(f"{obj}: best region" + (f", smallest side {res.results[0].min_side:.3g}" if res.results
                                           else f" - none ({res.reason})"), fontsize=9)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path)
 
 
 @cli.command("dataset")
 @click.argument("inputs", nargs=-1, required=True, metavar="INPUTS...")
-@click.option("--out", "out_dir", required=True, metavar="DIR", help="The dataset folder (Parquet tables).")
+@click.option("--out", "out_dir", required=True, metavar="DIR", type=_FOLDER,
+              help="The dataset folder (Parquet tables).")
 @click.option("--tasks", default="grips,plan:3,antipodal", show_default=True,
               help="Comma-separated: grips, minimal, plan:K, antipodal, poses, verify.")
 @click.option("--gripper", default="franka", show_default=True, help="The gripper of the poses task.")
-@click.option("--mu", type=float, default=0.5, show_default=True, help="Friction of plans and pairs.")
-@click.option("--top", type=int, default=5, show_default=True, help="Grasps kept per planning task.")
-@click.option("--budget", type=float, default=1.0, show_default=True, help="Seconds per planning task.")
-@click.option("--time-limit", type=float, default=120.0, show_default=True, help="Seconds per object.")
-@click.option("--workers", type=int, default=None, help="Local processes [default: all cores].")
+@click.option("--mu", type=_MU, default=0.5, show_default=True, help="Friction of plans and pairs.")
+@click.option("--top", type=_COUNT, default=5, show_default=True, help="Grasps kept per planning task.")
+@click.option("--budget", type=_SECONDS, default=1.0, show_default=True, help="Seconds per planning task.")
+@click.option("--time-limit", type=_SECONDS, default=120.0, show_default=True, help="Seconds per object.")
+@click.option("--workers", type=click.IntRange(1, 1024), default=None,
+              help="Local processes [default: all cores].")
 @click.option("--scheduler", default=None, metavar="tcp://HOST:PORT",
               help="Run on an existing Dask distributed cluster instead.")
 @click.option("--resume", is_flag=True, help="Continue a dataset: skip objects already finished.")
@@ -1005,11 +1079,14 @@ def _read_grasps(path: str) -> list[Any]:
 @click.argument("grasp_path", metavar="GRASP.json | GRASPS.jsonl")
 @click.option("--model", type=click.Choice(["frictionless", "hard", "soft"]), default=None,
               help="Contact model (MuJoCo condim 1 / 3 / 4) [default: as the grasp says].")
-@click.option("--mu", type=float, default=None, help="Friction coefficient (overrides the grasp's).")
+@click.option("--mu", type=_MU, default=None, help="Friction coefficient (overrides the grasp's).")
 @click.option("--gravity", is_flag=True, help="Gravity along -z (off by default).")
-@click.option("--preload", type=float, default=5.0, show_default=True, help="Mean finger preload, N.")
-@click.option("--workers", type=int, default=None, help="Processes for a batch [default: all cores].")
-@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the random load directions.")
+@click.option("--preload", type=_Real(0.0, 1e6, lo_open=True), default=5.0, show_default=True,
+              help="Mean finger preload, N.")
+@click.option("--workers", type=click.IntRange(1, 1024), default=None,
+              help="Processes for a batch [default: all cores].")
+@click.option("--seed", type=click.IntRange(0, 2**32 - 1), default=0, show_default=True,
+              help="Seed of the random load directions.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
 def verify_cmd(obj: str, grasp_path: str, model: str | None, mu: float | None, gravity: bool, preload: float,
                workers: int | None, seed: int, as_json: bool) -> None:
@@ -1056,12 +1133,13 @@ def verify_cmd(obj: str, grasp_path: str, model: str | None, mu: float | None, g
 @click.argument("obj", metavar="OBJECT")
 @click.option("--gripper", default="franka", show_default=True,
               help="franka, robotiq_2f85, hand3, or a spec JSON file (see docs/grippers.md).")
-@click.option("--mu", type=float, default=0.5, show_default=True, help="Friction coefficient.")
-@click.option("--top", type=int, default=10, show_default=True, help="How many poses to report.")
-@click.option("--angles", type=int, default=24, show_default=True, help="Approach directions per chord.")
+@click.option("--mu", type=_MU, default=0.5, show_default=True, help="Friction coefficient.")
+@click.option("--top", type=_COUNT, default=10, show_default=True, help="How many poses to report.")
+@click.option("--angles", type=click.IntRange(1, 360), default=24, show_default=True,
+              help="Approach directions per chord.")
 @click.option("--shake", is_flag=True, help="Shake-test the reported poses in MuJoCo (the physics extra).")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
-@click.option("--plot", "plot_path", default=None, metavar="FILE",
+@click.option("--plot", "plot_path", default=None, metavar="FILE", type=_FIGURE,
               help="Draw the best poses (PNG, SVG, PDF).")
 def poses_cmd(obj: str, gripper: str, mu: float, top: int, angles: int, shake: bool, as_json: bool,
               plot_path: str | None) -> None:
@@ -1117,12 +1195,36 @@ def poses_cmd(obj: str, gripper: str, mu: float, top: int, angles: int, shake: b
         click.echo(f"wrote {plot_path}")
 
 
+def _one_line(exc: BaseException) -> str:
+    text = str(exc).strip()
+    return text.splitlines()[0] if text else type(exc).__name__
+
+
+def _on_sigterm(signum: int, frame: Any) -> None:
+    raise SystemExit(128 + signum)  # unwinds, so half-written outputs are removed
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line; return the exit code (0 ok, 2 user error, 1 internal error)."""
+    """Run the command line; return the exit code (0 ok, 2 user error, 1 internal error).
+
+    Every :class:`~polydactyl.errors.PolydactylError`, usage error, file-system error, undecodable or
+    too deeply nested input and memory exhaustion prints one line ``polydactyl: error: ...`` and exits 2;
+    anything else is a bug: one line, a request to report it, exit 1 (``--debug`` shows the traceback).
+    """
+    import json
+    import signal
+
+    args = sys.argv[1:] if argv is None else list(argv)
+    debug = "--debug" in args
+    old = None
     try:
-        cli.main(args=argv, prog_name="polydactyl", standalone_mode=False)
+        old = signal.signal(signal.SIGTERM, _on_sigterm)
+    except ValueError:  # not the main thread (a test runner, an embedding application)
+        old = None
+    try:
+        cli.main(args=args, prog_name="polydactyl", standalone_mode=False)
     except PolydactylError as exc:
-        click.echo(f"polydactyl: error: {exc}", err=True)
+        click.echo(f"polydactyl: error: {_one_line(exc)}", err=True)
         return 2
     except click.exceptions.Exit as exc:
         return int(exc.exit_code)
@@ -1133,6 +1235,41 @@ def main(argv: list[str] | None = None) -> int:
     except click.exceptions.Abort:
         click.echo("polydactyl: aborted", err=True)
         return 130
+    except UnicodeDecodeError as exc:
+        click.echo(f"polydactyl: error: an input file is not UTF-8 text ({exc.reason} at byte {exc.start}); "
+                   "give a file in the documented format", err=True)
+        return 2
+    except json.JSONDecodeError as exc:
+        click.echo(f"polydactyl: error: an input file is not valid JSON ({exc.msg}, line {exc.lineno})",
+                   err=True)
+        return 2
+    except RecursionError:
+        click.echo("polydactyl: error: an input is nested too deeply to read (more than ~900 levels); "
+                   "give a file in the documented format", err=True)
+        return 2
+    except MemoryError:
+        click.echo("polydactyl: error: out of memory; the input is too large for this machine (reduce its "
+                   "size or the resolution asked for)", err=True)
+        return 2
+    except OSError as exc:
+        where = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
+        click.echo(f"polydactyl: error: {where}{exc.strerror or _one_line(exc)}", err=True)
+        return 2
+    except KeyboardInterrupt:
+        click.echo("polydactyl: interrupted", err=True)
+        return 130
+    except Exception as exc:  # a bug: say so in one line
+        if debug:
+            import traceback
+
+            traceback.print_exc()
+        click.echo(f"polydactyl: internal error: {type(exc).__name__}: {_one_line(exc)}", err=True)
+        click.echo("  this is a bug in polydactyl; please report it with the command line"
+                   + ("" if debug else " and the output of the same command with --debug"), err=True)
+        return 1
+    finally:
+        if old is not None:
+            signal.signal(signal.SIGTERM, old)
     return 0
 
 

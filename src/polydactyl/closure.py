@@ -229,7 +229,7 @@ def _solve_lp(
     if arr.model == "frictionless":
         forces = a3[:, :, 0]
     else:
-        forces = np.einsum("bkm,bkmd->bkd", a3, pw.edge_forces.reshape(B, k, m, -1))
+        forces = np.einsum("bkm,bkmd->bkd", a3, pw.edge_forces.reshape(B, k, m, pw.edge_forces.shape[-1]))
     tors = None
     if arr.model == "soft":
         tors = np.einsum("bkm,bkm->bk", a3, pw.edge_torsion.reshape(B, k, m))

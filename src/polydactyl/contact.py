@@ -26,6 +26,7 @@ import numpy as np
 
 from ._tol import DEFAULT_TOLERANCES, Tolerances
 from ._typing import ArrayLike, FloatArray
+from ._validate import real_array
 from .errors import InvalidInputError
 
 __all__ = [
@@ -44,6 +45,8 @@ MAX_COORDINATE = 1e100
 """Largest contact coordinate magnitude accepted (squares must stay finite)."""
 MIN_COORDINATE = 1e-100
 """Smallest non-zero largest coordinate magnitude accepted (squares must not underflow)."""
+MAX_MU = 1e6
+"""Largest friction coefficient accepted: the cone's half-angle is then within 1e-6 rad of 90 degrees."""
 
 ContactModel = Literal["frictionless", "hard", "soft"]
 _MODELS = ("frictionless", "hard", "soft")
@@ -157,7 +160,11 @@ def tangent_basis(normals: ArrayLike) -> tuple[FloatArray, FloatArray]:
     -------
     t1, t2 : (..., 3) float
     """
-    n = np.asarray(normals, dtype=np.float64)
+    n = real_array(normals, "normals", last=3, what="3D normals (..., 3)")
+    if n.size == 0:
+        return n.copy(), n.copy()
+    if np.any(np.max(np.abs(n), axis=-1) == 0):
+        raise InvalidInputError("normals: a zero vector has no tangent plane; pass non-zero normals")
     axis = np.argmin(np.abs(n), axis=-1)
     e = np.zeros_like(n)
     np.put_along_axis(e, axis[..., None], 1.0, axis=-1)
@@ -196,9 +203,16 @@ def friction_edges(
     InvalidInputError
         For an exact cone in 3D.
     """
-    n = np.asarray(normals, dtype=np.float64)
+    n = real_array(normals, "normals", last=(2, 3), what="normals (..., k, d), d = 2 or 3")
     d = n.shape[-1]
-    mu_arr = np.broadcast_to(np.asarray(mu, dtype=np.float64), n.shape[:-1])
+    mu_in = real_array(mu, "mu")
+    if np.any(mu_in < 0):
+        raise InvalidInputError(f"friction coefficient mu must be >= 0, got {mu_in.min():.6g}")
+    try:
+        mu_arr = np.broadcast_to(mu_in, n.shape[:-1])
+    except ValueError:
+        raise InvalidInputError(f"mu must be a number or broadcast to the contacts {n.shape[:-1]}, got shape "
+                                f"{mu_in.shape}") from None
     model = parse_cone(cone)
     if d == 2:
         t = np.stack([-n[..., 1], n[..., 0]], axis=-1)
@@ -285,14 +299,9 @@ def as_contact_arrays(
         NaN or inf, wrong shapes, mismatched counts, a 2D/3D mix, zero or non-unit normals (unless
         ``normalize``), negative ``mu`` or ``torsion``, duplicate contacts, or an inconsistent model.
     """
-    try:
-        p = np.array(points, dtype=np.float64)
-        n = np.array(normals, dtype=np.float64)
-    except (ValueError, TypeError) as exc:
-        raise InvalidInputError(
-            f"points and normals must be numeric arrays of shape (k, d) or (B, k, d), d = 2 or 3 "
-            f"(ragged rows mix 2D and 3D?): {exc}"
-        ) from None
+    form = "an array of shape (k, d) or (B, k, d), d = 2 or 3"
+    p = real_array(points, "points", finite=False, what=form).copy()
+    n = real_array(normals, "normals", finite=False, what=form).copy()
     if p.ndim not in (2, 3) or p.shape[-1] not in (2, 3):
         raise InvalidInputError(
             f"points must have shape (k, d) or (B, k, d) with d = 2 or 3, got shape {p.shape}"
@@ -307,6 +316,8 @@ def as_contact_arrays(
         p = p[None]
         n = n[None]
     b, k, d = p.shape
+    if b == 0:
+        return ContactArrays(p, n, np.zeros((0, k)), np.zeros((0, k)), model or "hard", batched)
     if k == 0:
         raise InvalidInputError("a grasp needs at least one contact; got an empty contact list")
     _finite("points", p)
@@ -341,6 +352,9 @@ def as_contact_arrays(
     tor_a = _per_contact("torsion", torsion, b, k, batched)
     if np.any(mu_a < 0):
         raise InvalidInputError(f"friction coefficient mu must be >= 0, got {mu_a.min():.6g}")
+    if np.any(mu_a > MAX_MU):
+        raise InvalidInputError(f"friction coefficient mu must be <= {MAX_MU:g} (a cone within 1e-6 rad of a "
+                                f"half-space), got {mu_a.max():.6g}")
     if np.any(tor_a < 0):
         raise InvalidInputError(f"torsion coefficient must be >= 0, got {tor_a.min():.6g}")
 
@@ -363,10 +377,7 @@ def as_contact_arrays(
 
 
 def _per_contact(name: str, value: ArrayLike, b: int, k: int, batched: bool) -> FloatArray:
-    try:
-        a = np.array(value, dtype=np.float64)
-    except (ValueError, TypeError):
-        raise InvalidInputError(f"{name} must be a number or an array of numbers, got {value!r}") from None
+    a = real_array(value, name, finite=False, what="a number or an array of numbers, one per contact")
     _finite(name, a)
     if a.ndim == 0:
         return np.full((b, k), float(a))
@@ -382,6 +393,9 @@ def _per_contact(name: str, value: ArrayLike, b: int, k: int, batched: bool) -> 
 
 
 def _check_duplicates(p: FloatArray, n: FloatArray, tol: Tolerances) -> None:
+    if p.shape[1] > 64:  # linear in the contacts (a k x k table of 50,000 contacts is 37 GiB)
+        _check_duplicates_tree(p, n, tol)
+        return
     dp = p[:, :, None, :] - p[:, None, :, :]
     dist = np.linalg.norm(dp, axis=-1)
     scale = np.maximum(dist.max(axis=(1, 2)), 1e-300)[:, None, None]
@@ -395,6 +409,23 @@ def _check_duplicates(p: FloatArray, n: FloatArray, tol: Tolerances) -> None:
         raise InvalidInputError(
             f"{where}contacts {i} and {j} are duplicates (same point and normal); remove one"
         )
+
+
+def _check_duplicates_tree(p: FloatArray, n: FloatArray, tol: Tolerances) -> None:
+    """Many contacts: a k-d tree over (point / scale, normal), scale the bounding-box diagonal."""
+    from scipy.spatial import cKDTree
+
+    for g in range(p.shape[0]):
+        scale = max(float(np.linalg.norm(p[g].max(axis=0) - p[g].min(axis=0))), 1e-300)
+        pairs = cKDTree(p[g] / scale).query_pairs(tol.duplicate, output_type="ndarray")
+        if len(pairs):
+            dn = np.linalg.norm(n[g, pairs[:, 0]] - n[g, pairs[:, 1]], axis=-1)
+            hit = np.flatnonzero(dn <= tol.duplicate)
+            if len(hit):
+                i, j = sorted(int(x) for x in pairs[hit[0]])
+                where = f"grasp {g}: " if p.shape[0] > 1 else ""
+                raise InvalidInputError(
+                    f"{where}contacts {i} and {j} are duplicates (same point and normal); remove one")
 
 
 @dataclass(frozen=True)

@@ -23,12 +23,13 @@ Two implementations:
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numba import njit
 
 from ._typing import ArrayLike, FloatArray, IntArray
+from ._validate import real_array, real_scalar
 from .errors import DegenerateGeometryError, InvalidInputError
 
 __all__ = ["Reduction", "caratheodory", "conic_caratheodory", "steinitz"]
@@ -61,15 +62,21 @@ class Reduction:
         return int(len(self.indices))
 
 
-def _check(x: ArrayLike, w: ArrayLike | None, name: str) -> tuple[FloatArray, FloatArray]:
-    X = np.ascontiguousarray(x, dtype=np.float64)
-    if X.ndim != 2 or len(X) == 0:
-        raise InvalidInputError(f"{name}: points must have shape (N, D) with N >= 1, got {X.shape}")
-    if not np.all(np.isfinite(X)):
-        raise InvalidInputError(f"{name}: points contain NaN or inf")
+def _check(x: ArrayLike, w: ArrayLike | None, name: str, method: Any = "fast",
+           tol: Any = 1e-10) -> tuple[FloatArray, FloatArray]:
+    """Validated points scaled to largest magnitude 1 (reductions are invariant under it) and weights."""
+    if method not in ("fast", "pivot"):
+        raise InvalidInputError(f"{name}: method must be 'fast' or 'pivot', got {method!r}")
+    real_scalar(tol, f"{name}: tol", lo=0.0, hi=1e-2, lo_open=True)
+    X = np.ascontiguousarray(real_array(x, f"{name}: points", ndim=2, what="an (N, D) array of real numbers"))
+    if len(X) == 0 or X.shape[1] == 0:
+        raise InvalidInputError(f"{name}: points must have shape (N, D) with N, D >= 1, got {X.shape}")
+    s = float(np.abs(X).max())
+    if s > 0:
+        X = X / s
     if w is None:
         raise InvalidInputError(f"{name}: weights are required (e.g. from polydactyl.equilibrium)")
-    a = np.ascontiguousarray(np.asarray(w, dtype=np.float64))
+    a = np.ascontiguousarray(real_array(w, f"{name}: weights", finite=False))
     if a.shape != (len(X),):
         raise InvalidInputError(f"{name}: weights must have shape ({len(X)},), got {a.shape}")
     if not np.all(np.isfinite(a)) or np.any(a < 0):
@@ -301,7 +308,7 @@ def caratheodory(
     InvalidInputError
         Bad shapes, NaN, negative or all-zero weights.
     """
-    X, a = _check(points, weights, "caratheodory")
+    X, a = _check(points, weights, "caratheodory", method, tol)
     a = a / a.sum()
     scale = float(np.abs(X).max()) if X.size else 1.0
     idx, _, r = _stream(X, a, tol, True) if method == "fast" else _pivot(X, a, tol, True)
@@ -328,7 +335,7 @@ def conic_caratheodory(
     Reduction
         At most ``r <= D`` indices with positive weights and the same weighted sum.
     """
-    X, a = _check(vectors, weights, "conic_caratheodory")
+    X, a = _check(vectors, weights, "conic_caratheodory", method, tol)
     scale = float(np.abs(X).max())
     idx, _, r = _stream(X, a, tol, False) if method == "fast" else _pivot(X, a, tol, False)
     return _finish(X, a, idx, r, max(scale, 1e-300), False)
@@ -363,7 +370,7 @@ def steinitz(
     DegenerateGeometryError
         The points do not span ``R^D`` (0 cannot be interior) or the weights are not strictly positive.
     """
-    X, a = _check(points, weights, "steinitz")
+    X, a = _check(points, weights, "steinitz", method, tol)
     N, D = X.shape
     if np.any(a <= 0):
         raise DegenerateGeometryError("steinitz needs strictly positive balancing weights")

@@ -102,6 +102,10 @@ def run_demo(out_dir: str | os.PathLike[str] | None = "polydactyl-demo", *,
     dict
         ``{"grasps": [...], "all_as_expected": bool, "files": [...]}``.
     """
+    if out_dir is not None:
+        from ._output import check_output_dir
+
+        check_output_dir(out_dir, "out_dir")
     rows = []
     for g in DEMO_GRASPS:
         r = _decide(g, "exact")
@@ -202,8 +206,7 @@ def _figure(path: Path) -> None:
         ax.set_xlim(-1.5, 1.5)
         ax.set_ylim(-1.5, 1.5)
     fig.tight_layout()
-    tmp = path.with_name(f".{path.name}.tmp.png")
+    from ._output import save_figure
+
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(tmp, dpi=110)
-    plt.close(fig)
-    os.replace(tmp, path)
+    save_figure(fig, path)

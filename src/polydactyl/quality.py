@@ -660,7 +660,7 @@ def grasp_matrix(
         cols.append(np.concatenate([f, tau], axis=-1))
     if arr.model == "soft":
         cols.append(np.concatenate([np.zeros_like(n), n / rho[:, None, None]], axis=-1))
-    G = np.stack(cols, axis=2).reshape(b, k * len(cols), -1).transpose(0, 2, 1)
+    G = np.stack(cols, axis=2).reshape(b, k * len(cols), cols[0].shape[-1]).transpose(0, 2, 1)
     return (G if arr.batched else G[0]), ref, rho
 
 

@@ -250,12 +250,20 @@ class Sensors:
         from .objects.smooth import Curve
 
         o = load(obj) if isinstance(obj, str) else obj
+        if getattr(o, "dimension", 2) != 2:
+            raise InvalidInputError(
+                f"{getattr(o, 'name', 'the object')} is {o.dimension}D; the groping hand and the reactive "
+                "jaws work in the plane: give a polygon, a smooth curve or 2D points (`polydactyl shapes`)")
         if isinstance(o, Curve):
             V = np.asarray(o.point(np.linspace(0.0, o.period, samples, endpoint=False)), dtype=np.float64)
         elif isinstance(o, Polygon):
             V = np.asarray(o.vertices, dtype=np.float64)
         else:
-            V = np.asarray(o, dtype=np.float64)
+            from ._validate import real_array
+
+            V = real_array(o, "points", ndim=2, last=2, what="an (m, 2) array of points")
+            if len(V) < 3:
+                raise InvalidInputError(f"points: need at least 3 points in the plane, got {len(V)}")
         self.__V = V[ConvexHull(V).vertices]  # counter-clockwise; private to the sensors
         self.name = str(getattr(o, "name", "points"))
         self.readings = 0
@@ -526,9 +534,21 @@ def _grope(hand: _Hand, palm: FloatArray | None, rotation: float, schedule: str,
     traj = [{"triangle": T.copy(), "area": area, "fingers": C.copy(), "gaps": g / size}]
     step = np.ones(3)
     turn = 0
+    escapes = 0
     for _ in range(max_steps):
         if np.max(g) <= hand.tol * size:
-            break
+            # every midpoint touches (Klee's condition): a critical triangle, not always a local minimum
+            # (the regular hexagon's sides on alternate edges). Pivot a flush side about an end of its edge;
+            # if that shrinks the triangle, go on from there.
+            esc = _escape(hand, C, ang, area, O) if escapes < 50 else None
+            if esc is None:
+                break
+            area, C, ang, T = esc
+            escapes += 1
+            step = np.ones(3)
+            g = hand.gaps(T)
+            traj.append({"triangle": T.copy(), "area": area, "fingers": C.copy(), "gaps": g / size})
+            continue
         movers = [k for k in range(3) if g[k] > hand.tol * size]
         if schedule == "asynchronous":
             movers = [movers[turn % len(movers)]]
@@ -573,8 +593,49 @@ def _grope(hand: _Hand, palm: FloatArray | None, rotation: float, schedule: str,
             break
     final = {"triangle": T.tolist(), "area": area, "fingers": C.tolist(),
              "midpoint_gap": float(np.max(g) / size), "steps": len(traj) - 1,
-             "converged": bool(np.max(g) <= hand.tol * size)}
+             "converged": bool(np.max(g) <= hand.tol * size), "escapes": escapes}
     return GropeResult(traj, final, pivots, s.readings, schedule)
+
+
+def _escape(hand: _Hand, C: FloatArray, ang: FloatArray, area: float,
+            O: FloatArray) -> tuple[float, FloatArray, FloatArray, FloatArray] | None:  # noqa: E741
+    """A smaller enclosing triangle near a critical one, or None if every nearby move grows it.
+
+    Klee's midpoint condition makes a triangle critical, not minimal: the regular hexagon has a critical
+    triangle whose sides each touch a vertex at their midpoints, where every single-side pivot grows the
+    area but turning all three sides together shrinks it. So the sides move jointly: each side keeps its
+    line, pivots about its contact (at a vertex), or slides to an end of its edge and pivots there; every
+    combination is tried for a few pivot angles, and the smallest area below the current one is returned.
+    """
+    import itertools
+
+    best: tuple[float, FloatArray, FloatArray, FloatArray] | None = None
+    for da in (0.01, 0.05, 0.2):
+        options: list[list[tuple[FloatArray, float]]] = []
+        for k in range(3):
+            opts = [(C[k], float(ang[k]))]
+            flush = not (hand.supporting(C[k], ang[k] + 1e-4) or hand.supporting(C[k], ang[k] - 1e-4))
+            pivots = ([hand.slide_to_vertex(C[k], ang[k], d, 2.0 * hand.size) for d in (1.0, -1.0)] if flush
+                      else [C[k]])
+            for c in pivots:
+                for sgn in (1.0, -1.0):
+                    if hand.supporting(c, ang[k] + sgn * da):
+                        opts.append((c, float(ang[k] + sgn * da)))
+            options.append(opts)
+        for combo in itertools.product(*options):
+            if all(c is C[k] and a == ang[k] for k, (c, a) in enumerate(combo)):
+                continue
+            C2 = np.array([c for c, _ in combo])
+            A2 = np.array([a for _, a in combo])
+            T2 = _lines_triangle(C2, A2)
+            if T2 is None or not _encloses_point(T2, O):
+                continue
+            a_new = _area(T2)
+            if a_new < area * (1.0 - 1e-9) and (best is None or a_new < best[0]):
+                best = (a_new, C2, A2, T2)
+        if best is not None:
+            return best
+    return best
 
 
 def _encloses_point(T: FloatArray, p: FloatArray) -> bool:

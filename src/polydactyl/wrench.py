@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._typing import ArrayLike, FloatArray, IntArray
+from ._validate import real_array, real_scalar
 from .contact import ConeModel, ContactArrays, friction_edges, parse_cone, tangent_basis
 from .errors import InvalidInputError
 
@@ -50,8 +51,13 @@ def cross2(a: ArrayLike, b: ArrayLike) -> FloatArray:
     -------
     (...) float
     """
-    a_ = np.asarray(a, dtype=np.float64)
-    b_ = np.asarray(b, dtype=np.float64)
+    a_ = real_array(a, "a", last=2, what="an array of 2D vectors (..., 2)")
+    b_ = real_array(b, "b", last=2, what="an array of 2D vectors (..., 2)")
+    try:
+        np.broadcast_shapes(a_.shape, b_.shape)
+    except ValueError:
+        raise InvalidInputError(f"a and b must broadcast together, got shapes {a_.shape} and "
+                                f"{b_.shape}") from None
     return np.asarray(a_[..., 0] * b_[..., 1] - a_[..., 1] * b_[..., 0], dtype=np.float64)
 
 
@@ -66,7 +72,7 @@ def hat(v: ArrayLike) -> FloatArray:
     -------
     (..., 3, 3) float
     """
-    v_ = np.asarray(v, dtype=np.float64)
+    v_ = real_array(v, "v", last=3, what="a 3-vector or an array of them (..., 3)")
     z = np.zeros(v_.shape[:-1])
     x, y, w = v_[..., 0], v_[..., 1], v_[..., 2]
     return np.stack(
@@ -135,7 +141,7 @@ def default_torque_frame(
     if torque_reference is None:
         ref = points.mean(axis=1)
     else:
-        ref = np.array(torque_reference, dtype=np.float64)
+        ref = real_array(torque_reference, "torque_reference", finite=False)
         if ref.shape == (d,):
             ref = np.broadcast_to(ref, (b, d)).copy()
         elif ref.shape != (b, d):
@@ -148,7 +154,7 @@ def default_torque_frame(
         rho = np.linalg.norm(points - ref[:, None, :], axis=-1).max(axis=1)
         rho = np.where(rho > 0, rho, 1.0)
     else:
-        rho = np.array(torque_scale, dtype=np.float64)
+        rho = real_array(torque_scale, "torque_scale", finite=False)
         if rho.ndim == 0:
             rho = np.full(b, float(rho))
         elif rho.shape != (b,):
@@ -185,18 +191,22 @@ def wrench(
     (..., 3) float in 2D or (..., 6) float in 3D
         Force first, then torque.
     """
-    p = np.asarray(points, dtype=np.float64)
-    f = np.asarray(forces, dtype=np.float64)
-    if p.shape[-1] not in (2, 3) or f.shape[-1] != p.shape[-1]:
+    p = real_array(points, "points", what="an array of points (..., d), d = 2 or 3")
+    f = real_array(forces, "forces", what="an array of vectors (..., d), d = 2 or 3")
+    if p.ndim == 0 or f.ndim == 0 or p.shape[-1] not in (2, 3) or f.shape[-1] != p.shape[-1]:
         raise InvalidInputError(
             f"points and forces must both end in d = 2 or 3, got {p.shape} and {f.shape}"
         )
-    if not torque_scale > 0:
-        raise InvalidInputError(f"torque_scale must be > 0, got {torque_scale!r}")
+    rho = real_scalar(torque_scale, "torque_scale", lo=0.0, lo_open=True)
     if torque_reference is not None:
-        p = p - np.asarray(torque_reference, dtype=np.float64)
-    p, f = np.broadcast_arrays(p, f)
-    return np.concatenate([f, _torque(p, f) / torque_scale], axis=-1)
+        c = real_array(torque_reference, "torque_reference", ndim=1, last=p.shape[-1])
+        p = p - c
+    try:
+        p, f = np.broadcast_arrays(p, f)
+    except ValueError:
+        raise InvalidInputError(f"points and forces must broadcast together, got shapes {p.shape} and "
+                                f"{f.shape}") from None
+    return np.concatenate([f, _torque(p, f) / rho], axis=-1)
 
 
 def wrench_map(
@@ -308,7 +318,7 @@ def primitive_wrenches(
     w = np.concatenate([w_f, w_t / rho[:, None, None, None]], axis=-1)
     idx = np.repeat(np.arange(k), m)
     return PrimitiveWrenches(
-        wrenches=w.reshape(b, k * m, -1),
+        wrenches=w.reshape(b, k * m, w.shape[-1]),
         contact_index=idx,
         edge_forces=forces.reshape(b, k * m, d),
         edge_torsion=tors.reshape(b, k * m),

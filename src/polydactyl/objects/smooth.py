@@ -43,11 +43,29 @@ __all__ = [
 _TABLE = 4096  # nodes of the arc-length table
 
 
+_MAX_ASPECT = 1e9  # longest over shortest semi-axis; beyond it the shape is numerically a segment or disc
+
+
 def _positive(name: str, **vals: float) -> None:
     for k, v in vals.items():
-        ok = isinstance(v, (int, float, np.floating)) and not isinstance(v, bool)
+        ok = isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, (bool, np.bool_))
         if not ok or not np.isfinite(v) or v <= 0:
             raise InvalidInputError(f"{name}: {k} must be a positive number, got {v!r}")
+
+
+def _lengths(name: str, **vals: float) -> None:
+    """Semi-axes: positive, within the supported magnitudes, and of a bounded aspect ratio."""
+    from ..contact import MAX_COORDINATE, MIN_COORDINATE
+
+    _positive(name, **vals)
+    for k, v in vals.items():
+        if not MIN_COORDINATE <= v <= MAX_COORDINATE:
+            raise InvalidInputError(f"{name}: {k} = {v:g} is outside the supported magnitudes "
+                                    f"[{MIN_COORDINATE:g}, {MAX_COORDINATE:g}]; use other units")
+    if len(vals) > 1 and max(vals.values()) > _MAX_ASPECT * min(vals.values()):
+        axes = ", ".join(f"{k}={v:g}" for k, v in vals.items())
+        raise InvalidInputError(f"{name}: semi-axes {axes} differ by more than {_MAX_ASPECT:g} times: "
+                                "numerically a segment, not a smooth convex shape")
 
 
 @dataclass(frozen=True, eq=False)
@@ -239,7 +257,7 @@ class Ellipse(Curve):
     b: float = 1.0
 
     def __post_init__(self) -> None:
-        _positive(self.name, a=self.a, b=self.b)
+        _lengths(self.name, a=self.a, b=self.b)
 
     def derivatives(self, t: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Return ``p, p', p''`` at ``t``."""
@@ -287,7 +305,8 @@ class Superellipse(Curve):
     n: float = 4.0
 
     def __post_init__(self) -> None:
-        _positive(self.name, a=self.a, b=self.b, n=self.n)
+        _lengths(self.name, a=self.a, b=self.b)
+        _positive(self.name, n=self.n)
         if self.n < 2:
             raise InvalidInputError(
                 f"{self.name}: superellipse exponent n must be >= 2 for a smooth curve, got {self.n}; "
@@ -606,7 +625,7 @@ class Ellipsoid(Surface):
     c: float = 1.0
 
     def __post_init__(self) -> None:
-        _positive(self.name, a=self.a, b=self.b, c=self.c)
+        _lengths(self.name, a=self.a, b=self.b, c=self.c)
 
     def point(self, u: ArrayLike, v: ArrayLike) -> FloatArray:
         """(..., 3) float."""
@@ -655,7 +674,7 @@ class Sphere(Ellipsoid):
     """Sphere of radius ``radius`` (an ellipsoid with equal semi-axes)."""
 
     def __init__(self, radius: float = 1.0, *, name: str = "sphere") -> None:
-        _positive(name, radius=radius)
+        _lengths(name, radius=radius)
         super().__init__(float(radius), float(radius), float(radius), name=name)
 
     @property
@@ -723,7 +742,8 @@ class Superquadric(Surface):
     e2: float = 0.5
 
     def __post_init__(self) -> None:
-        _positive(self.name, a=self.a, b=self.b, c=self.c, e1=self.e1, e2=self.e2)
+        _lengths(self.name, a=self.a, b=self.b, c=self.c)
+        _positive(self.name, e1=self.e1, e2=self.e2)
         if self.e1 > 1 or self.e2 > 1:
             raise InvalidInputError(
                 f"{self.name}: superquadric exponents must lie in (0, 1] (convex and smooth), got "

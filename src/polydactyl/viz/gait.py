@@ -7,7 +7,6 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import InvalidInputError
 from ..wrench import rotation
 
 __all__ = ["animate_gait"]
@@ -24,19 +23,13 @@ def animate_gait(gait: Any, path: str, *, frames: int = 240, fps: int = 20) -> N
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.animation import FFMpegWriter, FuncAnimation, PillowWriter
+    from matplotlib.animation import FuncAnimation
 
+    from .._output import ANIMATION_FORMATS, check_output, save_animation
     from ..closure import force_closure
 
     p = str(path)
-    if p.endswith(".mp4"):
-        if not FFMpegWriter.isAvailable():
-            raise InvalidInputError("writing .mp4 needs ffmpeg on the PATH; use a .gif instead")
-        writer: Any = FFMpegWriter(fps=fps)
-    elif p.endswith(".gif"):
-        writer = PillowWriter(fps=fps)
-    else:
-        raise InvalidInputError(f"--animate writes .gif or .mp4, not {p!r}")
+    check_output(p, ANIMATION_FORMATS, "the animation")
     c = gait.curve
     outline = c.point(np.linspace(0, c.period, 400))
     states = gait.states
@@ -78,5 +71,7 @@ def animate_gait(gait: Any, path: str, *, frames: int = 240, fps: int = 20) -> N
                      f"{math.degrees(gait.total_rotation):.0f} degrees", fontsize=9)
 
     anim = FuncAnimation(fig, draw, frames=len(idx), interval=1000 // fps)
-    anim.save(p, writer=writer)
-    plt.close(fig)
+    try:
+        save_animation(anim, p, fps)
+    finally:
+        plt.close(fig)

@@ -2,29 +2,15 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
 from typing import Any
 
 import numpy as np
 
+from .._output import save_figure
+
 __all__ = ["plot_gripper_poses", "save_figure"]
 
 _EDGES = [(0, 1), (1, 3), (3, 2), (2, 0), (4, 5), (5, 7), (7, 6), (6, 4), (0, 4), (1, 5), (2, 6), (3, 7)]
-
-
-def save_figure(fig: Any, path: str, dpi: int = 110) -> None:
-    """Write a figure atomically: to a temporary file beside ``path``, then renamed over it."""
-    d = os.path.dirname(os.path.abspath(path))
-    ext = os.path.splitext(path)[1]
-    fd, tmp = tempfile.mkstemp(prefix=".polydactyl-", suffix=ext, dir=d)
-    os.close(fd)
-    try:
-        fig.savefig(tmp, dpi=dpi, format=ext.lstrip(".") or None)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
 
 
 def _box_corners(pose: Any, centre: Any, ext: Any) -> Any:

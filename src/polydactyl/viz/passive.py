@@ -75,7 +75,8 @@ def plot_passive_sets(
                  f"{s.wrench_margin:.4g}; grid {'x'.join(map(str, s.shape))}", fontsize=10)
     fig.tight_layout()
     if path is not None:
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
+        from .._output import save_figure
+
+        save_figure(fig, path)
         return None
     return fig

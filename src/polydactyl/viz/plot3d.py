@@ -115,6 +115,7 @@ def plot_grip(grip: Any, solid: Any, path: Any = None, *, ax: Any = None) -> lis
                                 faces=solid.faces, ax=ax, title=title)
     if path is not None:
         fig = artists[-1].figure if artists else plt.gcf()
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
+        from .._output import save_figure
+
+        save_figure(fig, path)
     return artists

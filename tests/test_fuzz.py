@@ -1,0 +1,246 @@
+"""Hostile input: every public numeric function and every command either answers or raises a library error.
+
+Three layers: (1) an exhaustive table of mutations (empty, NaN, infinity, complex, strings, booleans, objects,
+ragged lists, wrong shapes, duplicates, 1e-300..1e300) of each argument of each public numeric function,
+asserting that only :class:`PolydactylError` escapes; (2) hypothesis-generated grasps at scales 1e-90..1e90
+and far from the origin, whose verdicts must equal the unit-scale verdict and whose certificates must pass an
+independent re-check; (3) the command line on hostile arguments and files, asserting exit code 0 or 2 and
+never a traceback.
+"""
+
+from __future__ import annotations
+
+import json
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+import polydactyl as pd
+from polydactyl.cli import main
+from polydactyl.errors import PolydactylError
+
+_T = np.array([0.0, 2 * np.pi / 3, 4 * np.pi / 3])
+P2 = np.c_[np.cos(_T), np.sin(_T)]
+N2 = -P2
+P3 = np.array([[1.0, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0]])
+N3 = -P3
+
+
+def _array_mutations(P):
+    eye = np.zeros(P.shape, dtype=bool)
+    eye.flat[0] = True
+    return {
+        "empty": np.empty((0,) + P.shape[1:]), "empty-batch": np.empty((0,) + P.shape), "list[]": [],
+        "nan": np.where(eye, np.nan, P), "inf": P * np.inf, "complex": P.astype(complex) + 1j,
+        "strings": P.astype(str), "1e300": P * 1e300, "1e-300": P * 1e-300, "1e200": P * 1e200,
+        "wrong-dim": np.c_[P, P[:, :1]], "scalar": 1.0, "none": None, "ragged": [[1, 2], [3]],
+        "bool": P > 0, "objects": np.array([object()] * P.size).reshape(P.shape), "duplicate": np.r_[P, P[:1]],
+        "flat": P.ravel(), "ints": P.astype(int),
+    }
+
+
+_SCALARS = {"complex": 1 + 1j, "string": "0.5", "nan": np.nan, "inf": np.inf, "negative": -1.0, "1e300": 1e300,
+            "1e-300": 1e-300, "none": None, "list": [1, 2], "bool": True, "zero": 0.0, "object": object()}
+
+
+def _calls():
+    """(label, thunk) for every mutation of every argument of the public numeric functions."""
+    out = []
+    decisions = ["force_closure", "equilibrium", "epsilon", "volume", "min_singular_value", "grasp_matrix",
+                 "resistance"]
+    for name in decisions:
+        f = getattr(pd, name)
+        for P, N in ((P2, N2), (P3, N3)):
+            d = P.shape[1]
+            extra = {"direction": np.ones(3 if d == 2 else 6)} if name == "resistance" else {}
+
+            def call(p, n, mu=0.3, f=f, extra=extra, **kw):
+                return f(p, n, mu, **extra, **kw)
+
+            for lab, A in _array_mutations(P).items():
+                same = isinstance(A, np.ndarray) and A.shape == P.shape
+                out.append((f"{name}({d}D points={lab})", lambda A=A, same=same, N=N, call=call:
+                            call(A, N if same else A)))
+                out.append((f"{name}({d}D normals={lab})", lambda A=A, P=P, call=call: call(P, A)))
+            kws = ["mu", "torque_scale", "torque_reference"] + (
+                ["cone"] if name not in ("grasp_matrix", "min_singular_value") else [])
+            for kw in kws:
+                for lab, v in _SCALARS.items():
+                    if kw == "mu":
+                        out.append((f"{name}({d}D mu={lab})", lambda v=v, P=P, N=N, call=call: call(P, N, v)))
+                    else:
+                        out.append((f"{name}({d}D {kw}={lab})",
+                                    lambda v=v, kw=kw, P=P, N=N, call=call: call(P, N, **{kw: v})))
+    for name in ("wrench", "wrench_map"):
+        f = getattr(pd, name)
+        for P in (P2, P3):
+            for lab, A in _array_mutations(P).items():
+                out.append((f"{name}(first={lab})", lambda A=A, P=P, f=f: f(A, P)))
+                out.append((f"{name}(second={lab})", lambda A=A, P=P, f=f: f(P, A)))
+            for lab, v in _SCALARS.items():
+                out.append((f"{name}(torque_scale={lab})", lambda v=v, P=P, f=f: f(P, P, torque_scale=v)))
+                out.append((f"{name}(torque_reference={lab})",
+                            lambda v=v, P=P, f=f: f(P, P, torque_reference=v)))
+    for N in (N2, N3):
+        for lab, A in _array_mutations(N).items():
+            out.append((f"friction_edges(normals={lab})", lambda A=A: pd.friction_edges(A, 0.3)))
+        for lab, v in _SCALARS.items():
+            out.append((f"friction_edges(mu={lab})", lambda v=v, N=N: pd.friction_edges(N, v)))
+            out.append((f"friction_edges(cone={lab})", lambda v=v, N=N: pd.friction_edges(N, 0.3, v)))
+    for name in ("hat", "tangent_basis"):
+        f = getattr(pd, name)
+        for lab, A in {**_array_mutations(P3), **_SCALARS}.items():
+            out.append((f"{name}({lab})", lambda A=A, f=f: f(A)))
+    for lab, A in _array_mutations(P2).items():
+        out.append((f"cross2({lab})", lambda A=A: pd.cross2(A, P2)))
+    X = np.random.default_rng(0).normal(size=(10, 3))
+    w = np.full(10, 0.1)
+    for name in ("caratheodory", "conic_caratheodory", "steinitz"):
+        f = getattr(pd, name)
+        for lab, A in _array_mutations(X).items():
+            out.append((f"{name}(points={lab})", lambda A=A, f=f: f(A, w)))
+        for lab, A in {**_array_mutations(w[:, None]), **_SCALARS}.items():
+            A1 = A[:, 0] if isinstance(A, np.ndarray) and A.ndim == 2 and A.shape[1] == 1 else A
+            out.append((f"{name}(weights={lab})", lambda A=A1, f=f: f(X, A)))
+        for lab, v in _SCALARS.items():
+            out.append((f"{name}(tol={lab})", lambda v=v, f=f: f(X, w, tol=v)))
+            out.append((f"{name}(method={lab})", lambda v=v, f=f: f(X, w, method=v)))
+    return out
+
+
+def test_public_functions_raise_only_library_errors():
+    foreign = []
+    calls = _calls()
+    assert len(calls) > 1000
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for label, thunk in calls:
+            try:
+                thunk()
+            except PolydactylError:
+                pass
+            except Exception as exc:  # noqa: BLE001 - the point of the test
+                foreign.append(f"{label}: {type(exc).__name__}: {str(exc)[:80]}")
+    assert not foreign, f"{len(foreign)} foreign exceptions:\n" + "\n".join(foreign[:30])
+
+
+def test_strings_booleans_and_complex_are_not_coerced():
+    for bad in ("0.5", True, 1 + 1j):
+        with pytest.raises(pd.InvalidInputError):
+            pd.force_closure(P2, N2, bad)
+        with pytest.raises(pd.InvalidInputError):
+            pd.force_closure(P2, N2, 0.3, torque_scale=bad)
+    with pytest.raises(pd.InvalidInputError, match="strings"):
+        pd.force_closure(P2.astype(str), N2, 0.3)
+
+
+def test_empty_batches_give_empty_results():
+    r = pd.force_closure(np.empty((0, 3, 2)), np.empty((0, 3, 2)), 0.3)
+    assert r.closure.shape == (0,) and r.margin.shape == (0,)
+    q = pd.epsilon(np.empty((0, 4, 3)), np.empty((0, 4, 3)), 0.3)
+    assert q.value.shape == (0,)
+    assert pd.friction_edges(np.empty((0, 3)), 0.3).shape == (0, 8, 3)
+
+
+def _recheck(res, closure_expected=None):
+    """Independent check of a decision's certificate on its own primitive wrenches."""
+    W = np.asarray(res.primitive_wrenches)
+    scale = np.abs(W).max()
+    if res.closure:
+        a = np.asarray(res.combination)
+        assert np.all(a > 0)
+        assert np.linalg.norm(a @ W) <= 1e-7 * scale * a.sum()
+        assert np.linalg.matrix_rank(W, tol=1e-9 * scale) == W.shape[1]
+    elif res.rank == W.shape[1]:
+        c = np.asarray(res.direction)
+        assert abs(np.linalg.norm(c) - 1) < 1e-9
+        assert np.all(W @ c >= -1e-7 * scale), "failure certificate contradicts itself"
+
+
+@given(st.integers(0, 2**32 - 1), st.integers(-90, 90), st.floats(-1e6, 1e6), st.sampled_from([2, 3]),
+       st.sampled_from(["exact", "pyramid:8"]))
+def test_verdicts_are_invariant_under_scale_and_translation(seed, exponent, shift, d, cone):
+    rng = np.random.default_rng(seed)
+    k = int(rng.integers(2, 6))
+    P = rng.normal(size=(k, d))
+    N = -P / np.linalg.norm(P, axis=1, keepdims=True) + 0.4 * rng.normal(size=(k, d))
+    N /= np.linalg.norm(N, axis=1, keepdims=True)
+    mu = float(rng.uniform(0, 0.8))
+    ref = pd.force_closure(P, N, mu, cone=cone)
+    s = 10.0 ** exponent
+    moved = pd.force_closure(P * s + shift * s, N, mu, cone=cone)
+    if not ref.boundary and not moved.boundary:
+        assert bool(moved.closure) == bool(ref.closure)
+        assert moved.margin == pytest.approx(ref.margin, rel=1e-6, abs=1e-9)
+    if cone != "exact" or d == 2:
+        _recheck(moved)
+
+
+# ----------------------------------------------------------------------------- the command line
+
+
+@pytest.fixture
+def hostile_files(tmp_path):
+    f = {}
+    (tmp_path / "binary.json").write_bytes(b"\xff\xfe\x00garbage\x80")
+    f["binary"] = tmp_path / "binary.json"
+    (tmp_path / "latin1.json").write_bytes('{"points": [[1, 2]], "x": "caf\xe9"}'.encode("latin-1"))
+    f["latin1"] = tmp_path / "latin1.json"
+    (tmp_path / "deep.json").write_text("[" * 100000 + "]" * 100000)
+    f["deep"] = tmp_path / "deep.json"
+    (tmp_path / "empty.json").write_text("")
+    f["empty"] = tmp_path / "empty.json"
+    (tmp_path / "junk.stl").write_bytes(bytes(range(256)) * 8)
+    f["junk-stl"] = tmp_path / "junk.stl"
+    (tmp_path / "junk.obj").write_text("v 1 2\nf 1 2 3 4 5\nnonsense\n")
+    f["junk-obj"] = tmp_path / "junk.obj"
+    (tmp_path / "list.json").write_text("[1, 2, 3]")
+    f["list"] = tmp_path / "list.json"
+    (tmp_path / "nan.json").write_text('{"contacts": [{"point": [NaN, 0], "normal": [1, 0]}], "mu": 0.3}')
+    f["nan"] = tmp_path / "nan.json"
+    g = {"contacts": [{"point": p.tolist(), "normal": n.tolist()} for p, n in zip(P2, N2, strict=True)],
+         "mu": 0.3}
+    (tmp_path / "grasp.json").write_text(json.dumps(g))
+    f["grasp"] = tmp_path / "grasp.json"
+    f["dir"] = tmp_path
+    return f
+
+
+_CLI = [
+    ["info", "{binary}"], ["info", "{latin1}"], ["info", "{deep}"], ["info", "{empty}"], ["info", "{junk-stl}"],
+    ["info", "{junk-obj}"], ["info", "{list}"], ["info", "{dir}"], ["info", "nosuchshape:1"], ["info", "box:-1,1,1"],
+    ["info", "box:nan,1,1"], ["info", "ellipse:1e-200,1e200"], ["info", "regular-polygon:2"],
+    ["grip", "{binary}"], ["grip", "{deep}"], ["grip", "ellipse:1e-200,1e200"], ["grip", "box:2,1,0.5", "--budget", "-1"],
+    ["grip", "box:2,1,0.5", "--budget", "nan"], ["grip", "box:2,1,0.5", "--plot", "{dir}/g.xyz"],
+    ["grip", "box:2,1,0.5", "--plot", "/nonexistent/g.png"], ["grip", "box:2,1,0.5", "--plot", "{dir}"],
+    ["analyze", "{binary}"], ["analyze", "{deep}"], ["analyze", "{nan}"], ["analyze", "{list}"],
+    ["analyze", "{grasp}", "--mu", "-1"], ["analyze", "{grasp}", "--cone", "pyramid:100000"],
+    ["analyze", "{grasp}", "--cone", "banana"], ["quality", "{deep}"], ["quality", "{grasp}", "--task", "a,b"],
+    ["antipodal", "box:2,1,0.5", "--top", "-1"], ["antipodal", "{junk-stl}"], ["concurrent", "box:1,1,1"],
+    ["plan", "box:2,1,0.5", "--fingers", "9"], ["plan", "box:2,1,0.5", "--budget", "1e12"],
+    ["triangle", "box:1,1,1"], ["triangle", "{binary}"], ["grope", "box:2,1,0.5"], ["grope", "sphere"],
+    ["grope", "ellipsoid:3,2,1"], ["grope", "box:2,1,0.5", "--fingers", "2"],
+    ["grope", "regular-polygon:6", "--animate", "{dir}/a.png"], ["gait", "box:1,1,1"],
+    ["gait", "ellipse:2,1", "--rotate", "1e300"], ["regions", "{binary}"], ["passive", "{binary}"],
+    ["passive", "{deep}"], ["demo", "--out", "/nonexistent/deeper/x"], ["demo", "--out", "{grasp}"],
+    ["verify", "box:1,1,1", "{binary}"], ["poses", "{junk-stl}"], ["poses", "box:0.05,0.05,0.05", "--gripper", "nope"],
+    ["dataset", "{binary}", "--out", "{grasp}"],
+]
+
+
+@pytest.mark.parametrize("argv", _CLI, ids=[" ".join(a) for a in _CLI])
+def test_cli_never_prints_a_traceback(argv, hostile_files, capsys):
+    args = [a.format(**{k: str(v) for k, v in hostile_files.items()}) for a in argv]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        rc = main(args)
+    out, err = capsys.readouterr()
+    assert "Traceback" not in err + out
+    assert "internal error" not in err, err
+    assert rc in (0, 2), (rc, err)
+    if rc == 2:
+        lines = [ln for ln in err.splitlines() if ln.strip()]
+        assert lines and lines[0].startswith("polydactyl: error: "), err
