@@ -300,3 +300,32 @@ def test_three_finger_region_projection_contains_the_segments_and_is_closure():
         pts = [F[i].to_world(geo[i][0] * (h - geo[i][2]) + s[i] * geo[i][1]) for i in range(3)]
         assert pd.force_closure(np.array(pts), reg.normals, 0.3).closure
     assert np.all(pr.A @ pr.vertices.T <= pr.b[:, None] + 1e-7)
+
+
+def test_tiny_friction_refuses_instead_of_certifying():
+    """Regression: at mu = 1e-12 the octahedron got two regions in which no grasp was force closure (the
+    pyramid face normals, from cross products of nearly equal edges, had random signs)."""
+    from polydactyl import force_closure
+    from polydactyl.regions import force_closure_regions
+
+    assert not force_closure_regions("octahedron:1", fingers=4, mu=1e-12).results
+    for mu in (1e-5, 1e-3):
+        res = force_closure_regions("octahedron:1", fingers=4, mu=mu)
+        assert res.results and res.stats["failed_check"] == 0
+        for r in res.results:
+            P = r.sample(200, seed=3)
+            assert force_closure(P, np.broadcast_to(r.normals, P.shape), mu, cone="pyramid:8").closure.all()
+
+
+@pytest.mark.parametrize("mu", [1e-12, 1e-6, 0.3, 2.0])
+def test_pyramid_face_normals_are_exact(mu):
+    import math
+
+    from polydactyl.regions import _pyramid
+
+    n = np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
+    E, F = _pyramid(n, math.atan(mu), 8, False)
+    # each face holds its two edges, points inward, and is unit
+    assert np.allclose(np.einsum("ij,ij->i", F, E), 0, atol=1e-15 * (1 + mu))
+    assert np.allclose(np.einsum("ij,ij->i", F, np.roll(E, -1, axis=0)), 0, atol=1e-15 * (1 + mu))
+    assert np.all(F @ n > 0) and np.allclose(np.linalg.norm(F, axis=1), 1)

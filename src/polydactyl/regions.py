@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 
 from ._typing import ArrayLike, FloatArray
-from .contact import friction_edges
+from .contact import friction_edges, tangent_basis
 from .errors import InvalidInputError
 from .polytope import Projection, project_polytope
 
@@ -293,9 +293,16 @@ def prop4(points: ArrayLike, normals: ArrayLike, mu: float) -> Condition:
 def _pyramid(n: FloatArray, th: float, m: int, circumscribed: bool) -> tuple[FloatArray, FloatArray]:
     """Edges (m, 3) and inward unit face normals (m, 3) of a pyramid around the circular cone."""
     E = friction_edges(n, math.tan(th), f"pyramid:{m}" + (":circumscribed" if circumscribed else ""))
-    F = np.cross(E, np.roll(E, -1, axis=0))
+    # Face j holds edges j and j+1, n + mu' u(a_j) and n + mu' u(a_j+1), whose common part along the
+    # bisector u_mid is mu' cos(pi/m): its inward normal is mu' cos(pi/m) n - u_mid, in closed form. (Cross
+    # products of neighbouring edges cancel catastrophically for thin cones: at mu = 1e-12 their signs were
+    # noise and the LP certified regions in which no grasp is force closure.)
+    mu_e = math.tan(th) * (1.0 if not circumscribed else 1.0 / math.cos(math.pi / m))
+    t1, t2 = tangent_basis(n)
+    a = 2.0 * np.pi * (np.arange(m) + 0.5) / m
+    u_mid = np.cos(a)[:, None] * t1 + np.sin(a)[:, None] * t2
+    F = mu_e * math.cos(math.pi / m) * n[None, :] - u_mid
     F /= np.linalg.norm(F, axis=1, keepdims=True)
-    F *= np.sign(F @ n)[:, None]
     return E, F
 
 
@@ -867,11 +874,26 @@ def force_closure_regions(obj: Any, *, fingers: int = 4, mu: float = 0.5, pyrami
         stats["too_close"] = stats.get("too_close", 0) + len(regs) - len(ok)
         return ok
 
+    def checked(regs: list[Region]) -> list[Region]:
+        """An independent check of every certificate: the region's centre grasp and its patch corners must be
+        force closure by the exact decision on the same inscribed pyramids; a region that fails is dropped
+        (and counted), never returned."""
+        from .closure import force_closure
+
+        ok = []
+        for r in regs:
+            P = np.concatenate([r.patches.mean(axis=1)[None], np.swapaxes(r.patches, 0, 1)])
+            N = np.broadcast_to(r.normals, P.shape)
+            if bool(np.all(force_closure(P, N, mu, cone=f"pyramid:{pyramid}").closure)):
+                ok.append(r)
+        stats["failed_check"] = stats.get("failed_check", 0) + len(regs) - len(ok)
+        return ok
+
     t0 = time.perf_counter()
     if fingers == 3:
         triples = list(itertools.combinations(range(len(facets)), 3))
         regs = [r for r in (region_segments(o, q, mu, clearance=clearance) for q in triples) if r is not None]
-        regs = spaced(regs)
+        regs = checked(spaced(regs))
         regs.sort(key=lambda r: -r.min_side)
         stats.update(triples=len(triples), with_region=len(regs), seconds=time.perf_counter() - t0)
         reason = "ok" if regs else "no facet triple passes Proposition 4 (angles, spanning, a common focus)"
@@ -894,6 +916,7 @@ def force_closure_regions(obj: Any, *, fingers: int = 4, mu: float = 0.5, pyrami
     for reg in cand[:nref]:
         full = region_box(o, reg.facets, mu, pyramid=pyramid, method="vertices", clearance=clearance)
         better.append(full if full is not None and full.min_side >= reg.min_side * (1 - 1e-9) else reg)
+    better = checked(better)
     better.sort(key=lambda r: -r.min_side)
     stats["refined"] = len(better)
     stats["seconds"] = time.perf_counter() - t0
