@@ -131,3 +131,27 @@ def test_real_mesh_regression_degenerate_pivots():
     for kind in ("equilibrium", "closure", "minimal"):
         g = pd.grip(body, kind, budget=3)
         assert g.equilibrium and (kind == "equilibrium" or g.closure)
+
+
+@pytest.mark.parametrize("scale,shift", [(1e-6, 1e6), (1e3, -1e6)])
+def test_grips_and_plans_far_from_the_origin(scale, shift):
+    """Regression: the bunny scaled by 1e-6 and moved by 1e6 was refused by grip (boundary wrenches 'do not
+    balance', residual 3e-6) because midpoints were formed in absolute coordinates; now every construction
+    works relative to the centroid and the verdicts are those at the origin."""
+    pybullet_data = pytest.importorskip("pybullet_data")
+    import os
+
+    from polydactyl.objects import Mesh, load
+
+    m0 = load(os.path.join(pybullet_data.getDataPath(), "bunny.obj"))
+    m = Mesh.create(m0.vertices * scale + shift, m0.faces)
+    assert m.info()["volume"] == pytest.approx(m0.info()["volume"] * scale**3, rel=1e-3)
+    assert not m.info()["exceptional"]
+    for kind in ("closure", "minimal"):
+        g = pd.grip(m, kind, budget=5)
+        assert g.closure and g.fingers <= (12 if kind == "closure" else 7)
+        # an independent check of the certificate: the grasp moved back to the origin is force closure too
+        back = (g.points - shift) / scale
+        assert pd.force_closure(back, g.normals).closure
+    p = pd.plan(m, 3, 0.5, budget=2)
+    assert p.grasps and all(q.certificate.closure for q in p.grasps)

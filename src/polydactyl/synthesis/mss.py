@@ -209,24 +209,29 @@ def boundary_wrenches(
     if isinstance(solid, Polygon):
         v = solid.vertices
         e = solid.edge_vectors
-        pts = np.concatenate([v + 0.25 * e, v + 0.75 * e])
+        relp = np.concatenate([v - c0 + 0.25 * e, v - c0 + 0.75 * e])
+        pts = relp + c0
         nrm = np.concatenate([solid.inward_normals, solid.inward_normals])
         w = np.concatenate([solid.edge_lengths, solid.edge_lengths]) / 2
         faces = np.concatenate([np.arange(solid.n), np.arange(solid.n)])
-        rel = (pts - c0) / rho
+        rel = relp / rho
         tau = rel[:, 0] * nrm[:, 1] - rel[:, 1] * nrm[:, 0]
         W = np.concatenate([nrm, tau[:, None]], axis=1)
         return pts, nrm, W, w, faces
-    tri = solid._tri
+    # points relative to the centroid first: a small mesh far from the origin (1e-6 across at 1e6) keeps its
+    # relative precision (absolute midpoints carry 1e-10 of rounding, 1e-4 of the size, and the weighted
+    # torques no longer balanced)
+    tri = solid._tri - c0
     cen = tri.mean(axis=1)
-    pts = (0.5 * (cen[:, None, :] + tri)).reshape(-1, 3)
+    rel = (0.5 * (cen[:, None, :] + tri)).reshape(-1, 3)
+    pts = rel + c0
     m = len(solid.faces)
     nrm = np.repeat(solid.inward_normals, 3, axis=0)
     w = np.repeat(solid.face_areas / 3.0, 3)
     faces = np.repeat(np.arange(m), 3)
     W = np.empty((3 * m, 6))
     W[:, :3] = nrm
-    W[:, 3:] = np.cross((pts - c0) / rho, nrm)
+    W[:, 3:] = np.cross(rel / rho, nrm)
     return pts, nrm, W, w, faces
 
 
@@ -508,9 +513,12 @@ def _mesh_fast(
     solid: Mesh, name: str, kind: str
 ) -> tuple[str, FloatArray, FloatArray, FloatArray, IntArray, int]:
     """MSS grips on a mesh with the fused streaming reductions (no 3N x 6 matrix is built)."""
-    V = np.ascontiguousarray(solid.vertices, dtype=np.float64)
+    # everything relative to the centroid (a small mesh far from the origin keeps its relative precision);
+    # the returned points are moved back
+    origin = np.asarray(solid.centroid, dtype=np.float64)
+    V = np.ascontiguousarray(solid.vertices - origin, dtype=np.float64)
     F = np.ascontiguousarray(solid.faces, dtype=np.int64)
-    c0 = np.ascontiguousarray(solid.centroid, dtype=np.float64)
+    c0 = np.zeros(3)
     rho = float(solid.largest_radius)
     N = 3 * len(F)
     none = np.zeros(0, dtype=np.int64)
@@ -522,7 +530,7 @@ def _mesh_fast(
         w = np.linalg.lstsq(A.T, np.append(np.zeros(6), 1.0), rcond=None)[0]
         keep = w > 1e-14
         w = np.clip(w[keep], 0, None)
-        return "equilibrium", P[keep], Nn[keep], w / w.sum(), basis[keep] // 3, N
+        return "equilibrium", P[keep] + origin, Nn[keep], w / w.sum(), basis[keep] // 3, N
     # closure: rank on a subsample, D independent rows G, then the conic reduction of -sum G
     step = max(1, N // 30000)
     sub = np.arange(0, N, step, dtype=np.int64)
@@ -549,7 +557,7 @@ def _mesh_fast(
     uniq, inv = np.unique(idx, return_inverse=True)
     wu = np.bincount(inv, weights=wts)
     P, Nn, _, _ = mesh_rows(V, F, c0, rho, uniq)
-    return "closure", P, Nn, wu / wu.sum(), uniq // 3, N
+    return "closure", P + origin, Nn, wu / wu.sum(), uniq // 3, N
 
 
 # ---------------------------------------------------------------------------------------- minimal grips
