@@ -37,13 +37,14 @@ def _array_mutations(P):
         "nan": np.where(eye, np.nan, P), "inf": P * np.inf, "complex": P.astype(complex) + 1j,
         "strings": P.astype(str), "1e300": P * 1e300, "1e-300": P * 1e-300, "1e200": P * 1e200,
         "wrong-dim": np.c_[P, P[:, :1]], "scalar": 1.0, "none": None, "ragged": [[1, 2], [3]],
-        "bool": P > 0, "objects": np.array([object()] * P.size).reshape(P.shape), "duplicate": np.r_[P, P[:1]],
-        "flat": P.ravel(), "ints": P.astype(int),
+        "bool": P > 0, "objects": np.array([object()] * P.size).reshape(P.shape),
+        "duplicate": np.r_[P, P[:1]], "flat": P.ravel(), "ints": P.astype(int),
     }
 
 
-_SCALARS = {"complex": 1 + 1j, "string": "0.5", "nan": np.nan, "inf": np.inf, "negative": -1.0, "1e300": 1e300,
-            "1e-300": 1e-300, "none": None, "list": [1, 2], "bool": True, "zero": 0.0, "object": object()}
+_SCALARS = {"complex": 1 + 1j, "string": "0.5", "nan": np.nan, "inf": np.inf, "negative": -1.0,
+            "1e300": 1e300, "1e-300": 1e-300, "none": None, "list": [1, 2], "bool": True, "zero": 0.0,
+            "object": object()}
 
 
 def _calls():
@@ -209,26 +210,61 @@ def hostile_files(tmp_path):
     return f
 
 
-_CLI = [
-    ["info", "{binary}"], ["info", "{latin1}"], ["info", "{deep}"], ["info", "{empty}"], ["info", "{junk-stl}"],
-    ["info", "{junk-obj}"], ["info", "{list}"], ["info", "{dir}"], ["info", "nosuchshape:1"], ["info", "box:-1,1,1"],
-    ["info", "box:nan,1,1"], ["info", "ellipse:1e-200,1e200"], ["info", "regular-polygon:2"],
-    ["grip", "{binary}"], ["grip", "{deep}"], ["grip", "ellipse:1e-200,1e200"], ["grip", "box:2,1,0.5", "--budget", "-1"],
-    ["grip", "box:2,1,0.5", "--budget", "nan"], ["grip", "box:2,1,0.5", "--plot", "{dir}/g.xyz"],
-    ["grip", "box:2,1,0.5", "--plot", "/nonexistent/g.png"], ["grip", "box:2,1,0.5", "--plot", "{dir}"],
-    ["analyze", "{binary}"], ["analyze", "{deep}"], ["analyze", "{nan}"], ["analyze", "{list}"],
-    ["analyze", "{grasp}", "--mu", "-1"], ["analyze", "{grasp}", "--cone", "pyramid:100000"],
-    ["analyze", "{grasp}", "--cone", "banana"], ["quality", "{deep}"], ["quality", "{grasp}", "--task", "a,b"],
-    ["antipodal", "box:2,1,0.5", "--top", "-1"], ["antipodal", "{junk-stl}"], ["concurrent", "box:1,1,1"],
-    ["plan", "box:2,1,0.5", "--fingers", "9"], ["plan", "box:2,1,0.5", "--budget", "1e12"],
-    ["triangle", "box:1,1,1"], ["triangle", "{binary}"], ["grope", "box:2,1,0.5"], ["grope", "sphere"],
-    ["grope", "ellipsoid:3,2,1"], ["grope", "box:2,1,0.5", "--fingers", "2"],
-    ["grope", "regular-polygon:6", "--animate", "{dir}/a.png"], ["gait", "box:1,1,1"],
-    ["gait", "ellipse:2,1", "--rotate", "1e300"], ["regions", "{binary}"], ["passive", "{binary}"],
-    ["passive", "{deep}"], ["demo", "--out", "/nonexistent/deeper/x"], ["demo", "--out", "{grasp}"],
-    ["verify", "box:1,1,1", "{binary}"], ["poses", "{junk-stl}"], ["poses", "box:0.05,0.05,0.05", "--gripper", "nope"],
-    ["dataset", "{binary}", "--out", "{grasp}"],
-]
+_CLI = [a.split() for a in (
+    "info {binary}",
+    "info {latin1}",
+    "info {deep}",
+    "info {empty}",
+    "info {junk-stl}",
+    "info {junk-obj}",
+    "info {list}",
+    "info {dir}",
+    "info nosuchshape:1",
+    "info box:-1,1,1",
+    "info box:nan,1,1",
+    "info ellipse:1e-200,1e200",
+    "info regular-polygon:2",
+    "grip {binary}",
+    "grip {deep}",
+    "grip ellipse:1e-200,1e200",
+    "grip box:2,1,0.5 --budget -1",
+    "grip box:2,1,0.5 --budget nan",
+    "grip box:2,1,0.5 --plot {dir}/g.xyz",
+    "grip box:2,1,0.5 --plot /nonexistent/g.png",
+    "grip box:2,1,0.5 --plot {dir}",
+    "analyze {binary}",
+    "analyze {deep}",
+    "analyze {nan}",
+    "analyze {list}",
+    "analyze {grasp} --mu -1",
+    "analyze {grasp} --cone pyramid:100000",
+    "analyze {grasp} --cone banana",
+    "quality {deep}",
+    "quality {grasp} --task a,b",
+    "antipodal box:2,1,0.5 --top -1",
+    "antipodal {junk-stl}",
+    "concurrent box:1,1,1",
+    "plan box:2,1,0.5 --fingers 9",
+    "plan box:2,1,0.5 --budget 1e12",
+    "triangle box:1,1,1",
+    "triangle {binary}",
+    "grope box:2,1,0.5",
+    "grope sphere",
+    "grope ellipsoid:3,2,1",
+    "grope box:2,1,0.5 --fingers 2",
+    "grope regular-polygon:6 --animate {dir}/a.png",
+    "gait box:1,1,1",
+    "gait ellipse:2,1 --rotate 1e300",
+    "regions {binary}",
+    "passive {binary}",
+    "passive {deep}",
+    "demo --out /nonexistent/deeper/x",
+    "demo --out {grasp}",
+    "verify box:1,1,1 {binary}",
+    "poses {junk-stl}",
+    "poses box:0.05,0.05,0.05 --gripper nope",
+    "dataset {binary} --out {grasp}",
+)]
 
 
 @pytest.mark.parametrize("argv", _CLI, ids=[" ".join(a) for a in _CLI])

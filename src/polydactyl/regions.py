@@ -875,9 +875,11 @@ def force_closure_regions(obj: Any, *, fingers: int = 4, mu: float = 0.5, pyrami
         return ok
 
     def checked(regs: list[Region]) -> list[Region]:
-        """An independent check of every certificate: the region's centre grasp and its patch corners must be
-        force closure by the exact decision on the same inscribed pyramids; a region that fails is dropped
-        (and counted), never returned."""
+        """Re-check every certificate independently; drop (and count) a region that fails.
+
+        The region's centre grasp and its patch corners must be force closure by the exact decision on the
+        same inscribed pyramids.
+        """
         from .closure import force_closure
 
         ok = []
