@@ -169,3 +169,24 @@ def test_unbounded_work_is_refused_up_front():
         pd.plan("box:2,1,1", fingers=3, mu=0.5, budget=1e12)
     with pytest.raises(InvalidInputError, match="grid"):
         double_normals(pd.load("ellipse:2,1"), grid=10**9)
+
+
+def test_more_unbounded_work_is_refused_up_front():
+    import polydactyl as pd
+    from polydactyl import passive
+    from polydactyl.errors import InvalidInputError
+    from polydactyl.gaits import plan_gait
+    from polydactyl.synthesis.antipodal import concurrent_grasp, surface_double_normals
+
+    with pytest.raises(InvalidInputError, match="at most 20 turns"):
+        plan_gait("ellipse:2,1", rotate=1e300)
+    with pytest.raises(InvalidInputError, match="starts must be <= 100000"):
+        concurrent_grasp(pd.load("ellipse:2,1"), starts=10**9)
+    with pytest.raises(InvalidInputError, match="starts must be <= 1000000"):
+        surface_double_normals(pd.load("ellipsoid:3,2,1"), starts=10**9)
+    g = passive.PassiveGrasp.create([[1, 0], [-1, 0]], [[-1, 0], [1, 0]], 0.5, [[-1, 0], [1, 0]],
+                                    stiffness=np.eye(2))
+    with pytest.raises(InvalidInputError, match="over the limit"):
+        passive.passive_sets(g, resolution=10**9)
+    with pytest.raises(InvalidInputError, match="max_time must be between"):
+        passive.simulate(g, [0.0, 0.0, 0.0], max_time=1e-300)

@@ -57,6 +57,9 @@ class GaitRangeError(InvalidInputError):
         self.needed = needed
 
 
+MAX_ROTATE = 20 * 2 * math.pi
+"""Largest rotation one plan may ask for (20 turns; 720 degrees take about a second)."""
+
 def _curve(obj: Any) -> tuple[Any, str]:
     from .objects import load
     from .objects.smooth import Curve
@@ -388,6 +391,10 @@ def plan_gait(
         raise InvalidInputError("mu must be > 0 (the gaits rely on friction, assumption A3)")
     if not (math.isfinite(rotate) and rotate != 0):
         raise InvalidInputError("rotate must be a finite non-zero angle")
+    if abs(rotate) > MAX_ROTATE:
+        raise InvalidInputError(f"rotate must be at most {MAX_ROTATE / (2 * math.pi):g} turns "
+                                f"({MAX_ROTATE:.4g} rad) in one plan, got {rotate:.4g} rad; plan longer "
+                                "rotations as successive gaits (the work grows with the angle)")
     if not (range > 0 and math.isfinite(range)):
         raise InvalidInputError("range must be > 0")
     L = float(c.arc_length)

@@ -428,6 +428,9 @@ class PassiveDecision:
         }
 
 
+MAX_CELLS = 5e7
+"""Most grid cells ``resolution^n`` one passive_sets call may ask for."""
+
 def _limits(grasp: PassiveGrasp, H: FloatArray) -> tuple[float, float]:
     """Preload and stiffness scale limits of the stability of ``q = 0`` (generalised eigenvalues)."""
     if "rigid" in grasp.kinds:
@@ -800,6 +803,9 @@ def passive_sets(
     ref = int(refine if refine is not None else (4 if d == 2 else 2))
     if res < 4 or ref < 1:
         raise InvalidInputError("resolution must be >= 4 and refine >= 1")
+    if float(res) ** n > MAX_CELLS:
+        raise InvalidInputError(f"resolution {res} gives {res}^{n} grid cells, over the limit "
+                                f"{MAX_CELLS:.0e}; use resolution <= {int(MAX_CELLS ** (1 / n))}")
     q0 = np.zeros(n)
     fe0, sb0 = g.classify(q0)
     if not fe0:
@@ -1031,6 +1037,13 @@ def simulate(
     if load not in ("ramp", "step"):
         raise InvalidInputError(f"load must be 'ramp' or 'step', got {load!r}")
     Tr = 30 * slow if load == "ramp" else 0.0
+    if max_time is not None:
+        from ._validate import real_scalar
+
+        real_scalar(max_time, "max_time", lo=0.0, lo_open=True)
+        if not 1e-6 * slow <= max_time <= 1e6 * slow:
+            raise InvalidInputError(f"max_time must be between 1e-6 and 1e6 times the slowest time constant "
+                                    f"{slow:.3g} s of this grasp, got {max_time:g}")
     T = float(max_time) if max_time is not None else Tr + 60 * slow
     L = g.scale
     fsc = max(float(np.abs(g.preload).max()), float(np.linalg.norm(we[:d])),

@@ -38,6 +38,7 @@ import numpy as np
 from numba import njit
 
 from .._typing import BoolArray, FloatArray, IntArray
+from .._validate import integer
 from ..closure import force_closure
 from ..errors import InvalidInputError
 from ..objects.smooth import Curve
@@ -359,6 +360,7 @@ def concurrent_grasp(curve: Any, alpha: float = 1.0, *, mu: float = 0.01, starts
 
     best = None
     s0 = np.array([0.0, 1 / 3, 2 / 3])
+    starts = integer(starts, "starts", lo=1, hi=100_000)
     for k in range(starts):
         x0 = c.parameter_at((s0 + rng.uniform()) * c.arc_length) if k else c.parameter_at(s0 * c.arc_length)
         res = minimize(objective, x0, jac=True, method="BFGS", options={"gtol": 1e-12, "maxiter": 500})
@@ -627,6 +629,7 @@ def surface_double_normals(surface: Any, *, starts: int = 200, tol: float = 1e-1
         return [SurfacePair(np.stack([p, -p]), np.stack([-d, d]), "degenerate", 2 * float(rf(d)),
                             note="every diameter of the sphere is a double normal (infinitely many "
                                  "antipodal pairs); this is one representative")]
+    starts = integer(starts, "starts", lo=1, hi=1_000_000)
     k = np.arange(starts) + 0.5
     z = 1 - 2 * k / starts
     ang = np.pi * (1 + 5**0.5) * k
@@ -812,7 +815,8 @@ def three_finger_grasp(surface: Any, alpha: float = 1.0, *, mu: float = 0.01, st
         return -float(sum(di**alpha for di in d))
 
     best: Any = None
-    for _ in range(max(int(starts), 1)):
+    starts = integer(starts, "starts", lo=1, hi=100_000)
+    for _ in range(starts):
         u, v = s.sample_params(3, rng)
         x0 = np.column_stack([u, v]).ravel()
         r = minimize(neg_f, x0, method="L-BFGS-B", options={"ftol": 1e-15, "gtol": 1e-11, "maxiter": 2000})
