@@ -572,3 +572,24 @@ def test_mass_properties_are_invariant_under_translation_far_from_the_origin(off
     assert far.volume == pytest.approx(base.volume, rel=1e-6)
     assert np.allclose(far.centroid - shift, base.centroid, atol=1e-6 * 0.1)
     assert far.info()["exceptional"] == base.info()["exceptional"]
+
+
+def test_load_takes_objects_in_memory():
+    """Regression: load(trimesh_mesh) said 'must be a spec string or a path' and plan(trimesh_mesh) raised
+    AttributeError."""
+    import trimesh
+
+    import polydactyl as pd
+
+    t = trimesh.creation.box((0.1, 0.06, 0.04))
+    m = pd.load(t)
+    assert m.kind == "mesh" and m.info()["volume"] == pytest.approx(0.1 * 0.06 * 0.04)
+    assert pd.load(m) is m
+    assert pd.load(trimesh.Scene([t])).info()["volume"] == pytest.approx(m.info()["volume"])
+    assert pd.load((t.vertices, t.faces)).info()["volume"] == pytest.approx(m.info()["volume"])
+    assert pd.load(np.array([[0, 0], [2, 0], [2, 1], [0, 1.0]])).kind == "polygon"
+    p = pd.plan(t, 3, 0.5, budget=1)
+    assert p.grasps and p.best.certificate.closure
+    assert pd.grip(t).closure
+    with pytest.raises(pd.InvalidInputError, match="a trimesh.Trimesh"):
+        pd.load(object())

@@ -92,14 +92,14 @@ def check_output(path: str | os.PathLike[str], formats: tuple[str, ...] | None =
     p = Path(path)
     if str(path) == "":
         raise InvalidInputError(f"{option}: empty file name")
+    if p.is_dir():
+        raise InvalidInputError(f"{option} {str(path)!r} is a folder; give a file name inside it")
     if formats is not None:
         ext = p.suffix.lower().lstrip(".")
         if ext not in formats:
             got = "." + ext if ext else "(no extension)"
             raise InvalidInputError(f"{option} {str(path)!r}: unsupported format {got}; use one of "
                                     + ", ".join("." + f for f in formats))
-    if p.is_dir():
-        raise InvalidInputError(f"{option} {str(path)!r} is a folder; give a file name inside it")
     parent = p.parent if str(p.parent) else Path(".")
     if not parent.is_dir():
         raise InvalidInputError(f"{option} {str(path)!r}: the folder {str(parent)!r} does not exist; create "

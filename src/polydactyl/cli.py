@@ -74,6 +74,35 @@ _ANIMATION = _Output("animation")
 _FOLDER = _Output("dir")
 
 
+def _object_options(f: Any) -> Any:
+    """The options of every command that takes an OBJECT: --repair, --body, --clean (as `info` has them)."""
+
+    def keep(ctx: Any, param: Any, value: Any) -> Any:
+        ctx.meta.setdefault("object_options", {})[param.name] = value
+        return value
+
+    f = click.option("--clean", is_flag=True, expose_value=False, callback=keep,
+                     help="Polygons: drop repeated and collinear vertices.")(f)
+    f = click.option("--body", default=None, expose_value=False, callback=keep, metavar="INDEX|largest|union",
+                     help="Meshes with several bodies: which one (default: their union if all are valid).")(f)
+    f = click.option("--repair", is_flag=True, expose_value=False, callback=keep,
+                     help="Meshes: repair (merge vertices, fill holes, fix winding).")(f)
+    return f
+
+
+def _load(spec: str) -> Any:
+    """Load OBJECT with the command's object options."""
+    from .objects import load
+
+    ctx = click.get_current_context(silent=True)
+    opts = dict(ctx.meta.get("object_options", {})) if ctx is not None else {}
+    body = opts.get("body")
+    body_arg: int | str | None = None
+    if body is not None:
+        body_arg = body if body in ("largest", "union") else _int_option("--body", body)
+    return load(spec, repair=bool(opts.get("repair")), body=body_arg, clean=bool(opts.get("clean")))
+
+
 def _save(fig: Any, path: str) -> None:
     from ._output import save_figure
 
@@ -209,6 +238,7 @@ def _short(v: Any) -> str:
 
 @cli.command()
 @click.argument("target", metavar="GRASP.json | OBJECT")
+@_object_options
 @click.option("--grasp", "grasp_path", default=None, metavar="FILE.json",
               help="The grasp document, when the first argument is the OBJECT it grasps (its centroid and "
               "largest radius become the torque reference and scale).")
@@ -234,11 +264,10 @@ def analyze(target: str, grasp_path: str | None, mu: float | None, cone: str | N
         grasp = target
         doc = read_grasp(grasp)
     else:
-        from .objects import load
 
         grasp = grasp_path
         doc = read_grasp(grasp)
-        o = load(target)
+        o = _load(target)
         if o.dimension != doc.points.shape[1]:
             raise PolydactylError(
                 f"{target} is {o.dimension}D but the grasp in {grasp} is {doc.points.shape[1]}D"
@@ -301,6 +330,7 @@ def _fmt(x: float | None) -> str:
 
 @cli.command("grip")
 @click.argument("obj", metavar="OBJECT")
+@_object_options
 @click.option("--equilibrium", "kind", flag_value="equilibrium", help="At most D+1 fingers in equilibrium.")
 @click.option("--closure", "kind", flag_value="closure", default=True,
               help="At most 2D fingers in force closure (default).")
@@ -318,10 +348,9 @@ def grip_cmd(obj: str, kind: str, budget: float, as_json: bool, plot_path: str |
     By default the fingers have a size (4% of the object's largest radius) and keep that far from sharp
     edges; --point-fingers gives the papers' point-finger grips.
     """
-    from .objects import load
     from .synthesis import grip
 
-    o = load(obj)
+    o = _load(obj)
     size = _finger_size(o, finger_radius, clearance, point_fingers)
     g = grip(o, kind, budget=budget, finger_radius=size.radius,  # type: ignore[arg-type]
              clearance=size.clearance)
@@ -350,6 +379,7 @@ def grip_cmd(obj: str, kind: str, budget: float, as_json: bool, plot_path: str |
 
 @cli.command()
 @click.argument("obj", metavar="OBJECT")
+@_object_options
 @click.option("--all", "show_all", is_flag=True, help="Every double normal, not only the antipodal ones.")
 @click.option("--mu", type=_MU, default=0.1, show_default=True, help="Friction of the closure check.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
@@ -361,10 +391,10 @@ def grip_cmd(obj: str, kind: str, budget: float, as_json: bool, plot_path: str |
 def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot_path: str | None,
               finger_radius: float | None, clearance: float | None, point_fingers: bool) -> None:
     """Antipodal pairs: double normals of smooth shapes; edge or face pairs within atan(mu)."""
-    from .objects import Polygon, load
+    from .objects import Polygon
     from .synthesis.antipodal import antipodal_edge_pairs, double_normals
 
-    o = load(obj)
+    o = _load(obj)
     if isinstance(o, Polygon):
         ep = antipodal_edge_pairs(o, mu, top=top)
         docs = [{"points": ep.points[k].tolist(), "normals": ep.normals[k].tolist(),
@@ -431,6 +461,7 @@ def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot
 
 @cli.command()
 @click.argument("obj", metavar="OBJECT")
+@_object_options
 @click.option("--alpha", type=_Real(0.0, 1.0, lo_open=True), default=1.0, show_default=True,
               help="psi(x) = x^alpha, 0 < alpha <= 1.")
 @click.option("--family", type=click.IntRange(1, 1000), default=None,
@@ -442,14 +473,13 @@ def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot
 def concurrent(obj: str, alpha: float, family: int | None, mu: float, as_json: bool,
                plot_path: str | None) -> None:
     """Three-finger grasps whose inward normals meet inside the triangle (smooth curves and surfaces)."""
-    from .objects import load
     from .objects.smooth import Surface
     from .synthesis.antipodal import concurrent_grasp, three_finger_grasp
 
     alphas = [alpha] if family is None else [1.0 - k / family for k in range(family)]
     if family is not None and family < 1:
         raise PolydactylError("--family must be a positive integer")
-    o3 = load(obj)
+    o3 = _load(obj)
     if isinstance(o3, Surface):
         gs = [three_finger_grasp(o3, a, mu=mu) for a in alphas]
         if as_json:
@@ -460,7 +490,7 @@ def concurrent(obj: str, alpha: float, family: int | None, mu: float, as_json: b
                        f"closure {g.closure}  no antipodal pair (min angle {g.antipodal_angle:.3g} rad)  "
                        "points " + "; ".join(_short(p.tolist()) for p in g.points))
         return
-    out = [concurrent_grasp(obj, a, mu=mu) for a in alphas]
+    out = [concurrent_grasp(o3, a, mu=mu) for a in alphas]
     if plot_path:
         o = o3
         _plot_triples(o.point(np.linspace(0, o.period, 400, endpoint=False)), out, plot_path,
@@ -478,6 +508,7 @@ def concurrent(obj: str, alpha: float, family: int | None, mu: float, as_json: b
 @click.option("--object", "obj", default=None, metavar="OBJECT",
               help="The grasped object: its centroid and largest radius become the torque reference and "
               "scale (unless the document fixes them).")
+@_object_options
 @click.option("--mu", type=_MU, default=None, help="Friction coefficient for every contact (overrides).")
 @click.option("--cone", default="pyramid:8", show_default=True,
               help="3D pyramid model: pyramid:M or pyramid:M:circumscribed (2D cones are exact).")
@@ -494,9 +525,8 @@ def quality(grasp: str, obj: str | None, mu: float | None, cone: str, task: str 
     if obj is not None:
         import dataclasses
 
-        from .objects import load
 
-        o = load(obj)
+        o = _load(obj)
         if o.dimension != doc.points.shape[1]:
             raise PolydactylError(f"{obj} is {o.dimension}D but the grasp in {grasp} is "
                                   f"{doc.points.shape[1]}D")
@@ -530,6 +560,7 @@ def quality(grasp: str, obj: str | None, mu: float | None, cone: str, task: str 
 
 @cli.command("plan")
 @click.argument("obj", metavar="OBJECT")
+@_object_options
 @click.option("--fingers", type=click.IntRange(2, 5), default=3, show_default=True,
               help="Number of fingers, 2 to 5.")
 @click.option("--mu", type=_MU, default=0.5, show_default=True, help="Friction coefficient.")
@@ -550,10 +581,9 @@ def plan_cmd(obj: str, fingers: int, mu: float, top: int, budget: float, norm: s
 
     Fingers have a size by default (4% of the object's largest radius) and keep clear of sharp edges.
     """
-    from .objects import load
     from .synthesis import plan
 
-    o = load(obj)
+    o = _load(obj)
     size = _finger_size(o, finger_radius, clearance, point_fingers)
     res = plan(o, fingers, mu, top=top, budget=budget, norm=norm, cone=cone, seed=seed,
                finger_radius=size.radius, clearance=size.clearance)
@@ -603,6 +633,7 @@ def _plot_plan(o: Any, res: Any, path: str) -> None:
 
 @cli.command()
 @click.argument("obj", metavar="OBJECT")
+@_object_options
 @click.option("--mu", type=_MU, default=0.1, show_default=True,
               help="Friction of the midpoint grasp's closure check.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
@@ -612,7 +643,7 @@ def triangle(obj: str, mu: float, as_json: bool, plot_path: str | None) -> None:
     """Minimal-area enclosing triangle of OBJECT (2D) and its midpoint grasp (Klee)."""
     from .reactive import min_enclosing_triangle
 
-    t = min_enclosing_triangle(obj)
+    t = min_enclosing_triangle(_load(obj))
     doc = t.to_dict(mu)
     if plot_path is not None:
         import matplotlib
@@ -650,6 +681,7 @@ def triangle(obj: str, mu: float, as_json: bool, plot_path: str | None) -> None:
 
 @cli.command()
 @click.argument("obj", metavar="OBJECT")
+@_object_options
 @click.option("--fingers", type=click.Choice(["3", "2"]), default="3", show_default=True,
               help="3: the groping hand; 2: the reactive parallel-jaw gripper.")
 @click.option("--schedule", type=click.Choice(["synchronous", "asynchronous"]), default="synchronous",
@@ -666,7 +698,7 @@ def grope(obj: str, fingers: str, schedule: str, rotation: float, as_json: bool,
     from .reactive import parallel_jaw
 
     if fingers == "2":
-        j = parallel_jaw(obj, direction=np.deg2rad(rotation))
+        j = parallel_jaw(_load(obj), direction=np.deg2rad(rotation))
         doc: dict[str, Any] = {"trajectory": [{"direction": d} for d in j.directions], "final": j.to_dict()}
         if as_json:
             _echo_json(doc)
@@ -675,7 +707,7 @@ def grope(obj: str, fingers: str, schedule: str, rotation: float, as_json: bool,
                    f"closing direction {np.degrees(j.direction) % 360:.6g} deg, contacts "
                    + "; ".join(_short(p.tolist()) for p in j.points))
         return
-    r = grope_fn(obj, schedule=schedule, rotation=np.deg2rad(rotation))
+    r = grope_fn(_load(obj), schedule=schedule, rotation=np.deg2rad(rotation))
     if animate_path is not None:
         _animate_grope(obj, r, animate_path)
     if as_json:
@@ -699,7 +731,7 @@ def _animate_grope(obj: str, r: Any, path: str) -> None:
 
     from .reactive import min_enclosing_triangle
 
-    hull = min_enclosing_triangle(obj).hull
+    hull = min_enclosing_triangle(_load(obj)).hull
     fig, ax = plt.subplots(figsize=(4.5, 4))
     allp = np.concatenate([s["triangle"] for s in r.trajectory] + [hull])
     lo, hi = allp.min(axis=0), allp.max(axis=0)
@@ -866,6 +898,7 @@ def passive(spec_path: str, as_json: bool, plot_path: str | None, resolution: in
 
 @cli.command()
 @click.argument("obj", metavar="OBJECT")
+@_object_options
 @click.option("--fingers", type=click.Choice(["3", "4"]), default="3", show_default=True)
 @click.option("--rotate", "rotate_deg", type=_ANGLE, default=720.0, show_default=True,
               help="Target rotation in degrees (negative: clockwise).")
@@ -890,7 +923,7 @@ def gait(obj: str, fingers: str, rotate_deg: float, range_deg: float | None, mu:
     if k == 3 and style is not None:
         raise PolydactylError("--style is for 4 fingers (3 fingers use the three-finger gait)")
     default = {"three": 190.0, "pairs": 100.0, "cyclic": 180.0}[st]
-    g = plan_gait(obj, fingers=k, rotate=math.radians(rotate_deg),
+    g = plan_gait(_load(obj), fingers=k, rotate=math.radians(rotate_deg),
                   range=math.radians(range_deg if range_deg is not None else default), mu=mu, style=st)
     chk = check(g)
     if not chk.ok:  # the planner only returns checked gaits; this guards the guard
@@ -917,6 +950,7 @@ def gait(obj: str, fingers: str, rotate_deg: float, range_deg: float | None, mu:
 
 @cli.command()
 @click.argument("obj", metavar="OBJECT")
+@_object_options
 @click.option("--fingers", type=click.Choice(["3", "4"]), default="4", show_default=True)
 @click.option("--mu", type=_MU, default=0.2, show_default=True)
 @click.option("--pyramid", type=click.IntRange(3, 1024), default=8, show_default=True,
@@ -935,12 +969,11 @@ def regions(obj: str, fingers: str, mu: float, pyramid: int, top: int, projectio
 
     Regions keep the finger clearance from sharp edges (default 4% of the largest radius).
     """
-    from .objects import load
     from .regions import force_closure_regions, region_projection
 
     if projection and fingers != "4":
         raise click.UsageError("--projection is for --fingers 4 (three-finger regions are segments)")
-    o = load(obj)
+    o = _load(obj)
     size = _finger_size(o, finger_radius, clearance, point_fingers)
     res = force_closure_regions(o, fingers=int(fingers), mu=mu, pyramid=pyramid, top=top,
                                 finger_radius=size.radius, clearance=size.clearance)
@@ -948,7 +981,7 @@ def regions(obj: str, fingers: str, mu: float, pyramid: int, top: int, projectio
     for i, r in enumerate(res.results if projection else []):
         click.echo(f"projecting the region of facets {list(r.facets)} ({i + 1}/{len(res.results)}) ...",
                    err=True)
-        projs.append(region_projection(load(obj), r.facets, mu, pyramid=pyramid))
+        projs.append(region_projection(o, r.facets, mu, pyramid=pyramid))
     if plot_path is not None:
         _plot_regions(obj, res, plot_path)
     if as_json:
@@ -982,9 +1015,8 @@ def _plot_regions(obj: str, res: Any, path: str) -> None:
     import matplotlib.pyplot as plt
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-    from .objects import load
 
-    o = load(obj)
+    o = _load(obj)
     fig = plt.figure(figsize=(6, 6))
     ax = fig.add_subplot(projection="3d")
     tri = o.vertices[o.faces]
@@ -1076,6 +1108,7 @@ def _read_grasps(path: str) -> list[Any]:
 
 @cli.command("verify")
 @click.argument("obj", metavar="OBJECT")
+@_object_options
 @click.argument("grasp_path", metavar="GRASP.json | GRASPS.jsonl")
 @click.option("--model", type=click.Choice(["frictionless", "hard", "soft"]), default=None,
               help="Contact model (MuJoCo condim 1 / 3 / 4) [default: as the grasp says].")
@@ -1100,8 +1133,10 @@ def verify_cmd(obj: str, grasp_path: str, model: str | None, mu: float | None, g
     settings = PhysicsSettings(preload=preload, gravity=gravity)
     docs = _read_grasps(grasp_path)
     kw: dict[str, Any] = {"settings": settings, "model": model, "mu": mu, "seed": seed}
+    ctx = click.get_current_context()
+    target: Any = _load(obj) if any(ctx.meta.get("object_options", {}).values()) else obj
     if len(docs) == 1:
-        v = verify(obj, docs[0], **kw)
+        v = verify(target, docs[0], **kw)
         if as_json:
             _echo_json({"object": obj, "grasp": grasp_path, **v.to_dict()})
             return
@@ -1113,7 +1148,7 @@ def verify_cmd(obj: str, grasp_path: str, model: str | None, mu: float | None, g
         click.echo(f"  weakest direction holds up to {float(v.strength.min()):.3g} N; largest displacement "
                    f"at the smallest load {float(v.displacement[:, 0].max()) * 1e6:.3g} um")
         return
-    res = verify_many(obj, docs, workers=workers, progress=True, **kw)
+    res = verify_many(target, docs, workers=workers, progress=True, **kw)
     held = sum(1 for r in res if r["ok"] and r["result"]["holds"])
     failed = sum(1 for r in res if not r["ok"])
     if as_json:
@@ -1131,6 +1166,7 @@ def verify_cmd(obj: str, grasp_path: str, model: str | None, mu: float | None, g
 
 @cli.command("poses")
 @click.argument("obj", metavar="OBJECT")
+@_object_options
 @click.option("--gripper", default="franka", show_default=True,
               help="franka, robotiq_2f85, hand3, or a spec JSON file (see docs/grippers.md).")
 @click.option("--mu", type=_MU, default=0.5, show_default=True, help="Friction coefficient.")
@@ -1150,10 +1186,9 @@ def poses_cmd(obj: str, gripper: str, mu: float, top: int, angles: int, shake: b
     errors. A hand spec (kind "hand"): palm poses from which every fingertip reaches the planner's contacts.
     """
     from .grippers import GripperSpec, gripper_poses, hand_poses, load_gripper
-    from .objects import load
 
     g = load_gripper(gripper)
-    o = load(obj)
+    o = _load(obj)
     if not isinstance(g, GripperSpec):
         hp = hand_poses(o, g, mu=mu)
         doc = {"object": obj, **hp.to_dict()}

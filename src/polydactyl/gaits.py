@@ -64,7 +64,7 @@ def _curve(obj: Any) -> tuple[Any, str]:
     from .objects import load
     from .objects.smooth import Curve
 
-    c = load(obj) if isinstance(obj, str) else obj
+    c = load(obj)
     if not isinstance(c, Curve):
         raise InvalidInputError(
             f"finger gaits need a smooth closed curve (ellipse:..., superellipse:..., fourier:... or a JSON "

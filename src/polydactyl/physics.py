@@ -425,7 +425,7 @@ def _directions(n_random: int, seed: int) -> FloatArray:
 def _as_object(obj: Any) -> Any:
     from .objects import Mesh, load
 
-    o = load(obj) if isinstance(obj, str) else obj
+    o = load(obj)
     if hasattr(o, "to_mesh") and not isinstance(o, Mesh):
         o = o.to_mesh(3)
     if int(getattr(o, "dimension", 3)) != 3 or not hasattr(o, "faces"):

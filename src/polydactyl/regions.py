@@ -844,7 +844,7 @@ def force_closure_regions(obj: Any, *, fingers: int = 4, mu: float = 0.5, pyrami
 
     from .objects import load
 
-    o = load(obj) if isinstance(obj, str) else obj
+    o = load(obj)
     if getattr(o, "kind", None) != "mesh":
         raise InvalidInputError(f"force-closure regions need a polyhedral mesh; {getattr(o, 'name', obj)} "
                                 f"is a {getattr(o, 'kind', type(o).__name__)}")

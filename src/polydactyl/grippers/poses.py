@@ -286,7 +286,7 @@ def _spec_and_mesh(obj: Any, spec: Any, want: type, what: str) -> tuple[Any, Any
         other = "a hand spec; use hand_poses" if isinstance(g, HandSpec) else \
             "a parallel-jaw gripper; use gripper_poses"
         raise InvalidInputError(f"{g.name} is {other} (CLI: polydactyl poses --gripper {g.name})")
-    m = load(obj) if isinstance(obj, str) else obj
+    m = load(obj)
     if not isinstance(m, Mesh):
         raise InvalidInputError(f"{what} need a 3D mesh, got {type(m).__name__}")
     return g, m

@@ -251,10 +251,12 @@ def load(
 
     Parameters
     ----------
-    spec_or_path : str or path-like
+    spec_or_path : str, path-like, object, trimesh.Trimesh or (vertices, faces)
         A built-in spec (``polydactyl shapes``), a mesh file (``.stl .obj .ply .off .glb``), a ``.urdf``
         (its collision geometry, scaled and placed; see :mod:`polydactyl.objects.urdf`) or a ``.json``
-        polygon or smooth shape.
+        polygon or smooth shape. Also, already in memory: a polydactyl object (returned as it is), a
+        ``trimesh.Trimesh`` or ``trimesh.Scene`` (its geometry in world coordinates), a ``(vertices, faces)``
+        pair (a mesh, as :meth:`Mesh.create`) or an ``(n, 2)`` array of polygon vertices.
     repair : bool
         Meshes: repair instead of raising (see :meth:`polydactyl.objects.Mesh.create`).
     body : int, "largest", "union" or None
@@ -276,11 +278,14 @@ def load(
     DegenerateGeometryError
         Invalid geometry (open meshes, self-intersecting polygons, ...).
     """
+    if not isinstance(spec_or_path, (str, os.PathLike)):
+        return _from_object(spec_or_path, repair=repair, body=body, clean=clean, tolerances=tolerances,
+                            check_self_intersection=check_self_intersection)
     if isinstance(spec_or_path, os.PathLike):
         path: Path | None = Path(spec_or_path)
     else:
-        if not isinstance(spec_or_path, str) or not spec_or_path.strip():
-            raise InvalidInputError(f"an object must be a spec string or a path, got {spec_or_path!r}")
+        if not spec_or_path.strip():
+            raise InvalidInputError("an object must be a spec string or a path, got an empty string")
         looks_like_file = Path(spec_or_path).suffix.lower() in (*MESH_EXTENSIONS, ".json", ".urdf") or (
             os.sep in spec_or_path
         )
@@ -302,3 +307,34 @@ def load(
         raise InvalidInputError(f"{path}: no such file")
     sh, vals = parse_spec(str(spec_or_path))
     return sh.build(str(spec_or_path).strip(), *vals)
+
+
+def _from_object(obj: Any, *, repair: bool, body: int | str | None, clean: bool, tolerances: Tolerances,
+                 check_self_intersection: bool | None) -> GraspObj:
+    """An in-memory object: polydactyl's own, a trimesh mesh or scene, (vertices, faces), polygon vertices."""
+    from .smooth import Curve, Surface
+
+    if isinstance(obj, (Polygon, Mesh, Curve, Surface)):
+        return obj
+    mesh_kw: dict[str, Any] = {"repair": repair, "body": body, "tolerances": tolerances,
+               "check_self_intersection": check_self_intersection}
+    mod = type(obj).__module__ or ""
+    if mod.startswith("trimesh"):
+        import trimesh
+
+        if isinstance(obj, trimesh.Scene):
+            obj = obj.to_geometry() if hasattr(obj, "to_geometry") else obj.dump(concatenate=True)
+        if not isinstance(obj, trimesh.Trimesh):
+            raise InvalidInputError(f"a trimesh {type(obj).__name__} has no triangles to grasp; give a "
+                                    "Trimesh or a Scene of them")
+        name = str(obj.metadata.get("file_name") or obj.metadata.get("name") or "trimesh")
+        return Mesh.create(np.asarray(obj.vertices), np.asarray(obj.faces), name=name, **mesh_kw)
+    if isinstance(obj, tuple) and len(obj) == 2:
+        return Mesh.create(obj[0], obj[1], **mesh_kw)
+    if isinstance(obj, (np.ndarray, list)):
+        a = np.asarray(obj) if isinstance(obj, np.ndarray) else None
+        if a is not None and a.ndim == 2 and a.shape[1] == 2:
+            return Polygon.create(a, clean=clean, tolerances=tolerances)
+    raise InvalidInputError(
+        f"an object must be a spec string (see `polydactyl shapes`), a file path, a polydactyl object, a "
+        f"trimesh.Trimesh, a (vertices, faces) pair or (n, 2) polygon vertices; got {type(obj).__name__}")

@@ -634,7 +634,7 @@ def _boundary_loops(fa: IntArray) -> list[IntArray]:
 
 
 def _raise_defects(rep: SurfaceReport, name: str, repaired: bool) -> None:
-    hint = "" if repaired else "; pass repair=True to attempt a repair"
+    hint = "" if repaired else "; pass repair=True (CLI: --repair) to attempt a repair"
     if rep.degenerate_faces:
         raise DegenerateGeometryError(f"{name}: {rep.degenerate_faces} degenerate (zero-area) faces{hint}")
     if rep.nonmanifold_edges:

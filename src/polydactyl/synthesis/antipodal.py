@@ -103,8 +103,7 @@ class AntipodalPair:
 def _curve(obj: Any) -> Curve:
     from ..objects import load
 
-    if isinstance(obj, str):
-        obj = load(obj)
+    obj = load(obj)
     if not isinstance(obj, Curve):
         raise InvalidInputError(
             f"double normals need a smooth closed curve (ellipse, superellipse, Fourier, spline), got "
@@ -511,7 +510,7 @@ def antipodal_edge_pairs(polygon: Any, mu: float, *, top: int | None = None,
     from ..objects import load
     from ..objects.polygon import Polygon
 
-    poly = load(polygon) if isinstance(polygon, str) else polygon
+    poly = load(polygon)
     if not isinstance(poly, Polygon):
         raise InvalidInputError(f"antipodal edge pairs need a polygon, got {type(poly).__name__}")
     if not mu > 0:
@@ -621,7 +620,7 @@ def surface_double_normals(surface: Any, *, starts: int = 200, tol: float = 1e-1
     """
     from ..objects import load
 
-    s = load(surface) if isinstance(surface, str) else surface
+    s = load(surface)
     rf = _radial_function(s)
     if s.exceptional and getattr(s, "a", None) == getattr(s, "b", None) == getattr(s, "c", None):
         d = np.array([1.0, 0.0, 0.0])
@@ -798,7 +797,7 @@ def three_finger_grasp(surface: Any, alpha: float = 1.0, *, mu: float = 0.01, st
     from ..objects import load
     from ..objects.smooth import Surface
 
-    s = load(surface) if isinstance(surface, str) else surface
+    s = load(surface)
     if not isinstance(s, Surface):
         raise InvalidInputError(
             f"three-finger grasps of Theorem 6.3 need a smooth closed surface, got {type(s).__name__}"
@@ -1253,7 +1252,7 @@ def antipodal_face_pairs(mesh: Any, mu: float, *, top: int | None = None, cap: i
     """
     from ..objects import Mesh, load
 
-    m = load(mesh) if isinstance(mesh, str) else mesh
+    m = load(mesh)
     if not isinstance(m, Mesh):
         raise InvalidInputError(f"antipodal face pairs need a mesh, got {type(m).__name__}")
     if not (isinstance(mu, (int, float)) and np.isfinite(mu) and mu > 0):

@@ -167,8 +167,7 @@ def _as_solid(obj: Any) -> tuple[Polygon | Mesh, str, str, bool | None]:
     """Polygons and meshes as they are; smooth shapes through their polygon / mesh approximations."""
     from ..objects import load
 
-    if isinstance(obj, str):
-        obj = load(obj)
+    obj = load(obj)
     if isinstance(obj, (Polygon, Mesh)):
         analytic = obj.analytic_exceptional if isinstance(obj, Mesh) else None
         return obj, obj.name, obj.name, analytic

@@ -255,8 +255,7 @@ def plan(
 
     from ..objects import load
 
-    if isinstance(obj, str):
-        obj = load(obj)
+    obj = load(obj)
     dim = int(obj.dimension)
     _validate(fingers, mu, top, budget, dim)
     k = int(fingers)
