@@ -593,3 +593,67 @@ def test_load_takes_objects_in_memory():
     assert pd.grip(t).closure
     with pytest.raises(pd.InvalidInputError, match="a trimesh.Trimesh"):
         pd.load(object())
+
+
+@pytest.mark.parametrize("spec", ["box:2,1,0.5", "rectangle:2,1", "ellipse:2,1", "ellipsoid:3,2,1",
+                                  "regular-polygon:7", "icosahedron:1"])
+def test_contacts_on_the_surface_are_located_exactly(spec, rng):
+    """check_contacts against the construction: boundary points sampled with their inward normals are at
+    distance 0 and angle 0; moved outward by delta they are delta away and keep their nearest point."""
+    import polydactyl as pd
+    from polydactyl.objects.surface_check import check_contacts
+
+    o = pd.load(spec)
+    if o.kind in ("mesh", "polygon"):
+        P, N = o.sample_boundary(20, seed=rng) if o.kind == "mesh" else _polygon_samples(o, rng)
+    elif o.dimension == 2:
+        t = rng.uniform(0, o.period, 20)
+        P, N = o.point(t), o.normal(t)
+    else:
+        u, v = rng.uniform(0, 2 * np.pi, 20), rng.uniform(0.2, np.pi - 0.2, 20)
+        P, N = o.point(u, v), o.normal(u, v)
+    r = check_contacts(o, P, N)
+    assert np.all(r.distance < 1e-9) and np.all(r.angle < 1e-5)
+    delta = 1e-3 * o.largest_radius
+    r2 = check_contacts(o, P - delta * N, N)
+    np.testing.assert_allclose(r2.distance * o.largest_radius, delta, rtol=1e-4)
+    assert np.all(check_contacts(o, P, -N).angle > 3.0)
+
+
+def _polygon_samples(o, rng):
+    e = rng.integers(0, o.n, 20)
+    s = rng.uniform(0.05, 0.95, 20)
+    return o.vertices[e] + s[:, None] * o.edge_vectors[e], o.inward_normals[e]
+
+
+def test_analyze_checks_contacts_against_the_object(tmp_path, capsys):
+    """Regression: `analyze box:2,1,0.5 --grasp g.json` accepted contacts 5 m off the box and outward
+    normals and still said closure."""
+    import json
+
+    from polydactyl.cli import main
+
+    assert main(["grip", "box:2,1,0.5", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    good = tmp_path / "g.json"
+    good.write_text(json.dumps(doc))
+    assert main(["analyze", "box:2,1,0.5", "--grasp", str(good)]) == 0
+    capsys.readouterr()
+    off = json.loads(json.dumps(doc))
+    off["contacts"][0]["point"] = [6.0, 0.0, 0.0]
+    (tmp_path / "off.json").write_text(json.dumps(off))
+    assert main(["analyze", "box:2,1,0.5", "--grasp", str(tmp_path / "off.json")]) == 2
+    assert "off the surface" in capsys.readouterr().err
+    out = json.loads(json.dumps(doc))
+    out["contacts"][1]["normal"] = [-x for x in out["contacts"][1]["normal"]]
+    (tmp_path / "out.json").write_text(json.dumps(out))
+    assert main(["quality", str(tmp_path / "out.json"), "--object", "box:2,1,0.5"]) == 2
+    assert "outward?" in capsys.readouterr().err
+    bare = json.loads(json.dumps(doc))
+    for c in bare["contacts"]:
+        del c["normal"]
+    (tmp_path / "bare.json").write_text(json.dumps(bare))
+    assert main(["analyze", "box:2,1,0.5", "--grasp", str(tmp_path / "bare.json"), "--json"]) == 0
+    filled = json.loads(capsys.readouterr().out)
+    np.testing.assert_allclose([c["normal"] for c in filled["contacts"]],
+                               [c["normal"] for c in doc["contacts"]], atol=1e-12)

@@ -236,6 +236,49 @@ def _short(v: Any) -> str:
     return str(v)
 
 
+SURFACE_DISTANCE = 1e-4
+"""How far (relative to the object's largest radius) a contact may be from the surface it is said to touch."""
+SURFACE_ANGLE = 1e-2
+"""How far (radians) a contact normal may be from the inward normal (cone) of the surface there."""
+
+
+def _on_object(o: Any, doc: Any, target: str, grasp: str) -> Any:
+    """Check a grasp document against its object; refuse naming the first contacts that are off.
+
+    Contacts must be on the surface and their normals inward there (filled in where the document omits
+    them).
+    """
+    import dataclasses
+
+    from .errors import InvalidInputError
+    from .objects.surface_check import check_contacts
+
+    if o.dimension != doc.points.shape[1]:
+        raise InvalidInputError(f"{target} is {o.dimension}D but the grasp in {grasp} is "
+                                f"{doc.points.shape[1]}D")
+    missing = ~np.all(np.isfinite(doc.normals), axis=1)
+    chk = check_contacts(o, doc.points, doc.normals)
+    off = np.flatnonzero(chk.distance > SURFACE_DISTANCE)
+    if len(off):
+        i = int(off[0])
+        raise InvalidInputError(
+            f"{grasp}: contact {i} at {_short(doc.points[i].tolist())} is {chk.distance[i]:.3g} x the "
+            f"largest radius off the surface of {target} ({len(off)} of {len(doc.points)} contacts are; the "
+            f"tolerance is {SURFACE_DISTANCE:g}): is the grasp for this object, in its frame and units?")
+    bad = np.flatnonzero(~missing & (chk.angle > SURFACE_ANGLE))
+    if len(bad):
+        i = int(bad[0])
+        hint = " (outward? contact normals point into the object)" if chk.angle[i] > np.pi / 2 else ""
+        raise InvalidInputError(
+            f"{grasp}: contact {i}'s normal {_short(doc.normals[i].tolist())} is {chk.angle[i]:.3g} rad from "
+            f"the inward normal of {target} there, {_short(chk.normal[i].tolist())}{hint}; {len(bad)} of "
+            f"{len(doc.points)} normals are (tolerance {SURFACE_ANGLE:g} rad); omit a normal to have it "
+            "filled in from the surface")
+    if missing.any():
+        doc = dataclasses.replace(doc, normals=np.where(missing[:, None], chk.normal, doc.normals))
+    return doc
+
+
 @cli.command()
 @click.argument("target", metavar="GRASP.json | OBJECT")
 @_object_options
@@ -264,14 +307,10 @@ def analyze(target: str, grasp_path: str | None, mu: float | None, cone: str | N
         grasp = target
         doc = read_grasp(grasp)
     else:
-
         grasp = grasp_path
-        doc = read_grasp(grasp)
+        doc = read_grasp(grasp, normals_optional=True)
         o = _load(target)
-        if o.dimension != doc.points.shape[1]:
-            raise PolydactylError(
-                f"{target} is {o.dimension}D but the grasp in {grasp} is {doc.points.shape[1]}D"
-            )
+        doc = _on_object(o, doc, target, grasp)
         doc = dataclasses.replace(
             doc, object=target,
             torque_reference=doc.torque_reference if doc.torque_reference is not None else o.centroid,
@@ -521,15 +560,12 @@ def quality(grasp: str, obj: str | None, mu: float | None, cone: str, task: str 
     from .io import read_grasp
     from .quality import quality_report
 
-    doc = read_grasp(grasp)
+    doc = read_grasp(grasp, normals_optional=obj is not None)
     if obj is not None:
         import dataclasses
 
-
         o = _load(obj)
-        if o.dimension != doc.points.shape[1]:
-            raise PolydactylError(f"{obj} is {o.dimension}D but the grasp in {grasp} is "
-                                  f"{doc.points.shape[1]}D")
+        doc = _on_object(o, doc, obj, grasp)
         doc = dataclasses.replace(
             doc, object=obj,
             torque_reference=doc.torque_reference if doc.torque_reference is not None else o.centroid,

@@ -13,6 +13,7 @@ given per contact (``"mu"`` inside a contact); ``model`` and ``torsion`` (soft c
 from __future__ import annotations
 
 import json
+import math
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -68,7 +69,7 @@ def _vec(doc: str, where: str, v: Any, d: int | None) -> list[float]:
     return [float(x) for x in v]
 
 
-def parse_grasp(data: Any, source: str = "<grasp>") -> GraspDocument:
+def parse_grasp(data: Any, source: str = "<grasp>", *, normals_optional: bool = False) -> GraspDocument:
     """Validate a decoded grasp document.
 
     Parameters
@@ -107,12 +108,12 @@ def parse_grasp(data: Any, source: str = "<grasp>") -> GraspDocument:
     elif not isinstance(mu0, (int, float)) or isinstance(mu0, bool):
         raise InvalidInputError(f"{source}: 'mu' must be a number or a list, got {mu0!r}")
     for i, c in enumerate(contacts):
-        if not isinstance(c, dict) or "point" not in c or "normal" not in c:
+        if not isinstance(c, dict) or "point" not in c or ("normal" not in c and not normals_optional):
             raise InvalidInputError(f"{source}: contact {i} needs 'point' and 'normal'")
         p = _vec(source, f"contact {i} point", c["point"], dim)
         d = dim if dim is not None else len(p)
         pts.append(p)
-        nrm.append(_vec(source, f"contact {i} normal", c["normal"], d))
+        nrm.append(_vec(source, f"contact {i} normal", c["normal"], d) if "normal" in c else [math.nan] * d)
         m = c.get("mu", mu0[i] if isinstance(mu0, list) else mu0)
         if not isinstance(m, (int, float)) or isinstance(m, bool):
             raise InvalidInputError(f"{source}: contact {i} mu must be a number, got {m!r}")
@@ -151,7 +152,7 @@ def parse_grasp(data: Any, source: str = "<grasp>") -> GraspDocument:
     )
 
 
-def read_grasp(path: str | os.PathLike[str]) -> GraspDocument:
+def read_grasp(path: str | os.PathLike[str], *, normals_optional: bool = False) -> GraspDocument:
     """Read a grasp JSON document.
 
     Parameters
@@ -178,7 +179,7 @@ def read_grasp(path: str | os.PathLike[str]) -> GraspDocument:
         raise InvalidInputError(f"{p}: not valid JSON ({exc.msg} at line {exc.lineno})") from None
     except UnicodeDecodeError:
         raise InvalidInputError(f"{p}: not a UTF-8 text file; expected grasp JSON") from None
-    return parse_grasp(data, str(p))
+    return parse_grasp(data, str(p), normals_optional=normals_optional)
 
 
 def atomic_write_text(path: str | os.PathLike[str], text: str) -> None:
