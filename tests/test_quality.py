@@ -121,6 +121,36 @@ def test_linf_equals_qhull_of_the_full_minkowski_sum(d, k, m, include_zero, rng)
         assert e.value[b] == pytest.approx(ref, rel=1e-9, abs=1e-12)
 
 
+@pytest.mark.parametrize("model", ["hard", "soft"])
+def test_linf_support_method_equals_the_minkowski_hull(model, rng):
+    """The support-point method (default) against the exact hull of the Minkowski sum (method='hull')."""
+    p, n = random_grasps(rng, 8, 3, 3)
+    cone = "pyramid:8" if model == "hard" else "pyramid:4"  # soft: 2m + 1 points per contact in the sum
+    kw = {"norm": "linf", "cone": cone, "model": model, "torsion": 0.05 if model == "soft" else 0.0}
+    a = pd.epsilon(p, n, 0.5, **kw)
+    b = pd.epsilon(p, n, 0.5, method="hull", **kw)
+    assert a.method == "support" and b.method.startswith("hull")
+    np.testing.assert_allclose(a.value, b.value, rtol=1e-9, atol=1e-12)
+    ok = a.closure
+    assert ok.any()
+    # the weakest direction is a supporting facet normal: its support value equals epsilon
+    from polydactyl.quality import linf_epsilon_support
+
+    pw = primitive_wrenches(as_contact_arrays(p, n, 0.5, model=model, torsion=kw["torsion"]), cone)
+    for i in np.flatnonzero(ok):
+        eps, u, it = linf_epsilon_support(pw.wrenches[i], pw.contact_index)
+        assert eps == pytest.approx(a.value[i], rel=1e-12) and it >= 1
+        W, ci = pw.wrenches[i], pw.contact_index
+        h = sum(max(0.0, float(np.max(W[ci == c] @ u))) for c in np.unique(ci))
+        assert h == pytest.approx(eps, rel=1e-9)
+
+
+def test_linf_volume_refuses_an_unbuildable_minkowski_sum(rng):
+    p, n = random_grasps(rng, 1, 7, 3)
+    with pytest.raises(pd.InvalidInputError, match="Minkowski sum"):
+        pd.volume(p[0], n[0], 0.5, norm="linf", cone="pyramid:16")
+
+
 def test_linf_at_least_l1_and_volumes(rng):
     p, n = random_grasps(rng, 20, 3, 2)
     l1 = pd.epsilon(p, n, 0.4).value

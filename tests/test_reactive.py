@@ -247,3 +247,58 @@ def test_cli_grope(tmp_path, capsys):
     assert main(["grope", "ellipse:2,1", "--fingers", "2", "--json"]) == 0
     jaw = json.loads(capsys.readouterr().out)
     assert jaw["final"]["converged"]
+
+
+@pytest.mark.parametrize("n", [20_000, 1_000_000])
+def test_dense_circle_polygons_are_accepted(n):
+    """Regression: a strictly convex 20,000-gon on the unit circle was refused ('vertex 8 is collinear'): the
+    collinearity test was absolute, not relative to the local edges. The n-gon lies between the circles of
+    radius cos(pi/n) and 1, so its minimal enclosing triangle lies between theirs, 3 sqrt(3) r^2."""
+    from polydactyl.objects import Polygon
+
+    t = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    poly = Polygon.create(np.c_[np.cos(t), np.sin(t)])
+    assert poly.n == n
+    tri = pd.min_enclosing_triangle(poly)
+    r_in = np.cos(np.pi / n)  # the n-gon's inradius: its triangle lies between those of the two circles
+    assert 3 * np.sqrt(3) * r_in**2 - 1e-9 <= tri.area <= 3 * np.sqrt(3) + 1e-9
+
+
+def test_a_million_point_cloud_against_opencv(tmp_path):
+    cv2 = pytest.importorskip("cv2")
+    from polydactyl.cli import main
+
+    rng = np.random.default_rng(5)
+    P = rng.normal(size=(1_000_000, 2))
+    tri = pd.min_enclosing_triangle(P)
+    area_cv, _ = cv2.minEnclosingTriangle(P.astype(np.float32).reshape(-1, 1, 2))
+    # OpenCV works in float32: equal to its precision, and never smaller than ours (ours is minimal)
+    assert tri.area == pytest.approx(area_cv, rel=1e-5)
+    np.save(tmp_path / "cloud.npy", P)
+    assert main(["triangle", "--points", str(tmp_path / "cloud.npy")]) == 0
+
+
+def test_large_non_convex_polygons_are_checked_for_crossings():
+    """Beyond 4,000 vertices the simplicity check buckets edges in a grid; it must agree with the pairwise
+    test: a 10,000-vertex star is simple, the same star with two vertices swapped is not."""
+    from polydactyl.errors import DegenerateGeometryError
+    from polydactyl.objects import Polygon
+
+    n = 10_000
+    t = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    r = 1 + 0.3 * (np.arange(n) % 2)
+    V = np.c_[r * np.cos(t), r * np.sin(t)]
+    assert Polygon.create(V).n == n
+    W = V.copy()
+    W[[100, 5100]] = W[[5100, 100]]
+    with pytest.raises(DegenerateGeometryError, match="intersect"):
+        Polygon.create(W)
+    # agreement with the pairwise test on a size both handle
+    for m in (4_002, 4_006):
+        t = np.linspace(0, 2 * np.pi, m, endpoint=False)
+        r = 1 + 0.3 * (np.arange(m) % 2)
+        V = np.c_[r * np.cos(t), r * np.sin(t)]
+        V[[7, 2007]] = V[[2007, 7]]
+        a, b = V, np.roll(V, -1, axis=0)
+        with pytest.raises(DegenerateGeometryError):
+            Polygon._check_simple_grid(a, b, 1e-12, "grid")

@@ -675,11 +675,19 @@ def _plot_plan(o: Any, res: Any, path: str) -> None:
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
 @click.option("--plot", "plot_path", default=None, metavar="FILE", type=_FIGURE,
               help="Draw the triangle (PNG, SVG, PDF).")
-def triangle(obj: str, mu: float, as_json: bool, plot_path: str | None) -> None:
+@click.option("--points", "as_points", is_flag=True,
+              help="OBJECT is a file of 2D points in any order (.json list, .npy, .csv or .txt): enclose "
+              "them (their convex hull), as OpenCV's minEnclosingTriangle does.")
+def triangle(obj: str, mu: float, as_json: bool, plot_path: str | None, as_points: bool) -> None:
     """Minimal-area enclosing triangle of OBJECT (2D) and its midpoint grasp (Klee)."""
     from .reactive import min_enclosing_triangle
 
-    t = min_enclosing_triangle(_load(obj))
+    if as_points:
+        from .io import read_points
+
+        t = min_enclosing_triangle(read_points(obj))
+    else:
+        t = min_enclosing_triangle(_load(obj))
     doc = t.to_dict(mu)
     if plot_path is not None:
         import matplotlib

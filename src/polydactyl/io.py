@@ -24,7 +24,7 @@ import numpy as np
 from ._typing import FloatArray
 from .errors import InvalidInputError
 
-__all__ = ["GraspDocument", "atomic_write_text", "read_grasp", "write_json"]
+__all__ = ["GraspDocument", "atomic_write_text", "read_grasp", "read_points", "write_json"]
 
 
 @dataclass(frozen=True)
@@ -180,6 +180,44 @@ def read_grasp(path: str | os.PathLike[str], *, normals_optional: bool = False) 
     except UnicodeDecodeError:
         raise InvalidInputError(f"{p}: not a UTF-8 text file; expected grasp JSON") from None
     return parse_grasp(data, str(p), normals_optional=normals_optional)
+
+
+def read_points(path: str | os.PathLike[str], dimension: int = 2) -> FloatArray:
+    """Read a point set: a JSON list of ``[x, y]`` (or ``{"points": [...]}``), ``.npy``, or ``.csv``/``.txt``.
+
+    Raises
+    ------
+    InvalidInputError
+        Missing file, unknown extension, malformed content, or not ``(m, dimension)`` finite numbers.
+    """
+    from ._validate import real_array
+
+    p = Path(path)
+    if not p.is_file():
+        raise InvalidInputError(f"{p}: no such file; pass a point file (.json, .npy, .csv or .txt)")
+    ext = p.suffix.lower()
+    try:
+        if ext == ".json":
+            data = json.loads(p.read_text(encoding="utf-8"))
+            if isinstance(data, dict):
+                data = data.get("points", data.get("vertices"))
+            pts = data
+        elif ext == ".npy":
+            pts = np.load(p, allow_pickle=False)
+        elif ext in (".csv", ".txt", ".xy"):
+            pts = np.loadtxt(p, delimiter="," if ext == ".csv" else None, ndmin=2)
+        else:
+            raise InvalidInputError(f"{p}: unknown point file type {ext or '(none)'}; use .json, .npy, .csv "
+                                    "or .txt")
+    except json.JSONDecodeError as exc:
+        raise InvalidInputError(f"{p}: not valid JSON ({exc.msg} at line {exc.lineno})") from None
+    except UnicodeDecodeError:
+        raise InvalidInputError(f"{p}: not a UTF-8 text file") from None
+    except ValueError as exc:
+        why = str(exc).splitlines()[0][:100] if str(exc) else type(exc).__name__
+        raise InvalidInputError(f"{p}: cannot read numbers from it ({why})") from None
+    return real_array(pts, f"{p}: points", ndim=2, last=dimension,
+                      what=f"an (m, {dimension}) array of points")
 
 
 def atomic_write_text(path: str | os.PathLike[str], text: str) -> None:

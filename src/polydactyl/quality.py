@@ -15,8 +15,10 @@ from it; object-aware callers pass the object's centroid and largest radius); ev
   printed formula sums the edge sets without the 0, i.e. every finger pushing with exactly unit force;
   ``include_zero=False`` gives that variant (a subset, so never larger). The sum is built contact by contact,
   pruned to the vertices of the partial sum's hull after every step (a vertex of a Minkowski sum is a sum of
-  vertices), so it is **exact for any number of contacts**; its cost grows with the number of those
-  vertices (seconds for six 8-sided contacts in 3D).
+  vertices), so it is exact for any number of contacts, but its cost grows with the number of those
+  vertices (minutes for four 8-sided contacts in 3D). The epsilon does not need the sum: by default it comes
+  from support queries ``h(u) = sum_i max(0, max_j u . w_ij)`` and an inner polytope grown until its nearest
+  facet supports the sum (:func:`linf_epsilon_support`; exact, tens of milliseconds for 4-7 contacts).
 * **volume**: the D-dimensional volume of the grasp wrench space (L1 or L-infinity).
 * **resistance** along a task direction ``u``: the largest ``t`` such that the contacts balance the external
   wrench ``t u`` with total (L1) or per-contact (L-infinity) normal force at most 1 — an LP. For a force-
@@ -53,6 +55,7 @@ __all__ = [
     "Retention",
     "epsilon",
     "grasp_matrix",
+    "linf_epsilon_support",
     "minkowski_vertices",
     "quality_report",
     "min_singular_value",
@@ -214,15 +217,19 @@ def _prepare(
     points: ArrayLike, normals: ArrayLike, mu: ArrayLike, norm: Any, cone: str | ConeModel,
     model: ContactModel | None, torsion: ArrayLike, torque_reference: ArrayLike | None,
     torque_scale: ArrayLike | None, include_zero: bool, method: Any, normalize: bool, tolerances: Tolerances,
-) -> tuple[Norm, ContactArrays, ConeModel, list[FloatArray], FloatArray, FloatArray, FloatArray]:
+    support_ok: bool = False,
+) -> tuple[Norm, ContactArrays, ConeModel, list[FloatArray], FloatArray, FloatArray, FloatArray, IntArray]:
     """Validate the arguments shared by the wrench-space metrics and build their point sets."""
     nrm = _norm_arg(norm)
-    if method not in ("auto", "hull", "qhull"):
-        raise InvalidInputError(f"method must be 'auto', 'hull' or 'qhull', got {method!r}")
+    allowed = ("auto", "hull", "qhull", "support") if support_ok else ("auto", "hull", "qhull")
+    if method not in allowed:
+        raise InvalidInputError(f"method must be one of {', '.join(map(repr, allowed))}, got {method!r}"
+                                + ("" if support_ok else " ('support' is for the L-infinity epsilon)"))
     arr = _contacts(points, normals, mu, model, torsion, normalize, tolerances)
     c = _linear_cone(arr, cone)
-    sets, W, ref, rho = _wrench_sets(arr, c, nrm, include_zero, torque_reference, torque_scale)
-    return nrm, arr, c, sets, W, ref, rho
+    minkowski = nrm == "linf" and not (support_ok and method in ("auto", "support"))
+    sets, W, ref, rho, ci = _wrench_sets(arr, c, nrm, include_zero, torque_reference, torque_scale, minkowski)
+    return nrm, arr, c, sets, W, ref, rho, ci
 
 
 def _pack(
@@ -307,6 +314,73 @@ def minkowski_vertices(
     return S
 
 
+def linf_epsilon_support(
+    W: FloatArray, contact_index: IntArray, *, include_zero: bool = True, tol: float = 1e-11,
+    max_iterations: int = 20000,
+) -> tuple[float, FloatArray, int]:
+    """L-infinity epsilon of one grasp from support queries, without building the Minkowski sum.
+
+    The support function of ``GWS_inf`` is ``h(u) = sum_i max(0, max_j u . w_ij)`` (the ``0`` dropped
+    without ``include_zero``): one pass over the primitive wrenches. An inner polytope ``Q = conv S`` of
+    support points grows by the expanding-polytope method (as in collision detection): take ``Q``'s facet
+    nearest the origin (Qhull), normal ``u`` and offset ``b``; if ``h(u) <= b`` (up to ``tol`` of the wrench
+    scale) that facet lies on a supporting hyperplane of ``GWS_inf``, so ``GWS_inf``'s inradius is at most
+    ``b``, and at least ``b`` since ``Q`` is inside it: epsilon is ``b``, exactly. Otherwise the support
+    point in ``u`` (a vertex of ``GWS_inf`` beyond the facet) joins ``S``, with those of the next seven
+    nearest facets. Each step adds a new vertex, so it ends; typically after 2-15 steps, instead of the
+    ``(m + 1)^k`` points of the sum.
+
+    Returns
+    -------
+    epsilon : float
+        ``b`` (``<= 0`` when the origin is not interior).
+    direction : (D,) float
+        The nearest facet's unit outward normal.
+    iterations : int
+    """
+    W = np.asarray(W, dtype=np.float64)
+    N, D = W.shape
+    groups = [np.flatnonzero(contact_index == i) for i in np.unique(contact_index)]
+    scale = max(float(np.abs(W).max()), 1e-300) * len(groups)
+
+    def support(U: FloatArray) -> FloatArray:
+        """Support points of GWS_inf in the directions U (M, D)."""
+        V = U @ W.T
+        out = np.zeros((len(U), D))
+        for rows in groups:
+            j = rows[np.argmax(V[:, rows], axis=1)]
+            take = np.ones(len(U), dtype=bool) if not include_zero else V[np.arange(len(U)), j] > 0
+            out[take] += W[j[take]]
+        return out
+
+    rng = np.random.default_rng(0)
+    dirs = np.concatenate([np.eye(D), -np.eye(D)])
+    S = np.unique(support(dirs / np.linalg.norm(dirs, axis=1, keepdims=True)), axis=0)
+    from scipy.spatial import ConvexHull, QhullError
+
+    for it in range(1, max_iterations + 1):
+        try:
+            h = ConvexHull(S)
+        except QhullError:
+            status, *_ = hull_offsets(S, _HULL_TOL)
+            if status == HULL_DEGENERATE:  # not yet full-dimensional: more directions
+                more = rng.normal(size=(4 * D, D))
+                S = np.unique(np.concatenate([S, support(more / np.linalg.norm(more, axis=1,
+                                                                                    keepdims=True))]), axis=0)
+                continue
+            raise
+        eq = h.equations
+        off = -eq[:, -1]
+        order = np.argsort(off)[:8]  # the nearest facets; the first decides, the others speed it up
+        U = eq[order, :-1]
+        P = support(U)
+        gain = np.einsum("ij,ij->i", U, P) - off[order]
+        if gain[0] <= tol * scale:
+            return float(off[order[0]]), U[0].copy(), it
+        S = np.concatenate([S[h.vertices], P[gain > tol * scale]])
+    raise SolverError(f"the L-infinity epsilon did not converge in {max_iterations} support steps")
+
+
 def _qhull_offset(P: FloatArray, want_volume: bool) -> tuple[float, FloatArray, float]:
     from scipy.spatial import ConvexHull
 
@@ -358,17 +432,28 @@ def _hull_values(
     return off, nrm, vol, status, used
 
 
+MAX_MINKOWSKI_POINTS = 2_000_000
+"""Largest Minkowski sum (product of the per-contact point counts) the exact L-infinity hull will build."""
+
+
 def _wrench_sets(
     arr: ContactArrays, c: ConeModel, norm: Norm, include_zero: bool,
-    torque_reference: ArrayLike | None, torque_scale: ArrayLike | None,
-) -> tuple[list[FloatArray], FloatArray, FloatArray, FloatArray]:
+    torque_reference: ArrayLike | None, torque_scale: ArrayLike | None, minkowski: bool = True,
+) -> tuple[list[FloatArray], FloatArray, FloatArray, FloatArray, IntArray]:
     pw = primitive_wrenches(arr, c, torque_reference=torque_reference, torque_scale=torque_scale)
     W = pw.wrenches
-    if norm == "l1":
+    if norm == "l1" or not minkowski:
         sets = list(W)
     else:
+        per = np.bincount(pw.contact_index) + (1 if include_zero else 0)
+        total = float(np.prod(per.astype(float)))
+        if total > MAX_MINKOWSKI_POINTS:
+            raise InvalidInputError(
+                f"the exact L-infinity wrench space of {len(per)} contacts is a Minkowski sum of up to "
+                f"{total:.3g} points (limit {MAX_MINKOWSKI_POINTS:.0e}); its volume cannot be built here. "
+                "The L-infinity epsilon needs no sum: epsilon(..., norm='linf') (method 'auto' or 'support')")
         sets = [minkowski_vertices(w, pw.contact_index, include_zero=include_zero) for w in W]
-    return sets, W, pw.torque_reference, pw.torque_scale
+    return sets, W, pw.torque_reference, pw.torque_scale, pw.contact_index
 
 
 def epsilon(
@@ -383,7 +468,7 @@ def epsilon(
     torque_reference: ArrayLike | None = None,
     torque_scale: ArrayLike | None = None,
     include_zero: bool = True,
-    method: Literal["auto", "hull", "qhull"] = "auto",
+    method: Literal["auto", "hull", "qhull", "support"] = "auto",
     normalize: bool = False,
     tolerances: Tolerances = DEFAULT_TOLERANCES,
 ) -> QualityResult:
@@ -410,9 +495,12 @@ def epsilon(
         Default: the largest distance from the reference to a contact.
     include_zero : bool
         L-infinity only: allow each normal force in [0, 1] (default) or require exactly 1 (Ferrari–Canny).
-    method : {"auto", "hull", "qhull"}
-        ``auto``/``hull``: our hull (Qhull only if it reports a numerical inconsistency); ``qhull``:
-        ``scipy.spatial.ConvexHull`` (the reference).
+    method : {"auto", "hull", "qhull", "support"}
+        L1: ``auto``/``hull`` our hull (Qhull only if it reports a numerical inconsistency), ``qhull``
+        ``scipy.spatial.ConvexHull`` (the reference). L-infinity: ``auto``/``support`` the support-point
+        method (:func:`linf_epsilon_support`, exact, milliseconds); ``hull``/``qhull`` the hull of the
+        Minkowski sum (exact too, exponential in the contacts; refused beyond
+        ``MAX_MINKOWSKI_POINTS``).
 
     Returns
     -------
@@ -440,9 +528,9 @@ def epsilon(
     >>> round(float(pd.epsilon(p, -p, mu=0.5)), 6)
     0.5
     """
-    norm, arr, c, sets, W, ref, rho = _prepare(
+    norm, arr, c, sets, W, ref, rho, ci = _prepare(
         points, normals, mu, norm, cone, model, torsion, torque_reference, torque_scale, include_zero, method,
-        normalize, tolerances,
+        normalize, tolerances, support_ok=True,
     )
     B, _, D = W.shape
     fc = force_closure(
@@ -467,6 +555,18 @@ def epsilon(
                 reasons[i] = "not force closure: the origin is outside the grasp wrench space"
     idx = np.flatnonzero(closure)
     used: str = "hull" if method != "qhull" else "qhull"
+    if norm == "linf" and method in ("auto", "support"):
+        used = "support"
+        for ii in idx:
+            i = int(ii)
+            b, u, _ = linf_epsilon_support(W[i], ci, include_zero=include_zero)
+            if b <= 0.0:
+                fixed = "" if include_zero else " (every normal force fixed at 1: include_zero=False)"
+                reasons[i] = "not force closure: the origin is not inside the grasp wrench space" + fixed
+            else:
+                value[i] = b
+                direction[i] = u
+        idx = idx[:0]
     if len(idx):
         off, nrm, _, status, how = _hull_values([sets[i] for i in idx], False, method)
         if "qhull" in how:
@@ -513,7 +613,7 @@ def volume(
     QualityResult
         ``metric == "volume"``; units of wrench^D (torques divided by the torque scale).
     """
-    norm, arr, c, sets, W, ref, rho = _prepare(
+    norm, arr, c, sets, W, ref, rho, _ = _prepare(
         points, normals, mu, norm, cone, model, torsion, torque_reference, torque_scale, include_zero, method,
         normalize, tolerances,
     )

@@ -135,7 +135,7 @@ class Polygon:
         diag = float(np.linalg.norm(np.ptp(v, axis=0))) if len(v) else 0.0
         eps = tolerances.geometry * max(diag, 1e-300)
         v = cls._dedupe(v, eps, clean, name, changes)
-        v = cls._drop_collinear(v, eps, clean, name, changes)
+        v = cls._drop_collinear(v, tolerances.geometry, clean, name, changes)
         if len(v) < 3:
             raise InvalidInputError(f"{name}: a polygon needs at least 3 distinct vertices, got {len(v)}")
         cls._check_simple(v, eps * diag, name)
@@ -176,7 +176,7 @@ class Polygon:
 
     @staticmethod
     def _drop_collinear(
-        v: FloatArray, eps: float, clean: bool, name: str, changes: list[str]
+        v: FloatArray, eps_angle: float, clean: bool, name: str, changes: list[str]
     ) -> FloatArray:
         removed: list[int] = []
         idx = np.arange(len(v))
@@ -186,7 +186,12 @@ class Polygon:
             a = v - prev
             b = nxt - v
             cr = np.abs(_cross(a, b))
-            lin = cr <= eps * (np.linalg.norm(a, axis=1) + np.linalg.norm(b, axis=1))
+            la, lb = np.linalg.norm(a, axis=1), np.linalg.norm(b, axis=1)
+            # collinear: a turning angle below the tolerance (relative to the local edges, so dense convex
+            # polygons - 10^6 vertices on a circle - are accepted), or a turn within the coordinates'
+            # rounding; the absolute test it replaces refused a 100,000-gon
+            big = float(np.abs(v).max())
+            lin = cr <= np.maximum(eps_angle * la * lb, 16 * np.finfo(float).eps * big * (la + lb))
             if not np.any(lin):
                 break
             i = int(np.flatnonzero(lin)[0])
@@ -208,6 +213,17 @@ class Polygon:
             return
         a = v
         b = np.roll(v, -1, axis=0)
+        # a polygon whose turns all have one sign and whose edges wind once around is convex, hence simple
+        e = b - a
+        turn = _cross(e, np.roll(e, -1, axis=0))
+        if np.all(turn > 0) or np.all(turn < 0):
+            ang = np.arctan2(e[:, 1], e[:, 0])
+            total = float(np.sum(np.angle(np.exp(1j * (np.roll(ang, -1) - ang)))))
+            if abs(abs(total) - 2 * np.pi) < 1e-6:
+                return
+        if n > 4000:
+            Polygon._check_simple_grid(a, b, eps, name)
+            return
         chunk = max(1, 2_000_000 // n)
         for start in range(0, n, chunk):
             i = np.arange(start, min(n, start + chunk))[:, None]
@@ -223,6 +239,46 @@ class Polygon:
                     f"{name}: edges {int(ii) + start} and {int(jj)} intersect; the polygon must be simple "
                     "(no self-intersections)"
                 )
+
+    @staticmethod
+    def _check_simple_grid(a: FloatArray, b: FloatArray, eps: float, name: str) -> None:
+        """Many vertices: only edges sharing a cell of a uniform grid are tested (linear on average)."""
+        n = len(a)
+        lo = np.minimum(a, b).min(axis=0)
+        hi = np.maximum(a, b).max(axis=0)
+        cells = max(1, int(np.sqrt(n)))
+        h = max(float((hi - lo).max()) / cells, 1e-300)
+        i0 = np.floor((np.minimum(a, b) - lo - eps) / h).astype(np.int64)
+        i1 = np.floor((np.maximum(a, b) - lo + eps) / h).astype(np.int64)
+        span = (i1 - i0 + 1).prod(axis=1)
+        if span.sum() > 50 * n:  # a few edges cross the whole box: the grid does not help
+            i0 = np.zeros_like(i0)
+            i1 = np.zeros_like(i1)
+            span = np.ones(n, dtype=np.int64)
+        seg = np.repeat(np.arange(n), span)
+        off = np.arange(len(seg)) - np.repeat(np.cumsum(span) - span, span)
+        w = np.repeat(i1[:, 0] - i0[:, 0] + 1, span)
+        cx = np.repeat(i0[:, 0], span) + off % w
+        cy = np.repeat(i0[:, 1], span) + off // w
+        key = cx * (cells + 3) + cy
+        order = np.argsort(key, kind="stable")
+        key, seg = key[order], seg[order]
+        for d in range(1, len(key)):
+            same = key[d:] == key[:-d]
+            if not np.any(same):
+                break
+            i, j = seg[:-d][same], seg[d:][same]
+            i, j = np.minimum(i, j), np.maximum(i, j)
+            keep = (j > i + 1) & ~((i == 0) & (j == n - 1))
+            i, j = i[keep], j[keep]
+            if len(i) == 0:
+                continue
+            hit = segments_intersect(a[i], b[i], a[j], b[j], eps)
+            if np.any(hit):
+                k = int(np.flatnonzero(hit)[0])
+                raise DegenerateGeometryError(
+                    f"{name}: edges {int(i[k])} and {int(j[k])} intersect; the polygon must be simple "
+                    "(no self-intersections)")
 
     # ------------------------------------------------------------------ geometry
 
