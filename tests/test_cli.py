@@ -197,3 +197,32 @@ def test_analyze_with_object(grasp_file, capsys):
     assert out["force_closure"] is True
     assert main(["analyze", "box:1,1,1", "--grasp", str(grasp_file)]) == 2
     assert "3D" in capsys.readouterr().err
+
+
+def test_3d_plots_are_written_not_ignored(tmp_path, capsys):
+    """Regression: `antipodal bunny.obj --plot x.png` and 3D `concurrent --plot` ignored --plot and exited 0."""
+    for argv in (["antipodal", "box:2,1,0.5"], ["antipodal", "ellipsoid:3,2,1"],
+                 ["concurrent", "ellipsoid:3,2,1"]):
+        out = tmp_path / f"{argv[0]}-{argv[1].split(':')[0]}.png"
+        assert main([*argv, "--plot", str(out)]) == 0
+        assert f"wrote {out}" in capsys.readouterr().out
+        assert out.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_info_fails_when_no_body_is_valid(tmp_path, capsys):
+    import trimesh
+
+    a = trimesh.creation.box((1, 1, 1))
+    b = a.copy()
+    b.apply_translation((3, 0, 0))
+    opened = [trimesh.Trimesh(m.vertices, m.faces[:-1]) for m in (a, b)]
+    path = tmp_path / "two-open.stl"
+    trimesh.util.concatenate(opened).export(path)
+    assert main(["info", str(path)]) == 2
+    cap = capsys.readouterr()
+    assert "valid_bodies    0" in cap.out and "none of its 2 bodies" in cap.err
+
+
+def test_exclusive_grip_kinds_are_refused(capsys):
+    assert main(["grip", "box:1,1,1", "--minimal", "--closure"]) == 2
+    assert "exclude each other" in capsys.readouterr().err

@@ -163,9 +163,19 @@ def info(obj: str, as_json: bool, repair: bool, body: str | None, clean: bool) -
         out = {"object": obj, "dimension": 3, "kind": "mesh", "bodies": len(bodies),
                "valid_bodies": sum(bool(b["valid"]) for b in bodies), "body_info": bodies,
                "note": "several separate bodies; pick one with --body INDEX or --body largest"}
+    none_valid = out.get("valid_bodies") == 0
     if as_json:
         _echo_json(out)
-        return
+    else:
+        _print_info(out)
+    if none_valid:
+        from .errors import DegenerateGeometryError
+
+        raise DegenerateGeometryError(f"{obj}: none of its {out['bodies']} bodies is a valid solid (see "
+                                      "above; --repair may fix open or mis-oriented ones)")
+
+
+def _print_info(out: dict[str, Any]) -> None:
     for k, v in out.items():
         if k == "body_info":
             for d in v:
@@ -219,6 +229,16 @@ def _plot_triples(outline: Any, grasps: list[Any], path: str, title: str) -> Non
     ax.set_title(title, fontsize=9)
     fig.tight_layout()
     _save(fig, path)
+
+
+def _short_name(obj: str, width: int = 40) -> str:
+    """An object's name for a figure title: a long path keeps its file name (it hid the values)."""
+    import os
+
+    if len(obj) <= width:
+        return obj
+    base = os.path.basename(obj)
+    return base if len(base) <= width else "..." + base[-(width - 3):]
 
 
 def _int_option(name: str, value: str) -> int:
@@ -370,24 +390,29 @@ def _fmt(x: float | None) -> str:
 @cli.command("grip")
 @click.argument("obj", metavar="OBJECT")
 @_object_options
-@click.option("--equilibrium", "kind", flag_value="equilibrium", help="At most D+1 fingers in equilibrium.")
-@click.option("--closure", "kind", flag_value="closure", default=True,
-              help="At most 2D fingers in force closure (default).")
-@click.option("--minimal", "kind", flag_value="minimal", help="D+1 fingers in force closure, best margin.")
+@click.option("--equilibrium", "k_eq", is_flag=True, help="At most D+1 fingers in equilibrium.")
+@click.option("--closure", "k_cl", is_flag=True, help="At most 2D fingers in force closure (default).")
+@click.option("--minimal", "k_min", is_flag=True, help="D+1 fingers in force closure, best margin.")
 @click.option("--budget", type=_SECONDS, default=10.0, show_default=True,
               help="Seconds the minimal search may spend.")
 @click.option("--json", "as_json", is_flag=True, help="Print the grasp JSON document on stdout.")
 @click.option("--plot", "plot_path", default=None, metavar="FILE", type=_FIGURE,
               help="Draw the grip (PNG, SVG, PDF).")
 @_finger_options
-def grip_cmd(obj: str, kind: str, budget: float, as_json: bool, plot_path: str | None,
-             finger_radius: float | None, clearance: float | None, point_fingers: bool) -> None:
+def grip_cmd(obj: str, k_eq: bool, k_cl: bool, k_min: bool, budget: float, as_json: bool,
+             plot_path: str | None, finger_radius: float | None, clearance: float | None,
+             point_fingers: bool) -> None:
     """Synthesise a frictionless grip on OBJECT (Mishra-Schwartz-Sharir; minimal D+1-finger grips).
 
     By default the fingers have a size (4% of the object's largest radius) and keep that far from sharp
     edges; --point-fingers gives the papers' point-finger grips.
     """
     from .synthesis import grip
+
+    kinds = [k for k, on in (("equilibrium", k_eq), ("closure", k_cl), ("minimal", k_min)) if on]
+    if len(kinds) > 1:
+        raise click.UsageError(f"--{' and --'.join(kinds)} exclude each other: pick one kind of grip")
+    kind = kinds[0] if kinds else "closure"
 
     o = _load(obj)
     size = _finger_size(o, finger_radius, clearance, point_fingers)
@@ -459,6 +484,13 @@ def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot
         fdocs = [{"points": fp.points[k].tolist(), "normals": fp.normals[k].tolist(),
                   "faces": fp.faces[k].tolist(), "kind": "face-pair", "antipodal": True,
                   "margin": float(fp.margin[k])} for k in range(len(fp.points))]
+        if plot_path:
+            from .viz.plot3d import plot_contact_groups_3d
+
+            plot_contact_groups_3d(o.vertices, o.faces, [d["points"] for d in fdocs], plot_path,
+                                   labels=[f"faces {d['faces']}" if k < 10 else "_nolegend_"
+                                           for k, d in enumerate(fdocs)],
+                                   title=f"{_short_name(obj)}: {len(fdocs)} antipodal face pairs, mu={mu}")
         if as_json:
             _echo_json({"object": obj, "mu": mu, "total": fp.total, **size.to_dict(), "pairs": fdocs})
             return
@@ -467,6 +499,8 @@ def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot
         for d in fdocs:
             click.echo(f"faces {d['faces']}  margin {d['margin']:.4g} rad  "
                        f"{_short(d['points'][0])} <-> {_short(d['points'][1])}")
+        if plot_path:
+            click.echo(f"wrote {plot_path}")
         return
     if isinstance(o, (Ellipsoid, Superquadric)):
         from .synthesis.antipodal import four_finger_grasp, surface_double_normals
@@ -476,6 +510,13 @@ def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot
         if len(spairs) >= 2 and spairs[0].kind != "degenerate":
             pts, nrm, ok = four_finger_grasp(o, mu=mu)
             doc["four_finger"] = {"points": pts.tolist(), "normals": nrm.tolist(), "force_closure": ok}
+        if plot_path:
+            from .viz.plot3d import plot_contact_groups_3d
+
+            m = o.to_mesh()
+            plot_contact_groups_3d(m.vertices, m.faces, [p.points for p in spairs], plot_path,
+                                   labels=[f"{p.kind}, distance {p.distance:.3g}" for p in spairs],
+                                   title=f"{_short_name(obj)}: double normals")
         if as_json:
             _echo_json(doc)
             return
@@ -484,6 +525,8 @@ def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot
                        f"{_short(sp.points[1].tolist())}")
         if "four_finger" in doc:
             click.echo(f"four fingers on two antipodal pairs: closure {doc['four_finger']['force_closure']}")
+        if plot_path:
+            click.echo(f"wrote {plot_path}")
         return
     pairs = [p for p in double_normals(o, mu=mu) if show_all or p.antipodal]
     if plot_path:
@@ -521,6 +564,14 @@ def concurrent(obj: str, alpha: float, family: int | None, mu: float, as_json: b
     o3 = _load(obj)
     if isinstance(o3, Surface):
         gs = [three_finger_grasp(o3, a, mu=mu) for a in alphas]
+        if plot_path:
+            from .viz.plot3d import plot_contact_groups_3d
+
+            m = o3.to_mesh()
+            plot_contact_groups_3d(m.vertices, m.faces, [g.points for g in gs], plot_path,
+                                   centers=[g.concurrency for g in gs],
+                                   labels=[f"alpha={g.alpha:.2g}, closure {g.closure}" for g in gs],
+                                   title=f"{_short_name(obj)}: concurrent-normal grasps")
         if as_json:
             _echo_json(gs[0].to_dict() if family is None else [g.to_dict() for g in gs])
             return
@@ -528,6 +579,8 @@ def concurrent(obj: str, alpha: float, family: int | None, mu: float, as_json: b
             click.echo(f"alpha {g.alpha:.3g}: concurrency {_short(g.concurrency.tolist())} inside {g.inside} "
                        f"closure {g.closure}  no antipodal pair (min angle {g.antipodal_angle:.3g} rad)  "
                        "points " + "; ".join(_short(p.tolist()) for p in g.points))
+        if plot_path:
+            click.echo(f"wrote {plot_path}")
         return
     out = [concurrent_grasp(o3, a, mu=mu) for a in alphas]
     if plot_path:

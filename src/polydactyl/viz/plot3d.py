@@ -9,7 +9,7 @@ import numpy as np
 from .._typing import ArrayLike
 from ..errors import InvalidInputError
 
-__all__ = ["plot_grasp_3d", "plot_grip"]
+__all__ = ["plot_contact_groups_3d", "plot_grasp_3d", "plot_grip"]
 
 
 def plot_grasp_3d(
@@ -82,6 +82,72 @@ def plot_grasp_3d(
     except AttributeError:  # pragma: no cover - old matplotlib
         pass
     return artists
+
+
+def plot_contact_groups_3d(vertices: ArrayLike, faces: ArrayLike, groups: list[Any], path: Any = None, *,
+                           centers: list[Any] | None = None, labels: list[str] | None = None,
+                           title: str | None = None, max_faces: int = 20000) -> Any:
+    """Draw groups of contacts on a mesh: antipodal pairs as chords, or grasps joined to a common point.
+
+    The common point (``centers``) is, e.g., the concurrency point of a concurrent-normal grasp.
+
+    Parameters
+    ----------
+    vertices, faces : the object's mesh
+    groups : list of (k, 3) arrays
+        Contact points of each grasp or pair.
+    path : path-like, optional
+        Write the figure there (atomically; format by extension) and close it.
+    centers : list of (3,) arrays, optional
+        Per group, a point the contacts are joined to (else consecutive contacts are joined).
+    labels : list of str, optional
+        Legend entries per group.
+
+    Returns
+    -------
+    matplotlib Figure (None when written to ``path``)
+    """
+    import matplotlib.pyplot as plt
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    v = np.asarray(vertices, dtype=float)
+    f = np.asarray(faces)
+    if len(f) > max_faces:
+        f = f[:: int(np.ceil(len(f) / max_faces))]
+    fig = plt.figure(figsize=(5.5, 5))
+    ax = fig.add_subplot(projection="3d")
+    ax.add_collection3d(Poly3DCollection(v[f], facecolor=(0.8, 0.8, 0.85, 0.3),
+                                         edgecolor=(0.3, 0.3, 0.3, 0.12), linewidths=0.3))
+    for i, g in enumerate(groups):
+        q = np.asarray(g, dtype=float)
+        col = f"C{i % 10}"
+        lab = labels[i] if labels else None
+        if centers is not None:
+            c = np.asarray(centers[i], dtype=float)
+            for pt in q:
+                ax.plot(*np.c_[pt, c], "-", color=col, lw=1)
+            ax.scatter(*c, marker="x", color=col, s=20)
+        else:
+            ax.plot(q[:, 0], q[:, 1], q[:, 2], "-", color=col, lw=1.2)
+        ax.scatter(q[:, 0], q[:, 1], q[:, 2], color=col, s=14, label=lab)
+    lo, hi = v.min(axis=0), v.max(axis=0)
+    c0, ext = 0.5 * (lo + hi), float(np.ptp(v, axis=0).max())
+    for setter, ci in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), c0, strict=True):
+        setter(ci - 0.6 * ext, ci + 0.6 * ext)
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    ax.set_zlabel("z")
+    if labels:
+        ax.legend(fontsize=7, loc="upper left")
+    if title:
+        ax.set_title(title, fontsize=9)
+    ax.set_box_aspect((1, 1, 1))
+    if path is not None:
+        from .._output import save_figure
+
+        save_figure(fig, path)
+        return None
+    return fig
 
 
 def plot_grip(grip: Any, solid: Any, path: Any = None, *, ax: Any = None) -> list[Any]:
