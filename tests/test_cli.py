@@ -200,7 +200,7 @@ def test_analyze_with_object(grasp_file, capsys):
 
 
 def test_3d_plots_are_written_not_ignored(tmp_path, capsys):
-    """Regression: `antipodal bunny.obj --plot x.png` and 3D `concurrent --plot` ignored --plot and exited 0."""
+    """Regression: `antipodal bunny.obj --plot x.png` and 3D `concurrent --plot` ignored --plot (exit 0)."""
     for argv in (["antipodal", "box:2,1,0.5"], ["antipodal", "ellipsoid:3,2,1"],
                  ["concurrent", "ellipsoid:3,2,1"]):
         out = tmp_path / f"{argv[0]}-{argv[1].split(':')[0]}.png"

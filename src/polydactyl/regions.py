@@ -822,6 +822,15 @@ class RegionSearch:
         return {"results": [r.to_dict() for r in self.results], "stats": self.stats, "reason": self.reason}
 
 
+def _rescaled(r: Region, c0: FloatArray, s0: float) -> Region:
+    """A region of the unit-size object, in the object's own coordinates."""
+    import dataclasses
+
+    return dataclasses.replace(r, box_lo=r.box_lo * s0, box_hi=r.box_hi * s0, box_sides=r.box_sides * s0,
+                               min_side=r.min_side * s0, patches=r.patches * s0 + c0,
+                               focus=None if r.focus is None else r.focus * s0 + c0)
+
+
 def force_closure_regions(obj: Any, *, fingers: int = 4, mu: float = 0.5, pyramid: int = 8, top: int = 5,
                           refine: int | None = None, finger_radius: float = 0.0,
                           clearance: float = 0.0) -> RegionSearch:
@@ -848,6 +857,18 @@ def force_closure_regions(obj: Any, *, fingers: int = 4, mu: float = 0.5, pyrami
     if getattr(o, "kind", None) != "mesh":
         raise InvalidInputError(f"force-closure regions need a polyhedral mesh; {getattr(o, 'name', obj)} "
                                 f"is a {getattr(o, 'kind', type(o).__name__)}")
+    # the LPs run on the object moved to its centroid and scaled to unit size (HiGHS's tolerances are
+    # absolute: at 1e-6 m they swallowed the regions, at 1e6 m from the origin they found none), and the
+    # regions are mapped back: every result is invariant under translation and scaling
+    c0, s0 = np.asarray(o.centroid, dtype=np.float64), float(o.largest_radius)
+    if not (np.allclose(c0, 0.0, atol=1e-12 * s0) and abs(s0 - 1.0) < 1e-12):
+        import dataclasses
+
+        unit = dataclasses.replace(o, vertices=(np.asarray(o.vertices) - c0) / s0)
+        res = force_closure_regions(unit, fingers=fingers, mu=mu, pyramid=pyramid, top=top, refine=refine,
+                                    finger_radius=finger_radius / s0, clearance=clearance / s0)
+        res.stats.update(finger_radius=finger_radius, clearance=clearance)
+        return RegionSearch([_rescaled(r, c0, s0) for r in res.results], res.stats, res.reason)
     if fingers not in (3, 4):
         raise InvalidInputError("fingers must be 3 or 4")
     if not (math.isfinite(mu) and mu >= 0) or pyramid < 3 or top < 1:
