@@ -128,6 +128,82 @@ def test_public_functions_raise_only_library_errors():
     assert not foreign, f"{len(foreign)} foreign exceptions:\n" + "\n".join(foreign[:30])
 
 
+_SCALARS_WIDE = {**_SCALARS, "huge-int": 10**12, "float-for-int": 2.5}
+
+
+def _object_level_calls():
+    """(label, function, args, kwargs) valid base calls of the object-level public functions."""
+    from polydactyl import gaits, passive, regions
+    from polydactyl.objects import Mesh, Polygon
+    from polydactyl.synthesis import antipodal as ap
+
+    box, ell = pd.load("box:2,1,0.5"), pd.load("ellipse:2,1")
+    hexa, eld = pd.load("regular-polygon:6"), pd.load("ellipsoid:3,2,1")
+    g = passive.PassiveGrasp.create([[0.5, 0], [-0.5, 0]], [[-1, 0], [1, 0]], 0.5, [[-1, 0], [1, 0]],
+                                    stiffness=3 * np.eye(2))
+    return [
+        ("grip", pd.grip, (box,), {"kind": "closure", "budget": 1.0, "seed": 0, "finger_radius": 0.0,
+                                   "clearance": 0.0}),
+        ("grip-minimal", pd.grip, (hexa,), {"kind": "minimal", "budget": 0.5, "seed": 0}),
+        ("plan", pd.plan, (box,), {"fingers": 3, "mu": 0.5, "top": 2, "budget": 0.5, "norm": "l1",
+                                   "cone": "pyramid:8", "seed": 0}),
+        ("min_enclosing_triangle", pd.min_enclosing_triangle, (hexa,), {"samples": 64, "tol": 1e-9}),
+        ("grope", pd.grope, (hexa,), {"rotation": 0.0, "tol": 1e-6, "max_steps": 50, "samples": 256,
+                                      "center": None}),
+        ("parallel_jaw", pd.parallel_jaw, (ell,), {"direction": 0.1, "tol": 1e-9, "max_steps": 50,
+                                                   "samples": 256}),
+        ("force_closure_regions", regions.force_closure_regions, ("octahedron:1",),
+         {"fingers": 4, "mu": 0.1, "pyramid": 8, "top": 2, "finger_radius": 0.0, "clearance": 0.0}),
+        ("plan_gait", gaits.plan_gait, (ell,), {"fingers": 3, "rotate": 1.0, "mu": 0.3}),
+        ("passive_sets", passive.passive_sets, (g,), {"resolution": 8, "refine": 1}),
+        ("simulate", passive.simulate, (g, [0.0, 0.0, 0.0]), {"mass": 1.0, "max_time": None}),
+        ("double_normals", ap.double_normals, (ell,), {"mu": 0.1, "grid": 64}),
+        ("concurrent_grasp", ap.concurrent_grasp, (ell,), {"alpha": 1.0, "mu": 0.01, "starts": 3}),
+        ("antipodal_edge_pairs", ap.antipodal_edge_pairs, (hexa,), {"mu": 0.1, "top": 3}),
+        ("antipodal_face_pairs", ap.antipodal_face_pairs, (box,), {"mu": 0.1, "top": 3, "finger_radius": 0.0,
+                                                                   "clearance": 0.0}),
+        ("surface_double_normals", ap.surface_double_normals, (eld,), {"starts": 20, "tol": 1e-10}),
+        ("three_finger_grasp", ap.three_finger_grasp, (eld,), {"alpha": 1.0, "mu": 0.01, "starts": 2}),
+        ("four_finger_grasp", ap.four_finger_grasp, (eld,), {"mu": 0.1}),
+        ("retention", pd.retention, (P2, N2, 0.3), {"subset": [0, 1, 2]}),
+        ("gripper_poses", pd.gripper_poses, (pd.load("box:0.05,0.04,0.03"),),
+         {"mu": 0.5, "top": 2, "pairs": 20, "angles": 4, "margin": 0.01}),
+        ("Polygon.create", Polygon.create, (hexa.vertices,), {}),
+        ("Mesh.create", Mesh.create, (box.vertices, box.faces), {}),
+        ("load", pd.load, ("box:2,1,0.5",), {}),
+        ("parse_cone", pd.parse_cone, ("pyramid:8",), {}),
+        ("load_gripper", pd.load_gripper, ("franka",), {}),
+    ]
+
+
+def test_object_level_functions_raise_only_library_errors():
+    """Every argument of every object-level function, mutated: only library errors, and booleans, strings,
+    complex numbers and objects are never accepted where numbers go."""
+    pytest.importorskip("fcl")
+    foreign, coerced = [], []
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for name, f, args, kw in _object_level_calls():
+            f(*args, **kw)  # the base call works
+            trials = [(f"{name}({k}={lab})", args, {**kw, k: v})
+                      for k in kw for lab, v in _SCALARS_WIDE.items()]
+            trials += [(f"{name}(arg{i}={lab})", args[:i] + (v,) + args[i + 1:], kw)
+                       for i in range(len(args)) for lab, v in _SCALARS_WIDE.items()]
+            for label, a, k in trials:
+                try:
+                    f(*a, **k)
+                except PolydactylError:
+                    continue
+                except Exception as exc:  # noqa: BLE001 - the point of the test
+                    foreign.append(f"{label}: {type(exc).__name__}: {str(exc)[:80]}")
+                    continue
+                if any(t in label for t in ("=complex", "=string", "=bool", "=object", "=list")) and \
+                        label not in ("retention(subset=list)",):  # [1, 2] is a valid subset
+                    coerced.append(label)
+    assert not foreign, f"{len(foreign)} foreign exceptions:\n" + "\n".join(foreign[:30])
+    assert not coerced, "silently coerced: " + ", ".join(coerced)
+
+
 def test_strings_booleans_and_complex_are_not_coerced():
     for bad in ("0.5", True, 1 + 1j):
         with pytest.raises(pd.InvalidInputError):

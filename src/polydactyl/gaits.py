@@ -39,6 +39,7 @@ from typing import Any
 import numpy as np
 
 from ._typing import FloatArray
+from ._validate import real_scalar
 from .errors import InvalidInputError
 from .wrench import rotation, rotations
 
@@ -379,6 +380,10 @@ def plan_gait(
     InvalidInputError
         Bad arguments, or an object the gaits cannot handle.
     """
+    rotate = real_scalar(rotate, "rotate")
+    mu = real_scalar(mu, "mu", lo=0.0, hi=1e6)
+    if range is not None:
+        range = real_scalar(range, "range", lo=0.0, lo_open=True)
     c, name = _curve(obj)
     if fingers not in (3, 4):
         raise InvalidInputError("fingers must be 3 or 4")

@@ -44,8 +44,15 @@ from typing import Any
 import numpy as np
 
 from ._typing import ArrayLike, FloatArray
+from ._validate import integer, real_array, real_scalar
 from .errors import InvalidInputError
 from .wrench import hat, rotation, rotations
+
+
+def _make_rng(seed: Any) -> Any:
+    from .objects.base import make_rng as _mk
+
+    return _mk(seed)
 
 __all__ = [
     "KINDS",
@@ -794,6 +801,13 @@ def passive_sets(
     InvalidInputError
         Preloads not in equilibrium; ``q = 0`` infeasible or unstable (naming which).
     """
+    if not isinstance(grasp, PassiveGrasp):
+        raise InvalidInputError(f"grasp must be a PassiveGrasp (PassiveGrasp.create or read_spec), got "
+                                f"{type(grasp).__name__}")
+    if resolution is not None:
+        resolution = integer(resolution, "resolution", lo=4, hi=10_000)
+    if refine is not None:
+        refine = integer(refine, "refine", lo=1, hi=64)
     from scipy import ndimage
 
     require_equilibrium(grasp)
@@ -822,7 +836,7 @@ def passive_sets(
     unit[:d] = L
     rot_cap = np.pi if d == 2 else np.pi / math.sqrt(3)
     limit = np.concatenate([np.full(d, 1e3 * L), np.full(n - d, rot_cap)])
-    rng = np.random.default_rng(seed)
+    rng = _make_rng(seed)
     dirs = np.concatenate([np.eye(n), -np.eye(n), rng.normal(size=(64, n))])
     dirs /= np.linalg.norm(dirs, axis=1, keepdims=True)
     t = _ray_extent(g, dirs, unit, limit)
@@ -1008,12 +1022,17 @@ def simulate(
     (velocity and net wrench below 1e-6 of their scales), or at ``max_time`` (default: the ramp plus 60 time
     constants of the slowest mode).
     """
+    if not isinstance(grasp, PassiveGrasp):
+        raise InvalidInputError(f"grasp must be a PassiveGrasp (PassiveGrasp.create or read_spec), got "
+                                f"{type(grasp).__name__}")
+    mass = real_scalar(mass, "mass", lo=0.0, lo_open=True)
+    damping_ratio = real_scalar(damping_ratio, "damping_ratio", lo=0.0, lo_open=True)
     from scipy.integrate import solve_ivp
 
     g = grasp
     d, n = g.dimension, g.n_coords
-    we = np.asarray(w_ext, dtype=np.float64)
-    if we.shape != (n,) or not np.all(np.isfinite(we)):
+    we = real_array(w_ext, "w_ext")
+    if we.shape != (n,):
         raise InvalidInputError(f"w_ext must be a finite ({n},) wrench")
     if not (mass > 0 and damping_ratio > 0):
         raise InvalidInputError("mass and damping_ratio must be > 0")
@@ -1038,9 +1057,7 @@ def simulate(
         raise InvalidInputError(f"load must be 'ramp' or 'step', got {load!r}")
     Tr = 30 * slow if load == "ramp" else 0.0
     if max_time is not None:
-        from ._validate import real_scalar
-
-        real_scalar(max_time, "max_time", lo=0.0, lo_open=True)
+        max_time = real_scalar(max_time, "max_time", lo=0.0, lo_open=True)
         if not 1e-6 * slow <= max_time <= 1e6 * slow:
             raise InvalidInputError(f"max_time must be between 1e-6 and 1e6 times the slowest time constant "
                                     f"{slow:.3g} s of this grasp, got {max_time:g}")
@@ -1197,7 +1214,7 @@ def dynamic_check(
 
     g = sets.grasp
     d = g.dimension
-    rng = np.random.default_rng(seed)
+    rng = _make_rng(seed)
     if len(sets.boundary_w) == 0:
         raise InvalidInputError("the set has no sampled boundary (raise the resolution)")
     half = np.maximum(0.5 * (sets.wrench_hi - sets.wrench_lo), 1e-300)

@@ -42,6 +42,12 @@ import numpy as np
 from ._typing import FloatArray
 from .errors import InvalidInputError, MissingDependencyError
 
+
+def _make_rng(seed: Any) -> Any:
+    from .objects.base import make_rng as _mk
+
+    return _mk(seed)
+
 __all__ = ["PhysicsSettings", "ShakeResult", "ShakeSettings", "Verification", "build_model", "shake_test",
            "verify", "verify_many"]
 
@@ -416,7 +422,7 @@ def _volume(v: FloatArray, f: Any) -> float:
 
 def _directions(n_random: int, seed: int) -> FloatArray:
     axes = np.concatenate([np.eye(6), -np.eye(6)])
-    rng = np.random.default_rng(seed)
+    rng = _make_rng(seed)
     r = rng.normal(size=(n_random, 6))
     r /= np.linalg.norm(r, axis=1, keepdims=True)
     return np.concatenate([axes, r]) if n_random else axes
@@ -795,7 +801,7 @@ def verify_passive(spec: Any, *, kicks: int = 6, seed: int = 0, max_steps: int =
         eq.solref = [2 * dt, 1.0]
     m = spc.compile()
     data = mujoco.MjData(m)
-    rng = np.random.default_rng(seed)
+    rng = _make_rng(seed)
     amp = 1e-4 * L
     nq_obj = 3 if d == 2 else 7
     growth, final = np.zeros(kicks), np.zeros(kicks)

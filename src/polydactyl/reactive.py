@@ -25,6 +25,7 @@ import numpy as np
 
 from ._triangle import brute_force_triangle, convex_ccw, finish, min_triangle_cw, prepare
 from ._typing import ArrayLike, FloatArray
+from ._validate import integer, real_array, real_scalar
 from .closure import ClosureResult, EquilibriumResult, equilibrium, force_closure
 from .errors import DegenerateGeometryError, InvalidInputError, SolverError
 
@@ -473,6 +474,12 @@ def grope(obj: Any, *, center: ArrayLike | None = None, rotation: float = 0.0, s
     -------
     GropeResult
     """
+    rotation = real_scalar(rotation, "rotation")
+    tol = real_scalar(tol, "tol", lo=0.0, hi=1e-2, lo_open=True)
+    max_steps = integer(max_steps, "max_steps", lo=1, hi=1_000_000)
+    samples = integer(samples, "samples", lo=8, hi=1_000_000)
+    if center is not None:
+        center = real_array(center, "center", ndim=1, last=2, what="a 2D point (x, y)")
     if schedule not in ("synchronous", "asynchronous"):
         raise InvalidInputError(f"schedule must be 'synchronous' or 'asynchronous', got {schedule!r}")
     sensors = Sensors(obj, samples)
@@ -699,6 +706,10 @@ def parallel_jaw(obj: Any, *, direction: float = 0.0, tol: float = 1e-9, max_ste
     -------
     JawResult
     """
+    direction = real_scalar(direction, "direction")
+    tol = real_scalar(tol, "tol", lo=0.0, hi=1e-2, lo_open=True)
+    max_steps = integer(max_steps, "max_steps", lo=1, hi=1_000_000)
+    samples = integer(samples, "samples", lo=8, hi=1_000_000)
     sensors = Sensors(obj, samples)
     th = float(direction)
     dirs = [th]

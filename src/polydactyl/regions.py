@@ -38,9 +38,16 @@ from typing import Any
 import numpy as np
 
 from ._typing import ArrayLike, FloatArray
+from ._validate import integer, real_scalar
 from .contact import friction_edges, tangent_basis
 from .errors import InvalidInputError
 from .polytope import Projection, project_polytope
+
+
+def _make_rng(seed: Any) -> Any:
+    from .objects.base import make_rng as _mk
+
+    return _mk(seed)
 
 __all__ = [
     "Condition",
@@ -522,7 +529,7 @@ class Region:
 
     def sample(self, count: int, seed: int | None = None) -> FloatArray:
         """``count`` random grasps with every contact uniform in its patch: (count, k, 3)."""
-        rng = np.random.default_rng(seed)
+        rng = _make_rng(seed)
         r = rng.random((count, len(self.facets), 2))
         P = self.patches
         if P.shape[1] == 2:  # segments (three fingers in a common plane)
@@ -849,6 +856,14 @@ def force_closure_regions(obj: Any, *, fingers: int = 4, mu: float = 0.5, pyrami
     that far from the sharp edges; ``finger_radius`` is recorded, and representative grasps whose contacts
     are closer than two radii are dropped (with a count in ``stats``).
     """
+    fingers = integer(fingers, "fingers", lo=3, hi=4)
+    mu = real_scalar(mu, "mu", lo=0.0, hi=1e6)
+    pyramid = integer(pyramid, "pyramid", lo=3, hi=1024)
+    top = integer(top, "top", lo=1, hi=100_000)
+    if refine is not None:
+        refine = integer(refine, "refine", lo=1, hi=100_000)
+    finger_radius = real_scalar(finger_radius, "finger_radius", lo=0.0)
+    clearance = real_scalar(clearance, "clearance", lo=0.0)
     import time
 
     from .objects import load

@@ -434,8 +434,9 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
             raise InvalidInputError(f"{name} must be an integer in [{lo_}, {hi_}], got {val!r}")
     if top is not None and (isinstance(top, bool) or not isinstance(top, int) or top < 1):
         raise InvalidInputError(f"top must be a positive integer, got {top!r}")
-    if not (math.isfinite(margin) and margin >= 0):
-        raise InvalidInputError(f"margin must be >= 0, got {margin!r}")
+    from .._validate import real_scalar
+
+    margin = real_scalar(margin, "margin", lo=0.0)
     if pad_clearance is None:
         pad_clearance = 0.5 * g.pad_clearance
     if not (isinstance(pad_clearance, (int, float)) and math.isfinite(pad_clearance) and pad_clearance >= 0):

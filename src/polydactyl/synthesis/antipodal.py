@@ -38,10 +38,16 @@ import numpy as np
 from numba import njit
 
 from .._typing import BoolArray, FloatArray, IntArray
-from .._validate import integer
+from .._validate import integer, real_scalar
 from ..closure import force_closure
 from ..errors import InvalidInputError
 from ..objects.smooth import Curve
+
+
+def _make_rng(seed: Any) -> Any:
+    from ..objects.base import make_rng as _mk
+
+    return _mk(seed)
 
 __all__ = [
     "AntipodalPair",
@@ -145,6 +151,8 @@ def double_normals(
         Sorted: maxima, saddles, minima; by distance within each. For a circle (every diameter is a double
         normal) one representative of the degenerate family is returned with ``kind="degenerate"``.
     """
+    mu = real_scalar(mu, "mu", lo=0.0)
+    tol = real_scalar(tol, "tol", lo=0.0, hi=1e-2, lo_open=True)
     if isinstance(grid, bool) or not isinstance(grid, (int, np.integer)) or not 8 <= grid <= 4096:
         # grid=10**9 asked for a 10^18-point seed grid (MemoryError)
         raise InvalidInputError(f"grid must be an integer in [8, 4096] (grid^2 seed points), got {grid!r}")
@@ -336,13 +344,15 @@ def concurrent_grasp(curve: Any, alpha: float = 1.0, *, mu: float = 0.01, starts
     InvalidInputError
         ``alpha`` outside ``(0, 1]`` or a non-curve.
     """
+    alpha = real_scalar(alpha, "alpha", lo=0.0, hi=1.0, lo_open=True)
+    mu = real_scalar(mu, "mu", lo=0.0)
     from scipy.optimize import minimize
 
     c = _curve(curve)
     if not 0 < alpha <= 1:
         raise InvalidInputError(f"alpha must lie in (0, 1], got {alpha!r}")
     T = c.period
-    rng = np.random.default_rng(seed)
+    rng = _make_rng(seed)
 
     def objective(t: FloatArray) -> tuple[float, FloatArray]:
         p, d1, _ = c.derivatives(t)
@@ -507,6 +517,9 @@ def antipodal_edge_pairs(polygon: Any, mu: float, *, top: int | None = None,
     -------
     EdgePairs
     """
+    mu = real_scalar(mu, "mu", lo=0.0)
+    if top is not None:
+        top = integer(top, "top", lo=1)
     from ..objects import load
     from ..objects.polygon import Polygon
 
@@ -618,6 +631,7 @@ def surface_double_normals(surface: Any, *, starts: int = 200, tol: float = 1e-1
         Maxima first, then saddles, then minima, by distance. A sphere (every diameter) returns one
         representative with ``kind="degenerate"``.
     """
+    tol = real_scalar(tol, "tol", lo=0.0, hi=1e-2, lo_open=True)
     from ..objects import load
 
     s = load(surface)
@@ -700,6 +714,7 @@ def four_finger_grasp(surface: Any, *, mu: float = 0.1) -> tuple[FloatArray, Flo
     closure : bool
         The foundation's verdict at ``mu``.
     """
+    mu = real_scalar(mu, "mu", lo=0.0)
     pairs = surface_double_normals(surface)
     if len(pairs) < 2:
         raise InvalidInputError("fewer than two double normals: no four-finger antipodal grasp")
@@ -792,6 +807,8 @@ def three_finger_grasp(surface: Any, alpha: float = 1.0, *, mu: float = 0.01, st
     -------
     ThreeFingerGrasp
     """
+    alpha = real_scalar(alpha, "alpha", lo=0.0, hi=1.0, lo_open=True)
+    mu = real_scalar(mu, "mu", lo=0.0)
     from scipy.optimize import minimize
 
     from ..objects import load
@@ -806,7 +823,7 @@ def three_finger_grasp(surface: Any, alpha: float = 1.0, *, mu: float = 0.01, st
         raise InvalidInputError(f"alpha must be in (0, 1], got {alpha!r}")
     if not (isinstance(mu, (int, float)) and mu > 0):
         raise InvalidInputError(f"mu must be > 0, got {mu!r}")
-    rng = np.random.default_rng(seed)
+    rng = _make_rng(seed)
 
     def neg_f(x: FloatArray) -> float:
         P = s.point(x[0::2], x[1::2])
@@ -1250,6 +1267,11 @@ def antipodal_face_pairs(mesh: Any, mu: float, *, top: int | None = None, cap: i
     -------
     FacePairs
     """
+    mu = real_scalar(mu, "mu", lo=0.0)
+    if top is not None:
+        top = integer(top, "top", lo=1)
+    finger_radius = real_scalar(finger_radius, "finger_radius", lo=0.0)
+    clearance = real_scalar(clearance, "clearance", lo=0.0)
     from ..objects import Mesh, load
 
     m = load(mesh)

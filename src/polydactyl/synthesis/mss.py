@@ -34,6 +34,7 @@ from typing import Any, Literal
 import numpy as np
 
 from .._typing import FloatArray, IntArray
+from .._validate import real_scalar
 from ..closure import ClosureResult, force_closure
 from ..convex import caratheodory, steinitz
 from ..errors import DegenerateGeometryError, InfeasibleError, InvalidInputError, SolverError
@@ -43,6 +44,12 @@ from ..objects.polygon import Polygon
 from ..objects.smooth import Curve, Surface
 from ..wrench import wrench
 from ._fused import mesh_rows, mesh_stream
+
+
+def _make_rng(seed: Any) -> Any:
+    from ..objects.base import make_rng as _mk
+
+    return _mk(seed)
 
 __all__ = ["Grip", "boundary_wrenches", "grip"]
 
@@ -324,6 +331,10 @@ def grip(
     SolverError
         When even the reference reduction yields a grip that fails its own certificate (never returned).
     """
+    budget = real_scalar(budget, "budget", lo=0.0, hi=86_400.0, lo_open=True)
+    _make_rng(seed)  # validated whether or not this kind uses it
+    finger_radius = real_scalar(finger_radius, "finger_radius", lo=0.0)
+    clearance = real_scalar(clearance, "clearance", lo=0.0)
     if kind not in ("equilibrium", "closure", "minimal"):
         raise InvalidInputError(f"kind must be 'equilibrium', 'closure' or 'minimal', got {kind!r}")
     solid, name, original, analytic = _as_solid(obj)
@@ -757,7 +768,7 @@ def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: float, see
         if tup not in seen:
             seen.add(tup)
             tuples.append(tup)
-    rng = np.random.default_rng(seed)
+    rng = _make_rng(seed)
     p = areas / areas.sum()
     best: tuple[float, FloatArray, FloatArray, tuple[int, ...]] | None = None
     tried = 0

@@ -180,15 +180,17 @@ def antipodal_pool_pairs(
 def _validate(fingers: Any, mu: Any, top: Any, budget: Any, dim: int) -> None:
     if isinstance(fingers, bool) or not isinstance(fingers, (int, np.integer)) or not 2 <= fingers <= 5:
         raise InvalidInputError(f"fingers must be an integer from 2 to 5, got {fingers!r}")
-    if not isinstance(mu, (int, float, np.floating)) or not np.isfinite(mu) or mu <= 0:
+    from .._validate import integer, real_scalar
+
+    real_mu = isinstance(mu, (int, float, np.floating)) and not isinstance(mu, (bool, np.bool_))
+    if not real_mu or not np.isfinite(mu) or mu <= 0:
         raise InvalidInputError(
             f"mu must be a positive finite number (frictional grasps; for frictionless grips use grip()), "
             f"got {mu!r}"
         )
-    if isinstance(top, bool) or not isinstance(top, (int, np.integer)) or top < 1:
-        raise InvalidInputError(f"top must be a positive integer, got {top!r}")
-    if not isinstance(budget, (int, float)) or not np.isfinite(budget) or budget <= 0:
-        raise InvalidInputError(f"budget must be a positive number of seconds, got {budget!r}")
+    real_scalar(mu, "mu", hi=1e6)
+    integer(top, "top", lo=1, hi=1_000_000)
+    real_scalar(budget, "budget (seconds)", lo=0.0, lo_open=True)
     if budget > 86_400:
         raise InvalidInputError(f"budget is at most a day (86400 s), got {budget!r}: split the work")
     if dim == 3 and fingers == 2:
