@@ -356,3 +356,42 @@ def test_cli_never_prints_a_traceback(argv, hostile_files, capsys):
     if rc == 2:
         lines = [ln for ln in err.splitlines() if ln.strip()]
         assert lines and lines[0].startswith("polydactyl: error: "), err
+
+
+_BASE_ARGS = {"info": ["box:2,1,0.5"], "analyze": ["{grasp}"], "grip": ["box:2,1,0.5"],
+              "antipodal": ["ellipse:2,1"], "concurrent": ["ellipse:2,1"], "quality": ["{grasp}"],
+              "plan": ["box:2,1,0.5", "--budget", "0.3"], "triangle": ["regular-polygon:6"],
+              "grope": ["regular-polygon:6"], "demo": ["--out", "{dir}/demo", "--no-figure"],
+              "gait": ["ellipse:2,1", "--rotate", "30"],
+              "regions": ["octahedron:1", "--fingers", "4", "--mu", "0.1"],
+              "poses": ["box:0.05,0.04,0.03", "--angles", "2", "--top", "1"]}
+_HOSTILE_VALUES = ["nan", "-1", "1e300", "abc", "", "0", "inf", "2.5", "99999999999999999999"]
+
+
+def test_every_option_of_every_command_survives_hostile_values(hostile_files, capsys):
+    """Each option of each command (from the click definitions, so new options are covered) with NaN,
+    negative, huge, empty, non-numeric values: exit 0 or 2 and one line, never a traceback."""
+    pytest.importorskip("fcl")
+    import click
+
+    from polydactyl.cli import cli
+
+    subs = {k: str(v) for k, v in hostile_files.items()}
+    bad, runs = [], 0
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for name, cmd in cli.commands.items():
+            if name not in _BASE_ARGS:
+                continue
+            base = [a.format(**subs) for a in _BASE_ARGS[name]]
+            for p in cmd.params:
+                if not isinstance(p, click.Option) or p.is_flag:
+                    continue
+                for v in _HOSTILE_VALUES:
+                    rc = main([name, *base, p.opts[0], v])
+                    runs += 1
+                    err = capsys.readouterr().err
+                    if rc not in (0, 2) or "Traceback" in err or "internal error" in err:
+                        bad.append(f"{name} {p.opts[0]} {v!r}: rc {rc}: {err.strip()[:120]}")
+    assert runs > 400
+    assert not bad, "\n".join(bad[:20])
