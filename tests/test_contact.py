@@ -186,7 +186,9 @@ def test_more_unbounded_work_is_refused_up_front():
         surface_double_normals(pd.load("ellipsoid:3,2,1"), starts=10**9)
     g = passive.PassiveGrasp.create([[1, 0], [-1, 0]], [[-1, 0], [1, 0]], 0.5, [[-1, 0], [1, 0]],
                                     stiffness=np.eye(2))
-    with pytest.raises(InvalidInputError, match="over the limit"):
+    with pytest.raises(InvalidInputError, match="resolution must be <= 10000"):
         passive.passive_sets(g, resolution=10**9)
+    with pytest.raises(InvalidInputError, match="over the limit"):  # 1000^3 cells in 2D
+        passive.passive_sets(g, resolution=1000)
     with pytest.raises(InvalidInputError, match="max_time must be between"):
         passive.simulate(g, [0.0, 0.0, 0.0], max_time=1e-300)

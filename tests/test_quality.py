@@ -305,3 +305,21 @@ def test_permutation_invariance(seed):
     perm = rng.permutation(4)
     a = pd.epsilon(p[0], n[0], 0.5).value
     assert pd.epsilon(p[0][perm], n[0][perm], 0.5).value == pytest.approx(a, rel=1e-9, abs=1e-12)
+
+
+def test_hull_metrics_refuse_sizes_they_cannot_finish(rng):
+    """Regression: `quality` on a 50,000-contact planar grasp ran for minutes; the hull is now refused past
+    its size limit with the numbers, and the L-infinity support method stops at its time limit with a
+    certified bracket."""
+    from polydactyl.quality import MAX_HULL_WRENCHES, linf_epsilon_support
+
+    t = np.linspace(0, 2 * np.pi, MAX_HULL_WRENCHES[3] // 2 + 1, endpoint=False)
+    p = np.c_[np.cos(t), np.sin(t)]
+    with pytest.raises(pd.InvalidInputError, match="primitive wrenches in R\\^3 exceed"):
+        pd.epsilon(p, -p, 0.3)
+    assert pd.force_closure(p, -p, 0.3).closure  # the decision itself is fast at any size
+    q = rng.normal(size=(40, 3))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    pw = _wrenches(q, -q, 0.3)
+    with pytest.raises(pd.SolverError, match=r"did not converge in 0.05 s .* it lies in \["):
+        linf_epsilon_support(pw.wrenches[0], pw.contact_index, time_limit=0.05)

@@ -102,9 +102,14 @@ def real_scalar(x: Any, name: str, *, lo: float | None = None, hi: float | None 
     v = float(x)
     if math.isnan(v) or (finite and math.isinf(v)):
         raise InvalidInputError(f"{name} must be a finite real number, got {v}")
-    if lo is not None and (v <= lo if lo_open else v < lo):
+    below = lo is not None and (v <= lo if lo_open else v < lo)
+    above = hi is not None and (v >= hi if hi_open else v > hi)
+    if (below or above) and lo is not None and hi is not None:
+        raise InvalidInputError(f"{name} must be in {'(' if lo_open else '['}{lo:g}, {hi:g}"
+                                f"{')' if hi_open else ']'}, got {v:g}")
+    if below:
         raise InvalidInputError(f"{name} must be {'>' if lo_open else '>='} {lo:g}, got {v:g}")
-    if hi is not None and (v >= hi if hi_open else v > hi):
+    if above:
         raise InvalidInputError(f"{name} must be {'<' if hi_open else '<='} {hi:g}, got {v:g}")
     return v
 

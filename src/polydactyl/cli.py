@@ -638,7 +638,9 @@ def quality(grasp: str, obj: str | None, mu: float | None, cone: str, task: str 
                f"cone={out['cone']})")
     click.echo(f"force closure    {out['force_closure']}")
     for key in ("epsilon_l1", "epsilon_linf", "volume_l1", "min_singular_value"):
-        click.echo(f"{key:16s} {out[key]:.6g}")
+        val = out[key]
+        click.echo(f"{key:16s} " + (f"{val:.6g}" if val is not None else
+                                    f"not computed: {out.get(key + '_reason', '')}"))
     if out.get("reason"):
         click.echo(f"reason           {out['reason']}")
     if "resistance" in out:

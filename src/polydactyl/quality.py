@@ -229,6 +229,12 @@ def _prepare(
     c = _linear_cone(arr, cone)
     minkowski = nrm == "linf" and not (support_ok and method in ("auto", "support"))
     sets, W, ref, rho, ci = _wrench_sets(arr, c, nrm, include_zero, torque_reference, torque_scale, minkowski)
+    limit = MAX_HULL_WRENCHES[W.shape[2]] if W.ndim == 3 else None
+    if limit is not None and W.shape[1] > limit and not (nrm == "linf" and not minkowski):
+        raise InvalidInputError(
+            f"{W.shape[1]} primitive wrenches in R^{W.shape[2]} exceed the {limit} the exact hull takes in "
+            f"reasonable time (its cost grows faster than N^2; at the limit up to a minute); use fewer "
+            "contacts or a coarser pyramid, or decide closure alone (force_closure is fast at any size)")
     return nrm, arr, c, sets, W, ref, rho, ci
 
 
@@ -316,7 +322,7 @@ def minkowski_vertices(
 
 def linf_epsilon_support(
     W: FloatArray, contact_index: IntArray, *, include_zero: bool = True, tol: float = 1e-11,
-    max_iterations: int = 20000,
+    max_iterations: int = 20000, time_limit: float = 30.0,
 ) -> tuple[float, FloatArray, int]:
     """L-infinity epsilon of one grasp from support queries, without building the Minkowski sum.
 
@@ -329,6 +335,11 @@ def linf_epsilon_support(
     point in ``u`` (a vertex of ``GWS_inf`` beyond the facet) joins ``S``, with those of the next seven
     nearest facets. Each step adds a new vertex, so it ends; typically after 2-15 steps, instead of the
     ``(m + 1)^k`` points of the sum.
+
+    The cost grows with the number of contacts (the sum has ever more facets near the origin): a few 3D
+    contacts take milliseconds, forty take seconds. Past ``time_limit`` seconds it stops with a
+    :class:`SolverError` that states the certified bracket reached (the inner polytope's inradius below,
+    the smallest support value queried above).
 
     Returns
     -------
@@ -356,9 +367,18 @@ def linf_epsilon_support(
     rng = np.random.default_rng(0)
     dirs = np.concatenate([np.eye(D), -np.eye(D)])
     S = np.unique(support(dirs / np.linalg.norm(dirs, axis=1, keepdims=True)), axis=0)
+    import time
+
     from scipy.spatial import ConvexHull, QhullError
 
+    t0 = time.perf_counter()
+    lower, upper = -np.inf, np.inf
     for it in range(1, max_iterations + 1):
+        if time.perf_counter() - t0 > time_limit:
+            raise SolverError(
+                f"the L-infinity epsilon of {len(groups)} contacts did not converge in {time_limit:g} s "
+                f"({it - 1} support steps, {len(S)} points): it lies in [{lower:.6g}, {upper:.6g}]; the L1 "
+                "epsilon is fast at any size")
         try:
             h = ConvexHull(S)
         except QhullError:
@@ -374,7 +394,9 @@ def linf_epsilon_support(
         order = np.argsort(off)[:8]  # the nearest facets; the first decides, the others speed it up
         U = eq[order, :-1]
         P = support(U)
-        gain = np.einsum("ij,ij->i", U, P) - off[order]
+        hu = np.einsum("ij,ij->i", U, P)
+        gain = hu - off[order]
+        lower, upper = float(off[order[0]]), min(upper, float(hu.min()))
         if gain[0] <= tol * scale:
             return float(off[order[0]]), U[0].copy(), it
         S = np.concatenate([S[h.vertices], P[gain > tol * scale]])
@@ -432,6 +454,8 @@ def _hull_values(
     return off, nrm, vol, status, used
 
 
+MAX_HULL_WRENCHES = {3: 20_000, 6: 2_000}
+"""Most primitive wrenches the exact wrench-space hull is asked to take, by wrench dimension."""
 MAX_MINKOWSKI_POINTS = 2_000_000
 """Largest Minkowski sum (product of the per-contact point counts) the exact L-infinity hull will build."""
 
@@ -935,7 +959,11 @@ def quality_report(
         torque_reference=doc.torque_reference, torque_scale=doc.torque_scale, tolerances=tolerances,
     )
     e1 = epsilon(doc.points, doc.normals, mu_arr, norm="l1", **common)
-    ei = epsilon(doc.points, doc.normals, mu_arr, norm="linf", **common)
+    try:
+        ei_value: float | None = float(epsilon(doc.points, doc.normals, mu_arr, norm="linf", **common).value)
+        ei_reason = ""
+    except SolverError as exc:  # many contacts: reported, not waited for
+        ei_value, ei_reason = None, str(exc)
     vol = volume(doc.points, doc.normals, mu_arr, **common)
     sv = min_singular_value(
         doc.points, doc.normals, mu_arr, model=model, torsion=common["torsion"],
@@ -951,10 +979,12 @@ def quality_report(
         "torque_scale": float(e1.torque_scale),
         "force_closure": bool(e1.closure),
         "epsilon_l1": float(e1.value),
-        "epsilon_linf": float(ei.value),
+        "epsilon_linf": ei_value,
         "volume_l1": float(vol.value),
         "min_singular_value": float(sv.value),
     }
+    if ei_reason:
+        out["epsilon_linf_reason"] = ei_reason
     if e1.value > 0:
         out["weakest_direction"] = np.asarray(e1.weakest_direction).tolist()
     else:

@@ -40,7 +40,7 @@ import numpy as np
 from ._typing import ArrayLike, FloatArray
 from ._validate import integer, real_scalar
 from .contact import friction_edges, tangent_basis
-from .errors import InvalidInputError
+from .errors import InvalidInputError, SolverError
 from .polytope import Projection, project_polytope
 
 
@@ -829,11 +829,12 @@ class RegionSearch:
         return {"results": [r.to_dict() for r in self.results], "stats": self.stats, "reason": self.reason}
 
 
-def _rescaled(r: Region, c0: FloatArray, s0: float) -> Region:
-    """A region of the unit-size object, in the object's own coordinates."""
+def _rescaled(r: Region, c0: FloatArray, s0: float, index: list[int]) -> Region:
+    """A region of the unit-size object, in the object's own coordinates and facet numbering."""
     import dataclasses
 
-    return dataclasses.replace(r, box_lo=r.box_lo * s0, box_hi=r.box_hi * s0, box_sides=r.box_sides * s0,
+    return dataclasses.replace(r, facets=tuple(index[i] for i in r.facets),
+                               box_lo=r.box_lo * s0, box_hi=r.box_hi * s0, box_sides=r.box_sides * s0,
                                min_side=r.min_side * s0, patches=r.patches * s0 + c0,
                                focus=None if r.focus is None else r.focus * s0 + c0)
 
@@ -883,7 +884,12 @@ def force_closure_regions(obj: Any, *, fingers: int = 4, mu: float = 0.5, pyrami
         res = force_closure_regions(unit, fingers=fingers, mu=mu, pyramid=pyramid, top=top, refine=refine,
                                     finger_radius=finger_radius / s0, clearance=clearance / s0)
         res.stats.update(finger_radius=finger_radius, clearance=clearance)
-        return RegionSearch([_rescaled(r, c0, s0) for r in res.results], res.stats, res.reason)
+        # facets are regrouped from the scaled vertices and may come in another order: map them by faces
+        where = {frozenset(np.asarray(f.faces).tolist()): i for i, f in enumerate(o.facets)}
+        index = [where.get(frozenset(np.asarray(f.faces).tolist()), -1) for f in unit.facets]
+        if min(index) < 0:  # pragma: no cover - the same faces always group the same way
+            raise SolverError("internal: the scaled object's facets differ from the object's; please report")
+        return RegionSearch([_rescaled(r, c0, s0, index) for r in res.results], res.stats, res.reason)
     if fingers not in (3, 4):
         raise InvalidInputError("fingers must be 3 or 4")
     if not (math.isfinite(mu) and mu >= 0) or pyramid < 3 or top < 1:

@@ -333,8 +333,6 @@ def grip(
     """
     budget = real_scalar(budget, "budget", lo=0.0, hi=86_400.0, lo_open=True)
     _make_rng(seed)  # validated whether or not this kind uses it
-    finger_radius = real_scalar(finger_radius, "finger_radius", lo=0.0)
-    clearance = real_scalar(clearance, "clearance", lo=0.0)
     if kind not in ("equilibrium", "closure", "minimal"):
         raise InvalidInputError(f"kind must be 'equilibrium', 'closure' or 'minimal', got {kind!r}")
     solid, name, original, analytic = _as_solid(obj)
