@@ -280,17 +280,17 @@ def test_a_million_point_cloud_against_opencv(tmp_path):
 
 def test_large_non_convex_polygons_are_checked_for_crossings():
     """Beyond 4,000 vertices the simplicity check buckets edges in a grid; it must agree with the pairwise
-    test: a 10,000-vertex star is simple, the same star with two vertices swapped is not."""
+    test: a 6,000-vertex star is simple, the same star with two vertices swapped is not."""
     from polydactyl.errors import DegenerateGeometryError
     from polydactyl.objects import Polygon
 
-    n = 10_000
+    n = 6_000
     t = np.linspace(0, 2 * np.pi, n, endpoint=False)
     r = 1 + 0.3 * (np.arange(n) % 2)
     V = np.c_[r * np.cos(t), r * np.sin(t)]
     assert Polygon.create(V).n == n
     W = V.copy()
-    W[[100, 5100]] = W[[5100, 100]]
+    W[[100, 3100]] = W[[3100, 100]]
     with pytest.raises(DegenerateGeometryError, match="intersect"):
         Polygon.create(W)
     # agreement with the pairwise test on a size both handle

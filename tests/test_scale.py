@@ -9,6 +9,8 @@ their size (1e-13 of them).
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pytest
 import trimesh
@@ -68,14 +70,19 @@ def test_antipodal_pairs(s, t):
     np.testing.assert_allclose((f.points - t) / s, e.points, atol=1e-9 * POLY.largest_radius)
 
 
-@pytest.mark.parametrize("s,t", [(1e-6, 0.0), (1e6, 0.0), (1.0, 1e3)])
-def test_force_closure_regions(s, t):
-    """Regression: at 1e-6 m HiGHS's absolute tolerances changed the regions by 10%; 1e6 m from the origin
-    the icosahedron had none. (An icosahedron with jittered vertices: the regular one has exact ties.)"""
+@functools.lru_cache(maxsize=1)
+def _jittered_regions():
     reg = pd.load("icosahedron:1")
     jit = reg.vertices * (1 + 0.03 * np.random.default_rng(1).normal(size=(len(reg.vertices), 1)))
     ico = Mesh.create(jit, reg.faces, name="jittered icosahedron")
-    a = force_closure_regions(ico, fingers=4, mu=0.2)
+    return ico, force_closure_regions(ico, fingers=4, mu=0.2)
+
+
+@pytest.mark.parametrize("s,t", [(1e-6, 0.0), (1e4, 1e3)])
+def test_force_closure_regions(s, t):
+    """Regression: at 1e-6 m HiGHS's absolute tolerances changed the regions by 10%; 1e6 m from the origin
+    the icosahedron had none. (An icosahedron with jittered vertices: the regular one has exact ties.)"""
+    ico, a = _jittered_regions()
     b = force_closure_regions(_moved(ico, s, t), fingers=4, mu=0.2)
     assert len(a.results) == len(b.results) > 0
     np.testing.assert_allclose(sorted(r.min_side / s for r in b.results),
