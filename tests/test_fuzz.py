@@ -256,6 +256,32 @@ def test_verdicts_are_invariant_under_scale_and_translation(seed, exponent, shif
         _recheck(moved)
 
 
+@given(st.integers(0, 3), st.integers(0, 6), st.integers(1, 4),
+       st.sampled_from(["f8", "i8", "c16", "b1", "U8", "O"]), st.integers(-300, 300),
+       st.one_of(st.floats(0, 2), st.sampled_from([float("nan"), float("inf"), -0.5])),
+       st.integers(0, 2**32 - 1),
+       st.sampled_from(["exact", "pyramid:8", "pyramid:3:circumscribed"]))
+def test_random_arrays_give_library_errors_or_certified_answers(b, k, d, dtype, exponent, mu, seed, cone):
+    """Random shapes, dtypes and magnitudes into the decisions and epsilon: a library error, or an answer
+    whose certificate passes an independent re-check."""
+    rng = np.random.default_rng(seed)
+    shape = (b, k, d) if b else (k, d)
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore")
+        P = rng.normal(size=shape) * 10.0 ** exponent
+        N = -P / np.maximum(np.linalg.norm(P, axis=-1, keepdims=True), 1e-300)
+        P, N = P.astype(dtype), N.astype(dtype) if dtype != "O" else N
+    for f in (pd.force_closure, pd.equilibrium, pd.epsilon):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            try:
+                r = f(P, N, mu, cone=cone)
+            except PolydactylError:
+                continue
+        if f is pd.force_closure and not r.batched and (cone != "exact" or d == 2):
+            _recheck(r)
+
+
 # ----------------------------------------------------------------------------- the command line
 
 
