@@ -10,7 +10,7 @@ returns at most ``2D`` of them with 0 in the interior of *their* hull.
 Two implementations:
 
 ``method="pivot"``
-    the seeds' reduction algorithm (Mishra 1995): repeatedly take ``D + 2`` points with positive weight, find
+    Mishra's (1995) reduction algorithm: repeatedly take ``D + 2`` points with positive weight, find
     an affine dependency (an SVD null vector), move along it until a weight vanishes, drop that point.
     ``O(N D^3)``, a Python loop: the reference.
 ``method="fast"`` (default)
@@ -256,7 +256,7 @@ def _finish(Y: FloatArray, a: FloatArray, idx: IntArray, r: int, scale: float, l
 
 
 def _pivot(X: FloatArray, a: FloatArray, tol: float, lift: bool) -> tuple[IntArray, FloatArray, int]:
-    """The seeds' reduction algorithm: SVD null vectors of D + 2 points at a time (reference, slow)."""
+    """Mishra's (1995) reduction algorithm: SVD null vectors of D + 2 points at a time (reference, slow)."""
     Y = np.hstack([X, np.ones((len(X), 1))]) if lift else X
     s = np.linalg.svd(Y[a > 0], compute_uv=False)
     r = int(np.sum(s > tol * s[0]))

@@ -1,6 +1,6 @@
 r"""Finger gaits: rotate a smooth planar object by any angle with 3 or 4 point fingers, never letting go.
 
-THEORY.md section 7; the seed (Hong, Lafferriere, Mishra, Tan), sections 3–5. The model:
+After Hong, Lafferriere, Mishra and Tan (1990), sections 3–5. The model:
 
 * the object is a smooth convex closed curve (A1), turned about its reference origin by the angle ``phi``
   (its position stays put); fingers are points (A2) with Coulomb friction ``mu > 0`` (A3);
@@ -10,7 +10,7 @@ THEORY.md section 7; the seed (Hong, Lafferriere, Mishra, Tan), sections 3–5. 
   (free fingers move continuously too, so its unwrapped angle is defined at every state); over the states
   where *both* fingers touch, it must stay within an interval of width ``range``. Fingers never come closer
   than ``min_gap`` (so every direction is defined); "arbitrarily close" fingers are ``min_gap`` apart, which
-  is the slack the seed's ``pi`` and ``pi/2`` need;
+  is the slack Hong et al.'s ``pi`` and ``pi/2`` need;
 * the cyclic order of the fingers along the boundary never changes (A5).
 
 Three gaits (the rotation's sign is the target's; fingers walk the other way round the object):

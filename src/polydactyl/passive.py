@@ -1,10 +1,11 @@
 r"""Passive force closure of compliant grasps (THEORY.md section 9; read its warning).
 
-The model, derived from first principles (docs/passive.md shows where it differs from the seed):
+The model, derived from first principles (docs/passive.md shows where it differs from Shapiro, Rimon
+and Burdick 2001):
 
 * a contact is a body-fixed point ``r_i`` of the object (its world position at the reference configuration
   ``q = 0``) with an inward unit normal ``n_i``, a friction coefficient ``mu_i`` and a force law of one of
-  three kinds (Definition 2 of the seed):
+  three kinds (Definition 2 of Shapiro et al. 2001):
 
   - ``compliant``: ``F_i(q) = F_i0 - K_i (x_i(q) - r_i)``, ``K_i`` symmetric positive semi-definite;
   - ``fixed`` (fixed-force): ``F_i(q) = F_i0``, constant in the world (a force-controlled finger);
@@ -25,13 +26,13 @@ The model, derived from first principles (docs/passive.md shows where it differs
 
 For fingers that squeeze (``F_i`` pointing against ``s_i``) the geometric term is negative: preload
 destabilises, like a column in compression. Two fingers squeezing at radius ``r`` with stiffness ``k`` are
-stable only if the preload is below ``k r`` — the seed's printed Hessian misses this term.
+stable only if the preload is below ``k r`` — Shapiro et al.'s printed Hessian misses this term.
 
 The sets (:func:`passive_sets`): FQ (feasible), P (``D^2 U`` positive definite), the connected component of
 ``FQ ∩ P`` that contains ``q = 0``, sampled on a grid with its boundary cells refined, and its image
-``W_passive = w(FQ ∩ P)`` under the contact wrench (the seed's definition; an external wrench ``w_ext`` is
-balanced where ``w(q) + w_ext = 0``, i.e. ``-w_ext`` in ``W_passive``). :func:`simulate` integrates the damped
-dynamics ``M q'' + B q' = w(q) + w_ext`` as an independent check of the sets.
+``W_passive = w(FQ ∩ P)`` under the contact wrench (Shapiro et al.'s definition; an external wrench
+``w_ext`` is balanced where ``w(q) + w_ext = 0``, i.e. ``-w_ext`` in ``W_passive``). :func:`simulate`
+integrates the damped dynamics ``M q'' + B q' = w(q) + w_ext`` as an independent check of the sets.
 """
 
 from __future__ import annotations
@@ -641,7 +642,7 @@ class PassiveSets:
         Continuation from ``q = 0`` (Newton from the previous solution, the step halved on failure, at least
         ``steps`` steps), checking feasibility and stability at every solution. This is what a slowly applied
         external wrench ``-w`` does; ``contains`` only asks whether a balancing configuration exists in the
-        set, which a suddenly applied wrench need not reach (the basin question the seed leaves open).
+        set, which a suddenly applied wrench need not reach (the basin question Shapiro et al. leave open).
         """
         g = self.grasp
         target = np.asarray(w, dtype=np.float64)

@@ -1,7 +1,7 @@
 r"""Three- and four-finger force-closure conditions and regions of polyhedra (Ponce et al.).
 
-THEORY.md section 6; the seed (Ponce, Sullivan, Boissonnat, Merlet). Hard point contacts with Coulomb friction
-``mu``, ``theta = atan(mu)``; ``x`` the contact points, ``n`` the inward unit normals.
+After Ponce, Sullivan, Boissonnat and Merlet (1993). Hard point contacts with Coulomb friction ``mu``,
+``theta = atan(mu)``; ``x`` the contact points, ``n`` the inward unit normals.
 
 The conditions, each deciding one grasp (``prop2`` ... ``prop8``), return a :class:`Condition` with the
 verdict and its witness (the focus ``x0``, the spanning vectors, the four lines):

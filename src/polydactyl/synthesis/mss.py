@@ -371,7 +371,7 @@ def _grip_reference(
         pts, nrm, W, w, faces = _clear_of_edges(solid, name, mode, pts, nrm, w, faces, size)
     reduce = caratheodory if mode == "equilibrium" else steinitz
     g: Grip | None = None
-    # the fast reduction first; the seeds' pivot reduction (slow, robust) if its grip fails the certificate
+    # the fast reduction first; Mishra's (1995) pivot reduction (slow, robust) if its grip fails its check
     for method in ("fast", "pivot") if len(W) <= 200_000 else ("fast",):
         try:
             red = reduce(W, w, method=method)

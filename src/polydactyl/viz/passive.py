@@ -1,4 +1,4 @@
-"""Figures of passive closure sets (like the seed's Figures 5 and 6)."""
+"""Figures of passive closure sets (like Figures 5 and 6 of Shapiro, Rimon and Burdick 2001)."""
 
 from __future__ import annotations
 
