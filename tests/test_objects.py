@@ -657,3 +657,21 @@ def test_analyze_checks_contacts_against_the_object(tmp_path, capsys):
     filled = json.loads(capsys.readouterr().out)
     np.testing.assert_allclose([c["normal"] for c in filled["contacts"]],
                                [c["normal"] for c in doc["contacts"]], atol=1e-12)
+
+
+def test_an_undecodable_mesh_file_is_named_not_a_missing_module(tmp_path, monkeypatch):
+    """Regression: a junk .stl said "ModuleNotFoundError: No module named 'charset_normalizer'" (trimesh
+    reaches for an encoding guesser on text it cannot decode)."""
+    import trimesh
+
+    import polydactyl as pd
+
+    path = tmp_path / "random.stl"
+    path.write_bytes(b"solid x\n\xff\xfe junk\n")
+
+    def boom(*a, **k):
+        raise ModuleNotFoundError("No module named 'charset_normalizer'")
+
+    monkeypatch.setattr(trimesh, "load", boom)
+    with pytest.raises(pd.InvalidInputError, match=r"not a readable \.stl mesh"):
+        pd.load(path)

@@ -1106,6 +1106,9 @@ def read_mesh_arrays(path: str | os.PathLike[str]) -> tuple[FloatArray, IntArray
 
     try:
         tm = trimesh.load(str(p), force="mesh")
+    except ImportError as exc:  # text it cannot decode: trimesh reaches for an optional encoding guesser
+        raise InvalidInputError(f"{p}: not a readable {ext} mesh (its text is in no encoding trimesh reads; "
+                                f"{exc}); is it a {ext} file?") from None
     except Exception as exc:  # trimesh raises many types for malformed files
         raise InvalidInputError(f"{p}: could not read the mesh ({type(exc).__name__}: {exc})") from None
     if not isinstance(tm, trimesh.Trimesh) or len(tm.faces) == 0:
