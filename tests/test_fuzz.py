@@ -34,7 +34,7 @@ def _array_mutations(P):
     eye.flat[0] = True
     return {
         "empty": np.empty((0,) + P.shape[1:]), "empty-batch": np.empty((0,) + P.shape), "list[]": [],
-        "nan": np.where(eye, np.nan, P), "inf": P * np.inf, "complex": P.astype(complex) + 1j,
+        "nan": np.where(eye, np.nan, P), "inf": np.where(eye, np.inf, P), "complex": P.astype(complex) + 1j,
         "strings": P.astype(str), "1e300": P * 1e300, "1e-300": P * 1e-300, "1e200": P * 1e200,
         "wrong-dim": np.c_[P, P[:, :1]], "scalar": 1.0, "none": None, "ragged": [[1, 2], [3]],
         "bool": P > 0, "objects": np.array([object()] * P.size).reshape(P.shape),
@@ -112,20 +112,29 @@ def _calls():
     return out
 
 
+_BOUND_S = 10.0  # every hostile call returns (an answer or a library error) within this
+
+
 def test_public_functions_raise_only_library_errors():
-    foreign = []
+    import time
+
+    foreign, slow = [], []
     calls = _calls()
     assert len(calls) > 1000
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         for label, thunk in calls:
+            t0 = time.perf_counter()
             try:
                 thunk()
             except PolydactylError:
                 pass
             except Exception as exc:  # noqa: BLE001 - the point of the test
                 foreign.append(f"{label}: {type(exc).__name__}: {str(exc)[:80]}")
+            if time.perf_counter() - t0 > _BOUND_S:
+                slow.append(label)
     assert not foreign, f"{len(foreign)} foreign exceptions:\n" + "\n".join(foreign[:30])
+    assert not slow, f"calls over {_BOUND_S} s: {slow}"
 
 
 _SCALARS_WIDE = {**_SCALARS, "huge-int": 10**12, "float-for-int": 2.5}
@@ -179,8 +188,10 @@ def _object_level_calls():
 def test_object_level_functions_raise_only_library_errors():
     """Every argument of every object-level function, mutated: only library errors, and booleans, strings,
     complex numbers and objects are never accepted where numbers go."""
+    import time
+
     pytest.importorskip("fcl")
-    foreign, coerced = [], []
+    foreign, coerced, slow = [], [], []
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         for name, f, args, kw in _object_level_calls():
@@ -190,6 +201,7 @@ def test_object_level_functions_raise_only_library_errors():
             trials += [(f"{name}(arg{i}={lab})", args[:i] + (v,) + args[i + 1:], kw)
                        for i in range(len(args)) for lab, v in _SCALARS_WIDE.items()]
             for label, a, k in trials:
+                t0 = time.perf_counter()
                 try:
                     f(*a, **k)
                 except PolydactylError:
@@ -197,11 +209,15 @@ def test_object_level_functions_raise_only_library_errors():
                 except Exception as exc:  # noqa: BLE001 - the point of the test
                     foreign.append(f"{label}: {type(exc).__name__}: {str(exc)[:80]}")
                     continue
+                finally:
+                    if time.perf_counter() - t0 > _BOUND_S:
+                        slow.append(label)
                 if any(t in label for t in ("=complex", "=string", "=bool", "=object", "=list")) and \
                         label not in ("retention(subset=list)",):  # [1, 2] is a valid subset
                     coerced.append(label)
     assert not foreign, f"{len(foreign)} foreign exceptions:\n" + "\n".join(foreign[:30])
     assert not coerced, "silently coerced: " + ", ".join(coerced)
+    assert not slow, f"calls over {_BOUND_S} s: {slow}"
 
 
 def test_strings_booleans_and_complex_are_not_coerced():
