@@ -386,7 +386,8 @@ _CLI = [a.split() for a in (
 
 
 @pytest.mark.parametrize("argv", _CLI, ids=[" ".join(a) for a in _CLI])
-def test_cli_never_prints_a_traceback(argv, hostile_files, capsys):
+def test_cli_never_prints_a_traceback(argv, hostile_files, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
     args = [a.format(**{k: str(v) for k, v in hostile_files.items()}) for a in argv]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -410,11 +411,13 @@ _BASE_ARGS = {"info": ["box:2,1,0.5"], "analyze": ["{grasp}"], "grip": ["box:2,1
 _HOSTILE_VALUES = ["nan", "-1", "1e300", "abc", "", "99999999999999999999"]
 
 
-def test_every_option_of_every_command_survives_hostile_values(hostile_files, capsys):
+def test_every_option_of_every_command_survives_hostile_values(hostile_files, capsys, tmp_path, monkeypatch):
     """Each option of each command (from the click definitions, so new options are covered) with NaN,
     negative, huge, empty, non-numeric values: exit 0 or 2 and one line, never a traceback."""
     pytest.importorskip("fcl")
     import click
+
+    monkeypatch.chdir(tmp_path)  # `demo --out nan` makes a folder called nan: not in the checkout
 
     from polydactyl.cli import cli
 
