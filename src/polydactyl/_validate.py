@@ -17,7 +17,7 @@ import numpy as np
 from ._typing import FloatArray
 from .errors import InvalidInputError
 
-__all__ = ["integer", "real_array", "real_scalar"]
+__all__ = ["integer", "make_rng", "real_array", "real_scalar"]
 
 
 def _kind_error(name: str, what: str, got: str) -> InvalidInputError:
@@ -127,3 +127,14 @@ def integer(x: Any, name: str, *, lo: int | None = None, hi: int | None = None) 
     if hi is not None and v > hi:
         raise InvalidInputError(f"{name} must be <= {hi} (a limit on the work one call may ask for), got {v}")
     return v
+
+
+def make_rng(seed: Any) -> np.random.Generator:
+    """A numpy Generator from a non-negative integer seed, a Generator (returned as it is) or None."""
+    if isinstance(seed, np.random.Generator):
+        return seed
+    if seed is not None and (isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer))):
+        raise InvalidInputError(f"seed must be an integer, a numpy Generator or None, got {seed!r}")
+    if seed is not None and seed < 0:
+        raise InvalidInputError(f"seed must be a non-negative integer, got {seed}")
+    return np.random.default_rng(seed)

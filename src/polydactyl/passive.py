@@ -45,15 +45,9 @@ from typing import Any
 import numpy as np
 
 from ._typing import ArrayLike, FloatArray
-from ._validate import integer, real_array, real_scalar
+from ._validate import integer, make_rng, real_array, real_scalar
 from .errors import InvalidInputError
 from .wrench import hat, rotation, rotations
-
-
-def _make_rng(seed: Any) -> Any:
-    from .objects.base import make_rng as _mk
-
-    return _mk(seed)
 
 __all__ = [
     "KINDS",
@@ -837,7 +831,7 @@ def passive_sets(
     unit[:d] = L
     rot_cap = np.pi if d == 2 else np.pi / math.sqrt(3)
     limit = np.concatenate([np.full(d, 1e3 * L), np.full(n - d, rot_cap)])
-    rng = _make_rng(seed)
+    rng = make_rng(seed)
     dirs = np.concatenate([np.eye(n), -np.eye(n), rng.normal(size=(64, n))])
     dirs /= np.linalg.norm(dirs, axis=1, keepdims=True)
     t = _ray_extent(g, dirs, unit, limit)
@@ -1215,7 +1209,7 @@ def dynamic_check(
 
     g = sets.grasp
     d = g.dimension
-    rng = _make_rng(seed)
+    rng = make_rng(seed)
     if len(sets.boundary_w) == 0:
         raise InvalidInputError("the set has no sampled boundary (raise the resolution)")
     half = np.maximum(0.5 * (sets.wrench_hi - sets.wrench_lo), 1e-300)

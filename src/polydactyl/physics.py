@@ -40,13 +40,8 @@ from typing import Any
 import numpy as np
 
 from ._typing import FloatArray
+from ._validate import make_rng
 from .errors import InvalidInputError, MissingDependencyError
-
-
-def _make_rng(seed: Any) -> Any:
-    from .objects.base import make_rng as _mk
-
-    return _mk(seed)
 
 __all__ = ["PhysicsSettings", "ShakeResult", "ShakeSettings", "Verification", "build_model", "shake_test",
            "verify", "verify_many"]
@@ -422,7 +417,7 @@ def _volume(v: FloatArray, f: Any) -> float:
 
 def _directions(n_random: int, seed: int) -> FloatArray:
     axes = np.concatenate([np.eye(6), -np.eye(6)])
-    rng = _make_rng(seed)
+    rng = make_rng(seed)
     r = rng.normal(size=(n_random, 6))
     r /= np.linalg.norm(r, axis=1, keepdims=True)
     return np.concatenate([axes, r]) if n_random else axes
@@ -801,7 +796,7 @@ def verify_passive(spec: Any, *, kicks: int = 6, seed: int = 0, max_steps: int =
         eq.solref = [2 * dt, 1.0]
     m = spc.compile()
     data = mujoco.MjData(m)
-    rng = _make_rng(seed)
+    rng = make_rng(seed)
     amp = 1e-4 * L
     nq_obj = 3 if d == 2 else 7
     growth, final = np.zeros(kicks), np.zeros(kicks)

@@ -41,13 +41,8 @@ from numba import njit
 
 from ._simplex import _run_simplex
 from ._typing import ArrayLike, FloatArray, IntArray
+from ._validate import make_rng
 from .errors import InvalidInputError
-
-
-def _make_rng(seed: Any) -> Any:
-    from .objects.base import make_rng as _mk
-
-    return _mk(seed)
 
 __all__ = ["Projection", "project_polytope"]
 
@@ -474,7 +469,7 @@ def _inner(A: FloatArray, b: FloatArray, kp: IntArray, tol: float, seed: int, ma
             raise InvalidInputError("the polytope is empty")
         return np.asarray(res.x)[kp]
 
-    rng = _make_rng(seed)
+    rng = make_rng(seed)
     pts = [support(s_ * np.eye(d)[j]) for j in range(d) for s_ in (1.0, -1.0)]
     pts += [support(rng.normal(size=d)) for _ in range(d)]
     W = np.array(pts)

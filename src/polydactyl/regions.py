@@ -38,16 +38,10 @@ from typing import Any
 import numpy as np
 
 from ._typing import ArrayLike, FloatArray
-from ._validate import integer, real_scalar
+from ._validate import integer, make_rng, real_scalar
 from .contact import friction_edges, tangent_basis
 from .errors import InvalidInputError, SolverError
 from .polytope import Projection, project_polytope
-
-
-def _make_rng(seed: Any) -> Any:
-    from .objects.base import make_rng as _mk
-
-    return _mk(seed)
 
 __all__ = [
     "Condition",
@@ -529,7 +523,7 @@ class Region:
 
     def sample(self, count: int, seed: int | None = None) -> FloatArray:
         """``count`` random grasps with every contact uniform in its patch: (count, k, 3)."""
-        rng = _make_rng(seed)
+        rng = make_rng(seed)
         r = rng.random((count, len(self.facets), 2))
         P = self.patches
         if P.shape[1] == 2:  # segments (three fingers in a common plane)

@@ -52,13 +52,9 @@ class GraspObject(Protocol):
 
 def make_rng(seed: int | np.random.Generator | None) -> np.random.Generator:
     """Return a numpy Generator from a seed, a Generator, or None (fresh entropy)."""
-    if isinstance(seed, np.random.Generator):
-        return seed
-    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer))):
-        raise InvalidInputError(f"seed must be an integer, a numpy Generator or None, got {seed!r}")
-    if seed is not None and seed < 0:
-        raise InvalidInputError(f"seed must be a non-negative integer, got {seed}")
-    return np.random.default_rng(seed)
+    from .._validate import make_rng as _make
+
+    return _make(seed)
 
 
 def check_count(n: Any) -> int:

@@ -38,16 +38,10 @@ import numpy as np
 from numba import njit
 
 from .._typing import BoolArray, FloatArray, IntArray
-from .._validate import integer, real_scalar
+from .._validate import integer, make_rng, real_scalar
 from ..closure import force_closure
 from ..errors import InvalidInputError
 from ..objects.smooth import Curve
-
-
-def _make_rng(seed: Any) -> Any:
-    from ..objects.base import make_rng as _mk
-
-    return _mk(seed)
 
 __all__ = [
     "AntipodalPair",
@@ -352,7 +346,7 @@ def concurrent_grasp(curve: Any, alpha: float = 1.0, *, mu: float = 0.01, starts
     if not 0 < alpha <= 1:
         raise InvalidInputError(f"alpha must lie in (0, 1], got {alpha!r}")
     T = c.period
-    rng = _make_rng(seed)
+    rng = make_rng(seed)
 
     def objective(t: FloatArray) -> tuple[float, FloatArray]:
         p, d1, _ = c.derivatives(t)
@@ -823,7 +817,7 @@ def three_finger_grasp(surface: Any, alpha: float = 1.0, *, mu: float = 0.01, st
         raise InvalidInputError(f"alpha must be in (0, 1], got {alpha!r}")
     if not (isinstance(mu, (int, float)) and mu > 0):
         raise InvalidInputError(f"mu must be > 0, got {mu!r}")
-    rng = _make_rng(seed)
+    rng = make_rng(seed)
 
     def neg_f(x: FloatArray) -> float:
         P = s.point(x[0::2], x[1::2])

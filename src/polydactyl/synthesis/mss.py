@@ -34,7 +34,7 @@ from typing import Any, Literal
 import numpy as np
 
 from .._typing import FloatArray, IntArray
-from .._validate import real_scalar
+from .._validate import make_rng, real_scalar
 from ..closure import ClosureResult, force_closure
 from ..convex import caratheodory, steinitz
 from ..errors import DegenerateGeometryError, InfeasibleError, InvalidInputError, SolverError
@@ -44,12 +44,6 @@ from ..objects.polygon import Polygon
 from ..objects.smooth import Curve, Surface
 from ..wrench import wrench
 from ._fused import mesh_rows, mesh_stream
-
-
-def _make_rng(seed: Any) -> Any:
-    from ..objects.base import make_rng as _mk
-
-    return _mk(seed)
 
 __all__ = ["Grip", "boundary_wrenches", "grip"]
 
@@ -332,7 +326,7 @@ def grip(
         When even the reference reduction yields a grip that fails its own certificate (never returned).
     """
     budget = real_scalar(budget, "budget", lo=0.0, hi=86_400.0, lo_open=True)
-    _make_rng(seed)  # validated whether or not this kind uses it
+    make_rng(seed)  # validated whether or not this kind uses it
     if kind not in ("equilibrium", "closure", "minimal"):
         raise InvalidInputError(f"kind must be 'equilibrium', 'closure' or 'minimal', got {kind!r}")
     solid, name, original, analytic = _as_solid(obj)
@@ -766,7 +760,7 @@ def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: float, see
         if tup not in seen:
             seen.add(tup)
             tuples.append(tup)
-    rng = _make_rng(seed)
+    rng = make_rng(seed)
     p = areas / areas.sum()
     best: tuple[float, FloatArray, FloatArray, tuple[int, ...]] | None = None
     tried = 0
