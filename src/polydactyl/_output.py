@@ -100,12 +100,9 @@ def check_output(path: str | os.PathLike[str], formats: tuple[str, ...] | None =
             got = "." + ext if ext else "(no extension)"
             raise InvalidInputError(f"{option} {str(path)!r}: unsupported format {got}; use one of "
                                     + ", ".join("." + f for f in formats))
-    parent = p.parent if str(p.parent) else Path(".")
-    if not parent.is_dir():
-        raise InvalidInputError(f"{option} {str(path)!r}: the folder {str(parent)!r} does not exist; create "
-                                "it first (polydactyl does not create folders for output files)")
-    if not os.access(parent, os.W_OK | os.X_OK):
-        raise InvalidInputError(f"{option} {str(path)!r}: the folder {str(parent)!r} is not writable")
+    _check_parent(p, f"{option} {str(path)!r}: the folder",
+                  "does not exist; create it first (polydactyl does not create folders for output files)",
+                  "is not writable")
     if p.exists() and not os.access(p, os.W_OK):
         raise InvalidInputError(f"{option} {str(path)!r} exists and is not writable")
     return p
@@ -122,13 +119,18 @@ def check_output_dir(path: str | os.PathLike[str], option: str = "the output fol
         if not os.access(p, os.W_OK | os.X_OK):
             raise InvalidInputError(f"{option} {str(path)!r} is not writable")
         return p
+    _check_parent(p, f"{option} {str(path)!r}: its parent", "does not exist; create it first",
+                  "is not writable (cannot create the folder)")
+    return p
+
+
+def _check_parent(p: Path, what: str, missing: str, unwritable: str) -> None:
+    """The folder ``p`` would be written into must exist and be writable."""
     parent = p.parent if str(p.parent) else Path(".")
     if not parent.is_dir():
-        raise InvalidInputError(f"{option} {str(path)!r}: its parent {str(parent)!r} does not exist; "
-                                "create it first")
+        raise InvalidInputError(f"{what} {str(parent)!r} {missing}")
     if not os.access(parent, os.W_OK | os.X_OK):
-        raise InvalidInputError(f"{option} {str(path)!r}: cannot create it, {str(parent)!r} is not writable")
-    return p
+        raise InvalidInputError(f"{what} {str(parent)!r} {unwritable}")
 
 
 @contextlib.contextmanager

@@ -87,6 +87,16 @@ def _form(ndim: int | tuple[int, ...] | None, last: int | tuple[int, ...] | None
     return f"a {nd}-dimensional array of real numbers{lst}"
 
 
+def _number(x: Any, name: str, kind: type, what: str) -> Any:
+    """``x`` (a 0-d array unwrapped) if it is a ``kind`` number and not a boolean, else a clear error."""
+    if isinstance(x, np.ndarray) and x.ndim == 0:
+        x = x[()]
+    if isinstance(x, (bool, np.bool_)) or not isinstance(x, kind):
+        got = "a boolean" if isinstance(x, (bool, np.bool_)) else f"{type(x).__name__} {x!r}"[:80]
+        raise _kind_error(name, what, got)
+    return x
+
+
 def real_scalar(x: Any, name: str, *, lo: float | None = None, hi: float | None = None,
                 lo_open: bool = False, hi_open: bool = False, finite: bool = True) -> float:
     """``x`` as a Python float in ``[lo, hi]`` (ends open when asked), or a clear error.
@@ -94,12 +104,7 @@ def real_scalar(x: Any, name: str, *, lo: float | None = None, hi: float | None 
     Accepts Python and numpy real numbers and 0-d arrays; refuses bools, strings, complex, ``None``,
     sequences, NaN (always) and infinity (when ``finite``).
     """
-    if isinstance(x, np.ndarray) and x.ndim == 0:
-        x = x[()]
-    if isinstance(x, (bool, np.bool_)) or not isinstance(x, numbers.Real):
-        got = "a boolean" if isinstance(x, (bool, np.bool_)) else f"{type(x).__name__} {x!r}"[:80]
-        raise _kind_error(name, "a real number", got)
-    v = float(x)
+    v = float(_number(x, name, numbers.Real, "a real number"))
     if math.isnan(v) or (finite and math.isinf(v)):
         raise InvalidInputError(f"{name} must be a finite real number, got {v}")
     below = lo is not None and (v <= lo if lo_open else v < lo)
@@ -116,12 +121,7 @@ def real_scalar(x: Any, name: str, *, lo: float | None = None, hi: float | None 
 
 def integer(x: Any, name: str, *, lo: int | None = None, hi: int | None = None) -> int:
     """``x`` as a Python int in ``[lo, hi]``, or a clear error (floats, bools and strings are refused)."""
-    if isinstance(x, np.ndarray) and x.ndim == 0:
-        x = x[()]
-    if isinstance(x, (bool, np.bool_)) or not isinstance(x, numbers.Integral):
-        got = "a boolean" if isinstance(x, (bool, np.bool_)) else f"{type(x).__name__} {x!r}"[:80]
-        raise _kind_error(name, "an integer", got)
-    v = int(x)
+    v = int(_number(x, name, numbers.Integral, "an integer"))
     if lo is not None and v < lo:
         raise InvalidInputError(f"{name} must be >= {lo}, got {v}")
     if hi is not None and v > hi:
