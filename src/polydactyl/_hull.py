@@ -28,8 +28,9 @@ are unaffected. If the gluing ever meets an inconsistent horizon (a numerical ac
 from __future__ import annotations
 
 import numpy as np
-from numba import literally, njit
+from numba import literally
 
+from ._jit import njit
 from ._typing import FloatArray, IntArray
 
 __all__ = ["HULL_DEGENERATE", "HULL_FAILED", "HULL_OK", "hull_offsets", "hull_offsets_batch"]
@@ -39,7 +40,7 @@ HULL_DEGENERATE = 1  # the points span an affine subspace of dimension < D: no i
 HULL_FAILED = 2  # numerical inconsistency: use Qhull
 
 
-@njit(cache=True)
+@njit()
 def _project_out(v: FloatArray, Q: FloatArray, k: int) -> None:  # pragma: no cover - numba
     """Subtract from ``v`` (in place) its components along the orthonormal rows ``Q[:k]`` (modified G–S)."""
     D = v.shape[0]
@@ -51,7 +52,7 @@ def _project_out(v: FloatArray, Q: FloatArray, k: int) -> None:  # pragma: no co
             v[j] -= c * Q[q, j]
 
 
-@njit(cache=True)
+@njit()
 def _plane(P: FloatArray, verts: IntArray, inner: FloatArray) -> tuple[FloatArray, float]:  # pragma: no cover
     """Outward unit normal and offset of the plane through ``P[verts]`` (modified Gram–Schmidt, twice)."""
     D = P.shape[1]
@@ -75,7 +76,7 @@ def _plane(P: FloatArray, verts: IntArray, inner: FloatArray) -> tuple[FloatArra
     return n, d
 
 
-@njit(cache=True)
+@njit()
 def _initial_simplex(P: FloatArray, tol: float) -> IntArray:  # pragma: no cover - numba
     """Greedy D+1 affinely independent points (largest distance from the span so far); -1 if degenerate."""
     N, D = P.shape
@@ -114,7 +115,7 @@ def _initial_simplex(P: FloatArray, tol: float) -> IntArray:  # pragma: no cover
     return out
 
 
-@njit(cache=True)
+@njit()
 def _det(M: FloatArray) -> float:  # pragma: no cover - numba
     """Determinant by Gaussian elimination with partial pivoting (overwrites ``M``)."""
     D = M.shape[0]
@@ -138,7 +139,7 @@ def _det(M: FloatArray) -> float:  # pragma: no cover - numba
     return det
 
 
-@njit(cache=True)
+@njit()
 def _grow(a, cap):  # type: ignore[no-untyped-def]  # pragma: no cover - numba
     shape = (cap,) + a.shape[1:]
     b = np.empty(shape, dtype=a.dtype)
@@ -146,7 +147,7 @@ def _grow(a, cap):  # type: ignore[no-untyped-def]  # pragma: no cover - numba
     return b
 
 
-@njit(cache=True)
+@njit()
 def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pragma: no cover - numba
     """Hull of the rows of ``P``.
 
@@ -403,7 +404,7 @@ def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pr
     return HULL_OK, d2, n2, vol, vmask, nact, ws
 
 
-@njit(cache=True)
+@njit()
 def _workspace(D, cap):  # type: ignore[no-untyped-def]  # pragma: no cover - numba
     return (
         np.empty((cap, D), dtype=np.int64),
@@ -421,7 +422,7 @@ def _workspace(D, cap):  # type: ignore[no-untyped-def]  # pragma: no cover - nu
     )
 
 
-@njit(cache=True)
+@njit()
 def _hull_batch(W, tol_rel, want_volume, D):  # type: ignore[no-untyped-def]  # pragma: no cover - numba
     literally(D)
     B = W.shape[0]
@@ -449,7 +450,7 @@ def hull_offsets_batch(
     return _hull_batch(A, float(tol_rel), bool(want_volume), int(A.shape[2]))
 
 
-@njit(cache=True)
+@njit()
 def _hull_one(P, tol_rel, want_volume, D):  # type: ignore[no-untyped-def]  # pragma: no cover - numba
     literally(D)
     return _hull(P, tol_rel, want_volume, _workspace(D, 64 * (D + 1)), D)

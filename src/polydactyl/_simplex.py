@@ -27,8 +27,8 @@ When ``0`` is not even in the affine hull of ``W`` (phase one fails) the Farkas 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from ._jit import njit
 from ._typing import FloatArray, IntArray
 
 __all__ = ["STATUS_FAILED", "STATUS_INFEASIBLE", "STATUS_OPTIMAL", "margin_lp_batch"]
@@ -38,7 +38,7 @@ STATUS_INFEASIBLE = 1  # 0 is not in the affine hull of the wrenches
 STATUS_FAILED = 2  # iteration limit or numerical trouble: the caller falls back to HiGHS
 
 
-@njit(cache=True)
+@njit()
 def _pivot(T: FloatArray, basis: IntArray, row: int, col: int) -> None:  # pragma: no cover - numba
     nrow, ncol = T.shape
     inv = 1.0 / T[row, col]
@@ -55,7 +55,7 @@ def _pivot(T: FloatArray, basis: IntArray, row: int, col: int) -> None:  # pragm
     basis[row] = col
 
 
-@njit(cache=True)
+@njit()
 def _run_simplex(
     T: FloatArray, basis: IntArray, m: int, nenter: int, opt_tol: float, piv_tol: float, maxit: int
 ) -> int:  # pragma: no cover - numba
@@ -110,7 +110,7 @@ def _run_simplex(
             return 2
 
 
-@njit(cache=True)
+@njit()
 def _solve_one(
     W: FloatArray,
     rank_tol: float,
@@ -249,7 +249,7 @@ def _solve_one(
     return 0, t, r
 
 
-@njit(cache=True)
+@njit()
 def _map_back(
     R: FloatArray, indep: IntArray, r: int, scale: FloatArray, y: FloatArray, c: FloatArray
 ) -> None:  # pragma: no cover - numba
@@ -266,7 +266,7 @@ def _map_back(
         c[indep[a]] = u[a] / scale[indep[a]]
 
 
-@njit(cache=True)
+@njit()
 def margin_lp_batch(
     W: FloatArray,
     rank_tol: float,
@@ -309,7 +309,7 @@ def margin_lp_batch(
     return t, alpha, cert, rank, status
 
 
-@njit(cache=True)
+@njit()
 def pyramid_wrenches_3d(
     points: FloatArray,
     normals: FloatArray,

@@ -17,8 +17,8 @@ the smallest valid one is kept.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from ._jit import njit
 from ._typing import FloatArray
 
 __all__ = ["brute_force_triangle", "convex_ccw", "finish", "midpoint_gap", "min_triangle_cw", "prepare"]
@@ -30,7 +30,7 @@ _A_TANGENT = 1
 _B_TANGENT = 2
 
 
-@njit(cache=True)
+@njit()
 def _line(P: FloatArray, c: int) -> Line:  # pragma: no cover - numba
     """Line C as (x0, y0, nx, ny): height = (x - x0) nx + (y - y0) ny, positive inside (clockwise P)."""
     n = P.shape[0]
@@ -40,19 +40,19 @@ def _line(P: FloatArray, c: int) -> Line:  # pragma: no cover - numba
     return x0, y0, ey / ln, -ex / ln
 
 
-@njit(cache=True)
+@njit()
 def _h(L: Line, x: float, y: float) -> float:  # pragma: no cover - numba
     """Signed height of (x, y) above line C."""
     return (x - L[0]) * L[2] + (y - L[1]) * L[3]
 
 
-@njit(cache=True)
+@njit()
 def _hi(P: FloatArray, L: Line, i: int) -> float:  # pragma: no cover - numba
     n = P.shape[0]
     return _h(L, P[i % n, 0], P[i % n, 1])
 
 
-@njit(cache=True)
+@njit()
 def _point_at_height(L: Line, x0: float, y0: float, x1: float, y1: float,
                      target: float) -> tuple[bool, float, float]:  # pragma: no cover - numba
     """The point of the line through (x0, y0), (x1, y1) at signed height ``target`` above line C."""
@@ -68,7 +68,7 @@ def _point_at_height(L: Line, x0: float, y0: float, x1: float, y1: float,
     return True, x0 + t * (x1 - x0), y0 + t * (y1 - y0)
 
 
-@njit(cache=True)
+@njit()
 def _gamma(P: FloatArray, a: int, L: Line,
            q: int) -> tuple[bool, float, float]:  # pragma: no cover - numba
     n = P.shape[0]
@@ -76,7 +76,7 @@ def _gamma(P: FloatArray, a: int, L: Line,
                             2.0 * _hi(P, L, q))
 
 
-@njit(cache=True)
+@njit()
 def _cuts(P: FloatArray, L: Line, gx: float, gy: float, b: int,
           tol: float) -> int:  # pragma: no cover - numba
     """Where the line through gamma and p[b] enters the polygon near p[b]: 1 below, -1 above, 0 tangent.
@@ -101,7 +101,7 @@ def _cuts(P: FloatArray, L: Line, gx: float, gy: float, b: int,
     return res
 
 
-@njit(cache=True)
+@njit()
 def _intersect(x0: float, y0: float, x1: float, y1: float, x2: float, y2: float, x3: float, y3: float
                ) -> tuple[bool, float, float]:  # pragma: no cover - numba
     """Intersection of line (p0, p1) with line (p2, p3)."""
@@ -114,7 +114,7 @@ def _intersect(x0: float, y0: float, x1: float, y1: float, x2: float, y2: float,
     return True, x0 + t * ax, y0 + t * ay
 
 
-@njit(cache=True)
+@njit()
 def _on_segment(px: float, py: float, x0: float, y0: float, x1: float, y1: float,
                 tol: float) -> bool:  # pragma: no cover - numba
     ex, ey = x1 - x0, y1 - y0
@@ -126,7 +126,7 @@ def _on_segment(px: float, py: float, x0: float, y0: float, x1: float, y1: float
     return d <= tol and t >= -tol / ln and t <= 1.0 + tol / ln
 
 
-@njit(cache=True)
+@njit()
 def min_triangle_cw(P: FloatArray, tol: float,
                     ptol: float) -> tuple[FloatArray, float, int]:  # pragma: no cover - numba
     """The minimal enclosing triangle of a clockwise convex polygon ``P`` (n >= 4), linear time.
@@ -224,7 +224,7 @@ def min_triangle_cw(P: FloatArray, tol: float,
     return best, best_area, valid_count
 
 
-@njit(cache=True)
+@njit()
 def _encloses(P: FloatArray, T: FloatArray, tol: float) -> bool:  # pragma: no cover - numba
     s = (T[1, 0] - T[0, 0]) * (T[2, 1] - T[0, 1]) - (T[1, 1] - T[0, 1]) * (T[2, 0] - T[0, 0])
     if s == 0.0:
@@ -240,7 +240,7 @@ def _encloses(P: FloatArray, T: FloatArray, tol: float) -> bool:  # pragma: no c
     return True
 
 
-@njit(cache=True)
+@njit()
 def brute_force_triangle(P: FloatArray, tol: float) -> tuple[FloatArray, float]:  # pragma: no cover - numba
     """The reference: every triangle with side C flush and sides A, B flush or tangent at their midpoint.
 
@@ -296,7 +296,7 @@ def brute_force_triangle(P: FloatArray, tol: float) -> tuple[FloatArray, float]:
     return best, best_area
 
 
-@njit(cache=True)
+@njit()
 def convex_ccw(Q: FloatArray) -> int:  # pragma: no cover - numba
     """1 if ``Q`` is a strictly convex counter-clockwise polygon in order, -1 if clockwise, else 0."""
     n = Q.shape[0]
@@ -317,7 +317,7 @@ def convex_ccw(Q: FloatArray) -> int:  # pragma: no cover - numba
     return sgn
 
 
-@njit(cache=True)
+@njit()
 def midpoint_gap(H: FloatArray, X: FloatArray) -> float:  # pragma: no cover - numba
     """Largest distance from the points ``X`` to the boundary of the closed polygon ``H``."""
     n = H.shape[0]
@@ -336,7 +336,7 @@ def midpoint_gap(H: FloatArray, X: FloatArray) -> float:  # pragma: no cover - n
     return out
 
 
-@njit(cache=True)
+@njit()
 def prepare(P: FloatArray) -> tuple[bool, float, float, float]:  # pragma: no cover - numba
     """One pass over the input: all finite?, centre (x, y), and size (largest |coordinate - centre|)."""
     n = P.shape[0]
@@ -354,7 +354,7 @@ def prepare(P: FloatArray) -> tuple[bool, float, float, float]:  # pragma: no co
     return True, cx, cy, size
 
 
-@njit(cache=True)
+@njit()
 def finish(T: FloatArray,
            H: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, float]:  # pragma: no cover - numba
     """Counter-clockwise vertices, side midpoints, inward side normals and the midpoint gap."""

@@ -26,8 +26,8 @@ from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
-from numba import njit
 
+from ._jit import njit
 from ._typing import ArrayLike, FloatArray, IntArray
 from ._validate import real_array, real_scalar
 from .errors import DegenerateGeometryError, InvalidInputError
@@ -86,7 +86,7 @@ def _check(x: ArrayLike, w: ArrayLike | None, name: str, method: Any = "fast",
     return X, a
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def _ratio_step(wB: FloatArray, lam: FloatArray, a: float) -> tuple[int, float]:  # pragma: no cover - numba
     """Ratio test and weight update of one streaming pivot; return (leaving index or -1, theta).
 
@@ -112,7 +112,7 @@ def _ratio_step(wB: FloatArray, lam: FloatArray, a: float) -> tuple[int, float]:
     return leave, theta
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def _replace_column(Minv: FloatArray, lam: FloatArray, leave: int) -> None:  # pragma: no cover - numba
     """Sherman-Morrison: column ``leave`` of M replaced by c, where ``lam = Minv c``.
 
@@ -128,12 +128,12 @@ def _replace_column(Minv: FloatArray, lam: FloatArray, leave: int) -> None:  # p
             Minv[j, k] -= mj * row[k] / den
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def _y(Y: FloatArray, i: int, d: int, D: int) -> float:  # pragma: no cover - numba
     return 1.0 if d == D else Y[i, d]
 
 
-@njit(cache=True)
+@njit()
 def _stream(
     Y: FloatArray, a: FloatArray, tol: float, lift: bool
 ) -> tuple[IntArray, FloatArray, int]:  # pragma: no cover - numba
@@ -223,7 +223,7 @@ def _stream(
                 Minv = np.linalg.inv(M)
                 since = 0
             else:
-                _replace_column(Minv, lam, leave)  # type: ignore[arg-type]
+                _replace_column(Minv, lam, leave)
     return basis[:r].copy(), wB, r
 
 

@@ -23,8 +23,8 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numba import njit
 
+from ._jit import njit
 from ._typing import FloatArray
 from .errors import InvalidInputError
 
@@ -127,7 +127,7 @@ def sharp_edges(solid: Any, angle: float = math.radians(20.0)) -> FloatArray:
     return np.ascontiguousarray(solid.vertices[edges], dtype=np.float64).reshape(-1, 2, 3)
 
 
-@njit(cache=True)
+@njit()
 def _segment_distance(P: FloatArray, S: FloatArray, skip: Any = None) -> FloatArray:  # pragma: no cover
     k = P.shape[0]
     out = np.full(k, np.inf)

@@ -37,8 +37,8 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numba import njit
 
+from ._jit import njit
 from ._simplex import _run_simplex
 from ._typing import ArrayLike, FloatArray, IntArray
 from ._validate import make_rng
@@ -79,7 +79,7 @@ class Projection:
 # --- the ray LP (numba) ------------------------------------------------------------------------------------
 
 
-@njit(cache=True)
+@njit()
 def _origin_lp(M: FloatArray, h: FloatArray, c: FloatArray, T: FloatArray, basis: IntArray, x: FloatArray,
                lam: FloatArray, piv_tol: float, opt_tol: float) -> int:  # pragma: no cover - numba
     """Max ``c . x`` s.t. ``M x <= h`` (``h >= 0``: the origin is feasible, no phase one), ``x`` free.
@@ -114,7 +114,7 @@ def _origin_lp(M: FloatArray, h: FloatArray, c: FloatArray, T: FloatArray, basis
     return st
 
 
-@njit(cache=True)
+@njit()
 def _ray_batch(Aw: FloatArray, G: FloatArray, h: FloatArray, piv_tol: float, opt_tol: float
                ) -> tuple[FloatArray, FloatArray, IntArray]:  # pragma: no cover - numba
     """For each row ``g`` of ``G``: max t s.t. ``Aw w + t g <= h`` (h >= 0), ``t <= 1``; (t*, lambda, status).
@@ -147,7 +147,7 @@ def _ray_batch(Aw: FloatArray, G: FloatArray, h: FloatArray, piv_tol: float, opt
     return ts, lams, status
 
 
-@njit(cache=True)
+@njit()
 def _lp_from_origin(M: FloatArray, h: FloatArray, C: FloatArray, piv_tol: float, opt_tol: float
                     ) -> tuple[FloatArray, FloatArray, IntArray]:  # pragma: no cover - numba
     """:func:`_origin_lp` for each row of ``C``: (maximisers, row duals, status)."""
@@ -182,7 +182,7 @@ def _solve_from_origin(M: FloatArray, h: FloatArray, C: FloatArray) -> FloatArra
     return xs
 
 
-@njit(cache=True)
+@njit()
 def _popcount(x: np.uint64) -> int:  # pragma: no cover - numba
     x = x - ((x >> np.uint64(1)) & np.uint64(0x5555555555555555))
     x = (x & np.uint64(0x3333333333333333)) + ((x >> np.uint64(2)) & np.uint64(0x3333333333333333))
@@ -190,7 +190,7 @@ def _popcount(x: np.uint64) -> int:  # pragma: no cover - numba
     return int((x * np.uint64(0x0101010101010101)) >> np.uint64(56))
 
 
-@njit(cache=True)
+@njit()
 def _common_rank(bits: Any, p: int, q: int, A_in: FloatArray, d: int, tol: float, rows: FloatArray
                  ) -> int:  # pragma: no cover - numba
     """Rank (up to d - 1) of the inequalities tight at both p and q (modified Gram-Schmidt, unit rows)."""
@@ -225,7 +225,7 @@ def _common_rank(bits: Any, p: int, q: int, A_in: FloatArray, d: int, tol: float
     return rank
 
 
-@njit(cache=True)
+@njit()
 def _new_edges(cand: IntArray, bits: Any, A_in: FloatArray, d: int, tol: float
                ) -> tuple[IntArray, IntArray]:  # pragma: no cover - numba
     """The pairs of ``cand`` that are edges: d - 1 common tight inequalities (popcount) of rank d - 1."""

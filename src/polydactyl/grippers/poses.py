@@ -37,8 +37,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from numba import njit
 
+from .._jit import njit
 from .._typing import FloatArray, IntArray
 from ..errors import DegenerateGeometryError, InvalidInputError, MissingDependencyError
 from .spec import GripperSpec, HandSpec, load_gripper
@@ -183,7 +183,7 @@ class _Collider:
         return bool(self.fcl.collide(self.obj, o, self.request, self.fcl.CollisionResult()))
 
 
-@njit(cache=True)
+@njit()
 def _first_hits(T: FloatArray, orig: FloatArray, dirs: FloatArray, tmax: float
                 ) -> tuple[IntArray, FloatArray]:  # pragma: no cover - numba
     """The first face each ray meets within ``tmax`` (Moller–Trumbore; -1 when none)."""

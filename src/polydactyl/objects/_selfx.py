@@ -12,14 +12,14 @@ cell that holds the lower corner of the intersection of their bounding boxes.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from .._jit import njit
 from .._typing import FloatArray, IntArray
 
 __all__ = ["first_self_intersection"]
 
 
-@njit(cache=True)
+@njit()
 def _interval(p0: float, p1: float, p2: float, d0: float, d1: float, d2: float) -> tuple[float, float]:
     """Interval of a triangle on the intersection line, from projections p and plane distances d."""
     # the vertex alone on its side of the plane is d0 (caller orders)
@@ -30,7 +30,7 @@ def _interval(p0: float, p1: float, p2: float, d0: float, d1: float, d2: float) 
     return t1, t2  # pragma: no cover - numba
 
 
-@njit(cache=True)
+@njit()
 def _seg2d(a0: float, a1: float, b0: float, b1: float, c0: float, c1: float, e0: float, e1: float,
            eps: float) -> bool:  # pragma: no cover - numba
     """Proper crossing of 2D segments a-b and c-e."""
@@ -43,7 +43,7 @@ def _seg2d(a0: float, a1: float, b0: float, b1: float, c0: float, c1: float, e0:
     )
 
 
-@njit(cache=True)
+@njit()
 def _inside2d(px: float, py: float, t: FloatArray, eps: float) -> bool:  # pragma: no cover - numba
     s = 0
     for k in range(3):
@@ -59,7 +59,7 @@ def _inside2d(px: float, py: float, t: FloatArray, eps: float) -> bool:  # pragm
     return s == 3 or s == -3
 
 
-@njit(cache=True)
+@njit()
 def _coplanar(V: FloatArray, U: FloatArray, n: FloatArray, eps: float) -> bool:  # pragma: no cover
     ax = np.argmax(np.abs(n))
     i0, i1 = (1, 2) if ax == 0 else ((0, 2) if ax == 1 else (0, 1))
@@ -78,7 +78,7 @@ def _coplanar(V: FloatArray, U: FloatArray, n: FloatArray, eps: float) -> bool: 
     return _inside2d(ca[0], ca[1], b, eps) or _inside2d(cb[0], cb[1], a, eps)
 
 
-@njit(cache=True)
+@njit()
 def _plane_dists(
     V: FloatArray, U: FloatArray, eps: float
 ) -> tuple[float, float, float, float, float, float, bool]:  # pragma: no cover - numba
@@ -97,7 +97,7 @@ def _plane_dists(
     return nx, ny, nz, d[0], d[1], d[2], True  # pragma: no cover - numba
 
 
-@njit(cache=True)
+@njit()
 def tri_tri(V: FloatArray, U: FloatArray, eps: float) -> bool:  # pragma: no cover - numba
     """Decide whether triangles V and U (each (3, 3)) cross by more than ``eps`` (Moller 1997)."""
     n2x, n2y, n2z, dv0, dv1, dv2, ok = _plane_dists(V, U, eps)
@@ -134,7 +134,7 @@ def tri_tri(V: FloatArray, U: FloatArray, eps: float) -> bool:  # pragma: no cov
     return max(_depth(V, U), _depth(U, V)) > eps
 
 
-@njit(cache=True)
+@njit()
 def _inward_margins(T: FloatArray) -> tuple[FloatArray, FloatArray]:  # pragma: no cover - numba
     """In-plane inward unit normals ``m[k]`` of T's edges ``k -> k+1``, and offsets ``c[k]``.
 
@@ -154,7 +154,7 @@ def _inward_margins(T: FloatArray) -> tuple[FloatArray, FloatArray]:  # pragma: 
     return m, c
 
 
-@njit(cache=True)
+@njit()
 def _depth(V: FloatArray, U: FloatArray) -> float:  # pragma: no cover - numba
     """How deep V's cut through U's plane reaches inside both V and U.
 
@@ -220,7 +220,7 @@ def _depth(V: FloatArray, U: FloatArray) -> float:  # pragma: no cover - numba
     return best
 
 
-@njit(cache=True)
+@njit()
 def _ordered3(p0: float, p1: float, p2: float, d0: float, d1: float, d2: float) -> tuple[float, float]:
     # put the vertex that is alone on its side of the plane first
     if d0 * d1 > 0:
@@ -234,7 +234,7 @@ def _ordered3(p0: float, p1: float, p2: float, d0: float, d1: float, d2: float) 
     return _interval(p2, p0, p1, d2, d0, d1)  # pragma: no cover - numba
 
 
-@njit(cache=True)
+@njit()
 def _cells(v: FloatArray, f: IntArray, h: float, lo: FloatArray) -> tuple[
     FloatArray, FloatArray, IntArray, IntArray, IntArray
 ]:  # pragma: no cover - numba
@@ -265,7 +265,7 @@ def _cells(v: FloatArray, f: IntArray, h: float, lo: FloatArray) -> tuple[
     return tmin, tmax, cmin, cmax, entries
 
 
-@njit(cache=True)
+@njit()
 def _owners(cmin: IntArray, cmax: IntArray, total: int) -> IntArray:  # pragma: no cover - numba
     ids = np.empty(total, dtype=np.int64)
     k = 0
@@ -277,7 +277,7 @@ def _owners(cmin: IntArray, cmax: IntArray, total: int) -> IntArray:  # pragma: 
     return ids
 
 
-@njit(cache=True)
+@njit()
 def _search(v: FloatArray, f: IntArray, bmin: FloatArray, bmax: FloatArray, cmin: IntArray,
             keys: IntArray, ids: IntArray, eps: float, max_pairs: int) -> tuple[int, int]:  # pragma: no cover
     """Narrow phase over grid cells (``bmin, bmax, cmin`` per face; ``keys, ids`` per entry, by cell)."""

@@ -9,7 +9,10 @@ import numpy as np
 from .._typing import FloatArray
 from ..errors import InvalidInputError
 
-__all__ = ["GraspObject", "boundary_wrench_rank", "make_rng"]
+__all__ = ["MESH_EXTENSIONS", "GraspObject", "boundary_wrench_rank", "make_rng"]
+
+MESH_EXTENSIONS = (".stl", ".obj", ".ply", ".off", ".glb")
+"""The mesh file formats read (by trimesh)."""
 
 
 @runtime_checkable

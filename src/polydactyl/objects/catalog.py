@@ -13,24 +13,17 @@ import os
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .._tol import DEFAULT_TOLERANCES, Tolerances
 from ..errors import InvalidInputError
-from .mesh import MESH_EXTENSIONS, Mesh, load_mesh
-from .polygon import Polygon, regular_polygon
-from .smooth import (
-    Ellipse,
-    Ellipsoid,
-    FourierCurve,
-    PeriodicSpline,
-    Sphere,
-    Superellipse,
-    Superquadric,
-    SurfaceOfRevolution,
-)
+from .base import MESH_EXTENSIONS
+
+if TYPE_CHECKING:
+    from .mesh import Mesh
+    from .polygon import Polygon
 
 __all__ = ["SHAPES", "ShapeSpec", "load", "parse_spec"]
 
@@ -61,6 +54,8 @@ class ShapeSpec:
 
 
 def _tm_mesh(tm: Any, name: str, exceptional: bool | None = None) -> Mesh:
+    from .mesh import Mesh
+
     return Mesh.create(np.asarray(tm.vertices), np.asarray(tm.faces), name=name,
                        analytic_exceptional=exceptional)
 
@@ -74,6 +69,8 @@ def _box(name: str, x: float, y: float, z: float) -> Mesh:
 def _tetra(name: str, s: float) -> Mesh:
     v = np.array([[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]], dtype=float) * (s / (2 * np.sqrt(2)))
     f = np.array([[0, 1, 2], [0, 3, 1], [0, 2, 3], [1, 3, 2]])
+    from .mesh import Mesh
+
     return Mesh.create(v, f, name=name, analytic_exceptional=False)
 
 
@@ -109,7 +106,22 @@ def _cylinder(name: str, r: float, h: float) -> Mesh:
 
 
 def _rect(name: str, w: float, h: float) -> Polygon:
+    from .polygon import Polygon
+
     return Polygon.create([[w / 2, -h / 2], [w / 2, h / 2], [-w / 2, h / 2], [-w / 2, -h / 2]], name=name)
+
+
+def _smooth(cls: str, *args: Any, **kwargs: Any) -> Any:
+    """Build the smooth shape ``cls`` (imported here: scipy.interpolate is slow to import)."""
+    from . import smooth
+
+    return getattr(smooth, cls)(*args, **kwargs)
+
+
+def _regular(name: str, k: float, r: float) -> Polygon:
+    from .polygon import regular_polygon
+
+    return regular_polygon(int(k), r, name=name)
 
 
 SHAPES: dict[str, ShapeSpec] = {
@@ -130,26 +142,26 @@ SHAPES: dict[str, ShapeSpec] = {
         ShapeSpec("cylinder", ("r", "h"), (1.0, 2.0), 3, "mesh",
                   "cylinder of radius r and height h (64-gon mesh; exceptional)", _cylinder),
         ShapeSpec("sphere", ("radius",), (1.0,), 3, "surface", "sphere (exceptional)",
-                  lambda n, r: Sphere(r, name=n)),
+                  lambda n, r: _smooth("Sphere", r, name=n)),
         ShapeSpec("ellipsoid", ("a", "b", "c"), (), 3, "surface", "ellipsoid with semi-axes a, b, c",
-                  lambda n, a, b, c: Ellipsoid(a, b, c, name=n)),
+                  lambda n, a, b, c: _smooth("Ellipsoid", a, b, c, name=n)),
         ShapeSpec("superquadric", ("a", "b", "c", "e1", "e2"), (0.5, 0.5), 3, "surface",
                   "superellipsoid with semi-axes a, b, c and exponents e1, e2 in (0, 1]",
-                  lambda n, a, b, c, e1, e2: Superquadric(a, b, c, e1, e2, name=n)),
+                  lambda n, a, b, c, e1, e2: _smooth("Superquadric", a, b, c, e1, e2, name=n)),
         ShapeSpec("regular-polygon", ("sides", "radius"), (1.0,), 2, "polygon",
-                  "regular polygon with circumradius", lambda n, k, r: regular_polygon(int(k), r, name=n),
+                  "regular polygon with circumradius", _regular,
                   ("sides",)),
         ShapeSpec("rectangle", ("w", "h"), (), 2, "polygon", "rectangle with full side lengths w, h",
                   lambda n, w, h: _rect(n, w, h)),
         ShapeSpec("square", ("side",), (1.0,), 2, "polygon", "square with side length",
                   lambda n, s: _rect(n, s, s)),
         ShapeSpec("disc", ("radius",), (1.0,), 2, "curve", "circle (exceptional)",
-                  lambda n, r: Ellipse(r, r, name=n)),
+                  lambda n, r: _smooth("Ellipse", r, r, name=n)),
         ShapeSpec("ellipse", ("a", "b"), (), 2, "curve", "ellipse with semi-axes a, b",
-                  lambda n, a, b: Ellipse(a, b, name=n)),
+                  lambda n, a, b: _smooth("Ellipse", a, b, name=n)),
         ShapeSpec("superellipse", ("a", "b", "n"), (4.0,), 2, "curve",
                   "|x/a|^n + |y/b|^n = 1 with semi-axes a, b and n >= 2",
-                  lambda nm, a, b, n: Superellipse(a, b, n, name=nm)),
+                  lambda nm, a, b, n: _smooth("Superellipse", a, b, n, name=nm)),
     ]
 }
 
@@ -195,6 +207,18 @@ def parse_spec(spec: str) -> tuple[ShapeSpec, tuple[float, ...]]:
 
 
 def _from_json(path: Path, clean: bool, tol: Tolerances) -> GraspObj:
+    from .polygon import Polygon
+    from .smooth import (
+        Ellipse,
+        Ellipsoid,
+        FourierCurve,
+        PeriodicSpline,
+        Sphere,
+        Superellipse,
+        Superquadric,
+        SurfaceOfRevolution,
+    )
+
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
     except json.JSONDecodeError as exc:
@@ -297,6 +321,8 @@ def load(
                 raise InvalidInputError(f"{path}: no such file")
             return _from_json(path, clean, tolerances)
         if ext in MESH_EXTENSIONS or ext == ".urdf":
+            from .mesh import load_mesh
+
             return load_mesh(path, repair=repair, body=body, tolerances=tolerances,
                              check_self_intersection=check_self_intersection)
         if path.exists():
@@ -312,6 +338,8 @@ def load(
 def _from_object(obj: Any, *, repair: bool, body: int | str | None, clean: bool, tolerances: Tolerances,
                  check_self_intersection: bool | None) -> GraspObj:
     """An in-memory object: polydactyl's own, a trimesh mesh or scene, (vertices, faces), polygon vertices."""
+    from .mesh import Mesh
+    from .polygon import Polygon
     from .smooth import Curve, Surface
 
     if isinstance(obj, (Polygon, Mesh, Curve, Surface)):

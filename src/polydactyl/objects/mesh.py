@@ -20,13 +20,13 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numba import njit
 
+from .._jit import njit
 from .._tol import DEFAULT_TOLERANCES, Tolerances
 from .._typing import ArrayLike, FloatArray, IntArray
 from ..errors import DegenerateGeometryError, InvalidInputError, MissingDependencyError, PolydactylError
 from ._selfx import first_self_intersection
-from .base import boundary_wrench_rank, check_count, make_rng
+from .base import MESH_EXTENSIONS, boundary_wrench_rank, check_count, make_rng
 from .polygon import Polygon
 
 __all__ = [
@@ -40,7 +40,6 @@ __all__ = [
     "validate_surface",
 ]
 
-MESH_EXTENSIONS = (".stl", ".obj", ".ply", ".off", ".glb")
 SELF_INTERSECTION_AUTO_FACES = 200_000
 MAX_BODIES = 256
 
@@ -59,7 +58,7 @@ class MultiBodyError(InvalidInputError):
         self.bodies = bodies
 
 
-@njit(cache=True)
+@njit()
 def _components(faces: IntArray, nv: int) -> IntArray:  # pragma: no cover - numba
     parent = np.arange(nv)
 
@@ -80,7 +79,7 @@ def _components(faces: IntArray, nv: int) -> IntArray:  # pragma: no cover - num
     return parent
 
 
-@njit(cache=True)
+@njit()
 def _edge_keys(f: IntArray, nv: int) -> IntArray:  # pragma: no cover - numba
     """Undirected edge key times two plus the direction bit, for every face edge."""
     m = f.shape[0]
@@ -96,7 +95,7 @@ def _edge_keys(f: IntArray, nv: int) -> IntArray:  # pragma: no cover - numba
     return key
 
 
-@njit(cache=True)
+@njit()
 def _edge_counts(key: IntArray) -> tuple[int, int, int]:  # pragma: no cover - numba
     """Boundary, non-manifold and misoriented edges from the sorted keys."""
     boundary = 0
@@ -126,7 +125,7 @@ def _edge_scan(f: IntArray, nv: int) -> tuple[int, int, int]:
     return _edge_counts(key)
 
 
-@njit(cache=True)
+@njit()
 def _face_labels(f: IntArray, nv: int) -> tuple[IntArray, int]:  # pragma: no cover - numba
     """Connected bodies: a body label per face (union-find over vertices), and the count."""
     root = _components(f, nv)
@@ -142,7 +141,7 @@ def _face_labels(f: IntArray, nv: int) -> tuple[IntArray, int]:  # pragma: no co
     return labels, n
 
 
-@njit(cache=True)
+@njit()
 def _face_scan(v: FloatArray, f: IntArray, rel: float,
                min_len: float) -> tuple[int, float]:  # pragma: no cover - numba
     """Count degenerate faces and sum the signed volume, in one pass.

@@ -18,10 +18,10 @@ from functools import cached_property
 from typing import Any
 
 import numpy as np
-from numba import njit
 from scipy.interpolate import CubicSpline
 from scipy.special import beta as beta_fn
 
+from .._jit import njit
 from .._typing import ArrayLike, FloatArray
 from ..errors import DegenerateGeometryError, InvalidInputError
 from .base import boundary_wrench_rank, check_count, make_rng
@@ -683,7 +683,7 @@ class Sphere(Ellipsoid):
         return float(self.a)
 
 
-@njit(cache=True)
+@njit()
 def _superquadric_radial(
     d: FloatArray, a: float, b: float, c: float, e1: float, e2: float
 ) -> tuple[FloatArray, FloatArray, FloatArray]:  # pragma: no cover - numba

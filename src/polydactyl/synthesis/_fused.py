@@ -8,15 +8,15 @@ rank-one update) are shared with :func:`polydactyl.convex._stream`.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from .._jit import njit
 from .._typing import FloatArray, IntArray
 from ..convex import _ratio_step, _replace_column
 
 __all__ = ["mesh_rows", "mesh_stream"]
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def _row(V: FloatArray, F: IntArray, c0: FloatArray, rho: float, i: int, y: FloatArray,
          lift: bool) -> float:  # pragma: no cover - numba
     """Wrench of boundary point i (triangle i // 3, point (c + v_k) / 2) into y; return its weight."""
@@ -40,7 +40,7 @@ def _row(V: FloatArray, F: IntArray, c0: FloatArray, rho: float, i: int, y: Floa
     return ln / 6.0
 
 
-@njit(cache=True)
+@njit()
 def mesh_rows(V: FloatArray, F: IntArray, c0: FloatArray, rho: float,
               idx: IntArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:  # pragma: no cover
     """Points, inward normals, wrenches and weights of the boundary points ``idx``."""
@@ -64,7 +64,7 @@ def mesh_rows(V: FloatArray, F: IntArray, c0: FloatArray, rho: float,
     return P, Nn, W, w
 
 
-@njit(cache=True)
+@njit()
 def mesh_stream(
     V: FloatArray, F: IntArray, c0: FloatArray, rho: float, tol: float, lift: bool,
     gidx: IntArray, ginv: float,
@@ -171,5 +171,5 @@ def mesh_stream(
                 Minv = np.linalg.inv(M)
                 since = 0
             else:
-                _replace_column(Minv, lam, leave)  # type: ignore[arg-type]
+                _replace_column(Minv, lam, leave)
     return basis[:r].copy(), r, target

@@ -35,8 +35,8 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numba import njit
 
+from .._jit import njit
 from .._typing import BoolArray, FloatArray, IntArray
 from .._validate import integer, make_rng, real_scalar
 from ..closure import force_closure
@@ -390,7 +390,7 @@ def concurrent_grasp(curve: Any, alpha: float = 1.0, *, mu: float = 0.01, starts
 # ----------------------------------------------------------------------------- polygons: edge pairs
 
 
-@njit(cache=True)
+@njit()
 def _wrap(x: float) -> float:  # pragma: no cover - numba
     """Angle to (-pi, pi]."""
     while x > np.pi:
@@ -400,7 +400,7 @@ def _wrap(x: float) -> float:  # pragma: no cover - numba
     return x
 
 
-@njit(cache=True)
+@njit()
 def _edge_pairs(V: FloatArray, phi: FloatArray, order: IntArray, sphi: FloatArray, theta: float,
                 cap: int) -> tuple[IntArray, IntArray, FloatArray, FloatArray, int]:  # pragma: no cover
     """All edge pairs (i < j) with a chord inside both friction cones; margin and best chord angle."""
@@ -866,7 +866,7 @@ def three_finger_grasp(surface: Any, alpha: float = 1.0, *, mu: float = 0.01, st
 # ----------------------------------------------------------------------------- meshes: face pairs
 
 
-@njit(cache=True)
+@njit()
 def _hcos(d: FloatArray, na: FloatArray, nb: FloatArray) -> float:  # pragma: no cover - numba
     """min(cos angle(d, n_a), cos angle(d, -n_b)) of a chord direction d (any length > 0)."""
     ln = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
@@ -875,7 +875,7 @@ def _hcos(d: FloatArray, na: FloatArray, nb: FloatArray) -> float:  # pragma: no
     return min(a, b)
 
 
-@njit(cache=True)
+@njit()
 def _arc_best(p: FloatArray, q: FloatArray, na: FloatArray, nb: FloatArray
               ) -> tuple[float, float, float]:  # pragma: no cover - numba
     """Max over the great arc from unit p to unit q of min(d . n_a, -d . n_b).
@@ -934,7 +934,7 @@ def _arc_best(p: FloatArray, q: FloatArray, na: FloatArray, nb: FloatArray
     return best, bc, bs
 
 
-@njit(cache=True)
+@njit()
 def _bisector_hits(A: FloatArray, B: FloatArray, na: FloatArray, nb: FloatArray,
                    u: FloatArray) -> tuple[bool, FloatArray, FloatArray]:  # pragma: no cover - numba
     """Is some chord b - a = s u (s > 0, a in A, b in B)? Clip the projections along u; give a witness."""
@@ -992,7 +992,7 @@ def _bisector_hits(A: FloatArray, B: FloatArray, na: FloatArray, nb: FloatArray,
     return False, A[0], B[0]
 
 
-@njit(cache=True)
+@njit()
 def _face_pair_exact(A: FloatArray, B: FloatArray, na: FloatArray, nb: FloatArray
                      ) -> tuple[float, FloatArray, FloatArray]:  # pragma: no cover - numba
     """Exact max over chords b - a (a in A, b in B) of min(cos to n_a, cos to -n_b), with a witness chord.
@@ -1049,7 +1049,7 @@ def _face_pair_exact(A: FloatArray, B: FloatArray, na: FloatArray, nb: FloatArra
     return best, pa, pb
 
 
-@njit(cache=True)
+@njit()
 def _record(oi: Any, oj: Any, om: Any, k: int, cap: int, i: int, j: int,
             margin: float) -> int:  # pragma: no cover - numba
     if k < cap:
@@ -1060,7 +1060,7 @@ def _record(oi: Any, oj: Any, om: Any, k: int, cap: int, i: int, j: int,
     return k
 
 
-@njit(cache=True)
+@njit()
 def _face_pairs(T: FloatArray, N: FloatArray, F: IntArray, theta: float,
                 cap: int) -> tuple[Any, Any, Any, int, int]:  # pragma: no cover - numba
     """All face pairs (i < j, no shared vertex) with a chord inside both friction cones.

@@ -1,0 +1,103 @@
+"""Start-up: lazy imports (``import polydactyl`` and ``polydactyl --help`` load no heavy library) and numba's
+kernel cache with its fallback when no cache folder is writable."""
+
+from __future__ import annotations
+
+import ast
+import importlib
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import polydactyl
+
+HEAVY = ("numba", "scipy", "trimesh", "matplotlib", "mujoco", "fcl", "pyarrow", "dask")
+LAZY_PACKAGES = ["polydactyl", "polydactyl.objects", "polydactyl.synthesis", "polydactyl.viz",
+                 "polydactyl.grippers"]
+
+
+def _modules_after(code: str, env: dict[str, str] | None = None) -> list[str]:
+    code += "\nimport sys, json\nprint(json.dumps(sorted(sys.modules)))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env,
+                         timeout=120)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def _heavy(mods: list[str]) -> list[str]:
+    return sorted({m.split(".")[0] for m in mods if m.split(".")[0] in HEAVY})
+
+
+def test_import_polydactyl_loads_no_heavy_library():
+    assert _heavy(_modules_after("import polydactyl")) == []
+
+
+@pytest.mark.parametrize("argv", [["--help"], ["shapes"], ["grip", "--help"], ["--version"]])
+def test_cli_help_and_shapes_load_no_heavy_library(argv):
+    code = (f"import sys\nfrom polydactyl.cli import main\ntry:\n    main({argv!r})\nexcept SystemExit:\n"
+            "    pass\n")
+    assert _heavy(_modules_after(code)) == []
+
+
+@pytest.mark.parametrize("package", LAZY_PACKAGES)
+def test_lazy_names_match_the_type_checking_imports(package):
+    """The lazy table and the TYPE_CHECKING imports (what mypy and IDEs see) list the same names, from the
+    same modules, and every name in __all__ resolves to the object its module defines."""
+    mod = importlib.import_module(package)
+    tree = ast.parse(Path(mod.__file__).read_text(encoding="utf-8"))
+    block = next(n for n in tree.body
+                 if isinstance(n, ast.If) and getattr(n.test, "id", "") == "TYPE_CHECKING")
+    seen = {}
+    for node in block.body:
+        assert isinstance(node, ast.ImportFrom)
+        for alias in node.names:
+            seen[alias.asname or alias.name] = "." * node.level + (node.module or "")
+    eager = {alias.asname or alias.name: "." * node.level + (node.module or "")
+             for node in tree.body if isinstance(node, ast.ImportFrom) and node.level
+             for alias in node.names if alias.name != "attach"}
+    assert seen == {**mod._WHERE, **eager}
+    assert set(mod.__all__) - {"__version__"} == set(seen)
+    for name in mod.__all__:
+        value = getattr(mod, name)
+        if name in seen:
+            home = importlib.import_module(seen[name], package)
+            assert value is getattr(home, name)
+        assert name in dir(mod)
+
+
+def test_a_function_named_like_its_module_is_not_shadowed():
+    code = "import polydactyl.closure, polydactyl.wrench\nimport polydactyl as pd\nprint(callable(pd.wrench))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert out.stdout.strip() == "True", out.stderr
+
+
+def test_unknown_attribute_is_an_attribute_error():
+    with pytest.raises(AttributeError, match="has no attribute 'nonsense'"):
+        polydactyl.nonsense  # noqa: B018
+    assert not hasattr(polydactyl, "also_nonsense")
+
+
+def test_from_import_of_a_lazy_name():
+    code = "from polydactyl import force_closure, Mesh\nfrom polydactyl.objects import load\nprint('ok')"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr
+
+
+def test_numba_kernels_fall_back_when_no_cache_is_writable(tmp_path):
+    """With no usable cache locator numba's njit(cache=True) raises at import; ours compiles in memory."""
+    env = {**os.environ, "NUMBA_CACHE_LOCATOR_CLASSES": "IPythonCacheLocator"}
+    probe = tmp_path / "probe.py"
+    probe.write_text("from numba import njit\n@njit(cache=True)\ndef f(x):\n    return x + 1\n",
+                     encoding="utf-8")
+    raw = subprocess.run([sys.executable, str(probe)], capture_output=True, text=True, env=env, timeout=120)
+    assert raw.returncode != 0 and "no locator available" in raw.stderr  # the failure the fallback avoids
+    code = ("import polydactyl as pd\n"
+            "r = pd.force_closure([[[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0]]] * 3,"
+            " [[[-1, 0, 0], [1, 0, 0], [0, -1, 0], [0, 1, 0]]] * 3, mu=0.5, cone='pyramid:8')\n"
+            "print(r.closure.tolist())\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=600)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip().splitlines()[-1] == "[True, True, True]"
