@@ -280,7 +280,7 @@ def test_rigid_motion_invariance_3d_frictionless(seed, k):
     r1 = pd.force_closure(3.0 * p[0] @ R.T + 1.0, n[0] @ R.T)
     assume(not r0.boundary)
     assert r0.closure == r1.closure
-    assert r0.margin == pytest.approx(r1.margin, abs=1e-8)
+    assert r0.margin == pytest.approx(r1.margin, rel=1e-9, abs=1e-8)  # margins reach 1e3
 
 
 @given(seeds, st.integers(3, 5))
@@ -293,7 +293,7 @@ def test_translation_scaling_invariance_3d_pyramid(seed, k):
     r1 = pd.force_closure(s * p[0] + rng.normal(size=3), n[0], mu=0.5, cone="pyramid:8")
     assume(not r0.boundary)
     assert r0.closure == r1.closure
-    assert r0.margin == pytest.approx(r1.margin, abs=1e-8)
+    assert r0.margin == pytest.approx(r1.margin, rel=1e-9, abs=1e-8)
 
 
 @given(seeds, st.integers(3, 5))

@@ -103,6 +103,7 @@ def test_kill_minus_nine_then_resume_gives_the_same_dataset(tmp_path):
     assert np.allclose(np.vstack(g1["margin"].fillna(0)), np.vstack(g2["margin"].fillna(0)))
 
 
+@pytest.mark.slow
 def test_a_local_dask_cluster_gives_the_same_dataset(tmp_path):
     distributed = pytest.importorskip("distributed")
     folder = _objects(tmp_path, n=4)

@@ -100,6 +100,7 @@ def test_grips_keep_the_clearance_and_the_spacing(spec, kind):
     assert all(c["edge_distance"] >= size.clearance * (1 - 1e-6) for c in doc["contacts"])
 
 
+@pytest.mark.slow
 def test_minimal_grips_with_and_without_finger_size():
     g = pd.grip(BOX, "minimal", budget=5)
     assert g.fingers == 7 and g.closure and g.size.point

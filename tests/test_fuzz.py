@@ -185,6 +185,7 @@ def _object_level_calls():
     ]
 
 
+@pytest.mark.slow
 def test_object_level_functions_raise_only_library_errors():
     """Every argument of every object-level function, mutated: only library errors, and booleans, strings,
     complex numbers and objects are never accepted where numbers go."""
@@ -411,6 +412,7 @@ _BASE_ARGS = {"info": ["box:2,1,0.5"], "analyze": ["{grasp}"], "grip": ["box:2,1
 _HOSTILE_VALUES = ["nan", "-1", "1e300", "abc", "", "99999999999999999999"]
 
 
+@pytest.mark.slow
 def test_every_option_of_every_command_survives_hostile_values(hostile_files, capsys, tmp_path, monkeypatch):
     """Each option of each command (from the click definitions, so new options are covered) with NaN,
     negative, huge, empty, non-numeric values: exit 0 or 2 and one line, never a traceback."""

@@ -16,6 +16,7 @@ EX = Path(__file__).resolve().parents[1] / "examples" / "gaits"
 SHAPES = ["ellipse:2,1", "superellipse:2,1,4", str(EX / "fourier_pebble.json")]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("obj", SHAPES)
 @pytest.mark.parametrize("sign", [1, -1])
 @pytest.mark.parametrize("fingers,style,rng", [(3, "three", 190), (4, "pairs", 100)])
@@ -44,6 +45,7 @@ def test_cyclic_gait_and_its_range():
     assert math.radians(90) < g.needed_range < math.radians(180)
 
 
+@pytest.mark.slow
 def test_range_too_small_names_the_smallest_that_works():
     g = plan_gait("ellipse:2,1", fingers=3, rotate=math.radians(400), range=math.radians(200))
     with pytest.raises(GaitRangeError, match="too small for the three gait .* at least") as e:
@@ -55,6 +57,7 @@ def test_range_too_small_names_the_smallest_that_works():
     assert check(ok).ok
 
 
+@pytest.mark.slow
 @given(st.floats(1.2, 3.0), st.floats(30, 800), st.sampled_from([1, -1]))
 @settings(max_examples=6, deadline=None)
 def test_three_finger_gait_needs_about_pi_on_any_ellipse(ratio, degrees, sign):
@@ -162,6 +165,7 @@ def test_bad_input():
         check({"object": "ellipse:2,1"})
 
 
+@pytest.mark.slow
 def test_cli_gait(tmp_path, capsys):
     from polydactyl.cli import main
 

@@ -238,6 +238,7 @@ def test_self_crossing_surface_becomes_the_solid_of_winding_number_at_least_one(
     assert np.any(np.round(w) != 0) and np.any(np.round(w) >= 1)
 
 
+@pytest.mark.slow
 def test_tri_tri_cases():
     from polydactyl.objects._selfx import tri_tri
 

@@ -310,6 +310,7 @@ def test_volume_grows_with_friction():
     assert vols[0] < vols[1] < vols[2]
 
 
+@pytest.mark.slow
 def test_dynamic_check_agrees_on_the_fixed_seed_examples():
     spec = parse_spec(_three_finger_spec(30.0))
     S = passive_sets(spec.grasp, resolution=24)

@@ -55,6 +55,7 @@ def _lifted_has(A, b, keep, z):
                    bounds=[(None, None)] * len(el), method="highs").status == 0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("method", ["outer", "inner"])
 @pytest.mark.parametrize("n,d,m", [(4, 2, 20), (5, 3, 30), (6, 4, 24)])
 def test_projection_against_brute_force_vertex_enumeration(method, n, d, m):

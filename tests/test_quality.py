@@ -32,6 +32,7 @@ def test_doctests():
 # ---------------------------------------------------------------- the hull itself
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("D", [2, 3, 4, 6])
 def test_hull_matches_qhull_on_random_points(D, rng):
     for _ in range(20):
@@ -121,6 +122,7 @@ def test_linf_equals_qhull_of_the_full_minkowski_sum(d, k, m, include_zero, rng)
         assert e.value[b] == pytest.approx(ref, rel=1e-9, abs=1e-12)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("model", ["hard", "soft"])
 def test_linf_support_method_equals_the_minkowski_hull(model, rng):
     """The support-point method (default) against the exact hull of the Minkowski sum (method='hull')."""

@@ -40,6 +40,7 @@ def _closure(p, n, mu):
     return np.array([pd.force_closure(p[i], n[i], mu[i]).closure for i in range(len(p))])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("prop,k,kind", [(prop2, 3, "necessary"), (prop3, 3, "sufficient"),
                                          (prop5, 4, "necessary"), (prop6, 4, "sufficient")])
 def test_conditions_against_the_exact_closure_decision(prop, k, kind):

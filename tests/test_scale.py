@@ -35,6 +35,7 @@ def _moved(o, s, t):
     return Polygon.create(o.vertices * s + t, name=f"{o.name}*{s:g}+{t:g}")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("s,t", CASES)
 @pytest.mark.parametrize("kind", ["equilibrium", "closure", "minimal"])
 @pytest.mark.parametrize("obj", [SOLID, POLY], ids=["mesh", "polygon"])
@@ -78,6 +79,7 @@ def _jittered_regions():
     return ico, force_closure_regions(ico, fingers=4, mu=0.2)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("s,t", [(1e-6, 0.0), (1e4, 1e3)])
 def test_force_closure_regions(s, t):
     """Regression: at 1e-6 m HiGHS's absolute tolerances changed the regions by 10%; 1e6 m from the origin

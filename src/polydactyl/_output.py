@@ -24,13 +24,14 @@ from typing import Any
 
 from .errors import InvalidInputError
 
-__all__ = ["ANIMATION_FORMATS", "FIGURE_FORMATS", "atomic_output", "check_output", "check_output_dir",
-           "save_animation", "save_figure", "sweep_stale"]
+__all__ = ["ANIMATION_FORMATS", "FIGURE_FORMATS", "HTML_FORMATS", "atomic_output", "check_output",
+           "check_output_dir", "save_animation", "save_figure", "sweep_stale"]
 
 #: Formats matplotlib's Agg, SVG, PDF and PS backends write without extra software.
 FIGURE_FORMATS = ("png", "svg", "pdf", "jpg", "jpeg", "eps", "ps", "tif", "tiff", "webp", "svgz")
 #: Animation formats: GIF by Pillow (always there); MP4 needs ffmpeg on the PATH.
 ANIMATION_FORMATS = ("gif", "mp4")
+HTML_FORMATS = ("html", "htm")
 
 _TMP_PREFIX = ".polydactyl-tmp-"
 _TMP_RE = re.compile(r"^\.polydactyl-tmp-(\d+)-")

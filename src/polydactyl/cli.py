@@ -27,7 +27,7 @@ class _Output(click.ParamType):
         self.kind = kind
 
     def convert(self, value: Any, param: Any, ctx: Any) -> str:
-        from ._output import ANIMATION_FORMATS, FIGURE_FORMATS, check_output, check_output_dir
+        from ._output import ANIMATION_FORMATS, FIGURE_FORMATS, HTML_FORMATS, check_output, check_output_dir
         from .errors import InvalidInputError
 
         opt = param.opts[0] if param is not None and param.opts else "output"
@@ -35,7 +35,8 @@ class _Output(click.ParamType):
             if self.kind == "dir":
                 check_output_dir(value, opt)
             else:
-                check_output(value, FIGURE_FORMATS if self.kind == "figure" else ANIMATION_FORMATS, opt)
+                formats = {"figure": FIGURE_FORMATS, "animation": ANIMATION_FORMATS, "html": HTML_FORMATS}
+                check_output(value, formats[self.kind], opt)
         except InvalidInputError as exc:
             raise click.UsageError(str(exc), ctx) from None
         return str(value)
@@ -72,6 +73,24 @@ _COUNT = click.IntRange(1, 10**6)
 _FIGURE = _Output("figure")
 _ANIMATION = _Output("animation")
 _FOLDER = _Output("dir")
+_HTML = _Output("html")
+
+
+def _html_option(f: Any) -> Any:
+    """``--html FILE``: the result as an interactive page (every command with ``--plot`` has it)."""
+    return click.option("--html", "html_path", default=None, metavar="FILE.html", type=_HTML,
+                        help="Write an interactive 3D/2D page of the result (self-contained HTML; the viz "
+                        "extra).")(f)
+
+
+def _write_view(obj: Any, doc: Any, path: str | None) -> None:
+    """Write the page of ``doc`` on ``obj`` to ``path`` (nothing when ``path`` is None)."""
+    if path is None:
+        return
+    from .viz.web import view
+
+    view(obj, doc, html=path)
+    click.echo(f"wrote {path}", err=True)
 
 
 def _object_options(f: Any) -> Any:
@@ -173,6 +192,27 @@ def info(obj: str, as_json: bool, repair: bool, body: str | None, clean: bool) -
 
         raise DegenerateGeometryError(f"{obj}: none of its {out['bodies']} bodies is a valid solid (see "
                                       "above; --repair may fix open or mis-oriented ones)")
+
+
+@cli.command("view")
+@click.argument("obj", metavar="OBJECT")
+@click.argument("result", metavar="[RESULT.json]", required=False)
+@_object_options
+@click.option("--html", "html_path", required=True, metavar="FILE.html", type=_HTML,
+              help="The page to write (self-contained HTML; needs the viz extra).")
+@click.option("--title", default=None, help="The page's title (default: the object and the result).")
+def view_cmd(obj: str, result: str | None, html_path: str, title: str | None) -> None:
+    """Write an interactive page of OBJECT and a result on it.
+
+    RESULT.json is a grasp document or the --json output of grip, plan, antipodal, concurrent, regions,
+    triangle, grope, gait or poses. Meshes and surfaces turn in 3D; gaits and groping play as animations.
+    """
+    from .io import read_json
+    from .viz.web import view
+
+    doc = read_json(result, "a grasp document or a command's --json output") if result is not None else None
+    view(_load(obj), doc, html=html_path, title=title)
+    click.echo(f"wrote {html_path}")
 
 
 def _print_info(out: dict[str, Any]) -> None:
@@ -398,10 +438,11 @@ def _fmt(x: float | None) -> str:
 @click.option("--json", "as_json", is_flag=True, help="Print the grasp JSON document on stdout.")
 @click.option("--plot", "plot_path", default=None, metavar="FILE", type=_FIGURE,
               help="Draw the grip (PNG, SVG, PDF).")
+@_html_option
 @_finger_options
 def grip_cmd(obj: str, k_eq: bool, k_cl: bool, k_min: bool, budget: float, as_json: bool,
-             plot_path: str | None, finger_radius: float | None, clearance: float | None,
-             point_fingers: bool) -> None:
+             plot_path: str | None, html_path: str | None, finger_radius: float | None,
+             clearance: float | None, point_fingers: bool) -> None:
     """Synthesise a frictionless grip on OBJECT (Mishra-Schwartz-Sharir; minimal D+1-finger grips).
 
     By default the fingers have a size (4% of the object's largest radius) and keep that far from sharp
@@ -425,6 +466,7 @@ def grip_cmd(obj: str, k_eq: bool, k_cl: bool, k_min: bool, budget: float, as_js
         from .viz import plot_grip
 
         plot_grip(g, g.solid, plot_path)
+    _write_view(o, g, html_path)
     if as_json:
         _echo_json(g.to_dict())
         return
@@ -451,8 +493,10 @@ def grip_cmd(obj: str, k_eq: bool, k_cl: bool, k_min: bool, budget: float, as_js
               help="Polygons and meshes: how many edge / face pairs to list.")
 @click.option("--plot", "plot_path", default=None, metavar="FILE", type=_FIGURE,
               help="Draw the pairs (PNG, SVG, PDF).")
+@_html_option
 @_finger_options
 def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot_path: str | None,
+              html_path: str | None,
               finger_radius: float | None, clearance: float | None, point_fingers: bool) -> None:
     """Antipodal pairs: double normals of smooth shapes; edge or face pairs within atan(mu)."""
     from .objects import Polygon
@@ -467,6 +511,7 @@ def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot
         if plot_path:
             _plot_pairs(o.vertices, [d["points"] for d in docs], [d["kind"] for d in docs], plot_path,
                         f"{obj}: {ep.total} antipodal edge pairs at mu={mu} (best {len(docs)} shown)")
+        _write_view(o, {"object": obj, "mu": mu, "pairs": docs}, html_path)
         if as_json:
             _echo_json({"object": obj, "mu": mu, "pairs": docs})
             return
@@ -491,6 +536,7 @@ def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot
                                    labels=[f"faces {d['faces']}" if k < 10 else "_nolegend_"
                                            for k, d in enumerate(fdocs)],
                                    title=f"{_short_name(obj)}: {len(fdocs)} antipodal face pairs, mu={mu}")
+        _write_view(o, {"object": obj, "mu": mu, "pairs": fdocs}, html_path)
         if as_json:
             _echo_json({"object": obj, "mu": mu, "total": fp.total, **size.to_dict(), "pairs": fdocs})
             return
@@ -517,6 +563,7 @@ def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot
             plot_contact_groups_3d(m.vertices, m.faces, [p.points for p in spairs], plot_path,
                                    labels=[f"{p.kind}, distance {p.distance:.3g}" for p in spairs],
                                    title=f"{_short_name(obj)}: double normals")
+        _write_view(o, doc, html_path)
         if as_json:
             _echo_json(doc)
             return
@@ -533,6 +580,7 @@ def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot
         outline = o.point(np.linspace(0, o.period, 400, endpoint=False))
         _plot_pairs(outline, [p.points.tolist() for p in pairs], [p.kind for p in pairs], plot_path,
                     f"{obj}: double normals")
+    _write_view(o, {"object": obj, "mu": mu, "pairs": [p.to_dict() for p in pairs]}, html_path)
     if as_json:
         _echo_json({"object": obj, "mu": mu, "pairs": [p.to_dict() for p in pairs]})
         return
@@ -552,8 +600,9 @@ def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
 @click.option("--plot", "plot_path", default=None, metavar="FILE", type=_FIGURE,
               help="Draw the triples (PNG, SVG, PDF).")
+@_html_option
 def concurrent(obj: str, alpha: float, family: int | None, mu: float, as_json: bool,
-               plot_path: str | None) -> None:
+               plot_path: str | None, html_path: str | None) -> None:
     """Three-finger grasps whose inward normals meet inside the triangle (smooth curves and surfaces)."""
     from .objects.smooth import Surface
     from .synthesis.antipodal import concurrent_grasp, three_finger_grasp
@@ -572,6 +621,7 @@ def concurrent(obj: str, alpha: float, family: int | None, mu: float, as_json: b
                                    centers=[g.concurrency for g in gs],
                                    labels=[f"alpha={g.alpha:.2g}, closure {g.closure}" for g in gs],
                                    title=f"{_short_name(obj)}: concurrent-normal grasps")
+        _write_view(o3, [g.to_dict() for g in gs], html_path)
         if as_json:
             _echo_json(gs[0].to_dict() if family is None else [g.to_dict() for g in gs])
             return
@@ -587,6 +637,7 @@ def concurrent(obj: str, alpha: float, family: int | None, mu: float, as_json: b
         o = o3
         _plot_triples(o.point(np.linspace(0, o.period, 400, endpoint=False)), out, plot_path,
                       f"{obj}: concurrent-normal grasps")
+    _write_view(o3, [c.to_dict() for c in out], html_path)
     if as_json:
         _echo_json(out[0].to_dict() if family is None else [c.to_dict() for c in out])
         return
@@ -664,10 +715,11 @@ def quality(grasp: str, obj: str | None, mu: float | None, cone: str, task: str 
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
 @click.option("--plot", "plot_path", default=None, metavar="FILE", type=_FIGURE,
               help="Draw the best grasp (PNG, SVG, PDF).")
+@_html_option
 @_finger_options
 def plan_cmd(obj: str, fingers: int, mu: float, top: int, budget: float, norm: str, cone: str, seed: int,
-             as_json: bool, plot_path: str | None, finger_radius: float | None, clearance: float | None,
-             point_fingers: bool) -> None:
+             as_json: bool, plot_path: str | None, html_path: str | None, finger_radius: float | None,
+             clearance: float | None, point_fingers: bool) -> None:
     """Plan the k-finger frictional grasps of largest epsilon on OBJECT, certified force closure.
 
     Fingers have a size by default (4% of the object's largest radius) and keep clear of sharp edges.
@@ -680,6 +732,7 @@ def plan_cmd(obj: str, fingers: int, mu: float, top: int, budget: float, norm: s
                finger_radius=size.radius, clearance=size.clearance)
     if plot_path is not None:
         _plot_plan(o, res, plot_path)
+    _write_view(o, res, html_path)
     if as_json:
         _echo_json(res.to_dict())
         return
@@ -730,10 +783,12 @@ def _plot_plan(o: Any, res: Any, path: str) -> None:
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
 @click.option("--plot", "plot_path", default=None, metavar="FILE", type=_FIGURE,
               help="Draw the triangle (PNG, SVG, PDF).")
+@_html_option
 @click.option("--points", "as_points", is_flag=True,
               help="OBJECT is a file of 2D points in any order (.json list, .npy, .csv or .txt): enclose "
               "them (their convex hull), as OpenCV's minEnclosingTriangle does.")
-def triangle(obj: str, mu: float, as_json: bool, plot_path: str | None, as_points: bool) -> None:
+def triangle(obj: str, mu: float, as_json: bool, plot_path: str | None, html_path: str | None,
+             as_points: bool) -> None:
     """Minimal-area enclosing triangle of OBJECT (2D) and its midpoint grasp (Klee)."""
     from .reactive import min_enclosing_triangle
 
@@ -763,6 +818,7 @@ def triangle(obj: str, mu: float, as_json: bool, plot_path: str | None, as_point
         ax.set_title(f"{obj}: minimal enclosing triangle, area {t.area:.5g}", fontsize=9)
         fig.tight_layout()
         _save(fig, plot_path)
+    _write_view(None if as_points else obj, doc, html_path)
     if as_json:
         _echo_json(doc)
         return
@@ -790,8 +846,9 @@ def triangle(obj: str, mu: float, as_json: bool, plot_path: str | None, as_point
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
 @click.option("--animate", "animate_path", default=None, metavar="FILE.gif", type=_ANIMATION,
               help="Animate the trajectory (GIF).")
+@_html_option
 def grope(obj: str, fingers: str, schedule: str, rotation: float, as_json: bool,
-          animate_path: str | None) -> None:
+          animate_path: str | None, html_path: str | None) -> None:
     """Simulate the sensor-only groping hand (3 fingers) or reactive parallel jaws (2) on OBJECT."""
     from .reactive import grope as grope_fn
     from .reactive import parallel_jaw
@@ -799,6 +856,7 @@ def grope(obj: str, fingers: str, schedule: str, rotation: float, as_json: bool,
     if fingers == "2":
         j = parallel_jaw(_load(obj), direction=np.deg2rad(rotation))
         doc: dict[str, Any] = {"trajectory": [{"direction": d} for d in j.directions], "final": j.to_dict()}
+        _write_view(obj, doc, html_path)
         if as_json:
             _echo_json(doc)
             return
@@ -809,6 +867,7 @@ def grope(obj: str, fingers: str, schedule: str, rotation: float, as_json: bool,
     r = grope_fn(_load(obj), schedule=schedule, rotation=np.deg2rad(rotation))
     if animate_path is not None:
         _animate_grope(obj, r, animate_path)
+    _write_view(obj, r, html_path)
     if as_json:
         _echo_json(r.to_dict())
         return
@@ -904,6 +963,7 @@ def demo(out_dir: str, no_figure: bool, as_json: bool) -> None:
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
 @click.option("--plot", "plot_path", default=None, metavar="FILE", type=_FIGURE,
               help="Draw the grasp, FQ ∩ P and W_passive (PNG, SVG, PDF).")
+@_html_option
 @click.option("--resolution", type=click.IntRange(2, 400), default=None,
               help="Grid cells per axis (default 40 in 2D, 9 in 3D).")
 @click.option("--no-sets", is_flag=True, help="Only the decision at q = 0 (no sets).")
@@ -911,7 +971,8 @@ def demo(out_dir: str, no_figure: bool, as_json: bool) -> None:
               help="Check the sets against N damped simulations (ramped loads; about 1 s each).")
 @click.option("--mujoco", "use_mujoco", is_flag=True,
               help="Also ask MuJoCo: small kicks from q = 0 die away or grow (needs the physics extra).")
-def passive(spec_path: str, as_json: bool, plot_path: str | None, resolution: int | None, no_sets: bool,
+def passive(spec_path: str, as_json: bool, plot_path: str | None, html_path: str | None,
+            resolution: int | None, no_sets: bool,
             n_sim: int, use_mujoco: bool) -> None:
     """Passive force closure of a compliant grasp (SPEC.json: dimension, object, contacts)."""
     from .passive import decide, dynamic_check, passive_sets, read_spec
@@ -959,6 +1020,11 @@ def passive(spec_path: str, as_json: bool, plot_path: str | None, resolution: in
             o = spec.object
             outline = o.vertices if hasattr(o, "vertices") else o.to_polygon(256).vertices
         plot_passive_sets(sets, plot_path, outline=outline)
+    if html_path is not None:
+        contacts = [{"point": p.tolist(), "normal": n.tolist(), "mu": float(m)}
+                    for p, n, m in zip(g.points, g.normals, g.mu, strict=True)]
+        _write_view(spec.object, {"contacts": contacts, "force_closure": dec.passive_force_closure},
+                    html_path)
     if as_json:
         _echo_json(doc)
         return
@@ -1010,8 +1076,9 @@ def passive(spec_path: str, as_json: bool, plot_path: str | None, resolution: in
 @click.option("--json", "as_json", is_flag=True, help="Print the gait as one JSON document on stdout.")
 @click.option("--animate", "animate_path", default=None, metavar="FILE", type=_ANIMATION,
               help="Write an animation (.gif, or .mp4 with ffmpeg).")
+@_html_option
 def gait(obj: str, fingers: str, rotate_deg: float, range_deg: float | None, mu: float, style: str | None,
-         as_json: bool, animate_path: str | None) -> None:
+         as_json: bool, animate_path: str | None, html_path: str | None) -> None:
     """Plan and check a finger gait turning OBJECT (a smooth convex curve) by --rotate degrees."""
     import math
 
@@ -1031,6 +1098,7 @@ def gait(obj: str, fingers: str, rotate_deg: float, range_deg: float | None, mu:
         from .viz import animate_gait
 
         animate_gait(g, animate_path)
+    _write_view(obj, g, html_path)
     if as_json:
         _echo_json(g.to_dict())
         return
@@ -1060,10 +1128,11 @@ def gait(obj: str, fingers: str, rotate_deg: float, range_deg: float | None, mu:
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
 @click.option("--plot", "plot_path", default=None, metavar="FILE", type=_FIGURE,
               help="Draw the best patches on the object.")
+@_html_option
 @_finger_options
 def regions(obj: str, fingers: str, mu: float, pyramid: int, top: int, projection: bool, as_json: bool,
-            plot_path: str | None, finger_radius: float | None, clearance: float | None,
-            point_fingers: bool) -> None:
+            plot_path: str | None, html_path: str | None, finger_radius: float | None,
+            clearance: float | None, point_fingers: bool) -> None:
     """Independent force-closure contact regions on the facets of a polyhedron (Ponce et al.).
 
     Regions keep the finger clearance from sharp edges (default 4% of the largest radius).
@@ -1083,6 +1152,7 @@ def regions(obj: str, fingers: str, mu: float, pyramid: int, top: int, projectio
         projs.append(region_projection(o, r.facets, mu, pyramid=pyramid))
     if plot_path is not None:
         _plot_regions(obj, res, plot_path)
+    _write_view(o, res, html_path)
     if as_json:
         doc = res.to_dict()
         for r, p in zip(doc["results"], projs, strict=False):
@@ -1276,8 +1346,9 @@ def verify_cmd(obj: str, grasp_path: str, model: str | None, mu: float | None, g
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
 @click.option("--plot", "plot_path", default=None, metavar="FILE", type=_FIGURE,
               help="Draw the best poses (PNG, SVG, PDF).")
+@_html_option
 def poses_cmd(obj: str, gripper: str, mu: float, top: int, angles: int, shake: bool, as_json: bool,
-              plot_path: str | None) -> None:
+              plot_path: str | None, html_path: str | None) -> None:
     """Collision-free gripper poses on OBJECT (a mesh or URDF at its real size, in metres).
 
     Parallel jaws: poses from the exact antipodal face pairs, the approach swept about each chord, checked
@@ -1292,6 +1363,7 @@ def poses_cmd(obj: str, gripper: str, mu: float, top: int, angles: int, shake: b
         hp = hand_poses(o, g, mu=mu)
         doc = {"object": obj, **hp.to_dict()}
         doc["poses"] = doc["poses"][:top]
+        _write_view(o, doc, html_path)
         if as_json:
             _echo_json(doc)
             return
@@ -1311,6 +1383,7 @@ def poses_cmd(obj: str, gripper: str, mu: float, top: int, angles: int, shake: b
         from .viz.grippers import plot_gripper_poses
 
         plot_gripper_poses(o, res, g, plot_path)
+    _write_view(o, {"object": obj, **res.to_dict()}, html_path)
     if as_json:
         doc = {"object": obj, **res.to_dict()}
         if shaken:

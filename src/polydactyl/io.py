@@ -24,7 +24,7 @@ import numpy as np
 from ._typing import FloatArray
 from .errors import InvalidInputError
 
-__all__ = ["GraspDocument", "atomic_write_text", "read_grasp", "read_points", "write_json"]
+__all__ = ["GraspDocument", "atomic_write_text", "read_grasp", "read_json", "read_points", "write_json"]
 
 
 @dataclass(frozen=True)
@@ -168,18 +168,23 @@ def read_grasp(path: str | os.PathLike[str], *, normals_optional: bool = False) 
     InvalidInputError
         Missing file, malformed JSON or a malformed document; the message names the file.
     """
+    data = read_json(path, "a grasp .json document")
+    return parse_grasp(data, str(path), normals_optional=normals_optional)
+
+
+def read_json(path: str | os.PathLike[str], what: str = "a .json document") -> Any:
+    """Read a JSON file; every failure is an :class:`InvalidInputError` naming the file and ``what``."""
     p = Path(path)
     if not p.exists():
-        raise InvalidInputError(f"{p}: no such file; pass the path of a grasp .json document")
+        raise InvalidInputError(f"{p}: no such file; pass the path of {what}")
     if p.is_dir():
-        raise InvalidInputError(f"{p}: is a directory, not a grasp .json document")
+        raise InvalidInputError(f"{p}: is a directory, not {what}")
     try:
-        data = json.loads(p.read_text(encoding="utf-8"))
+        return json.loads(p.read_text(encoding="utf-8"))
     except json.JSONDecodeError as exc:
         raise InvalidInputError(f"{p}: not valid JSON ({exc.msg} at line {exc.lineno})") from None
     except UnicodeDecodeError:
-        raise InvalidInputError(f"{p}: not a UTF-8 text file; expected grasp JSON") from None
-    return parse_grasp(data, str(p), normals_optional=normals_optional)
+        raise InvalidInputError(f"{p}: not a UTF-8 text file; expected {what}") from None
 
 
 def read_points(path: str | os.PathLike[str], dimension: int = 2) -> FloatArray:
