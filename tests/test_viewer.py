@@ -248,7 +248,8 @@ def _object_fraction(img):
 
 
 PAGES = ["grip", *(pytest.param(n, marks=pytest.mark.slow) for n in [
-    "grip2d", "plan", "pairs3d", "pairs_smooth", "concurrent", "regions", "triangle", "groping", "jaws", "gait"])]
+    "grip2d", "plan", "pairs3d", "pairs_smooth", "concurrent", "regions", "triangle", "groping", "jaws",
+    "gait"])]
 
 
 @pytest.mark.parametrize("name", PAGES)

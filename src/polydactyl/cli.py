@@ -122,12 +122,6 @@ def _load(spec: str) -> Any:
     return load(spec, repair=bool(opts.get("repair")), body=body_arg, clean=bool(opts.get("clean")))
 
 
-def _save(fig: Any, path: str) -> None:
-    from ._output import save_figure
-
-    save_figure(fig, path)
-
-
 def _echo_json(obj: Any) -> None:
     from .io import dumps
 
@@ -223,52 +217,6 @@ def _print_info(out: dict[str, Any]) -> None:
                     f"{kk}={_short(vv)}" for kk, vv in d.items() if kk not in ("object", "body")))
             continue
         click.echo(f"{k:15s} {_short(v)}")
-
-
-def _plot_pairs(outline: Any, pairs: list[Any], kinds: list[str], path: str, title: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.patches import Polygon as MplPolygon
-
-    fig, ax = plt.subplots(figsize=(5, 4))
-    ax.add_patch(MplPolygon(np.asarray(outline), closed=True, fc="0.92", ec="0.3"))
-    colors = {"max": "C3", "saddle": "C0", "min": "C2", "degenerate": "C4", "edge-pair": "C1"}
-    for pts, kind in zip(pairs, kinds, strict=True):
-        q = np.asarray(pts)
-        ax.plot(q[:, 0], q[:, 1], "-o", color=colors.get(kind, "k"), lw=1.2, ms=3, label=kind)
-    handles, labels = ax.get_legend_handles_labels()
-    uniq = dict(zip(labels, handles, strict=True))
-    ax.legend(uniq.values(), uniq.keys(), fontsize=8)
-    ax.set_aspect("equal")
-    ax.autoscale_view()
-    ax.set_title(title, fontsize=9)
-    fig.tight_layout()
-    _save(fig, path)
-
-
-def _plot_triples(outline: Any, grasps: list[Any], path: str, title: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.patches import Polygon as MplPolygon
-
-    fig, ax = plt.subplots(figsize=(5, 4))
-    ax.add_patch(MplPolygon(np.asarray(outline), closed=True, fc="0.92", ec="0.3"))
-    for k, g in enumerate(grasps):
-        col = f"C{k % 10}"
-        for p in g.points:
-            ax.plot([p[0], g.concurrency[0]], [p[1], g.concurrency[1]], "-", color=col, lw=1)
-        ax.plot(g.points[:, 0], g.points[:, 1], "o", color=col, ms=4, label=f"alpha={g.alpha:.2g}")
-        ax.plot(*g.concurrency, "x", color=col)
-    ax.legend(fontsize=7)
-    ax.set_aspect("equal")
-    ax.autoscale_view()
-    ax.set_title(title, fontsize=9)
-    fig.tight_layout()
-    _save(fig, path)
 
 
 def _short_name(obj: str, width: int = 40) -> str:
@@ -460,9 +408,6 @@ def grip_cmd(obj: str, k_eq: bool, k_cl: bool, k_min: bool, budget: float, as_js
     g = grip(o, kind, budget=budget, finger_radius=size.radius,  # type: ignore[arg-type]
              clearance=size.clearance)
     if plot_path is not None:
-        import matplotlib
-
-        matplotlib.use("Agg")
         from .viz import plot_grip
 
         plot_grip(g, g.solid, plot_path)
@@ -509,8 +454,11 @@ def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot
                  "edges": ep.edges[k].tolist(), "kind": "edge-pair", "antipodal": True,
                  "margin": float(ep.margin[k])} for k in range(len(ep))]
         if plot_path:
-            _plot_pairs(o.vertices, [d["points"] for d in docs], [d["kind"] for d in docs], plot_path,
-                        f"{obj}: {ep.total} antipodal edge pairs at mu={mu} (best {len(docs)} shown)")
+            from .viz.results import plot_pairs
+
+            plot_pairs(o.vertices, [d["points"] for d in docs], [d["kind"] for d in docs], path=plot_path,
+                       title=f"{_short_name(obj)}: {ep.total} antipodal edge pairs at mu={mu} "
+                       f"(best {len(docs)} shown)")
         _write_view(o, {"object": obj, "mu": mu, "pairs": docs}, html_path)
         if as_json:
             _echo_json({"object": obj, "mu": mu, "pairs": docs})
@@ -518,6 +466,8 @@ def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot
         for d in docs:
             click.echo(f"edges {d['edges']}  margin {d['margin']:.4g} rad  "
                        f"{_short(d['points'][0])} <-> {_short(d['points'][1])}")
+        if plot_path:
+            click.echo(f"wrote {plot_path}")
         return
     from .objects import Ellipsoid, Mesh, Superquadric
 
@@ -578,8 +528,10 @@ def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot
     pairs = [p for p in double_normals(o, mu=mu) if show_all or p.antipodal]
     if plot_path:
         outline = o.point(np.linspace(0, o.period, 400, endpoint=False))
-        _plot_pairs(outline, [p.points.tolist() for p in pairs], [p.kind for p in pairs], plot_path,
-                    f"{obj}: double normals")
+        from .viz.results import plot_pairs
+
+        plot_pairs(outline, [p.points.tolist() for p in pairs], [p.kind for p in pairs], path=plot_path,
+                   title=f"{_short_name(obj)}: double normals")
     _write_view(o, {"object": obj, "mu": mu, "pairs": [p.to_dict() for p in pairs]}, html_path)
     if as_json:
         _echo_json({"object": obj, "mu": mu, "pairs": [p.to_dict() for p in pairs]})
@@ -587,6 +539,8 @@ def antipodal(obj: str, show_all: bool, mu: float, as_json: bool, top: int, plot
     for p in pairs:
         click.echo(f"{p.kind:10s} distance {p.distance:.6g}  antipodal {p.antipodal}  closure {p.closure}  "
                    f"{_short(p.points[0].tolist())} <-> {_short(p.points[1].tolist())}")
+    if plot_path:
+        click.echo(f"wrote {plot_path}")
 
 
 @cli.command()
@@ -635,8 +589,10 @@ def concurrent(obj: str, alpha: float, family: int | None, mu: float, as_json: b
     out = [concurrent_grasp(o3, a, mu=mu) for a in alphas]
     if plot_path:
         o = o3
-        _plot_triples(o.point(np.linspace(0, o.period, 400, endpoint=False)), out, plot_path,
-                      f"{obj}: concurrent-normal grasps")
+        from .viz.results import plot_concurrent
+
+        plot_concurrent(o.point(np.linspace(0, o.period, 400, endpoint=False)), out, path=plot_path,
+                        title=f"{_short_name(obj)}: concurrent-normal grasps")
     _write_view(o3, [c.to_dict() for c in out], html_path)
     if as_json:
         _echo_json(out[0].to_dict() if family is None else [c.to_dict() for c in out])
@@ -644,6 +600,8 @@ def concurrent(obj: str, alpha: float, family: int | None, mu: float, as_json: b
     for cg in out:
         click.echo(f"alpha {cg.alpha:.3g}: concurrency {_short(cg.concurrency.tolist())} inside {cg.inside} "
                    f"closure {cg.closure}  points " + "; ".join(_short(p.tolist()) for p in cg.points))
+    if plot_path:
+        click.echo(f"wrote {plot_path}")
 
 
 @cli.command()
@@ -731,7 +689,10 @@ def plan_cmd(obj: str, fingers: int, mu: float, top: int, budget: float, norm: s
     res = plan(o, fingers, mu, top=top, budget=budget, norm=norm, cone=cone, seed=seed,
                finger_radius=size.radius, clearance=size.clearance)
     if plot_path is not None:
-        _plot_plan(o, res, plot_path)
+        from .viz.results import plot_plan
+
+        plot_plan(o, res, path=plot_path, title=f"{_short_name(obj)}: best {res.fingers}-finger grasp, "
+                  f"epsilon {res.best.epsilon:.4g} (mu={res.mu})")
     _write_view(o, res, html_path)
     if as_json:
         _echo_json(res.to_dict())
@@ -743,36 +704,6 @@ def plan_cmd(obj: str, fingers: int, mu: float, top: int, budget: float, norm: s
                    + "; ".join(_short(p.tolist()) for p in g.points))
     if plot_path:
         click.echo(f"wrote {plot_path}")
-
-
-def _plot_plan(o: Any, res: Any, path: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    g = res.best
-    title = f"{res.object}: best {res.fingers}-finger grasp, epsilon {g.epsilon:.4g} (mu={res.mu})"
-    if o.dimension == 2:
-        from .objects import Polygon
-        from .viz import plot_grasp_2d
-
-        outline = o.vertices if isinstance(o, Polygon) else o.point(np.linspace(0, o.period, 400,
-                                                                               endpoint=False))
-        fig, ax = plt.subplots(figsize=(5, 4))
-        plot_grasp_2d(g.points, g.normals, res.mu, forces=np.asarray(g.certificate.forces), outline=outline,
-                      ax=ax, title=title)
-    else:
-        from .objects import Mesh
-        from .viz import plot_grasp_3d
-
-        m = o if isinstance(o, Mesh) else o.to_mesh()
-        fig = plt.figure(figsize=(5, 5))
-        ax = fig.add_subplot(projection="3d")
-        F = np.asarray(g.certificate.forces)
-        plot_grasp_3d(g.points, g.normals, forces=np.einsum("ij,ij->i", F, g.normals), vertices=m.vertices,
-                      faces=m.faces, ax=ax, title=title)
-    _save(fig, path)
 
 
 @cli.command()
@@ -800,24 +731,10 @@ def triangle(obj: str, mu: float, as_json: bool, plot_path: str | None, html_pat
         t = min_enclosing_triangle(_load(obj))
     doc = t.to_dict(mu)
     if plot_path is not None:
-        import matplotlib
+        from .viz.results import plot_triangle
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        from matplotlib.patches import Polygon as MplPolygon
-
-        fig, ax = plt.subplots(figsize=(5, 4))
-        ax.add_patch(MplPolygon(t.hull, closed=True, fc="0.9", ec="0.3"))
-        ax.add_patch(MplPolygon(t.vertices, closed=True, fill=False, ec="C0", lw=1.5))
-        cc = t.circumcenter
-        for m in t.midpoints:
-            ax.plot([m[0], cc[0]], [m[1], cc[1]], "--", color="C3", lw=0.8)
-        ax.plot(t.midpoints[:, 0], t.midpoints[:, 1], "o", color="C3", ms=4)
-        ax.set_aspect("equal")
-        ax.autoscale_view()
-        ax.set_title(f"{obj}: minimal enclosing triangle, area {t.area:.5g}", fontsize=9)
-        fig.tight_layout()
-        _save(fig, plot_path)
+        plot_triangle(t, path=plot_path, title=f"{_short_name(obj)}: minimal enclosing triangle, area "
+                      f"{t.area:.5g}")
     _write_view(None if as_points else obj, doc, html_path)
     if as_json:
         _echo_json(doc)
@@ -851,7 +768,7 @@ def grope(obj: str, fingers: str, schedule: str, rotation: float, as_json: bool,
           animate_path: str | None, html_path: str | None) -> None:
     """Simulate the sensor-only groping hand (3 fingers) or reactive parallel jaws (2) on OBJECT."""
     from .reactive import grope as grope_fn
-    from .reactive import parallel_jaw
+    from .reactive import min_enclosing_triangle, parallel_jaw
 
     if fingers == "2":
         j = parallel_jaw(_load(obj), direction=np.deg2rad(rotation))
@@ -866,7 +783,9 @@ def grope(obj: str, fingers: str, schedule: str, rotation: float, as_json: bool,
         return
     r = grope_fn(_load(obj), schedule=schedule, rotation=np.deg2rad(rotation))
     if animate_path is not None:
-        _animate_grope(obj, r, animate_path)
+        from .viz.results import animate_groping
+
+        animate_groping(min_enclosing_triangle(_load(obj)).hull, r, animate_path)
     _write_view(obj, r, html_path)
     if as_json:
         _echo_json(r.to_dict())
@@ -878,43 +797,6 @@ def grope(obj: str, fingers: str, schedule: str, rotation: float, as_json: bool,
                f"{r.readings} sensor readings")
     if animate_path:
         click.echo(f"wrote {animate_path}")
-
-
-def _animate_grope(obj: str, r: Any, path: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.animation import FuncAnimation
-
-    from .reactive import min_enclosing_triangle
-
-    hull = min_enclosing_triangle(_load(obj)).hull
-    fig, ax = plt.subplots(figsize=(4.5, 4))
-    allp = np.concatenate([s["triangle"] for s in r.trajectory] + [hull])
-    lo, hi = allp.min(axis=0), allp.max(axis=0)
-    pad = 0.05 * (hi - lo).max()
-
-    def draw(i: int) -> list[Any]:
-        ax.clear()
-        ax.fill(hull[:, 0], hull[:, 1], fc="0.85", ec="0.3")
-        s = r.trajectory[i]
-        T = np.vstack([s["triangle"], s["triangle"][:1]])
-        ax.plot(T[:, 0], T[:, 1], "-", color="C0")
-        ax.plot(s["fingers"][:, 0], s["fingers"][:, 1], "o", color="C3")
-        ax.set_xlim(lo[0] - pad, hi[0] + pad)
-        ax.set_ylim(lo[1] - pad, hi[1] + pad)
-        ax.set_aspect("equal")
-        ax.set_title(f"step {i}: area {s['area']:.6g}", fontsize=9)
-        return []
-
-    anim = FuncAnimation(fig, draw, frames=len(r.trajectory), interval=300)
-    from ._output import save_animation
-
-    try:
-        save_animation(anim, path, 4)
-    finally:
-        plt.close(fig)
 
 
 @cli.command()
@@ -1151,7 +1033,10 @@ def regions(obj: str, fingers: str, mu: float, pyramid: int, top: int, projectio
                    err=True)
         projs.append(region_projection(o, r.facets, mu, pyramid=pyramid))
     if plot_path is not None:
-        _plot_regions(obj, res, plot_path)
+        from .viz.results import plot_regions
+
+        plot_regions(o, res, path=plot_path, title=f"{_short_name(obj)}: best region" + (
+            f", smallest side {res.results[0].min_side:.3g}" if res.results else f" - none ({res.reason})"))
     _write_view(o, res, html_path)
     if as_json:
         doc = res.to_dict()
@@ -1175,38 +1060,6 @@ def regions(obj: str, fingers: str, mu: float, pyramid: int, top: int, projectio
                    f"({p.lps} LPs)")
     if plot_path:
         click.echo(f"wrote {plot_path}")
-
-
-def _plot_regions(obj: str, res: Any, path: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
-
-
-    o = _load(obj)
-    fig = plt.figure(figsize=(6, 6))
-    ax = fig.add_subplot(projection="3d")
-    tri = o.vertices[o.faces]
-    ax.add_collection3d(Poly3DCollection(tri, facecolor="0.85", edgecolor="0.5", linewidths=0.3, alpha=0.35))
-    if res.results:
-        r = res.results[0]
-        for j, p in enumerate(r.patches):
-            if len(p) == 2:  # a segment (three fingers in a common plane)
-                ax.plot(*p.T, color=f"C{j}", lw=4)
-            else:
-                ax.add_collection3d(Poly3DCollection([p], facecolor=f"C{j}", edgecolor="k", alpha=0.9))
-            c = p.mean(axis=0)
-            ax.quiver(*c, *(0.3 * o.largest_radius * r.normals[j]), color=f"C{j}")
-    lim = o.largest_radius
-    for f in (ax.set_xlim, ax.set_ylim, ax.set_zlim):
-        f(-lim, lim)
-    ax.set_box_aspect((1, 1, 1))
-    ax.set_title(f"{obj}: best region" + (f", smallest side {res.results[0].min_side:.3g}" if res.results
-                                          else f" - none ({res.reason})"), fontsize=9)
-    fig.tight_layout()
-    _save(fig, path)
 
 
 @cli.command("dataset")
@@ -1419,10 +1272,12 @@ def main(argv: list[str] | None = None) -> int:
     anything else is a bug: one line, a request to report it, exit 1 (``--debug`` shows the traceback).
     """
     import json
+    import os
     import signal
 
     args = sys.argv[1:] if argv is None else list(argv)
     debug = "--debug" in args
+    os.environ.setdefault("MPLBACKEND", "Agg")  # figures are files: no window, whatever the platform
     old = None
     try:
         old = signal.signal(signal.SIGTERM, _on_sigterm)

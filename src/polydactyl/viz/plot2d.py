@@ -61,7 +61,7 @@ def plot_grasp_2d(
     if outline is not None:
         o = np.asarray(outline, dtype=float)
         extent = max(extent, float(np.ptp(o, axis=0).max()))
-        artists.append(ax.add_patch(MplPolygon(o, closed=True, fc="0.9", ec="0.3", lw=1)))
+        artists.append(ax.add_patch(MplPolygon(o, closed=True, fc="0.9", ec="0.3", lw=1, label="object")))
     L = cone_length if cone_length is not None else 0.25 * extent
     for i in range(len(p)):
         t = np.array([-n[i, 1], n[i, 0]])
@@ -70,10 +70,12 @@ def plot_grasp_2d(
             e1 = np.cos(a) * n[i] + np.sin(a) * t
             e2 = np.cos(a) * n[i] - np.sin(a) * t
             wedge = np.array([p[i], p[i] + L * e1, p[i] + L * e2])
-            artists.append(ax.add_patch(MplPolygon(wedge, closed=True, fc="C0", alpha=0.25, ec="C0")))
+            artists.append(ax.add_patch(MplPolygon(wedge, closed=True, fc="C0", alpha=0.25, ec="C0",
+                                                   label="friction cone" if i == 0 else "_nolegend_")))
         else:
-            artists.extend(ax.plot(*np.array([p[i], p[i] + L * n[i]]).T, color="C0", lw=1))
-    artists.append(ax.scatter(p[:, 0], p[:, 1], color="k", zorder=3, s=18))
+            artists.extend(ax.plot(*np.array([p[i], p[i] + L * n[i]]).T, color="C0", lw=1,
+                                   label="inward normal" if i == 0 else "_nolegend_"))
+    artists.append(ax.scatter(p[:, 0], p[:, 1], color="k", zorder=3, s=18, label="contacts"))
     if forces is not None:
         f = np.asarray(forces, dtype=float)
         vec = f[:, None] * n if f.ndim == 1 else f
@@ -85,8 +87,12 @@ def plot_grasp_2d(
                     ax.annotate("", xy=p[i] + vec[i], xytext=p[i],
                                 arrowprops={"arrowstyle": "->", "color": "C3", "lw": 1.5})
                 )
+            artists.extend(ax.plot([], [], color="C3", marker=">", lw=1.5, label="finger force"))  # legend
     ax.set_aspect("equal")
     ax.autoscale_view()
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    ax.legend(fontsize=7, loc="best")
     if title:
-        ax.set_title(title, fontsize=9)
+        ax.set_title(title, fontsize=9, wrap=True)
     return artists

@@ -17,6 +17,7 @@ def plot_grasp_3d(
     normals: ArrayLike,
     *,
     forces: ArrayLike | None = None,
+    mu: ArrayLike = 0.0,
     vertices: ArrayLike | None = None,
     faces: ArrayLike | None = None,
     ax: Any = None,
@@ -31,6 +32,9 @@ def plot_grasp_3d(
         Contacts and inward unit normals.
     forces : (k,) float, optional
         Normal force magnitudes; arrows are scaled to the largest.
+    mu : float or (k,) float
+        Friction coefficients: cones of half-angle ``atan(mu)`` are drawn outside the object (apex at the
+        contact, opening along the outward normal), as 12 rim lines each.
     vertices : (n, 3) float, optional
     faces : (m, 3) int, optional
         The object's mesh (faces beyond ``max_faces`` are subsampled for drawing).
@@ -73,10 +77,28 @@ def plot_grasp_3d(
     scale = 0.35 * extent * f_arr / max(float(f_arr.max()), 1e-300)
     start = p - scale[:, None] * n
     artists.append(ax.quiver(start[:, 0], start[:, 1], start[:, 2], *(scale[:, None] * n).T, color="C3",
-                             linewidth=1.5, arrow_length_ratio=0.25))
-    artists.append(ax.scatter(p[:, 0], p[:, 1], p[:, 2], color="k", s=14))
+                             linewidth=1.5, arrow_length_ratio=0.25,
+                             label="finger force" if forces is not None else "inward normal"))
+    artists.append(ax.scatter(p[:, 0], p[:, 1], p[:, 2], color="k", s=14, label="contacts"))
+    mu_a = np.broadcast_to(np.asarray(mu, dtype=float), (len(p),))
+    h = 0.25 * extent
+    first = True
+    for pi, ni, mi in zip(p, n, mu_a, strict=True):
+        if mi <= 0:
+            continue
+        t1 = np.cross(ni, [1.0, 0, 0] if abs(ni[0]) < 0.9 else [0, 1.0, 0])
+        t1 /= np.linalg.norm(t1)
+        t2 = np.cross(ni, t1)
+        for a in np.linspace(0, 2 * np.pi, 12, endpoint=False):
+            d = (-ni + mi * (np.cos(a) * t1 + np.sin(a) * t2)) / np.sqrt(1 + mi * mi)
+            artists.extend(ax.plot(*np.array([pi, pi + h * d]).T, color="C1", lw=0.6, alpha=0.7,
+                                   label="friction cone" if first else "_nolegend_"))
+            first = False
+    for lab in "xyz":
+        getattr(ax, f"set_{lab}label")(lab)
+    ax.legend(fontsize=7, loc="upper left")
     if title:
-        ax.set_title(title, fontsize=9)
+        ax.set_title(title, fontsize=9, wrap=True)
     try:
         ax.set_box_aspect((1, 1, 1))
     except AttributeError:  # pragma: no cover - old matplotlib
