@@ -98,12 +98,38 @@ def test_demo(tmp_path, capsys):
     out_dir = tmp_path / "demo"
     assert main(["demo", "--out", str(out_dir)]) == 0
     text = capsys.readouterr().out
-    assert "rectangle-midpoints" in text and " NO" not in text
+    assert "rectangle-midpoints" in text and " NO" not in text and "index.html" in text
     report = json.loads((out_dir / "report.json").read_text())
     assert report["all_as_expected"] is True
-    assert (out_dir / "report.md").exists() and (out_dir / "grasps-2d.png").stat().st_size > 1000
+    names = [t["name"] for t in report["tour"]]
+    assert names == ["decisions", "grip", "physics", "minimal-grip", "plan", "regions", "antipodal",
+                     "concurrent", "gait", "groping", "passive"]
+    index = (out_dir / "index.html").read_text(encoding="utf-8")
+    for t in report["tour"]:
+        assert t["as_expected"], t
+        if t["name"] != "physics" or not t.get("skipped"):
+            assert t["figure"] and (out_dir / t["figure"]).stat().st_size > 1000, t["name"]
+            assert f'src="{t["figure"]}"' in index
+        if t["name"] != "physics":
+            assert t["page"] and (out_dir / t["page"]).stat().st_size > 1e6, t["name"]
+            assert f'href="{t["page"]}"' in index
+    assert (out_dir / "report.md").exists()
     assert main(["demo", "--out", str(out_dir), "--json", "--no-figure"]) == 0
-    assert json.loads(capsys.readouterr().out)["all_as_expected"] is True
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["all_as_expected"] is True and all(t["figure"] is None for t in doc["tour"])
+
+
+def test_demo_without_plotly_says_how_to_get_the_pages(tmp_path, capsys, monkeypatch):
+    import polydactyl.demo as demo_mod
+
+    real = demo_mod._have
+    monkeypatch.setattr(demo_mod, "_have", lambda m: False if m == "plotly" else real(m))
+    out_dir = tmp_path / "demo"
+    assert main(["demo", "--out", str(out_dir)]) == 0
+    assert "pip install 'polydactyl[viz]'" in capsys.readouterr().out
+    assert not list(out_dir.glob("*.html"))[1:]  # index.html only
+    assert "pip install &#x27;polydactyl[viz]&#x27;" in (out_dir / "index.html").read_text() or \
+        "polydactyl[viz]" in (out_dir / "index.html").read_text()
 
 
 def test_module_entry_point():

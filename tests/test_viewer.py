@@ -296,3 +296,35 @@ def test_animation_plays_in_chromium(browser, docs, tmp_path):
         assert np.abs(after - before).sum(axis=2).astype(bool).mean() > 0.005  # the object turned
     finally:
         page.close()
+
+
+@pytest.mark.slow
+def test_demo_pages_open_in_chromium(browser, tmp_path):
+    from polydactyl.demo import run_demo
+
+    report = run_demo(tmp_path / "demo", physics=False)
+    page, errors = _load_page_plain(browser, tmp_path / "demo" / "index.html")
+    try:
+        assert errors == [] and page.locator("section").count() == len(report["tour"])
+        assert page.locator("img").count() == sum(1 for t in report["tour"] if t["figure"])
+    finally:
+        page.close()
+    for t in report["tour"]:
+        if t["page"]:
+            pg, errs = _load_page(browser, tmp_path / "demo" / t["page"], wait_ms=300)
+            pg.close()
+            assert errs == [], t["name"]
+
+
+def _load_page_plain(browser, path):
+    page = browser.new_page(viewport={"width": 1100, "height": 900})
+    errors: list[str] = []
+    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.goto(path.as_uri())
+    page.wait_for_load_state("load")
+    broken = page.evaluate(
+        "Array.from(document.images).filter(i => !i.complete || i.naturalWidth === 0).length")
+    if broken:
+        errors.append(f"{broken} images failed to load")
+    return page, errors

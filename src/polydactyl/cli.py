@@ -801,14 +801,14 @@ def grope(obj: str, fingers: str, schedule: str, rotation: float, as_json: bool,
 
 @cli.command()
 @click.option("--out", "out_dir", default="polydactyl-demo", show_default=True, type=_FOLDER,
-              help="Directory for report.json, report.md and grasps-2d.png.")
-@click.option("--no-figure", is_flag=True, help="Skip the figure.")
+              help="Folder for index.html, report.json, report.md, the figures and the pages.")
+@click.option("--no-figure", is_flag=True, help="Skip the figures and the pages.")
 @click.option("--json", "as_json", is_flag=True, help="Print the report as JSON on stdout.")
 def demo(out_dir: str, no_figure: bool, as_json: bool) -> None:
-    """Decide a handful of classical grasps and write a small report."""
+    """Tour the package: one certified result per capability, with figures and interactive pages."""
     from .demo import run_demo
 
-    report = run_demo(out_dir, figure=not no_figure)
+    report = run_demo(out_dir, figure=not no_figure, pages=not no_figure)
     if as_json:
         _echo_json(report)
         return
@@ -821,20 +821,16 @@ def demo(out_dir: str, no_figure: bool, as_json: bool) -> None:
             f"{str(r['equilibrium']):5s} {str(r['force_closure']):7s} {r['margin']:9.4g}  "
             f"{'yes' if r['as_expected'] else 'NO'}"
         )
-    click.echo("\nsynthesised frictionless grips with sized fingers (certified by the closure LP; MuJoCo "
-               "verification when the physics extra is installed):")
-    for g in report["grips"]:
-        phys = ""
-        if "physics" in g:
-            p = g["physics"]
-            phys = (f"  MuJoCo: {'holds' if p['holds'] else 'FAILS'} ({p['held']} held, {p['soft']} soft, "
-                    f"{p['escaped']} escaped)")
-        click.echo(f"  {g['object']:18s} {g['kind']:8s} {g['fingers']:2d} fingers  "
-                   f"closure {g['force_closure']}  margin {g['margin']:.3g}  "
-                   f"fingers r={g['finger_radius']:.3g} ({g['seconds']:.2f} s){phys}")
+    click.echo("\nthe tour: one result per capability, each certified (figures and interactive pages):")
+    for t in report["tour"]:
+        click.echo(f"  {'ok ' if t['as_expected'] else 'NO '} {t['name']:13s} {t['summary']} "
+                   f"({t['seconds']:.2f} s)")
+    if report["pages"] != "written":
+        click.echo(f"  interactive pages {report['pages']}")
     click.echo("")
-    for f in report["files"]:
-        click.echo(f"wrote {f}")
+    if report["files"]:
+        click.echo(f"wrote {report['files'][0]} (open it in a browser), report.json, report.md and "
+                   f"{len(report['files']) - 3} figures and pages in {out_dir} ({report['seconds']:.1f} s)")
     if not report["all_as_expected"]:
         raise PolydactylError("some demo verdicts differ from the theory; please report this")
 

@@ -12,6 +12,7 @@ from .._lazy import attach
 
 _WHERE = {
     "animate_gait": ".gait",
+    "plot_gait": ".gait",
     "plot_passive_sets": ".passive",
     "plot_gripper_poses": ".grippers",
     "plot_load_response": ".physics",
@@ -32,7 +33,7 @@ _WHERE = {
 __getattr__, __dir__ = attach(__name__, _WHERE)
 
 if TYPE_CHECKING:
-    from .gait import animate_gait
+    from .gait import animate_gait, plot_gait
     from .grippers import plot_gripper_poses
     from .passive import plot_passive_sets
     from .physics import plot_load_response, plot_verification
@@ -53,6 +54,7 @@ __all__ = [
     "animate_groping",
     "plot_concurrent",
     "plot_contact_groups_3d",
+    "plot_gait",
     "plot_grasp_2d",
     "plot_grasp_3d",
     "plot_grip",

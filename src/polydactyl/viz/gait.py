@@ -9,7 +9,7 @@ import numpy as np
 
 from ..wrench import rotation
 
-__all__ = ["animate_gait"]
+__all__ = ["animate_gait", "plot_gait"]
 
 
 def animate_gait(gait: Any, path: str, *, frames: int = 240, fps: int = 20) -> None:
@@ -75,3 +75,56 @@ def animate_gait(gait: Any, path: str, *, frames: int = 240, fps: int = 20) -> N
         save_animation(anim, p, fps)
     finally:
         plt.close(fig)
+
+
+def plot_gait(gait: Any, *, snapshots: int = 6, ax: Any = None, title: str | None = None,
+              path: Any = None) -> Any:
+    """A still of ``gait``: the object at ``snapshots`` evenly spaced states (darker as it turns), fingers.
+
+    Parameters
+    ----------
+    gait : Gait
+    snapshots : int
+        States drawn (the first and the last among them).
+    ax : matplotlib Axes, optional
+    title : str, optional
+    path : path-like, optional
+        Write the figure (atomically).
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    import matplotlib.pyplot as plt
+
+    from .._output import save_figure
+
+    c = gait.curve
+    outline = c.point(np.linspace(0, c.period, 400))
+    states = gait.states
+    idx = np.linspace(0, len(states) - 1, max(2, int(snapshots))).round().astype(int)
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(5, 5))
+    else:
+        fig = ax.figure
+    for rank, i in enumerate(idx):
+        s = states[int(i)]
+        shade = 0.15 + 0.75 * rank / (len(idx) - 1)
+        o = outline @ rotation(s["angle"]).T + np.asarray(s["position"])
+        ax.plot(o[:, 0], o[:, 1], color=(0.2, 0.3, 0.5, shade), lw=1.2,
+                label=f"object at {math.degrees(s['angle']):.0f} deg" if rank in (0, len(idx) - 1)
+                else "_nolegend_")
+        for k, f in enumerate(s["fingers"]):
+            ax.plot(*f["point"], "o", ms=6, mfc=f"C{k}" if f["contact"] else "none", mec=f"C{k}",
+                    alpha=0.3 + 0.7 * rank / (len(idx) - 1),
+                    label=f"finger {k + 1}" if rank == len(idx) - 1 else "_nolegend_")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    ax.legend(fontsize=7, loc="upper right")
+    ax.set_title(title or f"{gait.style} gait, {gait.fingers} fingers, "
+                 f"{math.degrees(gait.total_rotation):.0f} degrees (filled: in contact)", fontsize=9)
+    fig.tight_layout()
+    if path is not None:
+        save_figure(fig, path)
+    return fig
