@@ -1,7 +1,7 @@
 """polydactyl: the computational geometry of multi-finger robot grasping.
 
 Contacts, friction cones and wrench spaces in 2D and 3D; certified equilibrium and force-closure decisions
-with margins and certificates. See ``docs/`` and the project's THEORY notes for the mathematics.
+with margins and certificates. The mathematics is in ``docs/theory.md``; the papers in ``docs/references.md``.
 """
 
 from __future__ import annotations

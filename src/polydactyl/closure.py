@@ -1,6 +1,6 @@
 r"""Equilibrium (positive grip) and force-closure decisions, with margins and certificates.
 
-Both decisions solve one problem (THEORY.md section 2):
+Both decisions solve one problem (docs/theory.md, section 2):
 
 .. math::
 

@@ -1,7 +1,7 @@
 """Contacts and friction: contact sets, contact models, friction cones and pyramids.
 
 A contact is a point ``p`` on the object's boundary with the *inward* unit normal ``n`` there (the direction
-in which a finger can push). Three contact models (THEORY.md section 1):
+in which a finger can push). Three contact models (docs/theory.md, section 1):
 
 ``frictionless``
     the finger can only push along ``n``: one primitive force ``n``.

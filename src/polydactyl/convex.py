@@ -1,4 +1,4 @@
-r"""Carathéodory, conic Carathéodory and Steinitz reductions, constructive (THEORY.md section 4).
+r"""Carathéodory, conic Carathéodory and Steinitz reductions, constructive (docs/theory.md, section 4).
 
 Given points ``x_i`` with non-negative weights ``alpha_i`` (summing to 1), :func:`caratheodory` returns at
 most ``r + 1`` of them (``r`` the dimension of their affine hull, at most ``D``) with new non-negative weights

@@ -1,4 +1,4 @@
-r"""Passive force closure of compliant grasps (THEORY.md section 9; read its warning).
+r"""Passive force closure of compliant grasps (docs/theory.md, section 9; read its warning).
 
 The model, derived from first principles (docs/passive.md shows where it differs from Shapiro, Rimon
 and Burdick 2001):

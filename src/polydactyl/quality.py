@@ -1,9 +1,10 @@
 r"""Grasp quality: Ferrari–Canny epsilon, volume, task resistance, singular values, retention.
 
-THEORY.md section 3. All metrics act on the primitive wrenches ``w = (f, (p - c) x f / rho)`` of the contacts'
-cone edges, each edge with unit normal force (:func:`polydactyl.wrench.primitive_wrenches`). Their values
-depend on the torque reference ``c`` and scale ``rho`` (default: the contacts' centroid and largest distance
-from it; object-aware callers pass the object's centroid and largest radius); every result records both.
+docs/theory.md, section 3. All metrics act on the primitive wrenches ``w = (f, (p - c) x f / rho)`` of the
+contacts' cone edges, each edge with unit normal force (:func:`polydactyl.wrench.primitive_wrenches`). Their
+values depend on the torque reference ``c`` and scale ``rho`` (default: the contacts' centroid and largest
+distance from it; object-aware callers pass the object's centroid and largest radius); every result records
+both.
 
 * **epsilon, L1** (``norm="l1"``): the radius of the largest origin-centred ball in the grasp wrench space
   ``GWS_1 = conv W`` — the wrench every direction can resist with unit *total* normal force. It is the

@@ -1,4 +1,4 @@
-r"""Reactive grasping: minimal-area enclosing triangles and their midpoint grasps (THEORY.md section 8).
+r"""Reactive grasping: minimal-area enclosing triangles and their midpoint grasps (docs/theory.md, section 8).
 
 **Klee's property.** A locally minimal triangle enclosing a convex body touches it at the midpoint of every
 side. The global minimum for a convex n-gon is found in O(n) (O'Rourke, Aggarwal, Maddila, Baldwin 1986;

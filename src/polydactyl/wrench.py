@@ -1,6 +1,6 @@
 r"""Wrench space: the wrench map, primitive wrench matrices, torque reference and scale.
 
-Conventions (THEORY.md section 1). A force ``f`` applied at ``p`` has the wrench
+Conventions (docs/theory.md, section 1). A force ``f`` applied at ``p`` has the wrench
 
 .. math::
 

@@ -73,7 +73,7 @@ def boundary_wrench_rank(
     """Numerical rank of the frictionless wrench set of boundary samples.
 
     An object whose boundary wrenches span fewer than D dimensions (disc, surfaces of revolution, infinite
-    prisms) admits no frictionless force-closure grasp (THEORY.md section 5).
+    prisms) admits no frictionless force-closure grasp (docs/theory.md, section 5).
 
     Parameters
     ----------

@@ -736,7 +736,7 @@ class ThreeFingerGrasp:
     alpha : float
         ``psi(x) = x^alpha``.
     concurrency : (3,) float
-        The closed-form common point of the three normal lines (THEORY section 7).
+        The closed-form common point of the three normal lines (docs/theory.md, section 7).
     normal_miss : float
         Largest distance from ``concurrency`` to a normal line (relative to the triangle's size).
     out_of_plane : float

@@ -1,4 +1,4 @@
-r"""Grip synthesis on polygons and polyhedra (Mishra, Schwartz, Sharir 1987; THEORY.md section 5).
+r"""Grip synthesis on polygons and polyhedra (Mishra, Schwartz, Sharir 1987; docs/theory.md, section 5).
 
 **Linear-time grips.** Triangulate the boundary; in each triangle take the three points
 ``(c + v_k) / 2`` (centroid ``c``, vertices ``v_k``: non-collinear, with centroid ``c``) with weight
@@ -274,7 +274,8 @@ def _exceptional_reason(name: str, dim: int) -> str:
     what = ("every inward normal meets the centre, so no torque about it can be resisted" if dim == 2 else
             "it is a surface of revolution: every inward normal meets the axis, so no torque about the axis "
             "can be resisted")
-    return f"{name} is exceptional: {what}; no frictionless force-closure grip exists (THEORY.md section 5)"
+    return (f"{name} is exceptional: {what}; no frictionless force-closure grip exists (Mishra, Schwartz and "
+            "Sharir 1987)")
 
 
 def grip(
