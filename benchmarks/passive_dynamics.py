@@ -1,11 +1,11 @@
-"""Passive closure sets against damped simulations: the seed's ellipse examples (fixed) and a 3D grasp.
+"""Passive closure sets against damped simulations: Shapiro et al.'s (2001) ellipse examples and a 3D grasp.
 
 For each passive force-closure grasp in ``examples/passive/``: the sets (time, volumes with bounds, margins),
 then 100 external wrenches (50 predicted reachable, 50 not, all at least 5% of the set's half-widths from the
 sampled boundary) simulated with the damped dynamics, the wrench ramped in over 30 slow time constants and
 also applied at once. Reported: agreement of the path prediction (``PassiveSets.reachable``) and of the bare
 image test (``PassiveSets.contains``) with the ramped runs, and of the path prediction with the step runs.
-The seed's own settings (K = I, preloads 50 and 25/25/50) are unstable and have no sets; they are recorded
+The paper's own settings (K = I, preloads 50 and 25/25/50) are unstable and have no sets; they are recorded
 with their Hessians. Run: ``python benchmarks/passive_dynamics.py``; writes ``results/passive_dynamics.json``.
 """
 

@@ -1,8 +1,8 @@
-"""The seed's compliant ellipse grasps: how preload destabilises, and a stiff fix's passive closure set.
+"""Shapiro, Rimon and Burdick's (2001) ellipse grasps: preload destabilises; a stiff fix's closure set.
 
-Left: the smallest eigenvalue of D^2 U at the initial grasp as the preloads are scaled, for the seed's two-
+Left: the smallest eigenvalue of D^2 U at the initial grasp as the preloads are scaled, for the paper's two-
 and three-finger settings (K = I; preloads 50 and 25/25/50 are scale 1) and for K = 30 I. The geometric term
-of the rotation makes squeezing destabilise: at K = I both of the seed's settings are far past the limit.
+of the rotation makes squeezing destabilise: at K = I both of the paper's settings are far past the limit.
 Right: W_passive of the stiff three-finger grasp (projected on forces), the wrenches it balances passively.
 """
 
@@ -33,7 +33,7 @@ def main(out="."):
             ax.plot(scales, lam, style, color=color, label=f"{name.split('_')[1]} fingers, K = {k:g} I")
     ax.axhline(0, color="0.4", lw=0.8)
     ax.axvline(1, color="0.6", lw=0.8, ls=":")
-    ax.set_xlabel("preload scale (1 = the seed's preloads)")
+    ax.set_xlabel("preload scale (1 = the paper's preloads)")
     ax.set_ylabel("smallest eigenvalue of D^2 U(0)")
     ax.set_yscale("symlog", linthresh=1)
     ax.legend(fontsize=7)

@@ -366,6 +366,8 @@ class FourierCurve(Curve):
     center : (2,) float
         ``c0``.
 
+    Notes
+    -----
     The curve must be simple; a clockwise curve is reversed (``t -> -t``, i.e. ``B_k -> -B_k``) and the
     reversal recorded in ``changes``.
     """
@@ -891,6 +893,8 @@ class SurfaceOfRevolution(Surface):
         Points ``(r, z)`` from the bottom pole to the top pole: ``r`` is 0 at both ends and positive in
         between, ``z`` increasing overall. Interpolated by a cubic spline in ``v``.
 
+    Notes
+    -----
     Every such surface is exceptional: all normals meet the axis, so no torque about it can be applied
     without friction.
     """
