@@ -21,7 +21,8 @@ def on_pre_build(config: Any, **kwargs: Any) -> None:
     out = ROOT / "docs" / "gallery"
     out.mkdir(exist_ok=True)
     parts = ["# Gallery", "",
-             "Each example in `examples/` makes one figure; this page is rebuilt from them with the docs.", ""]
+             "Each example in `examples/` makes one figure; this page is rebuilt from them with the docs.",
+             ""]
     for script in sorted((ROOT / "examples").glob("*.py")):
         if script.name == "run_all.py":
             continue
