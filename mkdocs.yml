@@ -48,6 +48,7 @@ nav:
       - Physics verification: physics.md
       - Grippers and hands: grippers.md
       - Datasets: datasets.md
+      - Figures and interactive pages: viewer.md
   - Command line:
       - Overview and JSON: cli.md
       - Reference: cli-reference.md

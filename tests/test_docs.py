@@ -3,7 +3,7 @@
 Python blocks (```python) run in order, one namespace per file, in a fresh folder. Shell blocks (```bash) run
 line by line through ``polydactyl.cli.main`` (``VAR="$(python -c ...)"`` assignments, ``$VAR``, globs and
 ``> FILE`` work as in a shell) in a folder holding ``meshes/`` and ``urdfs/`` (two small meshes, one URDF),
-the folders the dataset examples assume. Install, lint and test commands (pip, pytest, ruff, mypy,
+the folders the dataset examples assume. Install, lint, test and docs-build commands (pip, pytest, ruff, mypy, mkdocs,
 ``bash .ci/run``) are what CI itself runs, so they are skipped here. Usage synopses are ```text blocks.
 """
 
@@ -24,7 +24,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
-SKIP_PREFIXES = ("python -m pip", "pip ", "ruff ", "mypy", "python -m pytest", "bash .ci/run")
+SKIP_PREFIXES = ("python -m pip", "pip ", "ruff ", "mypy", "python -m pytest", "bash .ci/run", "mkdocs ")
 SLOW_PYTHON = {"datasets.md"}  # builds a dataset with worker processes
 SLOW_SHELL = {"README.md", "grippers.md", "physics.md", "datasets.md", "synthesis.md"}
 

@@ -47,6 +47,7 @@ def docs(tmp_path_factory):
         "groping": ["grope", "rectangle:3,1", "--rotation", "17"],
         "jaws": ["grope", "regular-polygon:5", "--fingers", "2"],
         "gait": ["gait", "ellipse:2,1", "--rotate", "90"],
+        "poses": ["poses", "box:0.06,0.04,0.03", "--top", "3"],
     }
     out = {}
     for name, argv in cmds.items():
@@ -65,7 +66,7 @@ def docs(tmp_path_factory):
 
 KINDS = {"grip": "grasp", "grip2d": "grasp", "plan": "grasps", "pairs2d": "pairs", "pairs3d": "pairs",
          "pairs_smooth": "pairs", "concurrent": "concurrent", "regions": "regions", "triangle": "triangle",
-         "groping": "groping", "jaws": "jaws", "gait": "gait"}
+         "groping": "groping", "jaws": "jaws", "gait": "gait", "poses": "poses"}
 
 
 @pytest.mark.parametrize("name", sorted(KINDS))
@@ -249,7 +250,7 @@ def _object_fraction(img):
 
 PAGES = ["grip", *(pytest.param(n, marks=pytest.mark.slow) for n in [
     "grip2d", "plan", "pairs3d", "pairs_smooth", "concurrent", "regions", "triangle", "groping", "jaws",
-    "gait"])]
+    "gait", "poses"])]
 
 
 @pytest.mark.parametrize("name", PAGES)
