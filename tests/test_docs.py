@@ -3,8 +3,9 @@
 Python blocks (```python) run in order, one namespace per file, in a fresh folder. Shell blocks (```bash) run
 line by line through ``polydactyl.cli.main`` (``VAR="$(python -c ...)"`` assignments, ``$VAR``, globs and
 ``> FILE`` work as in a shell) in a folder holding ``meshes/`` and ``urdfs/`` (two small meshes, one URDF),
-the folders the dataset examples assume. Install, lint, test and docs-build commands (pip, pytest, ruff, mypy, mkdocs,
-``bash .ci/run``) are what CI itself runs, so they are skipped here. Usage synopses are ```text blocks.
+the folders the dataset examples assume. Install, lint, test and docs-build commands (pip, pytest, ruff,
+mypy, mkdocs, ``bash .ci/run``) are what CI itself runs, so they are skipped here. Usage synopses are
+```text blocks.
 """
 
 from __future__ import annotations
