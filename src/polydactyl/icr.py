@@ -1,0 +1,629 @@
+r"""Independent contact regions (ICR) around any force-closure grasp, certified.
+
+Given a force-closure grasp of a polygon or a polyhedral mesh, :func:`icr` returns one region of the surface
+per contact such that *every* choice of one contact in each region is force closure. The certificate is a
+bound on the grasp wrench space ``H = conv W`` (Ferrari and Canny 1992's L1 space: the primitive wrenches of
+unit normal force, torques about the object's centroid ``c`` over its largest radius ``rho``):
+
+* moving contact ``i`` within its region moves each of its primitive wrenches ``w = (f, tau)`` to one whose
+  force differs by at most ``eta_f`` and torque by at most ``eta_tau`` (computed, not sampled: on a face the
+  wrenches are affine in the contact point, so the largest distance over a convex piece of a face is at one
+  of its vertices; across an edge the normal, hence the force, changes, and ``eta_f`` records it);
+* so every support value of the wrench space drops by at most ``|u_f| eta_f + |u_tau| eta_tau``, which is
+  the support function of the product of balls ``B(eta_f) x B(eta_tau)`` (force ball times torque ball);
+* if that product, enlarged by ``1 / g``, lies inside ``H`` — checked exactly on ``H``'s facets ``(a, b)``:
+  ``g = max (eta_f |a_f| + eta_tau |a_tau|) / b`` — then ``h_W'(u) >= (1 - g) h_W(u)`` for every
+  direction ``u``: the moved grasp is force closure, with L1 epsilon at least ``(1 - g) epsilon``.
+
+``g < 1`` is the budget, per contact (the argument bounds each support value by the contact that supports
+it). The regions keep ``g <= 1 - keep``, so every grasp of the regions keeps at least the share ``keep`` of
+the grasp's epsilon: the region set's **worst-case epsilon**. Motion within a face moves torques only, and
+a wrench space is usually much deeper along torques than its inscribed ball's radius, which is what makes
+the regions large.
+
+Regions are grown over the surface's adjacency (mesh triangles sharing an edge; polygon edges sharing a
+vertex), face by face, as long as the bound keeps ``g <= 1 - keep``; they may span
+many faces and cross edges (the normal changes there, and the bound accounts for it). The contact's own face
+is clipped to a disc when it is too large to be taken whole. This follows Nguyen (1988) for polygons and
+Roa and Suárez (2009) for 3D objects (regions grown over the mesh from a grasp, a wrench-space criterion),
+with a criterion that certifies every grasp of the regions rather than the ones sampled.
+
+Frictionless contacts and hard contacts with friction (3D: the inscribed ``m``-sided pyramid, so the
+certificate holds a fortiori for the exact cone) are supported, with any number of contacts.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ._typing import FloatArray, IntArray
+from ._validate import real_scalar
+from .errors import InfeasibleError, InvalidInputError
+
+__all__ = ["ContactRegion", "ICRResult", "icr"]
+
+_MAX_FACES_PER_REGION = 200_000
+
+
+@dataclass(frozen=True)
+class ContactRegion:
+    """One contact's region.
+
+    Attributes
+    ----------
+    contact : int
+        Index of the contact in the grasp.
+    point, normal : (d,) float
+        The contact of the grasp the region grew from, and its inward normal.
+    faces : (f,) int
+        Mesh triangles (3D) or polygon edges (2D) the region covers, the contact's own first.
+    pieces : list of (n, d) float
+        The region as convex pieces: 3D polygons (whole triangles, and the clipped piece of the contact's
+        triangle when it is not whole); 2D segments ``(2, 2)`` along edges.
+    measure : float
+        Area (3D) or length (2D).
+    g : float
+        The certificate's ``g`` over the region (``< 1``; see the module): every grasp with this contact in
+        the region keeps at least ``1 - g`` of the support function's value in every direction.
+    """
+
+    contact: int
+    point: FloatArray
+    normal: FloatArray
+    faces: IntArray
+    pieces: list[FloatArray]
+    measure: float
+    g: float
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready."""
+        return {"contact": self.contact, "point": self.point.tolist(), "normal": self.normal.tolist(),
+                "faces": self.faces.tolist(), "pieces": [p.tolist() for p in self.pieces],
+                "measure": self.measure, "g": self.g}
+
+
+@dataclass(frozen=True)
+class ICRResult:
+    """Independent contact regions of a grasp, with their certificate.
+
+    Attributes
+    ----------
+    regions : list of ContactRegion
+    epsilon : float
+        L1 epsilon of the grasp the regions grew from.
+    g : float
+        The largest share of the wrench space's depth a region uses (``< 1``).
+    worst_case_epsilon : float
+        ``(1 - g) epsilon``: every grasp with one contact per region has at least this L1 epsilon (> 0:
+        force closure).
+    keep : float
+        The share of ``epsilon`` the regions were asked to keep.
+    dimension : int
+    mu : float
+    cone : str
+    torque_reference : (d,) float
+    torque_scale : float
+    surface_measure : float
+        The object's total area (3D) or perimeter (2D).
+    seconds : float
+    """
+
+    regions: list[ContactRegion]
+    epsilon: float
+    g: float
+    worst_case_epsilon: float
+    keep: float
+    dimension: int
+    mu: float
+    cone: str
+    torque_reference: FloatArray
+    torque_scale: float
+    surface_measure: float
+    seconds: float
+    object: str = ""
+    stats: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def statement(self) -> str:
+        """What the regions guarantee, in one sentence."""
+        unit = "area" if self.dimension == 3 else "length"
+        cone = "frictionless" if self.mu == 0 else f"mu {self.mu:g}, {self.cone} (inscribed)"
+        return (f"Every grasp with one contact in each of the {len(self.regions)} regions is force closure "
+                f"({cone}): its L1 epsilon (torques about {np.round(self.torque_reference, 6).tolist()} over "
+                f"{self.torque_scale:.6g}) is at least {self.worst_case_epsilon:.4g}, "
+                f"{100 * (1 - self.g):.3g}% of the grasp's {self.epsilon:.4g}: moving a contact within its "
+                "region moves its wrenches by force and torque bounds (computed at the regions' vertices) "
+                "whose product of balls fits inside the wrench space with room to spare. Regions cover "
+                f"{100 * self.fraction:.3g}% of the surface {unit}.")
+
+    @property
+    def fraction(self) -> float:
+        """The regions' total measure as a fraction of the surface's (regions may overlap)."""
+        return float(sum(r.measure for r in self.regions) / self.surface_measure)
+
+    def sample(self, n: int, seed: int = 0) -> tuple[FloatArray, FloatArray]:
+        """``n`` grasps with one contact drawn uniformly (by measure) in each region.
+
+        Returns
+        -------
+        points, normals : (n, k, d) float
+        """
+        rng = np.random.default_rng(seed)
+        k, d = len(self.regions), self.dimension
+        P = np.empty((n, k, d))
+        N = np.empty((n, k, d))
+        for i, r in enumerate(self.regions):
+            sizes = np.array([_piece_measure(p) for p in r.pieces])
+            which = rng.choice(len(r.pieces), size=n, p=sizes / sizes.sum())
+            for j, piece in enumerate(r.pieces):
+                sel = np.flatnonzero(which == j)
+                if not len(sel):
+                    continue
+                P[sel, i] = _sample_piece(piece, len(sel), rng)
+                N[sel, i] = self.stats["piece_normals"][i][j]
+        return P, N
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready (the regions, the certificate and the statement)."""
+        return {"method": "icr", "object": self.object, "dimension": self.dimension, "mu": self.mu,
+                "cone": self.cone, "epsilon": self.epsilon, "g": self.g,
+                "worst_case_epsilon": self.worst_case_epsilon, "keep": self.keep,
+                "torque_reference": self.torque_reference.tolist(), "torque_scale": self.torque_scale,
+                "fraction": self.fraction, "seconds": self.seconds, "statement": self.statement,
+                "regions": [r.to_dict() for r in self.regions],
+                "grasp": {"contacts": [{"point": r.point.tolist(), "normal": r.normal.tolist()}
+                                       for r in self.regions], "mu": self.mu}}
+
+
+def _piece_measure(piece: FloatArray) -> float:
+    if len(piece) == 2:
+        return float(np.linalg.norm(piece[1] - piece[0]))
+    a = piece[0]
+    s = np.zeros(3)
+    for b, c in zip(piece[1:-1], piece[2:], strict=True):
+        s += np.cross(b - a, c - a)
+    return float(0.5 * np.linalg.norm(s))
+
+
+def _sample_piece(piece: FloatArray, n: int, rng: np.random.Generator) -> FloatArray:
+    if len(piece) == 2:
+        t = rng.random((n, 1))
+        return np.asarray(piece[0] + t * (piece[1] - piece[0]))
+    a = piece[0]
+    tris = [(a, b, c) for b, c in zip(piece[1:-1], piece[2:], strict=True)]
+    areas = np.array([0.5 * np.linalg.norm(np.cross(b - a, c - a)) for a, b, c in tris])
+    which = rng.choice(len(tris), size=n, p=areas / areas.sum())
+    u, v = rng.random((2, n))
+    flip = u + v > 1
+    u[flip], v[flip] = 1 - u[flip], 1 - v[flip]
+    A = np.array([t[0] for t in tris])[which]
+    B = np.array([t[1] for t in tris])[which]
+    C = np.array([t[2] for t in tris])[which]
+    return np.asarray(A + u[:, None] * (B - A) + v[:, None] * (C - A))
+
+
+# ------------------------------------------------------------------------------------------- wrench pieces
+
+class _Wrenches:
+    """Primitive wrenches of one contact at a point with a normal: cone edges of unit normal force."""
+
+    def __init__(self, dim: int, mu: float, cone: Any, ref: FloatArray, rho: float) -> None:
+        self.dim, self.mu, self.cone, self.ref, self.rho = dim, mu, cone, ref, rho
+
+    def forces(self, n: FloatArray) -> FloatArray:
+        """(m, d) cone edges at inward normal ``n``.
+
+        From :func:`polydactyl.contact.friction_edges`: the edges every decision and quality measure uses.
+        """
+        if self.mu == 0:
+            return n[None, :]
+        from .contact import friction_edges
+
+        return np.asarray(friction_edges(n[None, :], self.mu, self.cone)[0])
+
+    def at(self, p: FloatArray, F: FloatArray) -> FloatArray:
+        """(m, D) wrenches of forces ``F`` at point(s) ``p`` ((d,) or (q, d) -> (q, m, D))."""
+        r = np.atleast_2d(p) - self.ref
+        if self.dim == 2:
+            tau = r[:, None, 0] * F[None, :, 1] - r[:, None, 1] * F[None, :, 0]
+            out = np.concatenate([np.broadcast_to(F, (len(r), *F.shape)), tau[..., None] / self.rho], axis=-1)
+        else:
+            tau = np.cross(r[:, None, :], F[None, :, :])
+            out = np.concatenate([np.broadcast_to(F, (len(r), *F.shape)), tau / self.rho], axis=-1)
+        return np.asarray(out)
+
+
+class _Certificate:
+    """The per-contact linear conditions that keep a moved grasp's wrench space around the origin.
+
+    ``H = conv W`` is the grasp's wrench space. Every direction ``u`` lies in the normal cone of some vertex
+    ``w_j`` of ``H``, generated by the normals ``a_f`` of the facets through ``w_j``; so if each moved vertex
+    wrench keeps ``a_f . w_j' >= (1 - g) b_f`` on each of its facets, then ``u . w_j' >= (1 - g) u . w_j =
+    (1 - g) h_H(u)`` and the moved grasp's support function is at least ``(1 - g)`` times the original: force
+    closure with L1 epsilon at least ``(1 - g) epsilon``. A vertex wrench belongs to one contact, so the
+    conditions split by contact and the regions grow independently. ``w_j'`` is the moved contact's cone edge
+    paired with ``w_j``; on a face it is affine in the contact point, so each condition is a half-plane of the
+    face, and a piece satisfies it iff its vertices do.
+    """
+
+    def __init__(self, W: FloatArray, contact: IntArray, edge: IntArray, d: int, limit: float) -> None:
+        from scipy.spatial import ConvexHull, QhullError
+
+        try:
+            hull = ConvexHull(W)
+        except QhullError as exc:  # pragma: no cover - force closure implies a full-dimensional hull
+            raise InfeasibleError(f"the grasp's wrench space has no interior ({exc})") from None
+        A, b = hull.equations[:, :-1], -hull.equations[:, -1]
+        if not np.all(b > 0):
+            raise InfeasibleError("the origin is not inside the grasp's wrench space (not force closure)")
+        self.epsilon = float(b.min())
+        self.limit, self.d = limit, d
+        self.rows: dict[int, tuple[IntArray, FloatArray, FloatArray]] = {}
+        for i in np.unique(contact):
+            js, fs = [], []
+            for f, simplex in enumerate(hull.simplices):
+                for v in simplex:
+                    if contact[v] == i:
+                        js.append(v)
+                        fs.append(f)
+            e, a, off = edge[np.array(js, dtype=int)], A[np.array(fs, dtype=int)], b[np.array(fs, dtype=int)]
+            # Qhull splits a facet into simplices with one equation: keep each (edge, facet plane) once
+            key = np.c_[e, np.round(a / off[:, None], 9)]
+            _, keep = np.unique(key, axis=0, return_index=True)
+            self.rows[int(i)] = (e[keep], a[keep], off[keep])
+
+    def terms(self, i: int, wr: _Wrenches, F: FloatArray, pair: IntArray, pts: FloatArray) -> FloatArray:
+        """Each condition's ``1 - a . w' / b`` at each of ``pts`` for contact ``i``: (q, r) float.
+
+        The contact's edges are ``F``, paired by ``pair``; each term is affine in the point, ``g`` their
+        maximum.
+        """
+        edges, A, b = self.rows[i]
+        Wp = wr.at(pts, F)[:, pair[edges], :]  # (q, r, D): each condition's moved wrench
+        return np.asarray(1.0 - np.einsum("qrk,rk->qr", Wp, A) / b[None, :])
+
+
+def _pairing(W0: FloatArray, wr: _Wrenches, F: FloatArray, at: FloatArray) -> IntArray:
+    """Pair each original cone edge with the new edge whose wrench is nearest at ``at``.
+
+    Any fixed pairing gives a valid certificate; the nearest makes it tight.
+    """
+    Wc = wr.at(at, F)[0]
+    return np.asarray(np.argmin(np.linalg.norm(W0[:, None, :] - Wc[None, :, :], axis=2), axis=1))
+
+
+def _affine(value: Any, x0: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Gradients ``(r, d)`` and values at 0 ``(r,)`` of ``r`` affine functions, from ``d + 1`` evaluations."""
+    d = len(x0)
+    pts = np.vstack([x0, x0 + np.eye(d)])
+    v = value(pts)  # (d + 1, r)
+    grad = (v[1:] - v[0]).T
+    return grad, v[0] - grad @ x0
+
+
+def _clip_halfspaces(poly: FloatArray, grad: FloatArray, off: FloatArray, limit: float) -> FloatArray:
+    """The part of convex ``poly`` (a polygon, or a segment ``(2, d)``) where ``grad . x + off <= limit``.
+
+    Clipped by the most violated condition until none is (each clip exact, Sutherland-Hodgman).
+    """
+    out = poly
+    segment = len(poly) == 2
+    for _ in range(len(off) + 1):
+        if len(out) < (2 if segment else 3):
+            return out[:0]
+        val = out @ grad.T + off  # (q, r)
+        worst = int(np.argmax(val.max(axis=0)))
+        if val[:, worst].max() <= limit + 1e-12:  # a clipped vertex sits on its plane up to rounding
+            return out
+        gv = val[:, worst]
+        new: list[FloatArray] = []
+        n = len(out)
+        for k in range(n - 1 if segment else n):
+            a, c = out[k], out[(k + 1) % n]
+            ga, gc = gv[k], gv[(k + 1) % n]
+            if ga <= limit:
+                new.append(a)
+            if (ga <= limit) != (gc <= limit):
+                new.append(a + (c - a) * ((limit - ga) / (gc - ga)))
+        if segment and gv[-1] <= limit:
+            new.append(out[-1])
+        out = np.array(new) if new else out[:0]
+    return out  # pragma: no cover - each pass removes a violated condition
+
+
+# ------------------------------------------------------------------------------------------- geometry
+
+def _mesh_adjacency(faces: IntArray) -> list[list[int]]:
+    e = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), axis=1)
+    owner = np.tile(np.arange(len(faces)), 3)
+    order = np.lexsort((e[:, 1], e[:, 0]))
+    e, owner = e[order], owner[order]
+    same = np.all(e[1:] == e[:-1], axis=1)
+    adj: list[list[int]] = [[] for _ in range(len(faces))]
+    for i in np.flatnonzero(same):
+        a, b = int(owner[i]), int(owner[i + 1])
+        adj[a].append(b)
+        adj[b].append(a)
+    return adj
+
+
+def _locate_mesh(V: FloatArray, Fc: IntArray, normals: FloatArray, p: FloatArray, n: FloatArray) -> int:
+    """The triangle holding contact ``p`` with inward normal ``n`` (nearest, normal within 0.05 rad)."""
+    A, B, C = V[Fc[:, 0]], V[Fc[:, 1]], V[Fc[:, 2]]
+    d = _point_triangle_distance(p, A, B, C)
+    ok = normals @ n >= math.cos(0.05)
+    if not np.any(ok):
+        raise InvalidInputError(f"no face of the object has the contact's normal {np.round(n, 4).tolist()}")
+    d = np.where(ok, d, np.inf)
+    f = int(np.argmin(d))
+    scale = float(np.max(np.ptp(V, axis=0)))
+    if d[f] > 1e-4 * scale:
+        raise InvalidInputError(
+            f"contact {np.round(p, 6).tolist()} is {d[f]:.3g} off the object's surface (more than 1e-4 of "
+            "its size): give contacts on the object"
+        )
+    return f
+
+
+def _point_triangle_distance(p: FloatArray, A: FloatArray, B: FloatArray, C: FloatArray) -> FloatArray:
+    """Distance from ``p`` to each triangle (A, B, C) (vectorised; Ericson's closest-point regions)."""
+    ab, ac, ap = B - A, C - A, p - A
+    d1, d2 = np.einsum("ij,ij->i", ab, ap), np.einsum("ij,ij->i", ac, ap)
+    bp = p - B
+    d3, d4 = np.einsum("ij,ij->i", ab, bp), np.einsum("ij,ij->i", ac, bp)
+    cp = p - C
+    d5, d6 = np.einsum("ij,ij->i", ab, cp), np.einsum("ij,ij->i", ac, cp)
+    va = d3 * d6 - d5 * d4
+    vb = d5 * d2 - d1 * d6
+    vc = d1 * d4 - d3 * d2
+    denom = va + vb + vc
+    with np.errstate(divide="ignore", invalid="ignore"):
+        v = vb / denom
+        w = vc / denom
+    q = A + v[:, None] * ab + w[:, None] * ac  # interior projection
+    # edges and vertices: clamp by projecting on each edge and taking the nearest
+    inside = (va >= 0) & (vb >= 0) & (vc >= 0) & (denom > 0)
+    best = np.where(inside, np.linalg.norm(p - q, axis=1), np.inf)
+    for P0, P1 in ((A, B), (B, C), (C, A)):
+        e = P1 - P0
+        t = np.clip(np.einsum("ij,ij->i", p - P0, e) / np.maximum(np.einsum("ij,ij->i", e, e), 1e-300), 0, 1)
+        best = np.minimum(best, np.linalg.norm(p - (P0 + t[:, None] * e), axis=1))
+    return best
+
+
+def _clip_convex(poly: FloatArray, centre: FloatArray, radius: float, normal: FloatArray,
+                 sides: int = 24) -> FloatArray:
+    """Clip ``poly`` (a convex planar polygon in 3D) to a disc.
+
+    The disc of ``radius`` about ``centre`` in the polygon's plane, as the regular ``sides``-gon inscribed
+    in it (Sutherland-Hodgman).
+    """
+    t1 = np.cross(normal, [1.0, 0, 0] if abs(normal[0]) < 0.9 else [0, 1.0, 0])
+    t1 /= np.linalg.norm(t1)
+    t2 = np.cross(normal, t1)
+    to2 = np.stack([t1, t2])
+    P = (poly - centre) @ to2.T
+    a = 2 * np.pi * np.arange(sides) / sides
+    clip = radius * np.c_[np.cos(a), np.sin(a)]
+    out = P
+    for i in range(sides):
+        a0, a1 = clip[i], clip[(i + 1) % sides]
+        e = a1 - a0
+
+        def side(x: FloatArray, a0: FloatArray = a0, e: FloatArray = e) -> float:
+            return float(e[0] * (x[1] - a0[1]) - e[1] * (x[0] - a0[0]))
+
+        new: list[FloatArray] = []
+        for j in range(len(out)):
+            cur, nxt = out[j], out[(j + 1) % len(out)]
+            sc, sn = side(cur), side(nxt)
+            if sc >= 0:
+                new.append(cur)
+            if (sc >= 0) != (sn >= 0):
+                new.append(cur + (nxt - cur) * (sc / (sc - sn)))
+        out = np.array(new) if new else np.zeros((0, 2))
+        if len(out) < 3:
+            return np.zeros((0, 3))
+    return np.asarray(centre + out @ to2)
+
+
+# ------------------------------------------------------------------------------------------- the regions
+
+def icr(obj: Any, grasp: Any, mu: float | None = None, *, keep: float = 0.25, cone: str = "pyramid:8",
+        max_faces: int = 20_000) -> ICRResult:
+    """Independent contact regions around a force-closure grasp, certified (see the module docstring).
+
+    Parameters
+    ----------
+    obj : Polygon, Mesh, spec string or path
+        The object (smooth shapes: use their polygon or mesh, ``to_polygon()`` / ``to_mesh()``).
+    grasp : dict, (points, normals), Grip or PlannedGrasp
+        The grasp: contacts on the object's surface with inward normals (a grasp document, a pair of
+        arrays, or a synthesis result).
+    mu : float, optional
+        Friction coefficient (default: the grasp's, else 0).
+    keep : float
+        The share of the grasp's L1 epsilon every grasp of the regions keeps, in (0, 1): smaller gives larger
+        regions.
+    cone : str
+        3D pyramid model ``pyramid:M`` (inscribed).
+    max_faces : int
+        At most this many faces per region.
+
+    Returns
+    -------
+    ICRResult
+
+    Raises
+    ------
+    InfeasibleError
+        The grasp is not force closure (no region can be certified around it).
+    InvalidInputError
+        Bad arguments, contacts off the surface, smooth or 2D/3D mismatched objects, soft contacts.
+    """
+    from .contact import parse_cone
+    from .objects import Mesh, Polygon, load
+    from .quality import epsilon as epsilon_fn
+
+    t0 = time.perf_counter()
+    o = load(obj)
+    if not isinstance(o, (Polygon, Mesh)):
+        raise InvalidInputError(f"icr works on polygons and meshes; give {type(o).__name__}.to_polygon() or "
+                                ".to_mesh()")
+    keep = real_scalar(keep, "keep", lo=0.0, hi=1.0, lo_open=True)
+    if keep >= 1:
+        raise InvalidInputError("keep must be in (0, 1): keep = 1 leaves no room to move a contact")
+    max_faces = int(real_scalar(max_faces, "max_faces", lo=1, hi=_MAX_FACES_PER_REGION))
+    P, N, mu_doc = _grasp_arrays(grasp, o.dimension)
+    mu = float(mu if mu is not None else (mu_doc if mu_doc is not None else 0.0))
+    mu = real_scalar(mu, "mu", lo=0.0, hi=1e6)
+    model = parse_cone(cone)
+    if o.dimension == 3 and (model.kind != "pyramid" or model.side != "inscribed"):
+        raise InvalidInputError("icr certifies with an inscribed pyramid: use cone='pyramid:M'")
+    if isinstance(o, Mesh):  # contacts must lie on the surface (checked before the decision: clearer)
+        for p, n in zip(P, N, strict=True):
+            _locate_mesh(np.asarray(o.vertices, dtype=float), np.asarray(o.faces),
+                         np.asarray(o.inward_normals, dtype=float), p, n)
+    ref = np.asarray(o.centroid, dtype=float)
+    rho = float(o.largest_radius)
+    eps = epsilon_fn(P, N, mu, cone=cone if o.dimension == 3 else "pyramid:8", torque_reference=ref,
+                     torque_scale=rho)
+    if not float(eps.value) > 0:
+        raise InfeasibleError(f"the grasp is not force closure (L1 epsilon {float(eps.value):.3g}: "
+                              f"{eps.reason}); regions are certified only around a force-closure grasp")
+    wr = _Wrenches(o.dimension, mu, model, ref, rho)
+    blocks = [wr.at(p, wr.forces(n))[0] for p, n in zip(P, N, strict=True)]
+    W = np.concatenate(blocks)
+    contact = np.concatenate([np.full(len(b), i) for i, b in enumerate(blocks)])
+    edge = np.concatenate([np.arange(len(b)) for b in blocks])
+    cert = _Certificate(W, contact, edge, o.dimension, 1.0 - keep)
+    e0 = cert.epsilon
+    if o.dimension == 2:
+        regions, normals = _grow_polygon(o, P, N, wr, cert)
+    else:
+        regions, normals = _grow_mesh(o, P, N, wr, cert, max_faces)
+    g = max(r.g for r in regions)
+    surface = float(o.perimeter if isinstance(o, Polygon) else o.area)
+    return ICRResult(regions=regions, epsilon=e0, g=g, worst_case_epsilon=(1.0 - g) * e0, keep=keep,
+                     dimension=o.dimension, mu=mu, cone=model.describe() if o.dimension == 3 else "exact",
+                     torque_reference=ref, torque_scale=rho, surface_measure=surface,
+                     seconds=time.perf_counter() - t0, object=str(getattr(o, "name", "")),
+                     stats={"piece_normals": normals,
+                            "epsilon_hull_vs_quality": abs(e0 - float(eps.value))})
+
+
+def _grasp_arrays(grasp: Any, d: int) -> tuple[FloatArray, FloatArray, float | None]:
+    if isinstance(grasp, dict):
+        from .io import parse_grasp
+
+        doc = parse_grasp(grasp, "the grasp")
+        mus = np.unique(np.asarray(doc.mu, dtype=float))
+        if len(mus) > 1:
+            raise InvalidInputError("icr needs one friction coefficient for every contact; pass mu=")
+        return (np.asarray(doc.points, dtype=float), np.asarray(doc.normals, dtype=float),
+                float(mus[0]) if len(mus) else None)
+    if isinstance(grasp, (tuple, list)) and len(grasp) == 2:
+        from ._validate import real_array
+
+        P = real_array(grasp[0], "grasp points")
+        N = real_array(grasp[1], "grasp normals")
+        if P.ndim != 2 or P.shape != N.shape or P.shape[1] != d:
+            raise InvalidInputError(f"grasp points and normals must both be (k, {d}), got {P.shape}, "
+                                    f"{N.shape}")
+        return P, N / np.linalg.norm(N, axis=1, keepdims=True), None
+    if hasattr(grasp, "points") and hasattr(grasp, "normals"):
+        mu = getattr(grasp, "mu", None)
+        return (np.asarray(grasp.points, dtype=float), np.asarray(grasp.normals, dtype=float),
+                float(mu) if mu is not None and np.ndim(mu) == 0 else None)
+    raise InvalidInputError(f"a grasp must be a grasp document, (points, normals) or a synthesis result, "
+                            f"got {type(grasp).__name__}")
+
+
+def _region(i: int, p: FloatArray, n: FloatArray, cert: _Certificate, wr: _Wrenches, W0: FloatArray,
+            first: int, piece_of: Any, neighbours: Any, normal_of: Any, max_faces: int) -> tuple[Any, ...]:
+    """Grow contact ``i``'s region from face ``first``.
+
+    Breadth first over faces, each face clipped to the certificate's half-planes; the search continues
+    through the faces kept whole.
+    """
+    pieces: list[FloatArray] = []
+    faces: list[int] = []
+    gs: list[float] = []
+    seen = {first}
+    frontier = [first]
+    while frontier and len(faces) < max_faces:
+        nxt: list[int] = []
+        for f in frontier:
+            poly = piece_of(f)
+            F = wr.forces(normal_of(f))
+            pair = _pairing(W0, wr, F, poly.mean(axis=0) if f != first else p)
+
+            def value(x: FloatArray, F: FloatArray = F, pair: IntArray = pair) -> FloatArray:
+                return cert.terms(i, wr, F, pair, x)
+
+            grad, off = _affine(value, poly[0])
+            piece = _clip_halfspaces(poly, grad, off, cert.limit)
+            if not len(piece):
+                continue
+            pieces.append(piece)
+            faces.append(f)
+            gs.append(float(np.max(value(piece))))  # the certificate, evaluated at the piece's vertices
+            if True:  # a clipped piece may still reach its neighbours (coplanar triangles of one facet)
+                for h in neighbours(f):
+                    if h not in seen:
+                        seen.add(h)
+                        nxt.append(h)
+            if len(faces) >= max_faces:
+                break
+        frontier = nxt
+    return pieces, faces, gs
+
+
+def _grow_mesh(o: Any, P: FloatArray, N: FloatArray, wr: _Wrenches, cert: _Certificate,
+               max_faces: int) -> tuple[list[ContactRegion], list[list[FloatArray]]]:
+    V = np.asarray(o.vertices, dtype=float)
+    Fc = np.asarray(o.faces)
+    normals = np.asarray(o.inward_normals, dtype=float)
+    adj = _mesh_adjacency(Fc)
+    regions, all_normals = [], []
+    for i, (p, n) in enumerate(zip(P, N, strict=True)):
+        f0 = _locate_mesh(V, Fc, normals, p, n)
+        W0 = wr.at(p, wr.forces(n))[0]
+        pieces, faces, gs = _region(i, p, n, cert, wr, W0, f0, lambda f: V[Fc[f]], lambda f: adj[f],
+                                    lambda f: normals[f], max_faces)
+        if not pieces:
+            raise InfeasibleError(f"contact {i}: no region certified around it")  # pragma: no cover
+        measure = float(sum(_piece_measure(x) for x in pieces))
+        regions.append(ContactRegion(i, p.copy(), n.copy(), np.array(faces), pieces, measure, max(gs)))
+        all_normals.append([normals[f] for f in faces])
+    return regions, all_normals
+
+
+def _grow_polygon(o: Any, P: FloatArray, N: FloatArray, wr: _Wrenches,
+                  cert: _Certificate) -> tuple[list[ContactRegion], list[list[FloatArray]]]:
+    V = np.asarray(o.vertices, dtype=float)
+    nE = len(V)
+    normals = np.asarray(o.inward_normals, dtype=float)
+    A, B = V, np.roll(V, -1, axis=0)
+    regions, all_normals = [], []
+    for i, (p, n) in enumerate(zip(P, N, strict=True)):
+        e = B - A
+        t = np.clip(np.einsum("ij,ij->i", p - A, e) / np.einsum("ij,ij->i", e, e), 0, 1)
+        dist = np.linalg.norm(p - (A + t[:, None] * e), axis=1)
+        dist = np.where(normals @ n >= math.cos(0.05), dist, np.inf)
+        k0 = int(np.argmin(dist))
+        if not np.isfinite(dist[k0]) or dist[k0] > 1e-4 * float(np.max(np.ptp(V, axis=0))):
+            raise InvalidInputError(f"contact {np.round(p, 6).tolist()} is not on an edge of the polygon "
+                                    "with its normal")
+        W0 = wr.at(p, wr.forces(n))[0]
+        pieces, faces, gs = _region(i, p, n, cert, wr, W0, k0, lambda k: np.array([A[k], B[k]]),
+                                    lambda k: [(k - 1) % nE, (k + 1) % nE], lambda k: normals[k], nE)
+        measure = float(sum(_piece_measure(x) for x in pieces))
+        regions.append(ContactRegion(i, p.copy(), n.copy(), np.array(faces), pieces, measure, max(gs)))
+        all_normals.append([normals[f] for f in faces])
+    return regions, all_normals

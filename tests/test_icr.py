@@ -1,0 +1,138 @@
+"""Independent contact regions (polydactyl.icr): certified, checked against the exact decision and epsilon."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import polydactyl as pd
+from polydactyl.errors import InfeasibleError, InvalidInputError
+from polydactyl.icr import icr
+
+CONE = "pyramid:8"
+
+
+def _check(res, mu, n=10_000, seed=0):
+    """Every sampled grasp with one contact per region is force closure, and keeps the certified epsilon."""
+    P, N = res.sample(n, seed=seed)
+    fc = pd.force_closure(P, N, mu, cone=CONE)
+    assert fc.closure.all(), f"{int((~fc.closure).sum())} of {n} sampled grasps are not force closure"
+    e = pd.epsilon(P[:300], N[:300], mu, cone=CONE, torque_reference=res.torque_reference,
+                   torque_scale=res.torque_scale)
+    assert np.all(e.value >= res.worst_case_epsilon * (1 - 1e-9))
+    assert 0 < res.worst_case_epsilon <= res.epsilon and res.g <= 1 - res.keep + 1e-9
+    for r in res.regions:
+        assert r.measure > 0 and len(r.faces) == len(r.pieces)
+
+
+def _planned(obj, k, mu, budget=1.5):
+    return pd.plan(obj, k, mu, budget=budget, top=1, seed=0).best
+
+
+@pytest.mark.parametrize("spec,k,mu", [("box:2,1,1", 4, 0.5), ("box:2,1,1", 3, 0.5), ("tetrahedron", 4, 0.6),
+                                        ("icosahedron", 3, 0.5), ("icosphere:3", 4, 0.3)])
+def test_regions_around_planned_grasps_are_force_closure(spec, k, mu):
+    o = pd.load(spec)
+    res = icr(o, _planned(o, k, mu), mu=mu)
+    _check(res, mu)
+    assert len(res.regions) == k and res.fraction > 1e-3
+
+
+def test_the_issue_box_gets_regions_for_4_and_3_fingers_and_7_frictionless():
+    """box 2 x 1 x 1: Ponce et al.'s conditions find no 4-finger region at mu 0.5; ICR does, and for 3
+    fingers at mu 0.5 and 7 frictionless fingers."""
+    from polydactyl.regions import force_closure_regions
+
+    box = pd.load("box:2,1,1")
+    assert not force_closure_regions(box, fingers=4, mu=0.5, top=1).results
+    for k, mu in ((4, 0.5), (3, 0.5)):
+        _check(icr(box, _planned(box, k, mu), mu=mu), mu)
+    g = pd.grip(box, "minimal", budget=3)
+    res = icr(box, g, mu=0.0)
+    assert len(res.regions) == 7
+    _check(res, 0.0)
+
+
+def test_convex_hull_of_random_points_and_real_meshes():
+    import trimesh
+
+    rng = np.random.default_rng(3)
+    hull = trimesh.convex.convex_hull(rng.normal(size=(40, 3)))
+    o = pd.load((hull.vertices, hull.faces))
+    _check(icr(o, _planned(o, 4, 0.5), mu=0.5), 0.5, n=5000)
+    pb = pytest.importorskip("pybullet_data")
+    root = Path(pb.getDataPath())
+    for name in ("random_urdfs/000/000.urdf", "random_urdfs/001/001.urdf"):
+        m = pd.load(str(root / name))
+        _check(icr(m, _planned(m, 3, 0.5), mu=0.5), 0.5, n=5000)
+
+
+@pytest.mark.parametrize("spec,k,mu", [("rectangle:2,1", 3, 0.3), ("regular-polygon:5", 3, 0.2),
+                                        ("rectangle:2,1", 4, 0.0)])
+def test_polygon_regions(spec, k, mu):
+    o = pd.load(spec)
+    g = pd.grip(o, "minimal", budget=2) if mu == 0 else _planned(o, k, mu)
+    res = icr(o, g, mu=mu)
+    _check(res, mu)
+    assert all(len(p) == 2 for r in res.regions for p in r.pieces)  # intervals along edges
+    assert 0 < res.fraction < 1
+
+
+def test_smaller_keep_gives_larger_regions_and_a_smaller_guarantee():
+    box = pd.load("box:2,1,1")
+    g = _planned(box, 4, 0.5)
+    a, b = icr(box, g, mu=0.5, keep=0.5), icr(box, g, mu=0.5, keep=0.1)
+    assert b.fraction >= a.fraction and b.worst_case_epsilon <= a.worst_case_epsilon
+    _check(b, 0.5, n=3000)
+
+
+def test_regions_are_invariant_under_scaling_and_motion():
+    box = pd.load("box:2,1,1")
+    g = _planned(box, 4, 0.5)
+    base = icr(box, g, mu=0.5)
+    s, t = 3.0, np.array([5.0, -2.0, 1.0])
+    moved = pd.load(((box.vertices * s + t), box.faces))
+    res = icr(moved, (g.points * s + t, g.normals), mu=0.5)
+    assert res.fraction == pytest.approx(base.fraction, rel=1e-6)
+    assert res.epsilon == pytest.approx(base.epsilon, rel=1e-9)
+    for r0, r1 in zip(base.regions, res.regions, strict=True):
+        assert r1.measure == pytest.approx(r0.measure * s * s, rel=1e-6)
+
+
+def test_compared_with_ponce_regions_on_the_octahedron():
+    """Where both apply: ICR around the centre grasp of Ponce et al.'s best region is certified too."""
+    from polydactyl.regions import force_closure_regions
+
+    o = pd.load("octahedron")
+    pr = force_closure_regions(o, fingers=4, mu=0.2, top=1)
+    assert pr.results
+    doc = {**pr.results[0].grasp(), "mu": 0.2}
+    _check(icr(o, doc, mu=0.2), 0.2)
+
+
+def test_errors():
+    box = pd.load("box:2,1,1")
+    pts = np.array([[1, 0, 0], [-1, 0, 0.0]])
+    nrm = np.array([[-1.0, 0, 0], [1, 0, 0]])
+    with pytest.raises(InfeasibleError, match="not force closure"):
+        icr(box, (pts, nrm), mu=0.5)
+    with pytest.raises(InvalidInputError, match="off the object's surface"):
+        icr(box, (pts * 3, nrm), mu=0.5)
+    with pytest.raises(InvalidInputError, match="polygons and meshes"):
+        icr("ellipse:2,1", (pts[:, :2], nrm[:, :2]), mu=0.5)
+    g = _planned(box, 4, 0.5)
+    for keep in (0, 1, 1.5, float("nan")):
+        with pytest.raises(InvalidInputError, match="keep"):
+            icr(box, g, mu=0.5, keep=keep)
+    with pytest.raises(InvalidInputError, match="pyramid"):
+        icr(box, g, mu=0.5, cone="exact")
+
+
+def test_to_dict_and_statement():
+    box = pd.load("box:2,1,1")
+    res = icr(box, _planned(box, 3, 0.5), mu=0.5)
+    d = res.to_dict()
+    assert d["method"] == "icr" and len(d["regions"]) == 3 and "force closure" in d["statement"]
+    assert d["worst_case_epsilon"] == pytest.approx(res.worst_case_epsilon)
