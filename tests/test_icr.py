@@ -136,3 +136,23 @@ def test_to_dict_and_statement():
     d = res.to_dict()
     assert d["method"] == "icr" and len(d["regions"]) == 3 and "force closure" in d["statement"]
     assert d["worst_case_epsilon"] == pytest.approx(res.worst_case_epsilon)
+
+
+def test_cli(tmp_path, capsys):
+    import json
+
+    from polydactyl.cli import main
+
+    assert main(["regions", "box:2,1,1", "--method", "icr", "--fingers", "3", "--mu", "0.5", "--json",
+                 "--plot", str(tmp_path / "r.png")]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["method"] == "icr" and len(doc["regions"]) == 3 and doc["worst_case_epsilon"] > 0
+    assert (tmp_path / "r.png").stat().st_size > 1000
+    g = tmp_path / "g.json"
+    assert main(["grip", "rectangle:2,1", "--minimal", "--json"]) == 0
+    g.write_text(capsys.readouterr().out)
+    assert main(["regions", "rectangle:2,1", "--method", "icr", "--from", str(g), "--mu", "0"]) == 0
+    assert "force closure" in capsys.readouterr().out
+    assert main(["regions", "box:2,1,1", "--fingers", "5"]) == 2
+    assert "--method icr" in capsys.readouterr().err
+    assert main(["regions", "box:2,1,1", "--from", str(g)]) == 2

@@ -48,6 +48,7 @@ def docs(tmp_path_factory):
         "jaws": ["grope", "regular-polygon:5", "--fingers", "2"],
         "gait": ["gait", "ellipse:2,1", "--rotate", "90"],
         "poses": ["poses", "box:0.06,0.04,0.03", "--top", "3"],
+        "icr": ["regions", "box:2,1,1", "--method", "icr", "--fingers", "4", "--mu", "0.5"],
     }
     out = {}
     for name, argv in cmds.items():
@@ -66,7 +67,8 @@ def docs(tmp_path_factory):
 
 KINDS = {"grip": "grasp", "grip2d": "grasp", "plan": "grasps", "pairs2d": "pairs", "pairs3d": "pairs",
          "pairs_smooth": "pairs", "concurrent": "concurrent", "regions": "regions", "triangle": "triangle",
-         "groping": "groping", "jaws": "jaws", "gait": "gait", "poses": "poses"}
+         "groping": "groping", "jaws": "jaws", "gait": "gait", "poses": "poses",
+         "icr": "icr"}
 
 
 @pytest.mark.parametrize("name", sorted(KINDS))
@@ -250,7 +252,7 @@ def _object_fraction(img):
 
 PAGES = ["grip", *(pytest.param(n, marks=pytest.mark.slow) for n in [
     "grip2d", "plan", "pairs3d", "pairs_smooth", "concurrent", "regions", "triangle", "groping", "jaws",
-    "gait", "poses"])]
+    "gait", "poses", "icr"])]
 
 
 @pytest.mark.parametrize("name", PAGES)

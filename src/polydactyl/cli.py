@@ -996,7 +996,17 @@ def gait(obj: str, fingers: str, rotate_deg: float, range_deg: float | None, mu:
 @cli.command()
 @click.argument("obj", metavar="OBJECT")
 @_object_options
-@click.option("--fingers", type=click.Choice(["3", "4"]), default="4", show_default=True)
+@click.option("--method", type=click.Choice(["ponce", "icr"]), default="ponce", show_default=True,
+              help="ponce: Ponce et al.'s linear conditions (3 or 4 fingers squeezing toward a point); icr: "
+              "regions around any force-closure grasp (any finger count, polygons and meshes).")
+@click.option("--from", "from_path", default=None, metavar="GRASP.json",
+              help="icr: grow the regions around this grasp (default: the planner's best, or a minimal "
+              "grip when frictionless).")
+@click.option("--keep", type=_Real(0.0, 1.0, lo_open=True), default=0.25, show_default=True,
+              help="icr: the share of the grasp's epsilon every grasp of the regions keeps (< 1; smaller: "
+              "larger regions).")
+@click.option("--fingers", type=click.IntRange(2, 12), default=4, show_default=True,
+              help="Fingers (ponce: 3 or 4).")
 @click.option("--mu", type=_MU, default=0.2, show_default=True)
 @click.option("--pyramid", type=click.IntRange(3, 1024), default=8, show_default=True,
               help="Sides of the inscribed pyramids.")
@@ -1008,16 +1018,26 @@ def gait(obj: str, fingers: str, rotate_deg: float, range_deg: float | None, mu:
               help="Draw the best patches on the object.")
 @_html_option
 @_finger_options
-def regions(obj: str, fingers: str, mu: float, pyramid: int, top: int, projection: bool, as_json: bool,
-            plot_path: str | None, html_path: str | None, finger_radius: float | None,
-            clearance: float | None, point_fingers: bool) -> None:
-    """Independent force-closure contact regions on the facets of a polyhedron (Ponce et al.).
+def regions(obj: str, method: str, from_path: str | None, keep: float, fingers: int, mu: float, pyramid: int,
+            top: int, projection: bool, as_json: bool, plot_path: str | None, html_path: str | None,
+            finger_radius: float | None, clearance: float | None, point_fingers: bool) -> None:
+    """Independent contact regions: every choice of one contact per region is force closure.
 
-    Regions keep the finger clearance from sharp edges (default 4% of the largest radius).
+    --method ponce (default): Ponce et al.'s regions on the facets of a polyhedron, 3 or 4 fingers; they keep
+    the finger clearance from sharp edges (default 4% of the largest radius). --method icr: regions around
+    any force-closure grasp of a polygon or mesh (--from GRASP.json, or the planner's best), certified.
     """
+    if method == "icr":
+        _regions_icr(obj, from_path, keep, fingers, mu, pyramid, as_json, plot_path, html_path,
+                     (finger_radius, clearance, point_fingers))
+        return
+    if from_path is not None:
+        raise click.UsageError("--from is for --method icr (Ponce et al.'s regions search every facet tuple)")
+    if fingers not in (3, 4):
+        raise click.UsageError("--method ponce takes --fingers 3 or 4 (use --method icr for other counts)")
     from .regions import force_closure_regions, region_projection
 
-    if projection and fingers != "4":
+    if projection and fingers != 4:
         raise click.UsageError("--projection is for --fingers 4 (three-finger regions are segments)")
     o = _load(obj)
     size = _finger_size(o, finger_radius, clearance, point_fingers)
@@ -1054,6 +1074,53 @@ def regions(obj: str, fingers: str, mu: float, pyramid: int, top: int, projectio
     for r, p in zip(res.results, projs, strict=False):
         click.echo(f"  facets {list(r.facets)}: whole region {len(p.A)} facets, {len(p.vertices)} vertices "
                    f"({p.lps} LPs)")
+    if plot_path:
+        click.echo(f"wrote {plot_path}")
+
+
+def _regions_icr(obj: str, from_path: str | None, keep: float, fingers: int, mu: float, pyramid: int,
+                 as_json: bool, plot_path: str | None, html_path: str | None,
+                 finger: tuple[Any, ...]) -> None:
+    """``regions --method icr``: grow certified regions around a grasp."""
+    from .icr import icr
+
+    o = _load(obj)
+    if from_path is not None:
+        from .io import read_json
+
+        grasp: Any = read_json(from_path, "a grasp document")
+        source = from_path
+    elif mu == 0:
+        from .synthesis import grip
+
+        grasp = grip(o, "minimal", budget=5.0)
+        source = f"a minimal {grasp.fingers}-finger frictionless grip"
+    else:
+        from .synthesis import plan
+
+        size = _finger_size(o, *finger)  # the planned contacts keep the finger clearance from sharp edges
+        grasp = plan(o, fingers, mu, top=1, budget=5.0, cone=f"pyramid:{pyramid}", finger_radius=size.radius,
+                     clearance=size.clearance).best
+        source = f"the planner's best {fingers}-finger grasp (epsilon {grasp.epsilon:.4g})"
+    res = icr(o, grasp, mu=mu, keep=keep, cone=f"pyramid:{pyramid}")
+    doc = {"object": obj, **res.to_dict(), "source": source}
+    if plot_path is not None:
+        from .viz.results import plot_icr
+
+        plot_icr(o, res, path=plot_path, title=f"{_short_name(obj)}: independent contact regions, "
+                 f"{100 * res.fraction:.2g}% of the surface")
+    _write_view(o, doc, html_path)
+    if as_json:
+        _echo_json(doc)
+        return
+    unit = "area" if res.dimension == 3 else "length"
+    click.echo(f"{obj}: {len(res.regions)} independent contact regions around {source}, mu {mu} "
+               f"({res.seconds:.2f} s)")
+    for r in res.regions:
+        kind = "faces" if res.dimension == 3 else "edges"
+        click.echo(f"  contact {r.contact}: {len(r.faces)} {kind}, {unit} {r.measure:.4g}, g {r.g:.3f}, "
+                   f"around {_short(r.point.tolist())}")
+    click.echo(f"  {res.statement}")
     if plot_path:
         click.echo(f"wrote {plot_path}")
 

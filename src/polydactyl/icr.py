@@ -132,14 +132,18 @@ class ICRResult:
     def statement(self) -> str:
         """What the regions guarantee, in one sentence."""
         unit = "area" if self.dimension == 3 else "length"
-        cone = "frictionless" if self.mu == 0 else f"mu {self.mu:g}, {self.cone} (inscribed)"
+        if self.mu == 0:
+            cone = "frictionless"
+        else:
+            kind = "exact 2D cones" if self.dimension == 2 else f"{self.cone} pyramids"
+            cone = f"mu {self.mu:g}, {kind}"
         return (f"Every grasp with one contact in each of the {len(self.regions)} regions is force closure "
                 f"({cone}): its L1 epsilon (torques about {np.round(self.torque_reference, 6).tolist()} over "
                 f"{self.torque_scale:.6g}) is at least {self.worst_case_epsilon:.4g}, "
-                f"{100 * (1 - self.g):.3g}% of the grasp's {self.epsilon:.4g}: moving a contact within its "
-                "region moves its wrenches by force and torque bounds (computed at the regions' vertices) "
-                "whose product of balls fits inside the wrench space with room to spare. Regions cover "
-                f"{100 * self.fraction:.3g}% of the surface {unit}.")
+                f"{100 * (1 - self.g):.3g}% of the grasp's {self.epsilon:.4g}, because every moved vertex "
+                "wrench of the wrench space stays beyond (1 - g) of each of its facets (checked at the "
+                f"regions' vertices; g = {self.g:.3g}). Regions cover {100 * self.fraction:.3g}% of the "
+                f"surface {unit}.")
 
     @property
     def fraction(self) -> float:

@@ -18,7 +18,8 @@ import numpy as np
 from .._output import save_animation, save_figure
 from .._typing import ArrayLike
 
-__all__ = ["animate_groping", "plot_concurrent", "plot_pairs", "plot_plan", "plot_regions", "plot_triangle"]
+__all__ = ["animate_groping", "plot_concurrent", "plot_icr", "plot_pairs", "plot_plan", "plot_regions",
+           "plot_triangle"]
 
 _PAIR_COLORS = {"max": "C3", "saddle": "C0", "min": "C2", "degenerate": "C4", "edge-pair": "C1"}
 Path = str | os.PathLike[str] | None
@@ -252,6 +253,55 @@ def plot_regions(obj: Any, regions: Any, *, title: str | None = None, path: Path
     default = ("best region" + (f", smallest side {regions.results[0].min_side:.3g}" if regions.results
                                 else f" - none ({regions.reason})"))
     ax.set_title(title or default, fontsize=9)
+    fig.tight_layout()
+    if path is not None:
+        save_figure(fig, path)
+    return fig
+
+
+def plot_icr(obj: Any, result: Any, *, title: str | None = None, path: Path = None) -> Any:
+    """Independent contact regions (:func:`polydactyl.icr.icr`): each contact's region in its colour.
+
+    Parameters
+    ----------
+    obj : Polygon or Mesh
+    result : ICRResult
+    title, path
+        See the module.
+    """
+    import matplotlib.pyplot as plt
+
+    title = title or f"independent contact regions, {100 * result.fraction:.2g}% of the surface"
+    if result.dimension == 2:
+        fig, ax = _axes(None)
+        _outline(ax, obj.vertices)
+        for r in result.regions:
+            for j, piece in enumerate(r.pieces):
+                ax.plot(piece[:, 0], piece[:, 1], "-", color=f"C{r.contact % 10}", lw=5, alpha=0.8,
+                        label=f"region {r.contact + 1}" if j == 0 else "_nolegend_")
+            ax.plot(*r.point, "o", color="k", ms=4, label="grasp" if r.contact == 0 else "_nolegend_")
+        ax.legend(fontsize=7)
+        return _finish(fig, ax, title, path)
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    fig = plt.figure(figsize=(6, 6))
+    ax = fig.add_subplot(projection="3d")
+    tri = obj.vertices[obj.faces]
+    if len(tri) > 20000:
+        tri = tri[:: int(np.ceil(len(tri) / 20000))]
+    ax.add_collection3d(Poly3DCollection(tri, facecolor="0.85", edgecolor="0.6", linewidths=0.2, alpha=0.25))
+    for r in result.regions:
+        ax.add_collection3d(Poly3DCollection(r.pieces, facecolor=f"C{r.contact % 10}", edgecolor="none",
+                                             alpha=0.9, label=f"region {r.contact + 1}"))
+        ax.scatter(*r.point, color="k", s=12)
+    lim = obj.largest_radius
+    c = 0.5 * (obj.vertices.min(axis=0) + obj.vertices.max(axis=0))
+    for f, ci, lab in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), c, "xyz", strict=True):
+        f(ci - lim, ci + lim)
+        getattr(ax, f"set_{lab}label")(lab)
+    ax.set_box_aspect((1, 1, 1))
+    ax.legend(fontsize=7, loc="upper left")
+    ax.set_title(title, fontsize=9, wrap=True)
     fig.tight_layout()
     if path is not None:
         save_figure(fig, path)

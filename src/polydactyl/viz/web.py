@@ -24,8 +24,8 @@ from ..errors import InvalidInputError, MissingDependencyError
 
 __all__ = ["VIEW_KINDS", "view", "write_html"]
 
-VIEW_KINDS = ("grasp", "grasps", "regions", "pairs", "concurrent", "triangle", "groping", "jaws", "gait",
-              "poses", "object")
+VIEW_KINDS = ("grasp", "grasps", "regions", "icr", "pairs", "concurrent", "triangle", "groping", "jaws",
+              "gait", "poses", "object")
 """The kinds of result a page can show (:func:`result_kind` tells which one a document is)."""
 
 _OBJECT = "#b9c2cc"
@@ -77,6 +77,8 @@ def result_kind(doc: Any) -> str:
         return "groping" if "triangle" in doc["final"] else "jaws"
     if "poses" in doc:
         return "poses"
+    if doc.get("method") == "icr" and "regions" in doc:
+        return "icr"
     if "results" in doc:
         rs = doc["results"]
         return "regions" if rs and "patches" in rs[0] or "stats" in doc else "grasps"
@@ -467,6 +469,15 @@ def _draw(page: _Page, kind: str, doc: Any, o: Any, G: Any) -> tuple[str, list[A
                 t.visible = "legendonly"
         heading = (f"{len(rs)} set{'s' if len(rs) > 1 else ''} of independent contact regions (region 1: "
                    f"smallest box side {float(rs[0]['min_side']):.3g}; one contact per patch: force closure)")
+        return heading, None, []
+    if kind == "icr":
+        for r in doc["regions"]:
+            col = _COLORS[int(r["contact"]) % 10]
+            for piece in r["pieces"]:
+                page.patch(np.asarray(piece, dtype=float), f"region {int(r['contact']) + 1}", col)
+        page.grasp({**doc["grasp"], "mu": doc.get("mu", 0)}, "the grasp the regions grew from")
+        heading = (f"{len(doc['regions'])} independent contact regions ({100 * float(doc['fraction']):.2g}% "
+                   f"of the surface); every choice keeps epsilon >= {float(doc['worst_case_epsilon']):.3g}")
         return heading, None, []
     if kind == "pairs":
         pairs = doc["pairs"]
