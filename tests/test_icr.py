@@ -66,7 +66,7 @@ def test_convex_hull_of_random_points_and_real_meshes():
     root = Path(pb.getDataPath())
     for name in ("random_urdfs/000/000.urdf", "random_urdfs/001/001.urdf"):
         m = pd.load(str(root / name))
-        _check(icr(m, _planned(m, 3, 0.5), mu=0.5), 0.5, n=5000)
+        _check(icr(m, _planned(m, 3, 0.5), mu=0.5), 0.5)
 
 
 @pytest.mark.parametrize("spec,k,mu", [("rectangle:2,1", 3, 0.3), ("regular-polygon:5", 3, 0.2),
@@ -156,3 +156,12 @@ def test_cli(tmp_path, capsys):
     assert main(["regions", "box:2,1,1", "--fingers", "5"]) == 2
     assert "--method icr" in capsys.readouterr().err
     assert main(["regions", "box:2,1,1", "--from", str(g)]) == 2
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["random_urdfs/002/002.urdf", "random_urdfs/003/003.urdf",
+                                  "random_urdfs/004/004.urdf"])
+def test_more_real_meshes(name):
+    pb = pytest.importorskip("pybullet_data")
+    m = pd.load(str(Path(pb.getDataPath()) / name))
+    _check(icr(m, _planned(m, 3, 0.5), mu=0.5), 0.5)
