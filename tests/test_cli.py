@@ -102,7 +102,7 @@ def test_demo(tmp_path, capsys):
     report = json.loads((out_dir / "report.json").read_text())
     assert report["all_as_expected"] is True
     names = [t["name"] for t in report["tour"]]
-    assert names == ["decisions", "grip", "physics", "minimal-grip", "plan", "regions", "antipodal",
+    assert names == ["decisions", "grip", "physics", "minimal-grip", "plan", "regions", "icr", "antipodal",
                      "concurrent", "gait", "groping", "passive"]
     index = (out_dir / "index.html").read_text(encoding="utf-8")
     for t in report["tour"]:

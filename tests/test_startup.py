@@ -69,7 +69,8 @@ def test_lazy_names_match_the_type_checking_imports(package):
 
 
 def test_a_function_named_like_its_module_is_not_shadowed():
-    code = "import polydactyl.closure, polydactyl.wrench\nimport polydactyl as pd\nprint(callable(pd.wrench))"
+    code = ("import polydactyl.closure, polydactyl.wrench, polydactyl.icr\nimport polydactyl as pd\n"
+            "print(callable(pd.wrench) and callable(pd.icr))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert out.stdout.strip() == "True", out.stderr
 

@@ -81,8 +81,9 @@ _WHERE = {
 }
 __getattr__, __dir__ = attach(__name__, _WHERE)
 
-# ``wrench`` is both a submodule and a function: imported now, so that importing the submodule later (which
-# binds the package attribute ``wrench`` to the module) cannot shadow the function. It costs numpy only.
+# ``icr`` and ``wrench`` are both submodules and functions: imported now, so that importing the submodule
+# later (which binds the package attribute to the module) cannot shadow the function. They cost numpy only.
+from .icr import icr  # noqa: E402
 from .wrench import wrench  # noqa: E402
 
 if TYPE_CHECKING:
@@ -100,6 +101,7 @@ if TYPE_CHECKING:
     )
     from .fingers import FingerSize
     from .grippers import GripperPoses, GripperSpec, HandSpec, gripper_poses, hand_poses, load_gripper
+    from .icr import icr
     from .objects import (
         Ellipse,
         Ellipsoid,
@@ -161,6 +163,7 @@ __all__ = [
     "hand_poses",
     "HandSpec",
     "hat",
+    "icr",
     "InfeasibleError",
     "InvalidInputError",
     "load",

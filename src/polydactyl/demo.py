@@ -331,6 +331,28 @@ def _tour_regions(ctx: _Tour, rows: list[dict[str, Any]], grips: list[dict[str, 
                  bool(res.results) and res.stats.get("failed_check", 0) == 0, fig, page)
 
 
+def _tour_icr(ctx: _Tour, rows: list[dict[str, Any]], grips: list[dict[str, Any]]) -> dict[str, Any]:
+    from .closure import force_closure
+    from .icr import icr
+    from .objects import load
+    from .synthesis import plan
+    from .viz.results import plot_icr
+
+    o = load("box:2,1,1")
+    g = plan(o, 4, 0.5, top=1, budget=1.0, seed=0).best
+    res = icr(o, g, mu=0.5)
+    P, N = res.sample(2000)
+    sampled = bool(force_closure(P, N, 0.5, cone="pyramid:8").closure.all())
+    fig = ctx.save("icr", lambda p: plot_icr(o, res, path=p, title="box 2 x 1 x 1: independent contact "
+                                             f"regions, {100 * res.fraction:.2g}% of the surface"))
+    page = ctx.page("icr", o, res)
+    return _step("icr", "Independent contact regions around any grasp (certified)",
+                 "four regions around the planner's best grasp on a 2 x 1 x 1 box at mu 0.5, where Ponce et "
+                 f"al.'s conditions find none: {100 * res.fraction:.2g}% of the surface, every grasp keeping "
+                 f"epsilon >= {res.worst_case_epsilon:.3g}; 2,000 sampled grasps all force closure", sampled,
+                 fig, page)
+
+
 def _tour_antipodal(ctx: _Tour, rows: list[dict[str, Any]], grips: list[dict[str, Any]]) -> dict[str, Any]:
     from .objects import load
     from .synthesis.antipodal import surface_double_normals
@@ -433,7 +455,7 @@ def _tour_passive(ctx: _Tour, rows: list[dict[str, Any]], grips: list[dict[str, 
                  bool(dec.passive_force_closure), fig, page)
 
 
-_STEPS = [_tour_decisions, _tour_grip, _tour_physics, _tour_minimal, _tour_plan, _tour_regions,
+_STEPS = [_tour_decisions, _tour_grip, _tour_physics, _tour_minimal, _tour_plan, _tour_regions, _tour_icr,
           _tour_antipodal, _tour_concurrent, _tour_gait, _tour_triangle, _tour_passive]
 
 
