@@ -244,15 +244,20 @@ def plot_regions(obj: Any, regions: Any, *, title: str | None = None, path: Path
             ax.quiver(*c, *(0.3 * obj.largest_radius * r.normals[j]), color=f"C{j}",
                       label="inward normal" if j == 0 else "_nolegend_")
         ax.legend(fontsize=7, loc="upper left")
+    default = ("best region" + (f", smallest side {regions.results[0].min_side:.3g}" if regions.results
+                                else f" - none ({regions.reason})"))
+    return _finish_3d(fig, ax, obj, title or default, path)
+
+
+def _finish_3d(fig: Any, ax: Any, obj: Any, title: str, path: Path) -> Any:
+    """Equal axes about the object's bounding box, axis labels, the title; write ``path``."""
     lim = obj.largest_radius
     c = 0.5 * (obj.vertices.min(axis=0) + obj.vertices.max(axis=0))
     for f, ci, lab in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), c, "xyz", strict=True):
         f(ci - lim, ci + lim)
         getattr(ax, f"set_{lab}label")(lab)
     ax.set_box_aspect((1, 1, 1))
-    default = ("best region" + (f", smallest side {regions.results[0].min_side:.3g}" if regions.results
-                                else f" - none ({regions.reason})"))
-    ax.set_title(title or default, fontsize=9)
+    ax.set_title(title, fontsize=9, wrap=True)
     fig.tight_layout()
     if path is not None:
         save_figure(fig, path)
@@ -294,15 +299,5 @@ def plot_icr(obj: Any, result: Any, *, title: str | None = None, path: Path = No
         ax.add_collection3d(Poly3DCollection(r.pieces, facecolor=f"C{r.contact % 10}", edgecolor="none",
                                              alpha=0.9, label=f"region {r.contact + 1}"))
         ax.scatter(*r.point, color="k", s=12)
-    lim = obj.largest_radius
-    c = 0.5 * (obj.vertices.min(axis=0) + obj.vertices.max(axis=0))
-    for f, ci, lab in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), c, "xyz", strict=True):
-        f(ci - lim, ci + lim)
-        getattr(ax, f"set_{lab}label")(lab)
-    ax.set_box_aspect((1, 1, 1))
     ax.legend(fontsize=7, loc="upper left")
-    ax.set_title(title, fontsize=9, wrap=True)
-    fig.tight_layout()
-    if path is not None:
-        save_figure(fig, path)
-    return fig
+    return _finish_3d(fig, ax, obj, title, path)
