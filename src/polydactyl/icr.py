@@ -1,32 +1,28 @@
 r"""Independent contact regions (ICR) around any force-closure grasp, certified.
 
 Given a force-closure grasp of a polygon or a polyhedral mesh, :func:`icr` returns one region of the surface
-per contact such that *every* choice of one contact in each region is force closure. The certificate is a
-bound on the grasp wrench space ``H = conv W`` (Ferrari and Canny 1992's L1 space: the primitive wrenches of
-unit normal force, torques about the object's centroid ``c`` over its largest radius ``rho``):
+per contact such that *every* choice of one contact in each region is force closure. The certificate works on
+the grasp wrench space ``H = conv W`` (Ferrari and Canny 1992's L1 space: the primitive wrenches of unit
+normal force, torques about the object's centroid ``c`` over its largest radius ``rho``):
 
-* moving contact ``i`` within its region moves each of its primitive wrenches ``w = (f, tau)`` to one whose
-  force differs by at most ``eta_f`` and torque by at most ``eta_tau`` (computed, not sampled: on a face the
-  wrenches are affine in the contact point, so the largest distance over a convex piece of a face is at one
-  of its vertices; across an edge the normal, hence the force, changes, and ``eta_f`` records it);
-* so every support value of the wrench space drops by at most ``|u_f| eta_f + |u_tau| eta_tau``, which is
-  the support function of the product of balls ``B(eta_f) x B(eta_tau)`` (force ball times torque ball);
-* if that product, enlarged by ``1 / g``, lies inside ``H`` — checked exactly on ``H``'s facets ``(a, b)``:
-  ``g = max (eta_f |a_f| + eta_tau |a_tau|) / b`` — then ``h_W'(u) >= (1 - g) h_W(u)`` for every
-  direction ``u``: the moved grasp is force closure, with L1 epsilon at least ``(1 - g) epsilon``.
-
-``g < 1`` is the budget, per contact (the argument bounds each support value by the contact that supports
-it). The regions keep ``g <= 1 - keep``, so every grasp of the regions keeps at least the share ``keep`` of
-the grasp's epsilon: the region set's **worst-case epsilon**. Motion within a face moves torques only, and
-a wrench space is usually much deeper along torques than its inscribed ball's radius, which is what makes
-the regions large.
+* every direction ``u`` lies in the normal cone of some vertex ``w_j`` of ``H``, and that cone is generated
+  by the normals ``a_f`` of the facets through ``w_j`` (offsets ``b_f > 0``);
+* if, with every contact moved within its region, each vertex wrench's counterpart ``w_j'`` (the moved
+  contact's cone edge paired with it) keeps ``a_f . w_j' >= (1 - g) b_f`` on each of its facets, then
+  ``u . w_j' >= (1 - g) u . w_j = (1 - g) h_H(u)``: the moved grasp's support function is at least ``1 - g``
+  times the original one in every direction, so it is force closure with L1 epsilon at least
+  ``(1 - g) epsilon``;
+* a vertex wrench belongs to one contact, so the conditions split by contact and the regions are
+  independent; on a face the moved wrench is affine in the contact point, so each condition is a half-plane
+  of the face, and a convex piece satisfies it iff its vertices do.
 
 Regions are grown over the surface's adjacency (mesh triangles sharing an edge; polygon edges sharing a
-vertex), face by face, as long as the bound keeps ``g <= 1 - keep``; they may span
-many faces and cross edges (the normal changes there, and the bound accounts for it). The contact's own face
-is clipped to a disc when it is too large to be taken whole. This follows Nguyen (1988) for polygons and
-Roa and Suárez (2009) for 3D objects (regions grown over the mesh from a grasp, a wrench-space criterion),
-with a criterion that certifies every grasp of the regions rather than the ones sampled.
+vertex), face by face, each face clipped exactly to the half-planes, while ``g <= 1 - keep``: every grasp of
+the regions keeps at least the share ``keep`` of the grasp's epsilon (the region set's **worst-case
+epsilon**). Regions span many faces and cross edges; a new face's cone edges are paired with the old ones,
+and the conditions account for the change of normal. This follows Nguyen (1988) for polygons and Roa and
+Suárez (2009) for 3D objects (regions grown over the mesh from a grasp, by a wrench-space criterion), with a
+criterion that certifies every grasp of the regions rather than the ones sampled.
 
 Frictionless contacts and hard contacts with friction (3D: the inscribed ``m``-sided pyramid, so the
 certificate holds a fortiori for the exact cone) are supported, with any number of contacts.
@@ -398,42 +394,6 @@ def _point_triangle_distance(p: FloatArray, A: FloatArray, B: FloatArray, C: Flo
         t = np.clip(np.einsum("ij,ij->i", p - P0, e) / np.maximum(np.einsum("ij,ij->i", e, e), 1e-300), 0, 1)
         best = np.minimum(best, np.linalg.norm(p - (P0 + t[:, None] * e), axis=1))
     return best
-
-
-def _clip_convex(poly: FloatArray, centre: FloatArray, radius: float, normal: FloatArray,
-                 sides: int = 24) -> FloatArray:
-    """Clip ``poly`` (a convex planar polygon in 3D) to a disc.
-
-    The disc of ``radius`` about ``centre`` in the polygon's plane, as the regular ``sides``-gon inscribed
-    in it (Sutherland-Hodgman).
-    """
-    t1 = np.cross(normal, [1.0, 0, 0] if abs(normal[0]) < 0.9 else [0, 1.0, 0])
-    t1 /= np.linalg.norm(t1)
-    t2 = np.cross(normal, t1)
-    to2 = np.stack([t1, t2])
-    P = (poly - centre) @ to2.T
-    a = 2 * np.pi * np.arange(sides) / sides
-    clip = radius * np.c_[np.cos(a), np.sin(a)]
-    out = P
-    for i in range(sides):
-        a0, a1 = clip[i], clip[(i + 1) % sides]
-        e = a1 - a0
-
-        def side(x: FloatArray, a0: FloatArray = a0, e: FloatArray = e) -> float:
-            return float(e[0] * (x[1] - a0[1]) - e[1] * (x[0] - a0[0]))
-
-        new: list[FloatArray] = []
-        for j in range(len(out)):
-            cur, nxt = out[j], out[(j + 1) % len(out)]
-            sc, sn = side(cur), side(nxt)
-            if sc >= 0:
-                new.append(cur)
-            if (sc >= 0) != (sn >= 0):
-                new.append(cur + (nxt - cur) * (sc / (sc - sn)))
-        out = np.array(new) if new else np.zeros((0, 2))
-        if len(out) < 3:
-            return np.zeros((0, 3))
-    return np.asarray(centre + out @ to2)
 
 
 # ------------------------------------------------------------------------------------------- the regions
