@@ -25,7 +25,7 @@ from typing import Any
 from .errors import InvalidInputError
 
 __all__ = ["ANIMATION_FORMATS", "FIGURE_FORMATS", "HTML_FORMATS", "atomic_output", "check_output",
-           "check_output_dir", "save_animation", "save_figure", "sweep_stale"]
+           "check_output_dir", "save_animation", "save_figure", "short_name", "sweep_stale"]
 
 #: Formats matplotlib's Agg, SVG, PDF and PS backends write without extra software.
 FIGURE_FORMATS = ("png", "svg", "pdf", "jpg", "jpeg", "eps", "ps", "tif", "tiff", "webp", "svgz")
@@ -191,3 +191,11 @@ def save_animation(anim: Any, path: str | os.PathLike[str], fps: int) -> None:
         raise InvalidInputError(f"cannot write an animation to {str(path)!r}: use .gif (or .mp4 with ffmpeg)")
     with atomic_output(path) as tmp:
         anim.save(tmp, writer=writer)
+
+
+def short_name(name: str, width: int = 40) -> str:
+    """An object's name for a figure or page title: a long path keeps its file name (it hid the values)."""
+    if len(name) <= width:
+        return name
+    base = os.path.basename(name)
+    return base if len(base) <= width else "..." + base[-(width - 3):]

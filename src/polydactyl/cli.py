@@ -220,13 +220,9 @@ def _print_info(out: dict[str, Any]) -> None:
 
 
 def _short_name(obj: str, width: int = 40) -> str:
-    """An object's name for a figure title: a long path keeps its file name (it hid the values)."""
-    import os
+    from ._output import short_name
 
-    if len(obj) <= width:
-        return obj
-    base = os.path.basename(obj)
-    return base if len(base) <= width else "..." + base[-(width - 3):]
+    return short_name(obj, width)
 
 
 def _int_option(name: str, value: str) -> int:

@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from .._output import short_name
 from .._typing import FloatArray
 from ..errors import InvalidInputError, MissingDependencyError
 
@@ -379,9 +380,9 @@ def view(obj: Any = None, result: Any = None, *, html: str | os.PathLike[str] | 
     page = _Page(dim, _extent(G, *_doc_points(doc)))
     if G is not None:
         if F is None:
-            page.outline(G, _short(str(name)))
+            page.outline(G, short_name(str(name), 48))
         else:
-            page.mesh(G, F, _short(str(name)))
+            page.mesh(G, F, short_name(str(name), 48))
     if kind == "grasp":
         from ..io import parse_grasp
 
@@ -391,15 +392,10 @@ def view(obj: Any = None, result: Any = None, *, html: str | os.PathLike[str] | 
     except (KeyError, TypeError, ValueError, IndexError) as exc:
         raise InvalidInputError(f"a malformed {kind} document ({type(exc).__name__}: {exc}); view the "
                                 "unedited --json output of the command that made it") from None
-    fig = page.figure(title or f"{_short(str(name))}: {heading}", frames, labels)
+    fig = page.figure(title or f"{short_name(str(name), 48)}: {heading}", frames, labels)
     if html is not None:
         write_html(fig, html)
     return fig
-
-
-def _short(name: str, width: int = 48) -> str:
-    base = os.path.basename(name)
-    return name if len(name) <= width else (base if len(base) <= width else "..." + base[-(width - 3):])
 
 
 def _doc_dimension(doc: Any) -> int:
