@@ -231,7 +231,7 @@ def test_face_pair_exact_test_against_dense_sampling():
 def test_face_pairs_equal_brute_force(spec, mu):
     o = pd.load(spec)
     m = o if isinstance(o, pd.Mesh) else o.to_mesh(1)
-    fp = antipodal_face_pairs(m, mu)
+    fp = antipodal_face_pairs(m, mu, finger_radius=0)
     F = m.faces
     brute = set()
     for i in range(len(F)):
@@ -253,7 +253,7 @@ def test_face_pairs_equal_brute_force(spec, mu):
 def test_box_face_pairs_closed_form():
     # opposite faces only: 3 face pairs x 2 x 2 triangles, for any mu > 0
     for mu in (0.05, 0.3):
-        assert antipodal_face_pairs("box:2,1,0.5", mu).total == 12
+        assert antipodal_face_pairs("box:2,1,0.5", mu, finger_radius=0).total == 12
 
 
 def test_face_pairs_bad_input():

@@ -442,12 +442,30 @@ def _hull_batch(W, tol_rel, want_volume, D):  # type: ignore[no-untyped-def]  # 
     return status, off, nrm, vol, nfac
 
 
+# One entry point per wrench-space dimension, each passing D as a constant: called from Python, a kernel
+# that asks ``literally(D)`` goes through numba's compile path on every call (about 16 ms, reloading it from
+# the disk cache), while these compile once and dispatch like any kernel. Other dimensions keep that path.
+@njit()
+def _hull_batch3(W, tol_rel, want_volume):  # type: ignore[no-untyped-def]  # pragma: no cover - numba
+    return _hull_batch(W, tol_rel, want_volume, 3)
+
+
+@njit()
+def _hull_batch6(W, tol_rel, want_volume):  # type: ignore[no-untyped-def]  # pragma: no cover - numba
+    return _hull_batch(W, tol_rel, want_volume, 6)
+
+
 def hull_offsets_batch(
     W: FloatArray, tol_rel: float = 1e-12, want_volume: bool = False
 ) -> tuple[IntArray, FloatArray, FloatArray, FloatArray, IntArray]:
     """Hulls of a batch ``(B, N, D)``: status, min offset, weakest normal, volume, facet count."""
     A = np.ascontiguousarray(W, dtype=np.float64)
-    return _hull_batch(A, float(tol_rel), bool(want_volume), int(A.shape[2]))
+    D = int(A.shape[2])
+    if D == 3:
+        return _hull_batch3(A, float(tol_rel), bool(want_volume))
+    if D == 6:
+        return _hull_batch6(A, float(tol_rel), bool(want_volume))
+    return _hull_batch(A, float(tol_rel), bool(want_volume), D)
 
 
 @njit()
@@ -456,11 +474,25 @@ def _hull_one(P, tol_rel, want_volume, D):  # type: ignore[no-untyped-def]  # pr
     return _hull(P, tol_rel, want_volume, _workspace(D, 64 * (D + 1)), D)
 
 
+@njit()
+def _hull_one3(P, tol_rel, want_volume):  # type: ignore[no-untyped-def]  # pragma: no cover - numba
+    return _hull_one(P, tol_rel, want_volume, 3)
+
+
+@njit()
+def _hull_one6(P, tol_rel, want_volume):  # type: ignore[no-untyped-def]  # pragma: no cover - numba
+    return _hull_one(P, tol_rel, want_volume, 6)
+
+
 def hull_offsets(
     P: FloatArray, tol_rel: float = 1e-12, want_volume: bool = False
 ) -> tuple[int, float, FloatArray, float, IntArray, int]:
     """Hull of one point set ``(N, D)``: see the module docstring. Returns a vertex mask too."""
     A = np.ascontiguousarray(P, dtype=np.float64)
     D = int(A.shape[1])
-    s, d, n, v, mask, k, _ = _hull_one(A, float(tol_rel), bool(want_volume), D)
+    one = {3: _hull_one3, 6: _hull_one6}.get(D)
+    if one is not None:
+        s, d, n, v, mask, k, _ = one(A, float(tol_rel), bool(want_volume))
+    else:
+        s, d, n, v, mask, k, _ = _hull_one(A, float(tol_rel), bool(want_volume), D)
     return int(s), float(d), n, float(v), mask, int(k)

@@ -377,14 +377,17 @@ def _fmt(x: float | None) -> str:
 @click.option("--equilibrium", "k_eq", is_flag=True, help="At most D+1 fingers in equilibrium.")
 @click.option("--closure", "k_cl", is_flag=True, help="At most 2D fingers in force closure (default).")
 @click.option("--minimal", "k_min", is_flag=True, help="D+1 fingers in force closure, best margin.")
-@click.option("--budget", type=_SECONDS, default=10.0, show_default=True,
-              help="Seconds the minimal search may spend.")
+@click.option("--evaluations", type=_COUNT, default=300, show_default=True,
+              help="Face tuples the minimal search may try (deterministic).")
+@click.option("--budget", type=_SECONDS, default=None,
+              help="A cap in seconds on the minimal search (the result then depends on the machine's load).")
 @click.option("--json", "as_json", is_flag=True, help="Print the grasp JSON document on stdout.")
 @click.option("--plot", "plot_path", default=None, metavar="FILE", type=_FIGURE,
               help="Draw the grip (PNG, SVG, PDF).")
 @_html_option
 @_finger_options
-def grip_cmd(obj: str, k_eq: bool, k_cl: bool, k_min: bool, budget: float, as_json: bool,
+def grip_cmd(obj: str, k_eq: bool, k_cl: bool, k_min: bool, evaluations: int, budget: float | None,
+             as_json: bool,
              plot_path: str | None, html_path: str | None, finger_radius: float | None,
              clearance: float | None, point_fingers: bool) -> None:
     """Synthesise a frictionless grip on OBJECT (Mishra-Schwartz-Sharir; minimal D+1-finger grips).
@@ -401,8 +404,8 @@ def grip_cmd(obj: str, k_eq: bool, k_cl: bool, k_min: bool, budget: float, as_js
 
     o = _load(obj)
     size = _finger_size(o, finger_radius, clearance, point_fingers)
-    g = grip(o, kind, budget=budget, finger_radius=size.radius,  # type: ignore[arg-type]
-             clearance=size.clearance)
+    g = grip(o, kind, budget=budget, evaluations=evaluations,  # type: ignore[arg-type]
+             finger_radius=size.radius, clearance=size.clearance)
     if plot_path is not None:
         from .viz import plot_grip
 
@@ -661,7 +664,10 @@ def quality(grasp: str, obj: str | None, mu: float | None, cone: str, task: str 
               help="Number of fingers, 2 to 5.")
 @click.option("--mu", type=_MU, default=0.5, show_default=True, help="Friction coefficient.")
 @click.option("--top", type=_COUNT, default=5, show_default=True, help="How many distinct grasps to return.")
-@click.option("--budget", type=_SECONDS, default=5.0, show_default=True, help="Seconds to spend.")
+@click.option("--evaluations", type=_COUNT, default=5000, show_default=True,
+              help="Grasps to score (deterministic: the same grasps for the same seed on any machine).")
+@click.option("--budget", type=_SECONDS, default=None,
+              help="A cap in seconds (the result then depends on the machine's speed and load).")
 @click.option("--norm", type=click.Choice(["l1", "linf"]), default="l1", show_default=True,
               help="The epsilon to maximise.")
 @click.option("--cone", default="pyramid:8", show_default=True, help="3D pyramid model.")
@@ -671,7 +677,8 @@ def quality(grasp: str, obj: str | None, mu: float | None, cone: str, task: str 
               help="Draw the best grasp (PNG, SVG, PDF).")
 @_html_option
 @_finger_options
-def plan_cmd(obj: str, fingers: int, mu: float, top: int, budget: float, norm: str, cone: str, seed: int,
+def plan_cmd(obj: str, fingers: int, mu: float, top: int, evaluations: int, budget: float | None, norm: str,
+             cone: str, seed: int,
              as_json: bool, plot_path: str | None, html_path: str | None, finger_radius: float | None,
              clearance: float | None, point_fingers: bool) -> None:
     """Plan the k-finger frictional grasps of largest epsilon on OBJECT, certified force closure.
@@ -682,8 +689,8 @@ def plan_cmd(obj: str, fingers: int, mu: float, top: int, budget: float, norm: s
 
     o = _load(obj)
     size = _finger_size(o, finger_radius, clearance, point_fingers)
-    res = plan(o, fingers, mu, top=top, budget=budget, norm=norm, cone=cone, seed=seed,
-               finger_radius=size.radius, clearance=size.clearance)
+    res = plan(o, fingers, mu, top=top, budget=budget, evaluations=evaluations, norm=norm, cone=cone,
+               seed=seed, finger_radius=size.radius, clearance=size.clearance)
     if plot_path is not None:
         from .viz.results import plot_plan
 
@@ -1089,13 +1096,13 @@ def _regions_icr(obj: str, from_path: str | None, keep: float, fingers: int, mu:
     elif mu == 0:
         from .synthesis import grip
 
-        grasp = grip(o, "minimal", budget=5.0)
+        grasp = grip(o, "minimal")
         source = f"a minimal {grasp.fingers}-finger frictionless grip"
     else:
         from .synthesis import plan
 
         size = _finger_size(o, *finger)  # the planned contacts keep the finger clearance from sharp edges
-        grasp = plan(o, fingers, mu, top=1, budget=5.0, cone=f"pyramid:{pyramid}", finger_radius=size.radius,
+        grasp = plan(o, fingers, mu, top=1, cone=f"pyramid:{pyramid}", finger_radius=size.radius,
                      clearance=size.clearance).best
         source = f"the planner's best {fingers}-finger grasp (epsilon {grasp.epsilon:.4g})"
     res = icr(o, grasp, mu=mu, keep=keep, cone=f"pyramid:{pyramid}")
@@ -1130,7 +1137,10 @@ def _regions_icr(obj: str, from_path: str | None, keep: float, fingers: int, mu:
 @click.option("--gripper", default="franka", show_default=True, help="The gripper of the poses task.")
 @click.option("--mu", type=_MU, default=0.5, show_default=True, help="Friction of plans and pairs.")
 @click.option("--top", type=_COUNT, default=5, show_default=True, help="Grasps kept per planning task.")
-@click.option("--budget", type=_SECONDS, default=1.0, show_default=True, help="Seconds per planning task.")
+@click.option("--evaluations", type=_COUNT, default=1000, show_default=True,
+              help="Grasps scored per planning task (deterministic).")
+@click.option("--budget", type=_SECONDS, default=None,
+              help="A cap in seconds per planning task (results then depend on the machine's load).")
 @click.option("--time-limit", type=_SECONDS, default=120.0, show_default=True, help="Seconds per object.")
 @click.option("--workers", type=click.IntRange(1, 1024), default=None,
               help="Local processes [default: all cores].")
@@ -1139,7 +1149,8 @@ def _regions_icr(obj: str, from_path: str | None, keep: float, fingers: int, mu:
 @click.option("--resume", is_flag=True, help="Continue a dataset: skip objects already finished.")
 @click.option("--json", "as_json", is_flag=True, help="Print the run's summary as JSON.")
 def dataset_cmd(inputs: tuple[str, ...], out_dir: str, tasks: str, gripper: str, mu: float, top: int,
-                budget: float, time_limit: float, workers: int | None, scheduler: str | None, resume: bool,
+                evaluations: int, budget: float | None, time_limit: float, workers: int | None,
+                scheduler: str | None, resume: bool,
                 as_json: bool) -> None:
     """Label objects (files, folders, globs) into a resumable Parquet grasp dataset.
 
@@ -1150,13 +1161,17 @@ def dataset_cmd(inputs: tuple[str, ...], out_dir: str, tasks: str, gripper: str,
     if workers is not None and scheduler is not None:
         raise click.UsageError("--workers and --scheduler exclude each other")
     opts = DatasetOptions(tasks=tuple(t.strip() for t in tasks.split(",") if t.strip()), mu=mu, top=top,
-                          budget=budget, time_limit=time_limit, gripper=gripper)
+                          evaluations=evaluations, budget=budget, time_limit=time_limit, gripper=gripper)
     summary = build_dataset(inputs, out_dir, opts, workers=workers, scheduler=scheduler, resume=resume)
     if as_json:
         _echo_json(summary.to_dict())
         return
     click.echo(f"{summary.out}: {summary.objects} objects: {summary.done} labelled, {summary.skipped} "
-               f"already done, {summary.failed} failed; {summary.grasps} grasps in {summary.seconds:.1f} s")
+               f"already done, {summary.failed} failed; {summary.failed_tasks} failed tasks; "
+               f"{summary.grasps} grasps in {summary.seconds:.1f} s")
+    if summary.task_failures:
+        click.echo("  failed tasks: " + ", ".join(f"{k} {v}" for k, v in summary.task_failures.items())
+                   + " (each object's task_errors column says why)")
     for f in summary.failures[:10]:
         click.echo(f"  failed: {f['path']}: {f['error']}")
     if len(summary.failures) > 10:

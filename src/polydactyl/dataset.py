@@ -70,8 +70,13 @@ class DatasetOptions:
         Friction of planned grasps and antipodal pairs.
     top : int
         Grasps kept per planning task.
-    budget : float
-        Seconds per planning task (planned grasps depend on it: the planner is time-budgeted).
+    evaluations : int
+        Grasps the planner scores per planning task (deterministic: the same dataset on any machine, with
+        any number of workers, resumed or not). Minimal grips try the library's default number of face
+        tuples.
+    budget : float, optional
+        A cap in seconds per planning task and minimal search, beside ``evaluations`` (default: none). With
+        a cap, planned grasps depend on the machine's speed and load.
     time_limit : float
         Seconds per object; tasks not started in time are skipped and the object is recorded as a failure.
     finger_fraction : float
@@ -84,7 +89,8 @@ class DatasetOptions:
     tasks: tuple[str, ...] = DEFAULT_TASKS
     mu: float = 0.5
     top: int = 5
-    budget: float = 1.0
+    evaluations: int = 1000
+    budget: float | None = None
     time_limit: float = 120.0
     finger_fraction: float = 0.04
     seed: int = 0
@@ -101,9 +107,15 @@ class DatasetOptions:
             raise InvalidInputError(f"mu must be a positive number, got {self.mu!r}")
         if not (isinstance(self.top, int) and 1 <= self.top <= 1000):
             raise InvalidInputError(f"top must be an integer in [1, 1000], got {self.top!r}")
+        ev = self.evaluations
+        if isinstance(ev, bool) or not isinstance(ev, int) or not 1 <= ev <= 10**9:
+            raise InvalidInputError(f"evaluations must be an integer in [1, 1e9], got {ev!r}")
         for name in ("budget", "time_limit"):
             v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and 0 < v <= 86400):
+            if name == "budget" and v is None:
+                continue
+            real = isinstance(v, (int, float)) and not isinstance(v, bool)
+            if not (real and math.isfinite(v) and 0 < v <= 86400):
                 raise InvalidInputError(f"{name} must be a number of seconds in (0, 86400], got {v!r}")
         if not (isinstance(self.finger_fraction, (int, float)) and 0 <= self.finger_fraction < 0.5):
             raise InvalidInputError(f"finger_fraction must be in [0, 0.5), got {self.finger_fraction!r}")
@@ -288,8 +300,8 @@ def _run_task(task: str, o: Any, key: str, opt: DatasetOptions, size: Any, ref: 
         kinds = ("equilibrium", "closure") if task == "grips" else ("minimal",)
         for kind in kinds:
             ts = time.perf_counter()
-            g = grip(o, kind, budget=max(0.1, min(opt.budget, deadline - time.perf_counter())),  # type: ignore[arg-type]
-                     seed=opt.seed, finger_radius=size.radius, clearance=size.clearance)
+            g = grip(o, kind, budget=opt.budget, seed=opt.seed,  # type: ignore[arg-type]
+                     finger_radius=size.radius, clearance=size.clearance)
             eps = epsilon(g.points, g.normals, 0.0, torque_reference=ref, torque_scale=scale).value \
                 if g.closure else 0.0
             rows.append(_grasp_row(key, f"grip:{kind}", 0, g.points, g.normals, mu=0.0, model="frictionless",
@@ -302,8 +314,7 @@ def _run_task(task: str, o: Any, key: str, opt: DatasetOptions, size: Any, ref: 
         if int(o.dimension) == 3 and k == 2:
             return rows
         ts = time.perf_counter()
-        left = deadline - time.perf_counter()
-        res = plan(o, k, opt.mu, top=opt.top, budget=max(0.05, min(opt.budget, left)), seed=opt.seed,
+        res = plan(o, k, opt.mu, top=opt.top, budget=opt.budget, evaluations=opt.evaluations, seed=opt.seed,
                    finger_radius=size.radius, clearance=size.clearance)
         dt = (time.perf_counter() - ts) / max(1, len(res.grasps))
         for r, pg in enumerate(res.grasps):
@@ -415,6 +426,8 @@ class DatasetSummary:
     seconds: float
     workers: Any
     failures: list[dict[str, str]] = field(default_factory=list)
+    failed_tasks: int = 0
+    task_failures: dict[str, int] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready."""
@@ -477,11 +490,14 @@ def build_dataset(
     t0 = time.perf_counter()
     done = failed = ngrasps = 0
     failures: list[dict[str, str]] = []
+    task_failures: dict[str, int] = {}
     bar = _progress(len(todo), progress)
     used_workers: Any = None
     try:
         for result in _execute(todo, options, workers, scheduler):
             _commit(outp, result)
+            for task in json.loads(result["object"].get("task_errors") or "{}"):
+                task_failures[task] = task_failures.get(task, 0) + 1
             if result["error"] is None:
                 done += 1
                 ngrasps += len(result["grasps"])
@@ -494,7 +510,8 @@ def build_dataset(
     finally:
         bar.close()
     summary = DatasetSummary(str(outp), len(paths), done, skipped, failed, ngrasps,
-                             time.perf_counter() - t0, used_workers, failures)
+                             time.perf_counter() - t0, used_workers, failures,
+                             sum(task_failures.values()), dict(sorted(task_failures.items())))
     fail_dir = outp / "failures"
     recorded = sorted(q.name for q in fail_dir.glob("*.json")) if fail_dir.is_dir() else []
     write_json(outp / "manifest.json", {**summary.to_dict(), "options": asdict(options),

@@ -12,8 +12,10 @@ grasp executable:
 
 Distances are Euclidean (to the nearest sharp-edge segment in 3D, the nearest sharp corner in 2D).
 ``FingerSize()`` (both zero) keeps the point-finger results of the papers and their finger-count bounds.
-``FingerSize.auto(obj)`` is the command line's default: radius and clearance 4% of the object's largest
-radius (the distance from its centroid to its farthest boundary point).
+``FingerSize.auto(obj)`` is the default of the library and the command line alike: radius and clearance 4%
+of the object's largest radius (the distance from its centroid to its farthest boundary point). Every
+synthesis function takes ``finger_radius=None, clearance=None`` for it, and ``finger_radius=0`` for point
+fingers (:meth:`FingerSize.resolve`).
 """
 
 from __future__ import annotations
@@ -78,6 +80,20 @@ class FingerSize:
         r = AUTO_FRACTION * rho if radius is None else float(radius)
         c = r if clearance is None else float(clearance)
         return cls(r, c)
+
+    @classmethod
+    def resolve(cls, obj: Any, radius: Any = None, clearance: Any = None) -> FingerSize:
+        """What a function's ``finger_radius`` and ``clearance`` arguments mean on ``obj``.
+
+        ``None`` is the default of the library and the command line alike (:meth:`auto`: ``AUTO_FRACTION``
+        of the largest radius, the clearance equal to the radius); ``finger_radius=0`` (clearance then 0)
+        gives the papers' point fingers.
+        """
+        from ._validate import real_scalar
+
+        r = None if radius is None else real_scalar(radius, "finger radius", lo=0.0)
+        c = None if clearance is None else real_scalar(clearance, "finger clearance", lo=0.0)
+        return cls.auto(obj, radius=r, clearance=c)
 
     @classmethod
     def of(cls, value: Any) -> FingerSize:

@@ -548,10 +548,10 @@ def _facet_rows(f: Any, i: int, mesh: Any = None, clearance: float = 0.0) -> tup
     With a ``clearance`` (and the ``mesh``), every side lying on a sharp edge of the mesh
     (:func:`polydactyl.fingers.sharp_edges`) moves inward by it.
     """
-    V = np.asarray(f.polygon.vertices, dtype=np.float64)
-    if not f.polygon.is_convex or f.holes:
+    if not f.convex:
         raise InvalidInputError(f"facet {i} is not convex (or has holes); force-closure regions need convex "
                                 f"facets: split it into convex pieces (e.g. triangulate the mesh's facet)")
+    V = np.asarray(f.polygon.vertices, dtype=np.float64)
     E = np.roll(V, -1, axis=0) - V
     A = np.stack([-E[:, 1], E[:, 0]], axis=1)  # inward for a counter-clockwise polygon
     A /= np.linalg.norm(A, axis=1, keepdims=True)
@@ -834,8 +834,8 @@ def _rescaled(r: Region, c0: FloatArray, s0: float, index: list[int]) -> Region:
 
 
 def force_closure_regions(obj: Any, *, fingers: int = 4, mu: float = 0.5, pyramid: int = 8, top: int = 5,
-                          refine: int | None = None, finger_radius: float = 0.0,
-                          clearance: float = 0.0) -> RegionSearch:
+                          refine: int | None = None, finger_radius: float | None = None,
+                          clearance: float | None = None) -> RegionSearch:
     """Search a polyhedron's facet quadruples for the largest independent force-closure regions.
 
     Every quadruple of facets is pruned unless its inward normals ``theta``-positively span ``R^3``
@@ -849,7 +849,9 @@ def force_closure_regions(obj: Any, *, fingers: int = 4, mu: float = 0.5, pyrami
 
     ``clearance`` keeps every region (hence every grasp drawn from it, the representative grasp included)
     that far from the sharp edges; ``finger_radius`` is recorded, and representative grasps whose contacts
-    are closer than two radii are dropped (with a count in ``stats``).
+    are closer than two radii are dropped (with a count in ``stats``). Both default (``None``) to the
+    library's finger size, 4% of the object's largest radius (:mod:`polydactyl.fingers`); ``finger_radius=0``
+    gives the papers' point fingers.
     """
     fingers = integer(fingers, "fingers", lo=3, hi=4)
     mu = real_scalar(mu, "mu", lo=0.0, hi=1e6)
@@ -857,16 +859,17 @@ def force_closure_regions(obj: Any, *, fingers: int = 4, mu: float = 0.5, pyrami
     top = integer(top, "top", lo=1, hi=100_000)
     if refine is not None:
         refine = integer(refine, "refine", lo=1, hi=100_000)
-    finger_radius = real_scalar(finger_radius, "finger_radius", lo=0.0)
-    clearance = real_scalar(clearance, "clearance", lo=0.0)
     import time
 
+    from .fingers import FingerSize
     from .objects import load
 
     o = load(obj)
     if getattr(o, "kind", None) != "mesh":
         raise InvalidInputError(f"force-closure regions need a polyhedral mesh; {getattr(o, 'name', obj)} "
                                 f"is a {getattr(o, 'kind', type(o).__name__)}")
+    size0 = FingerSize.resolve(o, finger_radius, clearance)
+    finger_radius, clearance = size0.radius, size0.clearance
     # the LPs run on the object moved to its centroid and scaled to unit size (HiGHS's tolerances are
     # absolute: at 1e-6 m they swallowed the regions, at 1e6 m from the origin they found none), and the
     # regions are mapped back: every result is invariant under translation and scaling

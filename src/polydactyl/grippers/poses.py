@@ -446,7 +446,7 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
         if isinstance(val, bool) or not isinstance(val, int) or not 1 <= val <= 100_000:
             raise InvalidInputError(f"{name} must be an integer in [1, 100000], got {val!r}")
     size = FingerSize(0.0, float(pad_clearance))
-    fp = antipodal_face_pairs(m, mu, clearance=size.clearance)
+    fp = antipodal_face_pairs(m, mu, finger_radius=0.0, clearance=size.clearance)
     if len(fp) == 0:
         raise InvalidInputError(f"{m.name}: no antipodal face pair within the friction angle atan({mu:g}) "
                                 f"with contacts {size.clearance:g} from the sharp edges (the {g.name} pads' "

@@ -216,7 +216,12 @@ def validate_surface(vertices: FloatArray, faces: IntArray, tol: float) -> Surfa
 
 @dataclass(frozen=True, eq=False)
 class Facet:
-    """A maximal planar region of a mesh's boundary.
+    """A maximal planar region of a mesh's boundary: a set of coplanar triangles.
+
+    A real mesh's facet can have holes, pinched vertices and a boundary that touches itself, so a facet is
+    its triangles first; its boundary is made a simple polygon only on demand (:attr:`polygon`), and
+    :attr:`convex` says whether it is one convex polygon without holes (what the algorithms that need
+    half-planes use; the others work triangle by triangle).
 
     Attributes
     ----------
@@ -226,10 +231,10 @@ class Facet:
         Outward unit normal (the inward normal is ``-normal``).
     origin, a, b : (3,) float
         Frame: a point of the facet is ``origin + u a + v b``; ``a x b = normal``.
-    polygon : Polygon
-        The outer boundary in ``(u, v)`` coordinates, counter-clockwise, collinear vertices removed.
-    holes : tuple of (h, 2) float arrays
-        Inner boundary loops in ``(u, v)`` (rare for meshes of solids).
+    loops : tuple of (m, 2) float arrays
+        The boundary loops in ``(u, v)``, the one enclosing the largest area first.
+    triangles : (f, 3, 2) float
+        The facet's triangles in ``(u, v)``, counter-clockwise.
     area : float
     """
 
@@ -238,14 +243,41 @@ class Facet:
     origin: FloatArray
     a: FloatArray
     b: FloatArray
-    polygon: Polygon
-    holes: tuple[FloatArray, ...]
+    loops: tuple[FloatArray, ...]
+    triangles: FloatArray
     area: float
 
     @property
     def inward_normal(self) -> FloatArray:
         """(3,) float."""
         return -self.normal
+
+    @property
+    def holes(self) -> tuple[FloatArray, ...]:
+        """Inner boundary loops in ``(u, v)`` (and the extra loops of a boundary that touches itself)."""
+        return self.loops[1:]
+
+    @cached_property
+    def polygon(self) -> Polygon:
+        """The outer boundary as a simple polygon in ``(u, v)``, counter-clockwise, collinear points removed.
+
+        Raises
+        ------
+        InvalidInputError
+            The boundary touches or crosses itself (a pinched facet): use :attr:`triangles`.
+        """
+        return Polygon.create(self.loops[0], name="facet", clean=True)
+
+    @cached_property
+    def convex(self) -> bool:
+        """True when the facet is one convex polygon without holes (its area equals the polygon's)."""
+        if len(self.loops) != 1:
+            return False
+        try:
+            poly = self.polygon
+        except PolydactylError:
+            return False
+        return bool(poly.is_convex) and abs(poly.area - self.area) <= 1e-9 * max(self.area, 1e-300)
 
     def to_world(self, uv: ArrayLike) -> FloatArray:
         """Map ``(..., 2)`` facet coordinates to ``(..., 3)`` points."""
@@ -544,10 +576,16 @@ class Mesh:
         uv_loops = [np.stack([(self.vertices[lp] - o) @ a, (self.vertices[lp] - o) @ b], 1) for lp in loops]
         signed = [0.5 * float(np.sum(q[:, 0] * np.roll(q[:, 1], -1) - np.roll(q[:, 0], -1) * q[:, 1]))
                   for q in uv_loops]
-        k = int(np.argmax(np.abs(signed)))
-        poly = Polygon.create(uv_loops[k], name=f"{self.name} facet", clean=True)
-        holes = tuple(q for i, q in enumerate(uv_loops) if i != k)
-        return Facet(g, nrm, o, a, b, poly, holes, float(areas.sum()))
+        order = np.argsort(-np.abs(signed), kind="stable")
+        outer = uv_loops[int(order[0])]
+        if signed[int(order[0])] < 0:
+            outer = outer[::-1]
+        tri = np.stack([(self._tri[g] - o) @ a, (self._tri[g] - o) @ b], axis=-1)
+        e1, e2 = tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]
+        cw = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0] < 0
+        tri[cw] = tri[cw][:, ::-1]
+        lps = (outer, *(uv_loops[int(i)] for i in order[1:]))
+        return Facet(g, nrm, o, a, b, lps, np.ascontiguousarray(tri), float(areas.sum()))
 
     @property
     def exceptional(self) -> bool:

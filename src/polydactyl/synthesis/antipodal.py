@@ -1228,8 +1228,12 @@ def face_pair_witness(mesh: Any, i: int, j: int, mu: float, triangles: FloatArra
     return margin >= 0, np.stack([pa, pb]), margin
 
 
+_WITNESS_SCAN = 20_000
+"""Most witness chords computed while looking for ones at least two finger radii long."""
+
+
 def antipodal_face_pairs(mesh: Any, mu: float, *, top: int | None = None, cap: int = 5_000_000,
-                         finger_radius: float = 0.0, clearance: float = 0.0) -> FacePairs:
+                         finger_radius: float | None = None, clearance: float | None = None) -> FacePairs:
     """All face pairs of a mesh with a chord inside both friction cones (exact), ranked by margin.
 
     A pair (i, j) qualifies iff some chord ``b - a`` (``a`` on face i, ``b`` on face j) makes an angle of at
@@ -1250,12 +1254,15 @@ def antipodal_face_pairs(mesh: Any, mu: float, *, top: int | None = None, cap: i
         computed for the first ``top``, or 100 when ``top`` is None.
     cap : int
         Most pairs stored (all are counted in ``total``).
-    finger_radius : float
-        Fingertip radius: witness chords shorter than two radii are dropped.
-    clearance : float
-        Keep contacts this far from the sharp edges: each triangle is first drawn toward its centroid
-        (:func:`polydactyl.fingers.shrink_triangles`, conservative near corners), so every chord between two
-        shrunk triangles clears the edges; triangles too small for the clearance take no part.
+    finger_radius : float, optional
+        Fingertip radius: witness chords shorter than two radii are dropped (the ranking is scanned until
+        ``top`` long ones are found). Default (``None``): 4% of the mesh's largest radius, as on the command
+        line (:mod:`polydactyl.fingers`); ``0``: point fingers.
+    clearance : float, optional
+        Keep contacts this far from the sharp edges (default: the finger radius): each triangle is first
+        drawn toward its centroid (:func:`polydactyl.fingers.shrink_triangles`, conservative near corners),
+        so every chord between two shrunk triangles clears the edges; triangles too small for the clearance
+        take no part.
 
     Returns
     -------
@@ -1264,8 +1271,6 @@ def antipodal_face_pairs(mesh: Any, mu: float, *, top: int | None = None, cap: i
     mu = real_scalar(mu, "mu", lo=0.0)
     if top is not None:
         top = integer(top, "top", lo=1)
-    finger_radius = real_scalar(finger_radius, "finger_radius", lo=0.0)
-    clearance = real_scalar(clearance, "clearance", lo=0.0)
     from ..objects import Mesh, load
 
     m = load(mesh)
@@ -1275,7 +1280,7 @@ def antipodal_face_pairs(mesh: Any, mu: float, *, top: int | None = None, cap: i
         raise InvalidInputError(f"antipodal pairs within a friction angle need mu > 0, got {mu!r}")
     from ..fingers import FingerSize, shrink_triangles
 
-    size = FingerSize(finger_radius, clearance)
+    size = FingerSize.resolve(m, finger_radius, clearance)
     theta = float(np.arctan(mu))
     T = np.ascontiguousarray(m._tri, dtype=np.float64)
     N = np.ascontiguousarray(m.inward_normals, dtype=np.float64)
@@ -1289,18 +1294,34 @@ def antipodal_face_pairs(mesh: Any, mu: float, *, top: int | None = None, cap: i
                                            np.ascontiguousarray(F[live]), theta, int(cap))
     oi, oj = live[oi], live[oj]
     rank = np.argsort(-om, kind="stable")
-    if top is not None:
-        rank = rank[:top]
-    oi, oj, om = oi[rank].astype(np.int64), oj[rank].astype(np.int64), om[rank].astype(np.float64)
-    nw = min(len(oi), top if top is not None else 100)
-    pts = np.empty((nw, 2, 3))
-    for t in range(nw):
-        _, pts[t], _ = face_pair_witness(m, int(oi[t]), int(oj[t]), mu, T)
-    if size.radius > 0 and nw:
-        long = np.linalg.norm(pts[:, 1] - pts[:, 0], axis=1) >= 2 * size.radius
-        oi, oj, om, pts = np.r_[oi[:nw][long], oi[nw:]], np.r_[oj[:nw][long], oj[nw:]], \
-            np.r_[om[:nw][long], om[nw:]], pts[long]
-        nw = len(pts)
+    want = top if top is not None else 100
+    if size.radius > 0:
+        # witness chords shorter than two radii are dropped, so the scan goes down the ranking until it has
+        # ``want`` long ones (a thin part's best pairs can all be too short while thicker parts have pairs)
+        oi, oj, om = oi[rank].astype(np.int64), oj[rank].astype(np.int64), om[rank].astype(np.float64)
+        got: list[int] = []
+        wit: list[FloatArray] = []
+        scan = min(len(oi), _WITNESS_SCAN)
+        t = 0
+        while t < scan and len(got) < want:
+            _, w, _ = face_pair_witness(m, int(oi[t]), int(oj[t]), mu, T)
+            if np.linalg.norm(w[1] - w[0]) >= 2 * size.radius:
+                got.append(t)
+                wit.append(w)
+            t += 1
+        rest = np.arange(t, len(oi)) if top is None else np.zeros(0, dtype=np.int64)
+        sel = np.r_[np.asarray(got, dtype=np.int64), rest]
+        oi, oj, om = oi[sel], oj[sel], om[sel]
+        nw = len(got)
+        pts = np.asarray(wit, dtype=np.float64).reshape(nw, 2, 3)
+    else:
+        if top is not None:
+            rank = rank[:top]
+        oi, oj, om = oi[rank].astype(np.int64), oj[rank].astype(np.int64), om[rank].astype(np.float64)
+        nw = min(len(oi), want)
+        pts = np.empty((nw, 2, 3))
+        for t in range(nw):
+            _, pts[t], _ = face_pair_witness(m, int(oi[t]), int(oj[t]), mu, T)
     nrm = np.stack([N[oi[:nw]], N[oj[:nw]]], axis=1)
     gamma = 0.01 * float(m.largest_radius)
     closure = np.zeros(nw, dtype=bool)

@@ -17,7 +17,9 @@ balance ``sum alpha_i Gamma(x_i) = 0`` is bilinear in ``(alpha_i, u_i, v_i)``; w
 ``(alpha_i, beta_i, gamma_i) = (alpha_i, alpha_i u_i, alpha_i v_i)`` it is linear, and so is
 "``(u_i, v_i)`` inside face ``i``" (homogeneous half-planes). One LP per face tuple maximises
 ``t = min alpha_i`` with ``sum alpha_i = 1``; ``t > 0`` (and full rank) is closure. Face tuples come first
-from the closure grip's faces (``C(2D, D+1)`` tuples), then at random by area, within a time budget.
+from the closure grip's faces (``C(2D, D+1)`` tuples), then at random by area, within a budget of face
+tuples (``DEFAULT_TUPLES``: deterministic for a seed) and optionally of seconds (a cap that makes the result
+depend on the machine's load).
 
 Every grip is certified by :func:`polydactyl.force_closure` on its contacts (frictionless): equilibrium
 residual, closure margin and certificate are reported. Exceptional objects (disc, sphere, cylinder and
@@ -26,7 +28,9 @@ other surfaces of revolution) admit no closure grip, and the answer says so.
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
+import math
 import time
 from dataclasses import dataclass, field
 from typing import Any, Literal
@@ -48,6 +52,9 @@ from ._fused import mesh_rows, mesh_stream
 __all__ = ["Grip", "boundary_wrenches", "grip"]
 
 Kind = Literal["equilibrium", "closure", "minimal"]
+
+DEFAULT_TUPLES = 300
+"""Face tuples the minimal-grip search tries by default."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -282,10 +289,11 @@ def grip(
     obj: Any,
     kind: Kind = "closure",
     *,
-    budget: float = 10.0,
+    budget: float | None = None,
+    evaluations: int | None = DEFAULT_TUPLES,
     seed: int = 0,
-    finger_radius: float = 0.0,
-    clearance: float = 0.0,
+    finger_radius: float | None = None,
+    clearance: float | None = None,
 ) -> Grip:
     """Synthesise a frictionless grip on a polygon, a mesh or a smooth shape.
 
@@ -297,15 +305,22 @@ def grip(
     kind : {"equilibrium", "closure", "minimal"}
         ``equilibrium``: at most ``D + 1`` fingers in equilibrium. ``closure``: at most ``2D`` fingers in
         force closure. ``minimal``: ``D + 1`` fingers in force closure with the largest margin found.
-    budget : float
-        Seconds the minimal search may spend on face tuples.
+    budget : float, optional
+        Seconds the minimal search may spend on face tuples: a cap (results then depend on the machine's
+        load).
+    evaluations : int, optional
+        Face tuples the minimal search may try (default ``DEFAULT_TUPLES``): deterministic for a seed.
+        ``None`` with a ``budget`` searches by time alone.
     seed : int
         Seed of the random face tuples of the minimal search.
-    finger_radius : float
-        Fingertip radius: no two contacts closer than ``2 finger_radius`` (see :mod:`polydactyl.fingers`).
-    clearance : float
-        No contact closer than this to a sharp edge of the object. With both zero (the default) the grips
-        are the papers' point-finger grips and keep their finger-count bounds. With a clearance, the
+    finger_radius : float, optional
+        Fingertip radius: no two contacts closer than ``2 finger_radius``. Default (``None``): 4% of the
+        object's largest radius, as on the command line (:mod:`polydactyl.fingers`); ``0`` gives the papers'
+        point fingers.
+    clearance : float, optional
+        No contact closer than this to a sharp edge of the object (default: the finger radius). With both
+        zero (``finger_radius=0``) the grips are the papers' point-finger grips and keep their finger-count
+        bounds. With a clearance, the
         construction's boundary points are drawn toward their facet's centroid (a homothety, which keeps
         the facet's integral of the wrench map, so the divergence argument still balances them); a facet
         too small to hold a finger is left out, and the balancing weights then come from the closure LP.
@@ -326,17 +341,58 @@ def grip(
     SolverError
         When even the reference reduction yields a grip that fails its own certificate (never returned).
     """
-    budget = real_scalar(budget, "budget", lo=0.0, hi=86_400.0, lo_open=True)
+    from .._validate import integer
+
+    secs = math.inf if budget is None else real_scalar(budget, "budget", lo=0.0, hi=86_400.0, lo_open=True)
+    if evaluations is not None:
+        tuples = float(integer(evaluations, "evaluations", lo=1, hi=10**9))
+    elif budget is None:
+        raise InvalidInputError("give a budget: evaluations (deterministic) or budget (seconds), or both")
+    else:
+        tuples = math.inf
+    bud = _Budget(secs, tuples)
     make_rng(seed)  # validated whether or not this kind uses it
     if kind not in ("equilibrium", "closure", "minimal"):
         raise InvalidInputError(f"kind must be 'equilibrium', 'closure' or 'minimal', got {kind!r}")
     solid, name, original, analytic = _as_solid(obj)
-    size = FingerSize(finger_radius, clearance)
+    size = FingerSize.resolve(solid, finger_radius, clearance)
     t0 = time.perf_counter()
+    # the construction runs on the object moved to its centroid and scaled to unit size (the LPs' tolerances
+    # are absolute: a 1e-6 m object far from the origin lost its minimal grips) and is mapped back, so every
+    # grip is the same under translation and scaling
+    c0, s0 = np.asarray(solid.centroid, dtype=np.float64), float(solid.largest_radius)
+    if np.allclose(c0, 0.0, atol=1e-12 * s0) and abs(s0 - 1.0) < 1e-12:
+        return _grip_unit(solid, name, original, analytic, kind, bud, seed, size, t0)
+    unit = dataclasses.replace(solid, vertices=(np.asarray(solid.vertices) - c0) / s0)
+    g = _grip_unit(unit, name, original, analytic, kind, bud, seed,
+                   FingerSize(size.radius / s0, size.clearance / s0, size.sharp_angle), t0, s0)
+    ed = None if g.edge_distance is None else g.edge_distance * s0
+    return dataclasses.replace(g, points=g.points * s0 + c0, torque_reference=c0, solid=solid,
+                               torque_scale=g.torque_scale * s0, size=size, edge_distance=ed)
+
+
+@dataclass(frozen=True)
+class _Budget:
+    """The minimal search's budget: seconds (a cap) and face tuples (deterministic); ``inf`` when unset."""
+
+    seconds: float
+    tuples: float
+
+    def __str__(self) -> str:
+        parts = [] if math.isinf(self.tuples) else [f"{int(self.tuples)} face tuples"]
+        return " and ".join(parts + ([] if math.isinf(self.seconds) else [f"{self.seconds:g} s"]))
+
+
+def _grip_unit(solid: Polygon | Mesh, name: str, original: str, analytic: bool | None, kind: str,
+               budget: _Budget, seed: int, size: FingerSize, t0: float, unit: float = 1.0) -> Grip:
+    """:func:`grip` on an object at unit size (centroid at the origin, largest radius 1).
+
+    ``unit`` is the object's real largest radius: lengths in messages are given at the real size.
+    """
     if not size.point:
         if kind != "equilibrium" and analytic:
             raise InfeasibleError(_exceptional_reason(original, solid.dimension))
-        return _grip_reference(solid, name, kind, budget, seed, t0, size)
+        return _grip_reference(solid, name, kind, budget, seed, t0, size, unit)
     if isinstance(solid, Mesh):
         if kind != "equilibrium" and analytic:
             raise InfeasibleError(_exceptional_reason(original, 3))
@@ -351,8 +407,8 @@ def grip(
 
 
 def _grip_reference(
-    solid: Polygon | Mesh, name: str, kind: str, budget: float, seed: int, t0: float,
-    size: FingerSize | None = None,
+    solid: Polygon | Mesh, name: str, kind: str, budget: _Budget, seed: int, t0: float,
+    size: FingerSize | None = None, unit: float = 1.0,
 ) -> Grip:
     """MSS grips on the materialised wrench set (polygons always; meshes when the fused path fails)."""
     size = size or FingerSize()
@@ -363,7 +419,7 @@ def _grip_reference(
         _check_full_rank(W[:: max(1, len(W) // 20000)], name)
     mode = "equilibrium" if kind == "equilibrium" else "closure"
     if size.clearance > 0:
-        pts, nrm, W, w, faces = _clear_of_edges(solid, name, mode, pts, nrm, w, faces, size)
+        pts, nrm, W, w, faces = _clear_of_edges(solid, name, mode, pts, nrm, w, faces, size, unit)
     reduce = caratheodory if mode == "equilibrium" else steinitz
     g: Grip | None = None
     # the fast reduction first; Mishra's (1995) pivot reduction (slow, robust) if its grip fails its check
@@ -383,16 +439,13 @@ def _grip_reference(
         raise SolverError(f"{name}: the {mode} grip failed its own certificate{margin}; not returned")
     near = np.inf if g.edge_distance is None else float(g.edge_distance.min())
     if size.clearance > 0 and near < size.clearance * (1 - 1e-9):
-        raise SolverError(f"{name}: the {mode} grip came {near:.3g} from a sharp edge, inside the clearance "
-                          f"{size.clearance:.3g}; not returned")
+        raise SolverError(f"{name}: the {mode} grip came {near * unit:.3g} from a sharp edge, inside the "
+                          f"clearance {size.clearance * unit:.3g}; not returned")
     if size.radius > 0 and min_spacing(g.points) < 2 * size.radius * (1 - 1e-9):
-        raise InfeasibleError(
-            f"{name}: the {mode} grip has two fingers {min_spacing(g.points):.3g} apart, closer than two "
-            f"finger radii ({2 * size.radius:.3g}), on different facets; lower finger_radius"
-        )
+        g = _respaced(g, solid, name, mode, pts, nrm, W, faces, t0, size, unit)
     if kind != "minimal":
         return g
-    return _minimal(solid, name, g, budget, seed, t0, size)
+    return _minimal(solid, name, g, budget, seed, t0, size, unit)
 
 
 _LADDER = (1.0, 0.75, 0.5, 0.3, 0.15, 0.0)
@@ -411,7 +464,7 @@ def _cells(solid: Polygon | Mesh, faces: IntArray) -> tuple[IntArray, FloatArray
     centres: list[FloatArray] = []
     tri_c = solid._tri.mean(axis=1)
     for fc in solid.facets:
-        if fc.polygon.is_convex and not fc.holes:
+        if fc.convex:
             a = solid.face_areas[fc.faces]
             cell_of_face[fc.faces] = len(centres)
             centres.append((tri_c[fc.faces] * a[:, None]).sum(axis=0) / a.sum())
@@ -424,7 +477,7 @@ def _cells(solid: Polygon | Mesh, faces: IntArray) -> tuple[IntArray, FloatArray
 
 def _clear_of_edges(
     solid: Polygon | Mesh, name: str, mode: str, pts: FloatArray, nrm: FloatArray, w: FloatArray,
-    faces: IntArray, size: FingerSize,
+    faces: IntArray, size: FingerSize, unit: float = 1.0,
 ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, IntArray]:
     """Draw the construction's points toward their cells' centroids until they clear the sharp edges."""
     cl = size.clearance
@@ -468,8 +521,8 @@ def _clear_of_edges(
         dropped = 0
     if len(pts) == 0:
         raise InfeasibleError(
-            f"{name}: no facet can hold a finger {cl:.3g} from the sharp edges (the object is smaller than "
-            "the clearance); lower clearance"
+            f"{name}: no facet can hold a finger {cl * unit:.3g} from the sharp edges (the object is smaller "
+            "than the clearance); lower clearance"
         )
     W = wrench(pts, nrm, torque_reference=c0, torque_scale=rho)
     if dropped:
@@ -479,7 +532,7 @@ def _clear_of_edges(
         if not ok:
             raise InfeasibleError(
                 f"{name}: leaving out the {dropped // (2 if solid.dimension == 2 else 3)} cells that cannot "
-                f"hold a finger {cl:.3g} from the sharp edges, the rest admit no frictionless {mode} "
+                f"hold a finger {cl * unit:.3g} from the sharp edges, the rest admit no frictionless {mode} "
                 f"(margin {r.margin:.3g}); lower clearance"
             )
         alpha = np.asarray(r.combination, dtype=np.float64)
@@ -510,6 +563,67 @@ def _spaced(g: Grip, solid: Polygon | Mesh, name: str, mode: str, t0: float, siz
         return g
     return _certify(mode, name, pts, nrm, f / f.sum(), fa, solid.centroid, solid.largest_radius, g.candidates,
                     t0, solid, size)
+
+
+def _respaced(g: Grip, solid: Polygon | Mesh, name: str, mode: str, pts: FloatArray, nrm: FloatArray,
+              W: FloatArray, faces: IntArray, t0: float, size: FingerSize, unit: float = 1.0,
+              rounds: int = 40) -> Grip:
+    """A spaced grip when the reduction put two fingers of different cells closer than two radii.
+
+    Merging is exact only within a cell (the wrench map is affine there), so across cells the candidate set
+    changes instead: every candidate within ``2 radius`` of the stronger finger of a close pair, and not in
+    its cell, is left out (the weaker finger among them), and the balancing weights of what is left come
+    from the equilibrium / closure LP. Repeated until the grip is spaced; each round removes candidates,
+    so it ends, and it refuses only when what is left admits no grip.
+    """
+    from scipy.spatial import cKDTree
+
+    two_r = 2 * size.radius
+    cell, _ = _cells(solid, faces)
+    alive = np.ones(len(pts), dtype=bool)
+    tree = cKDTree(pts)
+    c0, rho = solid.centroid, solid.largest_radius
+    reduce = caratheodory if mode == "equilibrium" else steinitz
+    for _ in range(rounds):
+        P = g.points
+        gc, _ = _cells(solid, g.faces)
+        d = np.linalg.norm(P[:, None] - P[None], axis=-1)
+        close = (d < two_r * (1 - 1e-9)) & (gc[:, None] != gc[None, :])
+        if not close.any():
+            return g
+        for i, j in zip(*np.nonzero(np.triu(close)), strict=True):
+            keep = i if g.forces[i] >= g.forces[j] else j
+            near = np.asarray(tree.query_ball_point(P[keep], two_r), dtype=np.int64)
+            alive[near[cell[near] != gc[keep]]] = False
+        idx = np.flatnonzero(alive)
+        if len(idx) == 0:
+            break
+        r = force_closure(pts[idx], nrm[idx], torque_reference=c0, torque_scale=rho)
+        if not (r.closure if mode == "closure" else r.equilibrium):
+            break
+        alpha = np.asarray(r.combination, dtype=np.float64)
+        pos = alpha > 1e-14 * alpha.max()
+        sub = idx[pos]
+        red = None
+        for method in ("fast", "pivot"):
+            try:
+                red = reduce(W[sub], alpha[pos], method=method)
+            except DegenerateGeometryError:
+                continue
+            i_ = sub[red.indices]
+            g2 = _certify(mode, name, pts[i_], nrm[i_], red.weights, faces[i_], c0, rho, len(W), t0, solid,
+                          size)
+            g2 = _spaced(g2, solid, name, mode, t0, size)
+            if g2.equilibrium if mode == "equilibrium" else g2.closure:
+                g = g2
+                break
+        else:
+            break
+    raise InfeasibleError(
+        f"{name}: no frictionless {mode} grip keeps its fingers {two_r * unit:.3g} apart (two finger radii): "
+        f"with the boundary points near each other's fingers left out ({int(np.sum(~alive))} of {len(pts)}), "
+        f"the rest admit no {mode}; lower finger_radius"
+    )
 
 
 def _mesh_fast(
@@ -577,6 +691,7 @@ class _Region:
     n: FloatArray
     A: FloatArray
     h: FloatArray
+    centre: FloatArray | None = None  # a point inside (the region's vertex mean), in world coordinates
 
 
 def _regions(solid: Polygon | Mesh, size: FingerSize | None = None
@@ -601,30 +716,24 @@ def _regions(solid: Polygon | Mesh, size: FingerSize | None = None
                 lo, hi = cl * near[0], cl * near[1]
             A = np.array([[-1.0], [1.0]])
             h = np.array([-1e-6 * L - lo, L * (1 - 1e-6) - hi])
-            regs.append(_Region(i, solid.vertices[i], d, None, solid.inward_normals[i], A, h))
+            regs.append(_Region(i, solid.vertices[i], d, None, solid.inward_normals[i], A, h,
+                                solid.vertices[i] + 0.5 * L * d))
         return regs, np.arange(solid.n), solid.edge_lengths.copy()
     regs = []
     fmap = np.empty(len(solid.faces), dtype=np.int64)
     areas = []
     for fc in solid.facets:
-        q = fc.polygon.vertices
-        if fc.polygon.is_convex and not fc.holes:
-            poly = q
-        else:
-            poly = None
-        if poly is None:
-            # non-convex facet: one region per triangle
-            for fi in fc.faces:
-                tri = fc.to_uv(solid.vertices[solid.faces[fi]])
-                if _signed_area(tri) < 0:
-                    tri = tri[::-1]
-                regs.append(_make_region(int(fi), fc, tri, S, cl))
-                fmap[fi] = len(regs) - 1
-                areas.append(float(solid.face_areas[fi]))
-        else:
-            regs.append(_make_region(int(fc.faces[0]), fc, poly, S, cl))
+        if fc.convex:
+            regs.append(_make_region(int(fc.faces[0]), fc, fc.polygon.vertices, S, cl))
             fmap[fc.faces] = len(regs) - 1
             areas.append(fc.area)
+            continue
+        # a non-convex facet (holes, pinched vertices, a boundary that touches itself): one region per
+        # triangle, so the region is the union of convex pieces and never a forced polygon
+        for fi, tri in zip(fc.faces, fc.triangles, strict=True):
+            regs.append(_make_region(int(fi), fc, tri, S, cl))
+            fmap[fi] = len(regs) - 1
+            areas.append(float(solid.face_areas[fi]))
     return regs, fmap, np.array(areas)
 
 
@@ -645,14 +754,14 @@ def _make_region(face: int, fc: Any, poly: FloatArray, S: FloatArray | None = No
         mid = fc.to_world(poly + 0.5 * e)
         on = edge_distance(None, mid, edges=S) <= 1e-9 * max(size, 1e-300)
         h = h - cl * on
-    return _Region(face, fc.origin, fc.a, fc.b, fc.inward_normal, nrm_out, h)
+    return _Region(face, fc.origin, fc.a, fc.b, fc.inward_normal, nrm_out, h, fc.to_world(poly.mean(axis=0)))
 
 
 def _shrunk(rg: _Region, z: FloatArray, lam: float) -> _Region:
     """The region drawn toward its point ``z`` by the factor ``lam``: ``{A q <= lam h + (1 - lam) A z}``."""
     d = z - rg.o
     zq = np.array([d @ rg.a]) if rg.b is None else np.array([d @ rg.a, d @ rg.b])
-    return _Region(rg.face, rg.o, rg.a, rg.b, rg.n, rg.A, lam * rg.h + (1 - lam) * (rg.A @ zq))
+    return _Region(rg.face, rg.o, rg.a, rg.b, rg.n, rg.A, lam * rg.h + (1 - lam) * (rg.A @ zq), rg.centre)
 
 
 def _tuple_lp(
@@ -744,8 +853,86 @@ def _tuple_lp(
     return t, np.array(pts), np.array(al)
 
 
-def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: float, seed: int, t0: float,
-             size: FingerSize | None = None) -> Grip:
+def _cut(rg: _Region, d: FloatArray, c: float) -> _Region:
+    """The region with the half-plane ``d . x >= c`` of its face added (linear in its parameters)."""
+    row = np.array([-(d @ rg.a)]) if rg.b is None else np.array([-(d @ rg.a), -(d @ rg.b)])
+    return _Region(rg.face, rg.o, rg.a, rg.b, rg.n, np.vstack([rg.A, row]), np.append(rg.h, d @ rg.o - c),
+                   rg.centre)
+
+
+def _nearest_on(S: FloatArray, x: FloatArray) -> FloatArray:
+    """The nearest point to ``x`` of the sharp edges ``S``: ``(E, 2, 3)`` segments or ``(E, 2)`` corners."""
+    if S.ndim == 2:
+        return np.asarray(S[int(np.argmin(np.linalg.norm(S - x, axis=1)))])
+    a, e = S[:, 0], S[:, 1] - S[:, 0]
+    ll = np.einsum("ij,ij->i", e, e)
+    t = np.clip(np.einsum("ij,ij->i", x - a, e) / np.where(ll > 0, ll, 1.0), 0.0, 1.0)
+    q = a + t[:, None] * e
+    return np.asarray(q[int(np.argmin(np.linalg.norm(q - x, axis=1)))])
+
+
+def _in_plane(v: FloatArray, n: FloatArray) -> FloatArray:
+    return np.asarray(v - (v @ n) * n)
+
+
+def _spacing_cuts(
+    rs: list[_Region], sol: tuple[float, FloatArray, FloatArray], c0: FloatArray, rho: float, gap: float,
+    rng: np.random.Generator, S: FloatArray | None = None, clearance: float = 0.0, rounds: int = 24,
+) -> tuple[tuple[float, FloatArray, FloatArray] | None, list[_Region]]:
+    """Re-solve a face tuple's LP with its fingers ``gap`` apart and ``clearance`` from the sharp edges ``S``.
+
+    Neither condition is convex, but a separating plane is: for two fingers closer than ``gap``, the plane
+    halfway between them (normal ``d``, along their difference) splits space, and ``d . x_i >= m + gap / 2``
+    on one region and ``d . x_j <= m - gap / 2`` on the other are half-planes of the faces, linear in the LP's
+    homogeneous variables. Likewise a finger closer than ``clearance`` to its nearest sharp-edge point ``q``
+    gets ``d . x >= d . q + clearance`` with ``d`` from ``q`` toward it in its face's plane. Every cut keeps
+    its condition in all later solutions; a few rounds settle them all, or the LP becomes infeasible (no grip
+    on this tuple with these cuts).
+    """
+    rs = list(rs)
+    for _ in range(rounds):
+        P = sol[1]
+        cut = False
+        if clearance > 0 and S is not None and len(S):
+            for i in range(len(P)):
+                q = _nearest_on(S, P[i])
+                if np.linalg.norm(P[i] - q) >= clearance * (1 - 1e-7):
+                    continue
+                d = _in_plane(P[i] - q, rs[i].n)
+                centre = rs[i].centre
+                if np.linalg.norm(d) < 1e-6 * clearance and centre is not None:
+                    d = _in_plane(centre - q, rs[i].n)
+                if np.linalg.norm(d) < 1e-12 * rho:
+                    return None, rs
+                d = d / np.linalg.norm(d)
+                rs[i] = _cut(rs[i], d, float(d @ q) + clearance * (1 + 1e-6))
+                cut = True
+        if gap > 0:
+            d2 = np.linalg.norm(P[:, None] - P[None], axis=-1)
+            d2[np.diag_indices(len(P))] = np.inf
+            a, b = (int(x) for x in np.unravel_index(np.argmin(d2), d2.shape))
+            if d2[a, b] < gap * (1 + 1e-9):
+                d = P[a] - P[b]
+                if np.linalg.norm(d) < 1e-9 * rho:
+                    # the same point: split along a random direction in the first region's plane
+                    d = _in_plane(np.asarray(rng.normal(size=P.shape[1])), rs[a].n)
+                d = d / np.linalg.norm(d)
+                m = 0.5 * float(d @ (P[a] + P[b]))
+                half = 0.5 * gap * (1 + 1e-6)
+                rs[a] = _cut(rs[a], d, m + half)
+                rs[b] = _cut(rs[b], -d, half - m)
+                cut = True
+        if not cut:
+            return sol, rs
+        nxt = _tuple_lp(rs, c0, rho)
+        if nxt is None:
+            return None, rs
+        sol = nxt
+    return None, rs
+
+
+def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: _Budget, seed: int, t0: float,
+             size: FingerSize | None = None, unit: float = 1.0) -> Grip:
     size = size or FingerSize()
     regs, fmap, areas = _regions(solid, size)
     S = sharp_edges(solid, size.sharp_angle) if size.clearance > 0 else None
@@ -771,7 +958,7 @@ def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: float, see
         misses = 0
         # random tuples by area (with repetition: two fingers may share a face) until the budget or
         # until new tuples stop turning up (small boundaries are exhausted quickly)
-        while misses < 2000 and time.perf_counter() - start <= budget:
+        while misses < 2000 and time.perf_counter() - start <= budget.seconds and tried < budget.tuples:
             tup = tuple(sorted(int(x) for x in rng.choice(len(regs), size=k, replace=True, p=p)))
             if tup in seen:
                 misses += 1
@@ -802,11 +989,14 @@ def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: float, see
         return float(epsilon(pts, nrm, 0.0, torque_reference=c0, torque_scale=rho).value)
 
     for tup in candidates():
-        if time.perf_counter() - start > budget or (best is not None and tried >= len(tuples)):
+        if time.perf_counter() - start > budget.seconds or tried >= budget.tuples or (
+                best is not None and tried >= len(tuples)):
             break
         tried += 1
         rs = [regs[j] for j in tup]
         sol = _tuple_lp(rs, c0, rho)
+        if sol is not None and not size.point:
+            sol, rs = _spacing_cuts(rs, sol, c0, rho, 2 * size.radius, rng, S, size.clearance)
         if sol is None:
             continue
         margin = certified(tup, sol[1])
@@ -834,13 +1024,14 @@ def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: float, see
     if best is None:
         sized = ""
         if not size.point:
-            sized = (f" with fingers of radius {size.radius:.3g} kept {size.clearance:.3g} from the sharp "
-                     f"edges; a {k}-finger grip may need contacts on edges or corners (clearance 0 allows "
-                     "them, as in the papers' point-finger grips), or use the closure grip")
+            r_, c_ = size.radius * unit, size.clearance * unit
+            sized = (f" with fingers of radius {r_:.3g} kept {c_:.3g} from "
+                     f"the sharp edges; a {k}-finger grip may need contacts on edges or corners (clearance 0 "
+                     "allows them, as in the papers' point-finger grips), or use the closure grip")
         raise InfeasibleError(
             f"{name}: no {k}-finger frictionless closure grip found in {tried} face tuples within the "
-            f"{budget:g} s budget{sized} (a {closure.fingers}-finger closure grip exists, margin "
-            f"{closure.margin:.3g}); raise --budget"
+            f"budget of {budget}{sized} (a {closure.fingers}-finger closure grip exists, margin "
+            f"{closure.margin:.3g}); raise --evaluations"
         )
     _, pts, al, tup = best
     nrm = np.array([regs[j].n for j in tup])

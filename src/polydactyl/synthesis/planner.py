@@ -10,11 +10,17 @@ polygon, a mesh or a smooth shape, for a friction coefficient ``mu``:
    k-tuples, all scored in batches by the exact epsilon (:func:`polydactyl.epsilon`);
 3. **local refinement**: coordinate ascent on the surface: each finger in turn is moved to the best of its
    nearest pool neighbours (then of a wider ring) while epsilon improves, for the best candidates, until the
-   time budget is spent;
+   budget is spent;
 4. **certification**: every returned grasp is re-decided by :func:`polydactyl.force_closure` (same cone) and
    carries its epsilon result.
 
 All epsilons use the object's frame: torques about its centroid, divided by its largest radius.
+
+**Budgets.** The work is counted in *evaluations* (grasps scored): the default budget is
+``DEFAULT_EVALUATIONS``, and the same inputs, options and seed give the same grasps, bit for bit, on any
+machine at any load. A budget in seconds (``budget=``) is a cap on top of it (or alone, with
+``evaluations=None``): it is honoured whatever ``top`` is, and it makes the result depend on the machine's
+speed and load.
 """
 
 from __future__ import annotations
@@ -177,6 +183,10 @@ def antipodal_pool_pairs(
     return np.concatenate(out)[:n_pairs].astype(np.int64)
 
 
+DEFAULT_EVALUATIONS = 5_000
+"""Grasps the planner scores by default (candidates take a third, refinement the rest)."""
+
+
 def _validate(fingers: Any, mu: Any, top: Any, budget: Any, dim: int) -> None:
     if isinstance(fingers, bool) or not isinstance(fingers, (int, np.integer)) or not 2 <= fingers <= 5:
         raise InvalidInputError(f"fingers must be an integer from 2 to 5, got {fingers!r}")
@@ -190,6 +200,8 @@ def _validate(fingers: Any, mu: Any, top: Any, budget: Any, dim: int) -> None:
         )
     real_scalar(mu, "mu", hi=1e6)
     integer(top, "top", lo=1, hi=1_000_000)
+    if budget is None:
+        return
     real_scalar(budget, "budget (seconds)", lo=0.0, lo_open=True)
     if budget > 86_400:
         raise InvalidInputError(f"budget is at most a day (86400 s), got {budget!r}: split the work")
@@ -206,13 +218,14 @@ def plan(
     mu: float = 0.5,
     *,
     top: int = 5,
-    budget: float = 5.0,
+    budget: float | None = None,
+    evaluations: int | None = DEFAULT_EVALUATIONS,
     norm: str = "l1",
     cone: str = "pyramid:8",
     pool: int | None = None,
     seed: int = 0,
-    finger_radius: float = 0.0,
-    clearance: float = 0.0,
+    finger_radius: float | None = None,
+    clearance: float | None = None,
 ) -> Plan:
     """Plan the best k-finger frictional grasps on an object by epsilon.
 
@@ -226,8 +239,12 @@ def plan(
         Friction coefficient (> 0) of every contact.
     top : int
         How many distinct grasps to return.
-    budget : float
-        Seconds to spend (candidates take about a third, refinement the rest).
+    budget : float, optional
+        A cap in seconds (candidates take about a third, refinement the rest; the final certification is
+        inside it). Results then depend on the machine's speed and load.
+    evaluations : int, optional
+        Grasps to score (default ``DEFAULT_EVALUATIONS``; candidates take a third, refinement the rest):
+        deterministic. ``None`` with a ``budget`` plans by time alone.
     norm : {"l1", "linf"}
         The epsilon being maximised.
     cone : str
@@ -235,12 +252,14 @@ def plan(
     pool : int, optional
         Surface samples; default 4,000 in 2D, 20,000 in 3D.
     seed : int
-    finger_radius : float
-        Fingertip radius: no two contacts of a grasp closer than ``2 finger_radius``.
-    clearance : float
-        No contact closer than this to a sharp edge (:mod:`polydactyl.fingers`): the pool keeps only the
-        samples that clear the edges. Zero (the default) lets epsilon-optimal contacts run to the faces'
-        borders, where torque arms are longest.
+    finger_radius : float, optional
+        Fingertip radius: no two contacts closer than ``2 finger_radius``. Default (``None``): 4% of the
+        object's largest radius, as on the command line (:mod:`polydactyl.fingers`); ``0`` gives the papers'
+        point fingers.
+    clearance : float, optional
+        No contact closer than this to a sharp edge (:mod:`polydactyl.fingers`; default: the finger
+        radius): the pool keeps only the samples that clear the edges. Zero lets epsilon-optimal contacts
+        run to the faces' borders, where torque arms are longest.
 
     Returns
     -------
@@ -255,17 +274,24 @@ def plan(
     """
     from scipy.spatial import cKDTree
 
+    from .._validate import integer
     from ..objects import load
 
     obj = load(obj)
     dim = int(obj.dimension)
     _validate(fingers, mu, top, budget, dim)
+    if evaluations is not None:
+        evaluations = integer(evaluations, "evaluations", lo=1, hi=10**9)
+    elif budget is None:
+        raise InvalidInputError("give a budget: evaluations (deterministic) or budget (seconds), or both")
+    cap = float("inf") if budget is None else float(budget)
+    limit = float("inf") if evaluations is None else float(evaluations)
     k = int(fingers)
     mu = float(mu)
     rng = make_rng(seed)
     t0 = time.perf_counter()
     npool = int(pool) if pool is not None else (4000 if dim == 2 else 20000)
-    size = FingerSize(finger_radius, clearance)
+    size = FingerSize.resolve(obj, finger_radius, clearance)
     P, Nn = obj.sample_boundary(npool, seed=rng)
     ed = edge_distance(obj, P, size.sharp_angle) if hasattr(obj, "vertices") else np.full(len(P), np.inf)
     if size.clearance > 0:
@@ -310,7 +336,7 @@ def plan(
     # ---- candidates
     keep = max(4 * top, 16)
     found: dict[tuple[int, ...], float] = {}
-    t_cand = t0 + budget / 3.0
+    t_cand = t0 + cap / 3.0
     batch = 256
     while True:
         half = batch // 2
@@ -323,28 +349,34 @@ def plan(
         for row, v in zip(idx, val, strict=True):
             if v > 0:
                 found[tuple(sorted(int(x) for x in row))] = float(v)
-        if time.perf_counter() >= t_cand and found:
+        if found and (evaluated >= limit / 3.0 or time.perf_counter() >= t_cand):
             break
-        if time.perf_counter() >= t0 + budget and not found:
+        if not found and (evaluated >= limit or time.perf_counter() >= t0 + cap):
+            used = f"{evaluated} evaluations" if evaluated >= limit else f"{cap:g} s ({evaluated} tried)"
             raise InfeasibleError(
                 f"no force-closure {k}-finger grasp found on {getattr(obj, 'name', 'the object')} with "
-                f"mu={mu} in {budget:g} s ({evaluated} tried); raise mu, the budget or the finger count"
+                f"mu={mu} in {used}; raise mu, the budget (evaluations or seconds) or the finger count"
             )
     ranked = sorted(found.items(), key=lambda kv: -kv[1])[:keep]
 
-    # ---- refinement: coordinate ascent over pool neighbours
-    t_end = t0 + budget
+    # ---- refinement: coordinate ascent over pool neighbours (the final certification's share of the time
+    # is kept back: about 0.1 ms per returned grasp)
+    t_end = t0 + cap - 2e-4 * top
+
+    def spent() -> bool:
+        return evaluated >= limit or time.perf_counter() >= t_end
+
     refined: dict[tuple[int, ...], float] = {}
     nn = min(17, npool)
     for key, val0 in ranked:
-        if time.perf_counter() >= t_end:
+        if spent():
             refined.setdefault(key, val0)
             continue
         cur = np.array(key, dtype=np.int64)
         cur_v = val0
         improved = True
         ring = 0
-        while improved and time.perf_counter() < t_end:
+        while improved and not spent():
             improved = False
             for j in range(k):
                 _, nb = tree.query(P[cur[j]], k=nn if ring == 0 else min(4 * nn, npool))
@@ -367,14 +399,16 @@ def plan(
         refined.setdefault(kk, vv)
     final = sorted(refined.items(), key=lambda kv: -kv[1])[:top]
 
+    # certification, batched: one epsilon and one closure decision over all returned grasps
     grasps = []
-    for key, _ in final:
-        idx = np.array(key, dtype=np.int64)
-        q = epsilon(P[idx], Nn[idx], mu, norm=norm, cone=cone,  # type: ignore[arg-type]
-                    torque_reference=c0, torque_scale=rho)
-        cert = force_closure(P[idx], Nn[idx], mu, cone=cone, torque_reference=c0, torque_scale=rho)
-        if not cert.closure or not q.value > 0:
+    sel = np.array([key for key, _ in final], dtype=np.int64).reshape(-1, k)
+    qb = epsilon(P[sel], Nn[sel], mu, norm=norm, cone=cone,  # type: ignore[arg-type]
+                 torque_reference=c0, torque_scale=rho)
+    cb = force_closure(P[sel], Nn[sel], mu, cone=cone, torque_reference=c0, torque_scale=rho)
+    for r, idx in enumerate(sel):
+        if not bool(np.atleast_1d(cb.closure)[r]) or not float(np.atleast_1d(qb.value)[r]) > 0:
             continue
+        q, cert = qb[r], cb[r]
         grasps.append(PlannedGrasp(P[idx].copy(), Nn[idx].copy(), float(q.value), q, cert, idx,
                                    ed[idx].copy(), size))
     if not grasps:
