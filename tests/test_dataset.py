@@ -175,3 +175,65 @@ def test_the_poses_task_writes_gripper_poses(tmp_path):
         P = np.array([list(p) for p in r.points])
         assert T.shape == (4, 4) and np.allclose(T[:3, 3], P.mean(axis=0))
         assert r.width <= 0.08 and 0 <= r.robustness <= 1 and r.force_closure
+
+
+PLANNED = DatasetOptions(tasks=("grips", "minimal", "plan:3", "antipodal"), top=3, evaluations=300)
+
+
+def _same_rows(a, b):
+    """Every column of every row equal (timings aside): the dataset is deterministic."""
+    o1, g1 = _table(a)
+    o2, g2 = _table(b)
+    assert o1.drop(columns=["path"]).equals(o2.drop(columns=["path"]))
+    assert list(g1.columns) == list(g2.columns) and len(g1) == len(g2)
+    for col in g1.columns:
+        x, y = g1[col].tolist(), g2[col].tolist()
+        assert json.dumps(x, default=str) == json.dumps(y, default=str), col
+
+
+def test_planned_datasets_are_the_same_with_one_or_two_workers_and_after_a_kill(tmp_path):
+    """Planning is budgeted in evaluations: the rows are the same bit for bit however the run was split."""
+    folder = _objects(tmp_path, n=6)
+    one = tmp_path / "one"
+    s = build_dataset([folder], one, PLANNED, workers=1)
+    assert s.done == 6 and s.grasps > 6 * 3
+    two = tmp_path / "two"
+    build_dataset([folder], two, PLANNED, workers=2)
+    _same_rows(one, two)
+    out = tmp_path / "killed"
+    args = ["dataset", str(folder), "--out", str(out), "--tasks", "grips,minimal,plan:3,antipodal", "--top", "3",
+            "--evaluations", "300", "--workers", "1"]
+    proc = subprocess.Popen([sys.executable, "-m", "polydactyl", *args], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.time() + 180
+    while time.time() < deadline:
+        if (out / "objects").is_dir() and len(list((out / "objects").glob("*.parquet"))) >= 2:
+            break
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert 2 <= len(list((out / "objects").glob("*.parquet"))) < 6, "the run should have been killed mid-way"
+    assert main([*args, "--resume"]) == 0
+    _same_rows(one, out)
+
+
+def test_the_summary_counts_failed_tasks(tmp_path, capsys):
+    """Fingers of 30% of the largest radius fit no closure grip on a flat box (its contacts, kept that far
+    from the edges, all meet at face centres): the object is labelled, its closure task fails, and the summary
+    says so (it used to say '0 failed')."""
+    import trimesh
+
+    folder = tmp_path / "objs"
+    folder.mkdir()
+    trimesh.creation.box(extents=(0.05, 0.03, 0.02)).export(folder / "flat.stl")
+    trimesh.creation.box(extents=(0.05, 0.05, 0.05)).export(folder / "cube.stl")
+    out = tmp_path / "ds"
+    opts = DatasetOptions(tasks=("grips",), finger_fraction=0.3)
+    s = build_dataset([folder], out, opts, workers=1)
+    assert s.failed == 0 and s.done == 2
+    objects, _ = read_dataset(out)
+    errs = {os.path.basename(p): json.loads(e) for p, e in zip(objects["path"], objects["task_errors"],
+                                                                 strict=True)}
+    assert s.failed_tasks == sum(len(e) for e in errs.values()) >= 1
+    assert s.task_failures == {"grips": s.failed_tasks}
+    assert "InfeasibleError" in errs["flat.stl"]["grips"]

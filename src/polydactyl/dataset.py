@@ -314,8 +314,14 @@ def _run_task(task: str, o: Any, key: str, opt: DatasetOptions, size: Any, ref: 
         if int(o.dimension) == 3 and k == 2:
             return rows
         ts = time.perf_counter()
-        res = plan(o, k, opt.mu, top=opt.top, budget=opt.budget, evaluations=opt.evaluations, seed=opt.seed,
+        # what is left of the object's time caps the plan; a plan the cap cut short (not its own budget cap)
+        # would not be deterministic, so it is a time-limit failure instead
+        left = max(1e-3, deadline - time.perf_counter())
+        cap = left if opt.budget is None else min(opt.budget, left)
+        res = plan(o, k, opt.mu, top=opt.top, budget=cap, evaluations=opt.evaluations, seed=opt.seed,
                    finger_radius=size.radius, clearance=size.clearance)
+        if res.capped and (opt.budget is None or left < opt.budget):
+            raise _Timeout
         dt = (time.perf_counter() - ts) / max(1, len(res.grasps))
         for r, pg in enumerate(res.grasps):
             rows.append(_grasp_row(key, task, r, pg.points, pg.normals, mu=opt.mu, model="hard",

@@ -358,17 +358,24 @@ def grip(
     size = FingerSize.resolve(solid, finger_radius, clearance)
     t0 = time.perf_counter()
     # the construction runs on the object moved to its centroid and scaled to unit size (the LPs' tolerances
-    # are absolute: a 1e-6 m object far from the origin lost its minimal grips) and is mapped back, so every
-    # grip is the same under translation and scaling
+    # are absolute: a 1e-6 m object far from the origin lost its minimal grips) and is mapped back. The unit
+    # coordinates are snapped to multiples of 2^-40 (under 1e-12 of the size), so that a moved or scaled copy
+    # gives the same unit object bit for bit: the construction breaks ties (equal areas, equal weights) by
+    # their order, and rounding noise would otherwise pick another of several equally good grips
     c0, s0 = np.asarray(solid.centroid, dtype=np.float64), float(solid.largest_radius)
-    if np.allclose(c0, 0.0, atol=1e-12 * s0) and abs(s0 - 1.0) < 1e-12:
+    V = np.asarray(solid.vertices, dtype=np.float64)
+    snapped = np.round((V - c0) / s0 * _SNAP) / _SNAP
+    if np.array_equal(snapped, V):
         return _grip_unit(solid, name, original, analytic, kind, bud, seed, size, t0)
-    unit = dataclasses.replace(solid, vertices=(np.asarray(solid.vertices) - c0) / s0)
+    unit = dataclasses.replace(solid, vertices=snapped)
     g = _grip_unit(unit, name, original, analytic, kind, bud, seed,
                    FingerSize(size.radius / s0, size.clearance / s0, size.sharp_angle), t0, s0)
     ed = None if g.edge_distance is None else g.edge_distance * s0
     return dataclasses.replace(g, points=g.points * s0 + c0, torque_reference=c0, solid=solid,
                                torque_scale=g.torque_scale * s0, size=size, edge_distance=ed)
+
+
+_SNAP = 2.0**40
 
 
 @dataclass(frozen=True)
@@ -422,6 +429,7 @@ def _grip_reference(
         pts, nrm, W, w, faces = _clear_of_edges(solid, name, mode, pts, nrm, w, faces, size, unit)
     reduce = caratheodory if mode == "equilibrium" else steinitz
     g: Grip | None = None
+    lost_by_merging = False
     # the fast reduction first; Mishra's (1995) pivot reduction (slow, robust) if its grip fails its check
     for method in ("fast", "pivot") if len(W) <= 200_000 else ("fast",):
         try:
@@ -431,11 +439,27 @@ def _grip_reference(
         i = red.indices
         g = _certify(mode, name, pts[i], nrm[i], red.weights, faces[i], c0, rho, len(W), t0, solid, size)
         if size.radius > 0:
+            before = g.equilibrium if mode == "equilibrium" else g.closure
             g = _spaced(g, solid, name, mode, t0, size)
+            lost_by_merging = before and not (g.equilibrium if mode == "equilibrium" else g.closure)
         if g.equilibrium if mode == "equilibrium" else g.closure:
             break
     if g is None or not (g.equilibrium if mode == "equilibrium" else g.closure):
         margin = "" if g is None else f" (margin {g.margin:.3g})"
+        if lost_by_merging:
+            raise InfeasibleError(
+                f"{name}: fingers of radius {size.radius * unit:.3g} do not fit: merging the fingers of one "
+                f"facet closer than two radii leaves no frictionless {mode}{margin}; lower finger_radius"
+            )
+        if size.clearance > 0:
+            # drawn away from the edges, the candidates may admit no grip at all: say so, with the fix
+            r = force_closure(pts, nrm, torque_reference=c0, torque_scale=rho)
+            if not (r.equilibrium if mode == "equilibrium" else r.closure):
+                raise InfeasibleError(
+                    f"{name}: with the contacts kept {size.clearance * unit:.3g} from the sharp edges, the "
+                    f"boundary points left admit no frictionless {mode} (margin {r.margin:.3g}); lower "
+                    "clearance"
+                )
         raise SolverError(f"{name}: the {mode} grip failed its own certificate{margin}; not returned")
     near = np.inf if g.edge_distance is None else float(g.edge_distance.min())
     if size.clearance > 0 and near < size.clearance * (1 - 1e-9):
@@ -514,26 +538,30 @@ def _clear_of_edges(
         # meet at one): one candidate, with their summed weight
         grid = np.c_[np.round((pts - c0) / (1e-8 * rho)), np.round(nrm / 1e-8)]
         _, first, inv = np.unique(grid, axis=0, return_index=True, return_inverse=True)
-        if len(first) < len(pts):
+        merged = len(first) < len(pts)
+        if merged:
             w = np.asarray(np.bincount(np.asarray(inv).reshape(-1), weights=w), dtype=np.float64)
             pts, nrm, faces = pts[first], nrm[first], faces[first]
     else:
-        dropped = 0
+        dropped, merged = 0, False
     if len(pts) == 0:
         raise InfeasibleError(
             f"{name}: no facet can hold a finger {cl * unit:.3g} from the sharp edges (the object is smaller "
             "than the clearance); lower clearance"
         )
     W = wrench(pts, nrm, torque_reference=c0, torque_scale=rho)
-    if dropped:
-        # the divergence argument no longer balances the rest: the closure / equilibrium LP does
+    if dropped or merged:
+        # the divergence argument no longer balances the rest (cells left out), or cells drawn to single points
+        # may have lost the torques: the closure / equilibrium LP decides
         r = force_closure(pts, nrm, torque_reference=c0, torque_scale=rho)
         ok = r.closure if mode == "closure" else r.equilibrium
         if not ok:
+            what = (f"leaving out the {dropped // (2 if solid.dimension == 2 else 3)} cells that cannot hold a "
+                    f"finger {cl * unit:.3g} from the sharp edges" if dropped else
+                    f"with the contacts drawn {cl * unit:.3g} away from the sharp edges")
             raise InfeasibleError(
-                f"{name}: leaving out the {dropped // (2 if solid.dimension == 2 else 3)} cells that cannot "
-                f"hold a finger {cl * unit:.3g} from the sharp edges, the rest admit no frictionless {mode} "
-                f"(margin {r.margin:.3g}); lower clearance"
+                f"{name}: {what}, the rest admit no frictionless {mode} (margin {r.margin:.3g}); lower "
+                "clearance"
             )
         alpha = np.asarray(r.combination, dtype=np.float64)
         pos = alpha > 1e-14 * alpha.max()

@@ -119,6 +119,9 @@ class Plan:
         ``(seconds, best epsilon so far)`` whenever the best improved.
     size : FingerSize
         The fingertip radius and edge clearance every grasp honours.
+    capped : bool
+        True when the time cap (``budget``) ended the search before its evaluation budget: the result then
+        depends on the machine's speed and load.
     """
 
     grasps: list[PlannedGrasp]
@@ -132,6 +135,7 @@ class Plan:
     pool: int
     history: list[tuple[float, float]]
     size: FingerSize = field(default_factory=FingerSize)
+    capped: bool = False
 
     @property
     def best(self) -> PlannedGrasp:
@@ -143,7 +147,7 @@ class Plan:
         return {
             "object": self.object, "fingers": self.fingers, "mu": self.mu, "norm": self.norm,
             "cone": self.cone, "evaluated": self.evaluated, "seconds": self.seconds, "pool": self.pool,
-            **self.size.to_dict(),
+            "capped": self.capped, **self.size.to_dict(),
             "results": [g.to_dict(self.object, self.mu, self.size) for g in self.grasps],
         }
 
@@ -336,6 +340,7 @@ def plan(
     # ---- candidates
     keep = max(4 * top, 16)
     found: dict[tuple[int, ...], float] = {}
+    capped = False
     t_cand = t0 + cap / 3.0
     batch = 256
     while True:
@@ -350,6 +355,7 @@ def plan(
             if v > 0:
                 found[tuple(sorted(int(x) for x in row))] = float(v)
         if found and (evaluated >= limit / 3.0 or time.perf_counter() >= t_cand):
+            capped = evaluated < limit / 3.0
             break
         if not found and (evaluated >= limit or time.perf_counter() >= t0 + cap):
             used = f"{evaluated} evaluations" if evaluated >= limit else f"{cap:g} s ({evaluated} tried)"
@@ -364,7 +370,13 @@ def plan(
     t_end = t0 + cap - 2e-4 * top
 
     def spent() -> bool:
-        return evaluated >= limit or time.perf_counter() >= t_end
+        nonlocal capped
+        if evaluated >= limit:
+            return True
+        if time.perf_counter() >= t_end:
+            capped = True
+            return True
+        return False
 
     refined: dict[tuple[int, ...], float] = {}
     nn = min(17, npool)
@@ -416,5 +428,5 @@ def plan(
     return Plan(
         grasps=grasps, object=str(getattr(obj, "name", "object")), fingers=k, mu=mu, norm=norm,
         cone=grasps[0].quality.cone, evaluated=evaluated, seconds=time.perf_counter() - t0, pool=npool,
-        history=history, size=size,
+        history=history, size=size, capped=capped,
     )
