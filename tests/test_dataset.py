@@ -201,8 +201,8 @@ def test_planned_datasets_are_the_same_with_one_or_two_workers_and_after_a_kill(
     build_dataset([folder], two, PLANNED, workers=2)
     _same_rows(one, two)
     out = tmp_path / "killed"
-    args = ["dataset", str(folder), "--out", str(out), "--tasks", "grips,minimal,plan:3,antipodal", "--top", "3",
-            "--evaluations", "300", "--workers", "1"]
+    args = ["dataset", str(folder), "--out", str(out), "--tasks", "grips,minimal,plan:3,antipodal",
+            "--top", "3", "--evaluations", "300", "--workers", "1"]
     proc = subprocess.Popen([sys.executable, "-m", "polydactyl", *args], stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, start_new_session=True)
     deadline = time.time() + 180

@@ -72,7 +72,7 @@ def test_pinched_and_self_touching_facets_of_real_meshes(i):
     bad = []
     for f in o.facets:
         try:
-            f.polygon
+            assert f.polygon.n >= 3
         except pd.PolydactylError:
             bad.append(f)
     assert bad, "these meshes have facets whose boundary is not a simple polygon"

@@ -551,13 +551,14 @@ def _clear_of_edges(
         )
     W = wrench(pts, nrm, torque_reference=c0, torque_scale=rho)
     if dropped or merged:
-        # the divergence argument no longer balances the rest (cells left out), or cells drawn to single points
-        # may have lost the torques: the closure / equilibrium LP decides
+        # the divergence argument no longer balances the rest (cells left out), or cells drawn to single
+        # points may have lost the torques: the closure / equilibrium LP decides
         r = force_closure(pts, nrm, torque_reference=c0, torque_scale=rho)
         ok = r.closure if mode == "closure" else r.equilibrium
         if not ok:
-            what = (f"leaving out the {dropped // (2 if solid.dimension == 2 else 3)} cells that cannot hold a "
-                    f"finger {cl * unit:.3g} from the sharp edges" if dropped else
+            cells = dropped // (2 if solid.dimension == 2 else 3)
+            what = (f"leaving out the {cells} cells that cannot hold a finger {cl * unit:.3g} from the sharp "
+                    "edges" if dropped else
                     f"with the contacts drawn {cl * unit:.3g} away from the sharp edges")
             raise InfeasibleError(
                 f"{name}: {what}, the rest admit no frictionless {mode} (margin {r.margin:.3g}); lower "
