@@ -139,7 +139,7 @@ def test_cli_synopsis_lists_every_command_and_option():
         elif line.startswith(" ") and current:
             entries[current] += " " + line
     groups = {"FINGERS": {"--finger-radius", "--clearance", "--point-fingers"},
-              "OBJECT-OPTIONS": {"--repair", "--body", "--clean"}}
+              "OBJECT-OPTIONS": {"--repair", "--body", "--clean", "--units", "--scale"}}
     for name, cmd in cli.commands.items():
         assert name in entries, f"docs/cli.md does not list `polydactyl {name}`"
         listed = set(re.findall(r"--[a-z][a-z0-9-]*", entries[name]))

@@ -93,13 +93,22 @@ def _write_view(obj: Any, doc: Any, path: str | None) -> None:
     click.echo(f"wrote {path}", err=True)
 
 
+_UNITS_HELP = ("The unit of the object's coordinates (a mesh file's or a spec's numbers): converted to "
+               "metres. A URDF is in metres already. [default: undeclared, the file's own numbers]")
+
+
 def _object_options(f: Any) -> Any:
-    """The options of every command that takes an OBJECT: --repair, --body, --clean (as `info` has them)."""
+    """The options of every command that takes an OBJECT: --repair, --body, --clean, --units, --scale."""
 
     def keep(ctx: Any, param: Any, value: Any) -> Any:
         ctx.meta.setdefault("object_options", {})[param.name] = value
         return value
 
+    f = click.option("--scale", type=_Real(0.0, 1e12, lo_open=True), default=None, expose_value=False,
+                     callback=keep, metavar="S",
+                     help="Multiply the object's coordinates by S (after --units).")(f)
+    f = click.option("--units", type=click.Choice(["m", "cm", "mm", "in"]), default=None, expose_value=False,
+                     callback=keep, help=_UNITS_HELP)(f)
     f = click.option("--clean", is_flag=True, expose_value=False, callback=keep,
                      help="Polygons: drop repeated and collinear vertices.")(f)
     f = click.option("--body", default=None, expose_value=False, callback=keep, metavar="INDEX|largest|union",
@@ -119,12 +128,22 @@ def _load(spec: str) -> Any:
     body_arg: int | str | None = None
     if body is not None:
         body_arg = body if body in ("largest", "union") else _int_option("--body", body)
-    return load(spec, repair=bool(opts.get("repair")), body=body_arg, clean=bool(opts.get("clean")))
+    o = load(spec, repair=bool(opts.get("repair")), body=body_arg, clean=bool(opts.get("clean")),
+             units=opts.get("units"), scale=opts.get("scale"))
+    if ctx is not None:
+        ctx.meta["loaded"] = o
+    return o
 
 
 def _echo_json(obj: Any) -> None:
+    """Print one JSON document; a document about a loaded object records its units and scale."""
     from .io import dumps
 
+    ctx = click.get_current_context(silent=True)
+    o = None if ctx is None else ctx.meta.get("loaded")
+    if isinstance(obj, dict) and o is not None:
+        obj = {**obj, "units": obj.get("units", getattr(o, "units", None) or "undeclared"),
+               "scale": obj.get("scale", float(getattr(o, "scale", 1.0)))}
     click.echo(dumps(obj))
 
 
@@ -153,7 +172,11 @@ def shapes() -> None:
               "Without it their union is taken when every body is valid, else they are described body by "
               "body.")
 @click.option("--clean", is_flag=True, help="Polygons: drop repeated and collinear vertices.")
-def info(obj: str, as_json: bool, repair: bool, body: str | None, clean: bool) -> None:
+@click.option("--units", type=click.Choice(["m", "cm", "mm", "in"]), default=None, help=_UNITS_HELP)
+@click.option("--scale", type=_Real(0.0, 1e12, lo_open=True), default=None, metavar="S",
+              help="Multiply the object's coordinates by S (after --units).")
+def info(obj: str, as_json: bool, repair: bool, body: str | None, clean: bool, units: str | None,
+         scale: float | None) -> None:
     """Describe OBJECT (a spec string such as box:2,1,0.5, or a file)."""
     from .objects import MultiBodyError, load
 
@@ -161,7 +184,7 @@ def info(obj: str, as_json: bool, repair: bool, body: str | None, clean: bool) -
     if body is not None:
         body_arg = body if body in ("largest", "union") else _int_option("--body", body)
     try:
-        out = load(obj, repair=repair, body=body_arg, clean=clean).info()
+        out = load(obj, repair=repair, body=body_arg, clean=clean, units=units, scale=scale).info()
     except MultiBodyError:
         if body_arg is not None:
             raise
@@ -1135,6 +1158,9 @@ def _regions_icr(obj: str, from_path: str | None, keep: float, fingers: int, mu:
 @click.option("--tasks", default="grips,plan:3,antipodal", show_default=True,
               help="Comma-separated: grips, minimal, plan:K, antipodal, poses, verify.")
 @click.option("--gripper", default="franka", show_default=True, help="The gripper of the poses task.")
+@click.option("--units", type=click.Choice(["m", "cm", "mm", "in"]), default=None, help=_UNITS_HELP)
+@click.option("--scale", type=_Real(0.0, 1e12, lo_open=True), default=1.0, metavar="S",
+              help="Multiply every object's coordinates by S (after --units).")
 @click.option("--mu", type=_MU, default=0.5, show_default=True, help="Friction of plans and pairs.")
 @click.option("--top", type=_COUNT, default=5, show_default=True, help="Grasps kept per planning task.")
 @click.option("--evaluations", type=_COUNT, default=1000, show_default=True,
@@ -1148,7 +1174,8 @@ def _regions_icr(obj: str, from_path: str | None, keep: float, fingers: int, mu:
               help="Run on an existing Dask distributed cluster instead.")
 @click.option("--resume", is_flag=True, help="Continue a dataset: skip objects already finished.")
 @click.option("--json", "as_json", is_flag=True, help="Print the run's summary as JSON.")
-def dataset_cmd(inputs: tuple[str, ...], out_dir: str, tasks: str, gripper: str, mu: float, top: int,
+def dataset_cmd(inputs: tuple[str, ...], out_dir: str, tasks: str, gripper: str, units: str | None,
+                scale: float, mu: float, top: int,
                 evaluations: int, budget: float | None, time_limit: float, workers: int | None,
                 scheduler: str | None, resume: bool,
                 as_json: bool) -> None:
@@ -1161,7 +1188,8 @@ def dataset_cmd(inputs: tuple[str, ...], out_dir: str, tasks: str, gripper: str,
     if workers is not None and scheduler is not None:
         raise click.UsageError("--workers and --scheduler exclude each other")
     opts = DatasetOptions(tasks=tuple(t.strip() for t in tasks.split(",") if t.strip()), mu=mu, top=top,
-                          evaluations=evaluations, budget=budget, time_limit=time_limit, gripper=gripper)
+                          evaluations=evaluations, budget=budget, time_limit=time_limit, gripper=gripper,
+                          units=units, scale=scale)
     summary = build_dataset(inputs, out_dir, opts, workers=workers, scheduler=scheduler, resume=resume)
     if as_json:
         _echo_json(summary.to_dict())
@@ -1229,8 +1257,10 @@ def verify_cmd(obj: str, grasp_path: str, model: str | None, mu: float | None, g
     settings = PhysicsSettings(preload=preload, gravity=gravity)
     docs = _read_grasps(grasp_path)
     kw: dict[str, Any] = {"settings": settings, "model": model, "mu": mu, "seed": seed}
-    ctx = click.get_current_context()
-    target: Any = _load(obj) if any(ctx.meta.get("object_options", {}).values()) else obj
+    from .units import physics_size_warnings
+
+    target: Any = _load(obj)
+    _warn(physics_size_warnings(target))
     if len(docs) == 1:
         v = verify(target, docs[0], **kw)
         if as_json:
@@ -1283,12 +1313,14 @@ def poses_cmd(obj: str, gripper: str, mu: float, top: int, angles: int, shake: b
     errors. A hand spec (kind "hand"): palm poses from which every fingertip reaches the planner's contacts.
     """
     from .grippers import GripperSpec, gripper_poses, hand_poses, load_gripper
+    from .units import size_warnings
 
     g = load_gripper(gripper)
     o = _load(obj)
+    warned = _warn(size_warnings(o, g))
     if not isinstance(g, GripperSpec):
         hp = hand_poses(o, g, mu=mu)
-        doc = {"object": obj, **hp.to_dict()}
+        doc = {"object": obj, **hp.to_dict(), "warnings": warned}
         doc["poses"] = doc["poses"][:top]
         _write_view(o, doc, html_path)
         if as_json:
@@ -1312,7 +1344,7 @@ def poses_cmd(obj: str, gripper: str, mu: float, top: int, angles: int, shake: b
         plot_gripper_poses(o, res, g, plot_path)
     _write_view(o, {"object": obj, **res.to_dict()}, html_path)
     if as_json:
-        doc = {"object": obj, **res.to_dict()}
+        doc = {"object": obj, **res.to_dict(), "warnings": warned}
         if shaken:
             for d, r in zip(doc["poses"], shaken, strict=True):
                 d["shake"] = r.to_dict()
@@ -1327,6 +1359,13 @@ def poses_cmd(obj: str, gripper: str, mu: float, top: int, angles: int, shake: b
                    f"TCP {_short(p.pose[:3, 3].tolist())}  approach {_short(p.pose[:3, 2].tolist())}{extra}")
     if plot_path:
         click.echo(f"wrote {plot_path}")
+
+
+def _warn(lines: list[str]) -> list[str]:
+    """Print each warning as one line on stderr; return them (for the JSON document's ``warnings``)."""
+    for line in lines:
+        click.echo(f"polydactyl: warning: {line}", err=True)
+    return lines
 
 
 def _one_line(exc: BaseException) -> str:

@@ -84,6 +84,12 @@ class DatasetOptions:
     gripper : str
         The gripper of the ``poses`` task (a built-in name or a spec file).
     seed : int
+    units : {"m", "cm", "mm", "in"}, optional
+        The unit of the mesh files' coordinates (see :func:`polydactyl.load`): every object is converted to
+        metres. URDFs are in metres already. Undeclared (the default), each file keeps its own numbers; the
+        objects table's ``units`` column says which.
+    scale : float
+        A further factor on every object's coordinates (recorded in the ``scale`` column).
     """
 
     tasks: tuple[str, ...] = DEFAULT_TASKS
@@ -95,6 +101,8 @@ class DatasetOptions:
     finger_fraction: float = 0.04
     seed: int = 0
     gripper: str = "franka"
+    units: str | None = None
+    scale: float = 1.0
 
     def __post_init__(self) -> None:
         bad = [t for t in self.tasks if t not in TASKS and not (t.startswith("plan:") and t[5:].isdigit())]
@@ -117,6 +125,13 @@ class DatasetOptions:
             real = isinstance(v, (int, float)) and not isinstance(v, bool)
             if not (real and math.isfinite(v) and 0 < v <= 86400):
                 raise InvalidInputError(f"{name} must be a number of seconds in (0, 86400], got {v!r}")
+        from .objects.catalog import UNITS
+
+        if self.units is not None and self.units not in UNITS:
+            raise InvalidInputError(f"units must be one of {', '.join(UNITS)}, got {self.units!r}")
+        sc = self.scale
+        if isinstance(sc, bool) or not (isinstance(sc, (int, float)) and math.isfinite(sc) and sc > 0):
+            raise InvalidInputError(f"scale must be a number > 0, got {sc!r}")
         if not (isinstance(self.finger_fraction, (int, float)) and 0 <= self.finger_fraction < 0.5):
             raise InvalidInputError(f"finger_fraction must be in [0, 0.5), got {self.finger_fraction!r}")
 
@@ -221,7 +236,7 @@ def label_object(path: str | os.PathLike[str], options: DatasetOptions) -> dict[
         signal.setitimer(signal.ITIMER_REAL, 1.5 * options.time_limit + 5.0)
     try:
         try:
-            o = load(str(p))
+            o = load(str(p), units=options.units, scale=None if options.scale == 1.0 else options.scale)
             info = o.info() if hasattr(o, "info") else {}
         except Exception as exc:  # noqa: BLE001 - recorded, never raised
             return {"key": key, "object": row, "grasps": [], "error": f"{type(exc).__name__}: {exc}"}
@@ -287,7 +302,8 @@ def _object_columns(o: Any, info: dict[str, Any]) -> dict[str, Any]:
         "largest_radius": float(o.largest_radius), "exceptional": bool(info.get("exceptional", False)),
         "wrench_rank": int(info.get("wrench_rank", 0) or 0), "model": str(info.get("model", "as given")),
         "repairs": [str(r) for r in info.get("repairs", [])],
-        "units": "m" if str(getattr(o, "name", "")).lower().endswith(".urdf") else "as in the file",
+        "units": getattr(o, "units", None) or "as in the file",
+        "scale": float(getattr(o, "scale", 1.0)),
     }
 
 

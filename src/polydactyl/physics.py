@@ -42,6 +42,7 @@ import numpy as np
 from ._typing import FloatArray
 from ._validate import make_rng
 from .errors import InvalidInputError, MissingDependencyError
+from .units import physics_size_warnings
 
 __all__ = ["PhysicsSettings", "ShakeResult", "ShakeSettings", "Verification", "build_model", "shake_test",
            "verify", "verify_many"]
@@ -182,6 +183,7 @@ class Verification:
     placement_shift: float = 0.0
     seconds: float = 0.0
     settings: PhysicsSettings = field(default_factory=PhysicsSettings, repr=False)
+    warnings: tuple[str, ...] = ()
 
     def __bool__(self) -> bool:
         return bool(self.holds)
@@ -195,7 +197,7 @@ class Verification:
         """JSON-ready summary (no traces)."""
         return {
             "holds": bool(self.holds), "settled": bool(self.settled), "model": self.model,
-            "counts": self.counts(), "magnitudes": self.magnitudes.tolist(),
+            "warnings": list(self.warnings), "counts": self.counts(), "magnitudes": self.magnitudes.tolist(),
             "directions": self.directions.tolist(), "verdicts": np.asarray(self.verdicts).tolist(),
             "displacement": self.displacement.tolist(), "strength": self.strength.tolist(),
             "preloads": self.preloads.tolist(), "settle_displacement": self.settle_displacement,
@@ -552,6 +554,7 @@ def verify(obj: Any, grasp: Any, *, settings: PhysicsSettings | None = None, mod
         times=np.asarray((sample + 1) * s.timestep, dtype=np.float64), preloads=pre,
         settle_displacement=float(settle_disp), length=L, tip_radius=tip, model=mdl, decomposed=pieces,
         placement_shift=shift, seconds=time.perf_counter() - t0, settings=s,
+        warnings=tuple(physics_size_warnings(o)),
     )
 
 

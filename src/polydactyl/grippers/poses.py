@@ -41,6 +41,7 @@ import numpy as np
 from .._jit import njit
 from .._typing import FloatArray, IntArray
 from ..errors import DegenerateGeometryError, InvalidInputError, MissingDependencyError
+from ..units import size_warnings
 from .spec import GripperSpec, HandSpec, load_gripper
 
 __all__ = ["GripperPose", "GripperPoses", "HandPose", "HandPoses", "gripper_poses", "hand_poses"]
@@ -485,7 +486,8 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
                 "pose_error": [float(pose_error[0]), float(pose_error[1])], "seed": seed,
                 "chords_per_pair": chords_per_pair, "target_chords": target_chords,
                 "pad_clearance": size.clearance, "torsion": torsion,
-                "cone": "pyramid:8", "quality": "epsilon (L1, soft fingers) x robustness"}
+                "cone": "pyramid:8", "quality": "epsilon (L1, soft fingers) x robustness",
+                "warnings": size_warnings(m, g)}
     if not chords:
         raise InvalidInputError(f"{m.name}: no witness chord fits the {g.name} stroke "
                                 f"[{g.min_opening:g}, {g.max_opening:g}]")

@@ -25,7 +25,10 @@ if TYPE_CHECKING:
     from .mesh import Mesh
     from .polygon import Polygon
 
-__all__ = ["SHAPES", "ShapeSpec", "load", "parse_spec"]
+__all__ = ["SHAPES", "UNITS", "ShapeSpec", "load", "parse_spec"]
+
+UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001, "in": 0.0254}
+"""Length units an object's coordinates may be declared in, as metres per unit."""
 
 GraspObj = Any  # Polygon | Mesh | Curve | Surface
 
@@ -270,6 +273,8 @@ def load(
     clean: bool = False,
     tolerances: Tolerances = DEFAULT_TOLERANCES,
     check_self_intersection: bool | None = None,
+    units: str | None = None,
+    scale: float | None = None,
 ) -> GraspObj:
     """Load an object from a spec string (``box:2,1,0.5``) or a file.
 
@@ -290,6 +295,13 @@ def load(
     tolerances : Tolerances
     check_self_intersection : bool or None
         Meshes: look for intersecting faces (default: meshes of up to 200,000 faces).
+    units : {"m", "cm", "mm", "in"}, optional
+        The unit of the input's coordinates (a mesh file's or a spec string's numbers); the object is
+        converted to metres and records ``units="m"``. A URDF is in metres by definition (its mesh scale is
+        applied), so it takes no other unit. Undeclared (the default), a mesh keeps its file's numbers and
+        records ``units=None``.
+    scale : float, optional
+        A further factor ``> 0`` on the coordinates (after ``units``), recorded in ``scale``.
 
     Returns
     -------
@@ -302,6 +314,10 @@ def load(
     DegenerateGeometryError
         Invalid geometry (open meshes, self-intersecting polygons, ...).
     """
+    if units is not None or scale is not None:
+        o = load(spec_or_path, repair=repair, body=body, clean=clean, tolerances=tolerances,
+                 check_self_intersection=check_self_intersection)
+        return with_units(o, units, scale)
     if not isinstance(spec_or_path, (str, os.PathLike)):
         return _from_object(spec_or_path, repair=repair, body=body, clean=clean, tolerances=tolerances,
                             check_self_intersection=check_self_intersection)
@@ -323,8 +339,13 @@ def load(
         if ext in MESH_EXTENSIONS or ext == ".urdf":
             from .mesh import load_mesh
 
-            return load_mesh(path, repair=repair, body=body, tolerances=tolerances,
-                             check_self_intersection=check_self_intersection)
+            m = load_mesh(path, repair=repair, body=body, tolerances=tolerances,
+                          check_self_intersection=check_self_intersection)
+            if ext == ".urdf":
+                import dataclasses
+
+                m = dataclasses.replace(m, units="m")
+            return m
         if path.exists():
             raise InvalidInputError(
                 f"{path}: unknown file type {ext or '(none)'}; use {', '.join(MESH_EXTENSIONS)}, .urdf or "
@@ -333,6 +354,43 @@ def load(
         raise InvalidInputError(f"{path}: no such file")
     sh, vals = parse_spec(str(spec_or_path))
     return sh.build(str(spec_or_path).strip(), *vals)
+
+
+def with_units(o: GraspObj, units: str | None, scale: float | None) -> GraspObj:
+    """``o`` with its coordinates declared in ``units`` (converted to metres) and multiplied by ``scale``.
+
+    Raises
+    ------
+    InvalidInputError
+        An unknown unit, a scale that is not a finite number ``> 0``, another unit than metres for a URDF,
+        or a smooth shape (give its sizes in its spec instead: ``ellipse:0.02,0.01``).
+    """
+    import dataclasses
+
+    from .._validate import real_scalar
+
+    if units is not None and units not in UNITS:
+        raise InvalidInputError(f"units must be one of {', '.join(UNITS)}, got {units!r}")
+    s = 1.0 if scale is None else real_scalar(scale, "scale", lo=0.0, lo_open=True, hi=1e12)
+    name = getattr(o, "name", "the object")
+    current = getattr(o, "units", None)
+    if current == "m" and units not in (None, "m") and str(name).lower().endswith(".urdf"):
+        raise InvalidInputError(f"{name}: a URDF is in metres by definition (its mesh scale is applied); "
+                                "use scale to resize it")
+    f = (1.0 if units is None or current == "m" else UNITS[units]) * s
+    if not hasattr(o, "vertices") or not dataclasses.is_dataclass(o):
+        if f != 1.0 or units not in (None, "m"):
+            raise InvalidInputError(f"{name} is a smooth shape: units and scale apply to meshes and "
+                                    "polygons; give a smooth shape's sizes in its spec (e.g. "
+                                    "ellipse:0.02,0.01)")
+        return o
+    obj: Any = o
+    v = np.asarray(obj.vertices, dtype=np.float64) * f
+    if not np.all(np.isfinite(v)):
+        raise InvalidInputError(f"{name}: scaled by {f:g}, its coordinates overflow; use a smaller scale")
+    declared = "m" if (units is not None or current == "m") else None
+    out: GraspObj = dataclasses.replace(obj, vertices=v, units=declared, scale=float(obj.scale) * f)
+    return out
 
 
 def _from_object(obj: Any, *, repair: bool, body: int | str | None, clean: bool, tolerances: Tolerances,

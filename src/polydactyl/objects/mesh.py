@@ -310,6 +310,11 @@ class Mesh:
     model : str
         Which model of the input this is: ``"as given"``, ``"body K of N"``, ``"union of N bodies"`` or
         ``"exact union of the solid it bounds"`` (see ``exact_union`` of :meth:`create`).
+    units : str or None
+        ``"m"`` when the lengths are metres (a URDF, or units declared at load), ``None`` when they are the
+        file's own undeclared units.
+    scale : float
+        The factor the file's coordinates were multiplied by at load (units and ``scale`` together).
     """
 
     vertices: FloatArray
@@ -320,6 +325,8 @@ class Mesh:
     analytic_exceptional: bool | None = None
     self_intersection_checked: bool = False
     model: str = "as given"
+    units: str | None = None
+    scale: float = 1.0
     dimension: int = field(default=3, init=False)
     kind: str = field(default="mesh", init=False)
 
@@ -632,6 +639,7 @@ class Mesh:
             "exceptional": self.exceptional, "wrench_rank": self.wrench_rank(),
             "repairs": list(self.repairs), "model": self.model,
             "self_intersection_checked": self.self_intersection_checked,
+            "units": self.units or "undeclared (the file's own)", "scale": self.scale,
         }
         if facets:
             # counted from the coplanar groups (building each facet's polygon can fail on a pinched facet)

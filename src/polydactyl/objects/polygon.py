@@ -80,6 +80,8 @@ class Polygon:
     vertices: FloatArray
     name: str = "polygon"
     changes: tuple[str, ...] = ()
+    units: str | None = None  # "m" when declared at load (see polydactyl.load), None: undeclared
+    scale: float = 1.0  # the factor the input's coordinates were multiplied by at load
     dimension: int = field(default=2, init=False)
     kind: str = field(default="polygon", init=False)
 
@@ -405,6 +407,7 @@ class Polygon:
             "centroid": self.centroid.tolist(), "largest_radius": self.largest_radius,
             "convex": self.is_convex, "exceptional": False, "wrench_rank": self.wrench_rank(),
             "changes": list(self.changes),
+            "units": self.units or "undeclared (the file's own)", "scale": self.scale,
         }
 
     def to_json(self) -> dict[str, Any]:

@@ -204,11 +204,10 @@ def _validate(fingers: Any, mu: Any, top: Any, budget: Any, dim: int) -> None:
         )
     real_scalar(mu, "mu", hi=1e6)
     integer(top, "top", lo=1, hi=1_000_000)
-    if budget is None:
-        return
-    real_scalar(budget, "budget (seconds)", lo=0.0, lo_open=True)
-    if budget > 86_400:
-        raise InvalidInputError(f"budget is at most a day (86400 s), got {budget!r}: split the work")
+    if budget is not None:
+        real_scalar(budget, "budget (seconds)", lo=0.0, lo_open=True)
+        if budget > 86_400:
+            raise InvalidInputError(f"budget is at most a day (86400 s), got {budget!r}: split the work")
     if dim == 3 and fingers == 2:
         raise InvalidInputError(
             "two hard point contacts are never force closure in 3D (nothing resists torque about the line "
