@@ -6,8 +6,9 @@ MSS equilibrium and closure grips, a minimal (D + 1)-finger closure grip, planne
 grasp. A task succeeds when it returns a certified answer, or a result saying that none exists (an
 exceptional object has no frictionless closure grip); anything else is a failure, kept with its message.
 
-Budgets are smaller than the CLI's (minimal grips 2 s, plans 1 s) so the corpus fits in an hour on two
-cores; the success rates at the CLI's budgets can only be higher.
+Budgets: the library's deterministic evaluation budgets where it has them (minimal grips: 300 face tuples,
+plans: 1,000 grasps scored, as in ``polydactyl dataset``); on a version without them (to measure "before"),
+2 s per minimal search and 1 s per plan.
 
 Run: ``python benchmarks/corpus_synthesis.py [--sample N] [--glob PATTERN] [--workers 2] [--out FILE]``.
 Results are appended per object to a JSON-lines file beside the output (``.partial.jsonl``) and the run
@@ -65,6 +66,11 @@ def _one(path: str, tasks: tuple[str, ...]) -> dict:
         return out
     out["faces"] = int(len(getattr(o, "faces", [])))
     size = FingerSize.auto(o)
+    import inspect
+
+    evals = "evaluations" in inspect.signature(plan).parameters
+    gkw = {} if evals else {"budget": 2.0}
+    pkw = {"evaluations": 1000} if evals else {"budget": 1.0}
     best3 = None
     signal.signal(signal.SIGALRM, _alarm)
     for t in tasks:
@@ -72,12 +78,12 @@ def _one(path: str, tasks: tuple[str, ...]) -> dict:
         signal.setitimer(signal.ITIMER_REAL, TASK_CAP)
         try:
             if t.startswith("grip:"):
-                g = grip(o, t[5:], budget=2.0, finger_radius=size.radius, clearance=size.clearance)
+                g = grip(o, t[5:], finger_radius=size.radius, clearance=size.clearance, **gkw)
                 ok = g.closure if t != "grip:equilibrium" else g.equilibrium
                 res = {"ok": bool(ok), "fingers": g.fingers}
             elif t.startswith("plan:"):
-                r = plan(o, int(t[5:]), 0.5, top=5, budget=1.0, finger_radius=size.radius,
-                         clearance=size.clearance)
+                r = plan(o, int(t[5:]), 0.5, top=5, finger_radius=size.radius, clearance=size.clearance,
+                         **pkw)
                 if t == "plan:3":
                     best3 = r.best
                 res = {"ok": True, "epsilon": float(r.best.epsilon)}
@@ -86,8 +92,8 @@ def _one(path: str, tasks: tuple[str, ...]) -> dict:
                 res = {"ok": len(fp.points) > 0, "pairs": len(fp.points)}
             elif t == "icr":
                 if best3 is None:
-                    best3 = plan(o, 3, 0.5, top=1, budget=1.0, finger_radius=size.radius,
-                                 clearance=size.clearance).best
+                    best3 = plan(o, 3, 0.5, top=1, finger_radius=size.radius, clearance=size.clearance,
+                                 **pkw).best
                 reg = pd.icr(o, best3, mu=0.5)
                 res = {"ok": True, "fraction": float(reg.fraction)}
             else:
@@ -167,7 +173,8 @@ def main(argv: list[str] | None = None) -> None:
             print(f"{i + 1}/{len(todo)} {time.time() - t0:.0f}s {Path(r['path']).name}", file=sys.stderr)
     rows = [done[f] for f in files]
     res = {"machine": {"python": platform.python_version(), "cpus": os.cpu_count()},
-           "budgets": {"minimal_seconds": 2.0, "plan_seconds": 1.0, "task_cap_seconds": TASK_CAP},
+           "budgets": {"new": "minimal 300 face tuples, plan 1000 evaluations",
+                       "old": "minimal 2 s, plan 1 s", "task_cap_seconds": TASK_CAP},
            "finger_size": "4% of the largest radius (radius and clearance)", "mu": 0.5,
            "selection": a.glob or ("corpus" if not a.sample else f"every k-th of the corpus, {a.sample}"),
            **summarise(rows, tasks)}

@@ -443,6 +443,13 @@ def grip_cmd(obj: str, k_eq: bool, k_cl: bool, k_min: bool, evaluations: int, bu
                f"conditioning {g.conditioning:.3g}  residual {g.residual:.2e}")
     click.echo(f"finger radius {g.size.radius:.4g}  clearance {g.size.clearance:.4g}  "
                f"nearest sharp edge {float(np.min(g._edge_distances())):.4g}")
+    if g.faceting is not None and g.faceting.sensitive:
+        fr = g.faceting
+        kept = "is not force closure" if not fr.closure_smooth else f"keeps {fr.ratio:.0%} of its epsilon"
+        click.echo(f"FACETING-SENSITIVE: with the normals of the smooth surface this mesh approximates, "
+                   f"the grip {kept} (epsilon {fr.epsilon_mesh:.3g} on the mesh, {fr.epsilon_smooth:.3g} "
+                   "smooth): its closure rests on the facets' tilts; add friction (polydactyl plan) or check "
+                   "a finer mesh")
     for p, n, f, i in zip(g.points, g.normals, g.forces, g.faces, strict=True):
         click.echo(f"  face {int(i):6d}  point {_short(p.tolist())}  normal {_short(n.tolist())}  "
                    f"force {f:.4g}")

@@ -97,6 +97,9 @@ class Grip:
         The fingertip radius and edge clearance the grip honours (zero: point fingers).
     edge_distance : (k,) float
         Each contact's distance to the nearest sharp edge (``inf`` if the object has none).
+    faceting : FacetingReport or None
+        Closure grips on meshes: whether the closure rests on the mesh's faceting (the same contacts with
+        the normals of the smooth surface the mesh approximates, :func:`polydactyl.faceting.faceting`).
     """
 
     kind: str
@@ -118,6 +121,7 @@ class Grip:
     conditioning: float = 0.0
     size: FingerSize = field(default_factory=FingerSize)
     edge_distance: FloatArray | None = field(default=None, repr=False)
+    faceting: Any = field(default=None, repr=False)
 
     @property
     def fingers(self) -> int:
@@ -156,6 +160,8 @@ class Grip:
             "certificate": self.certificate.to_dict()["certificate"],
             "candidates": int(self.candidates),
             "seconds": float(self.seconds),
+            **({} if self.faceting is None else {"faceting_sensitive": bool(self.faceting.sensitive),
+                                                 "faceting": self.faceting.to_dict()}),
         }
 
     def _edge_distances(self) -> FloatArray:
@@ -366,13 +372,20 @@ def grip(
     V = np.asarray(solid.vertices, dtype=np.float64)
     snapped = np.round((V - c0) / s0 * _SNAP) / _SNAP
     if np.array_equal(snapped, V):
-        return _grip_unit(solid, name, original, analytic, kind, bud, seed, size, t0)
-    unit = dataclasses.replace(solid, vertices=snapped)
-    g = _grip_unit(unit, name, original, analytic, kind, bud, seed,
-                   FingerSize(size.radius / s0, size.clearance / s0, size.sharp_angle), t0, s0)
-    ed = None if g.edge_distance is None else g.edge_distance * s0
-    return dataclasses.replace(g, points=g.points * s0 + c0, torque_reference=c0, solid=solid,
-                               torque_scale=g.torque_scale * s0, size=size, edge_distance=ed)
+        g = _grip_unit(solid, name, original, analytic, kind, bud, seed, size, t0)
+    else:
+        unit = dataclasses.replace(solid, vertices=snapped)
+        g = _grip_unit(unit, name, original, analytic, kind, bud, seed,
+                       FingerSize(size.radius / s0, size.clearance / s0, size.sharp_angle), t0, s0)
+        ed = None if g.edge_distance is None else g.edge_distance * s0
+        g = dataclasses.replace(g, points=g.points * s0 + c0, torque_reference=c0, solid=solid,
+                                torque_scale=g.torque_scale * s0, size=size, edge_distance=ed)
+    if isinstance(solid, Mesh) and g.closure and kind != "equilibrium":
+        from ..faceting import faceting
+
+        g = dataclasses.replace(g, faceting=faceting(solid, g.points, g.normals, g.faces,
+                                                     sharp_angle=size.sharp_angle))
+    return g
 
 
 _SNAP = 2.0**40
