@@ -441,6 +441,10 @@ def grip_cmd(obj: str, k_eq: bool, k_cl: bool, k_min: bool, evaluations: int, bu
                f"in {g.seconds:.3f} s")
     click.echo(f"equilibrium {g.equilibrium}  closure {g.closure}  margin {g.margin:.4g}  "
                f"conditioning {g.conditioning:.3g}  residual {g.residual:.2e}")
+    if g.closure:
+        note = "" if g.executable else (" (below 0.02: certified, but too weak to execute; see "
+                                        "docs/physics.md)")
+        click.echo(f"epsilon {g.epsilon:.4g}{note}")
     click.echo(f"finger radius {g.size.radius:.4g}  clearance {g.size.clearance:.4g}  "
                f"nearest sharp edge {float(np.min(g._edge_distances())):.4g}")
     if g.faceting is not None and g.faceting.sensitive:

@@ -51,7 +51,13 @@ from .contact import ConeModel, ContactArrays, ContactModel, as_contact_arrays, 
 from .errors import InvalidInputError, SolverError
 from .wrench import default_torque_frame, primitive_wrenches
 
+EXECUTABLE_EPSILON = 0.02
+"""Ferrari–Canny epsilon (L1, torques about the centroid over the largest radius) from which certified
+closure grasps held in MuJoCo in the physics agreement study (docs/physics.md): below it, a certified grasp
+is flagged as not executable (its weakest direction yields to the simulation's contact errors)."""
+
 __all__ = [
+    "EXECUTABLE_EPSILON",
     "QualityResult",
     "Retention",
     "epsilon",

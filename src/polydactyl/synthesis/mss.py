@@ -97,6 +97,9 @@ class Grip:
         The fingertip radius and edge clearance the grip honours (zero: point fingers).
     edge_distance : (k,) float
         Each contact's distance to the nearest sharp edge (``inf`` if the object has none).
+    epsilon : float
+        Frictionless Ferrari–Canny epsilon (L1, torques about the centroid over the largest radius) of the
+        contacts; 0 when not force closure. :attr:`executable` compares it with 0.02.
     faceting : FacetingReport or None
         Closure grips on meshes: whether the closure rests on the mesh's faceting (the same contacts with
         the normals of the smooth surface the mesh approximates, :func:`polydactyl.faceting.faceting`).
@@ -122,6 +125,17 @@ class Grip:
     size: FingerSize = field(default_factory=FingerSize)
     edge_distance: FloatArray | None = field(default=None, repr=False)
     faceting: Any = field(default=None, repr=False)
+    epsilon: float = 0.0
+
+    @property
+    def executable(self) -> bool:
+        """Force closure with epsilon at least ``polydactyl.quality.EXECUTABLE_EPSILON`` (0.02).
+
+        The scale-free margin cannot see a weak direction; epsilon can. Below 0.02, certified grips failed in
+        MuJoCo in the physics agreement study (the pybullet mug's frictionless grips: margin 0.3-0.43,
+        epsilon 0.006-0.009, none held).
+        """
+        return bool(self.closure) and self.epsilon >= 0.02
 
     @property
     def fingers(self) -> int:
@@ -155,6 +169,8 @@ class Grip:
             "equilibrium": bool(self.equilibrium),
             "force_closure": bool(self.closure),
             "margin": float(self.margin) if np.isfinite(self.margin) else None,
+            "epsilon": float(self.epsilon),
+            "executable": self.executable,
             "residual": float(self.residual),
             "conditioning": float(self.conditioning),
             "certificate": self.certificate.to_dict()["certificate"],
@@ -380,6 +396,11 @@ def grip(
         ed = None if g.edge_distance is None else g.edge_distance * s0
         g = dataclasses.replace(g, points=g.points * s0 + c0, torque_reference=c0, solid=solid,
                                 torque_scale=g.torque_scale * s0, size=size, edge_distance=ed)
+    if g.closure:
+        from ..quality import epsilon
+
+        e = float(epsilon(g.points, g.normals, 0.0, torque_reference=c0, torque_scale=s0).value)
+        g = dataclasses.replace(g, epsilon=e)
     if isinstance(solid, Mesh) and g.closure and kind != "equilibrium":
         from ..faceting import faceting
 
@@ -880,6 +901,9 @@ def _tuple_lp(
     x = np.asarray(res.x)
     t = float(x[-1] if centred else x[k * per])
     if t <= 1e-9 and not centred:
+        return None
+    if np.min(x[0: k * per: per]) <= 1e-12:
+        # within HiGHS's feasibility tolerance an alpha can come back zero: no position is defined there
         return None
     pts = []
     al = []

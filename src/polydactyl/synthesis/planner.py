@@ -93,6 +93,7 @@ class PlannedGrasp:
             "force_closure": bool(c.closure),
             "margin": float(c.margin),
             "epsilon": self.epsilon,
+            "executable": bool(c.closure) and self.epsilon >= _EXECUTABLE,
             "norm": self.quality.norm,
             "weakest_direction": np.asarray(self.quality.weakest_direction).tolist(),
         }
@@ -186,6 +187,8 @@ def antipodal_pool_pairs(
         return np.zeros((0, 2), dtype=np.int64)
     return np.concatenate(out)[:n_pairs].astype(np.int64)
 
+
+_EXECUTABLE = 0.02  # polydactyl.quality.EXECUTABLE_EPSILON (not imported here: quality is heavy)
 
 DEFAULT_EVALUATIONS = 5_000
 """Grasps the planner scores by default (candidates take a third, refinement the rest)."""
