@@ -1,8 +1,12 @@
 """Physics agreement study: polydactyl's force-closure verdicts against MuJoCo (``polydactyl.verify``).
 
-Objects: a 10 x 6 x 4 cm box, a tetrahedron and an icosphere ellipsoid (5 x 4 x 3 cm), and five real meshes
+Objects: a 10 x 6 x 4 cm box, a tetrahedron and an icosphere ellipsoid (5 x 4 x 3 cm), five real meshes
 from pybullet_data (the Stanford bunny, the duck's largest convex VHACD piece, three random_urdfs objects at
-their URDF scale 0.015; loaded with trimesh merging duplicated OBJ vertices). Grasps per object, each with
+their URDF scale 0.015; loaded with trimesh merging duplicated OBJ vertices), and 22 more real objects
+loaded as users load them (``polydactyl.load`` of the URDF, at its real size): the mug, the tray and the
+tray box (thin walls), jenga, lego and domino pieces, the VHACD duck, the teddy, the soccer ball, small
+cubes and blocks, and random_urdfs objects; these get a lighter grasp set (closure, minimal and equilibrium
+grips, 3 planned 3- and 4-finger grasps, 3 antipodal pairs, default finger size). Grasps per object, each with
 the CLI's default finger size (radius = clearance = 4% of the largest radius) unless marked ``point``:
 
 * frictionless MSS closure grips and minimal D+1 grips (also with point fingers);
@@ -52,6 +56,29 @@ def real_meshes() -> list[pd.Mesh]:
     return out
 
 
+USER_OBJECTS = ["objects/mug.urdf", "tray/tray.urdf", "tray/traybox.urdf", "jenga/jenga.urdf",
+                "lego/lego.urdf", "domino/domino.urdf", "duck_vhacd.urdf", "teddy_vhacd.urdf",
+                "soccerball.urdf", "cube_small.urdf", "block.urdf",
+                *[f"random_urdfs/{i:03d}/{i:03d}.urdf" for i in (10, 25, 40, 55, 70, 85, 100, 130, 160, 190,
+                                                                 220, 250, 280, 310)]]
+
+
+def user_objects() -> list[Any]:
+    """Real objects as a user loads them; the first 22 that load with default options."""
+    import pybullet_data
+
+    root = pybullet_data.getDataPath()
+    out = []
+    for rel in USER_OBJECTS:
+        try:
+            out.append(pd.load(os.path.join(root, rel)))
+        except pd.PolydactylError as exc:
+            print(f"  {rel}: not loaded ({exc})")
+        if len(out) == 22:
+            break
+    return out
+
+
 def objects() -> list[pd.Mesh]:
     tet = pd.load("tetrahedron")
     ell = pd.load("ellipsoid:0.05,0.04,0.03").to_mesh(3)
@@ -84,6 +111,34 @@ def decide(d: dict, obj: pd.Mesh) -> tuple[bool, bool, float, float]:
     return bool(r.equilibrium), bool(r.closure), float(r.margin), float(e.value)
 
 
+def light_grasps_for(obj: Any) -> list[tuple[str, dict]]:
+    """Closure, minimal and equilibrium grips, 3 plans of 3 and 4 fingers, 3 antipodal pairs; default size."""
+    size = FingerSize.auto(obj)
+    out: list[tuple[str, dict]] = []
+    for kind in ("closure", "minimal", "equilibrium"):
+        try:
+            g = pd.grip(obj, kind)  # type: ignore[arg-type]
+        except pd.PolydactylError as exc:
+            print(f"  {obj.name}: no {kind} grip ({exc})")
+            continue
+        out.append((f"{kind} grip", doc(g.points, g.normals, 0.0, "frictionless", size)))
+    for k in (3, 4):
+        try:
+            p = pd.plan(obj, k, MU, top=3, seed=k, evaluations=2000)
+        except pd.PolydactylError as exc:
+            print(f"  {obj.name}: no {k}-finger plan ({exc})")
+            continue
+        out += [(f"plan {k}", doc(g.points, g.normals, MU, "hard", size)) for g in p.grasps]
+    try:
+        fp = antipodal_face_pairs(obj, MU, top=3)
+        gamma = 0.01 * obj.largest_radius
+        out += [("antipodal soft pair", doc(fp.points[t], fp.normals[t], MU, "soft", size, gamma))
+                for t in range(min(3, len(fp.points)))]
+    except pd.PolydactylError as exc:
+        print(f"  {obj.name}: no antipodal pairs ({exc})")
+    return out
+
+
 def grasps_for(obj: pd.Mesh, rng: np.random.Generator) -> list[tuple[str, dict]]:
     size = FingerSize.auto(obj)
     point = FingerSize()
@@ -91,7 +146,7 @@ def grasps_for(obj: pd.Mesh, rng: np.random.Generator) -> list[tuple[str, dict]]
 
     def grip(kind: str, s: FingerSize, tag: str) -> None:
         try:
-            g = pd.grip(obj, kind, budget=3, finger_radius=s.radius,  # type: ignore[arg-type]
+            g = pd.grip(obj, kind, finger_radius=s.radius,  # type: ignore[arg-type]
                         clearance=s.clearance)
         except pd.PolydactylError as exc:
             print(f"  {obj.name}: no {tag} ({exc})")
@@ -106,7 +161,7 @@ def grasps_for(obj: pd.Mesh, rng: np.random.Generator) -> list[tuple[str, dict]]
     for k in (3, 4):
         for s, tag in ((size, ""), (point, ", point")):
             try:
-                p = pd.plan(obj, k, MU, budget=2.0, top=5, seed=k, finger_radius=s.radius,
+                p = pd.plan(obj, k, MU, evaluations=2000, top=5, seed=k, finger_radius=s.radius,
                             clearance=s.clearance)
             except pd.PolydactylError as exc:
                 print(f"  {obj.name}: no {k}-finger plan{tag} ({exc})")
@@ -153,6 +208,11 @@ def main() -> None:
     for obj in objects():
         t = time.perf_counter()
         gs = grasps_for(obj, rng)
+        print(f"{obj.name}: {len(gs)} grasps synthesised in {time.perf_counter() - t:.1f} s")
+        work.append((obj, gs))
+    for obj in user_objects():
+        t = time.perf_counter()
+        gs = light_grasps_for(obj)
         print(f"{obj.name}: {len(gs)} grasps synthesised in {time.perf_counter() - t:.1f} s")
         work.append((obj, gs))
     by_obj: dict[str, tuple[pd.Mesh, list[tuple[str, dict]]]] = {}
@@ -202,6 +262,7 @@ def main() -> None:
     sources = sorted({r["source"] for r in ok})
     target1 = [r for r in ok if r["force_closure"] and r["margin"] >= 0.05 and r["finger_radius"] > 0]
     target2 = [r for r in ok if not r["equilibrium"]]
+    target3 = [r for r in ok if r["force_closure"] and r["epsilon"] >= 0.02 and r["finger_radius"] > 0]
     t_box = [r["seconds"] for r in ok if r["object"] == "box:0.1,0.06,0.04"]
     g_box = pd.grip("box:0.1,0.06,0.04", "minimal", finger_radius=0.0025, clearance=0.0025)
     verify("box:0.1,0.06,0.04", g_box)
@@ -223,6 +284,13 @@ def main() -> None:
         "target_closure_margin_0.05_default_clearance_holds": {
             "grasps": len(target1), "hold": sum(r["holds"] for r in target1),
             "failures": [r for r in target1 if not r["holds"]]},
+        "target_closure_epsilon_0.02_default_size_holds": {
+            "grasps": len(target3), "hold": sum(r["holds"] for r in target3),
+            "objects": len({r["object"] for r in target3}),
+            "failures": [r for r in target3 if not r["holds"]]},
+        "by_object": {name: {**table(sel), "agreement": agreement(sel)}
+                      for name in sorted({r["object"] for r in ok})
+                      for sel in [[r for r in ok if r["object"] == name]]},
         "target_no_equilibrium_never_holds": {
             "grasps": len(target2), "hold": sum(r["holds"] for r in target2),
             "failures": [r for r in target2 if r["holds"]]},
@@ -239,6 +307,8 @@ def main() -> None:
                         if k != "failures"})
     print("target 2:", {k: v for k, v in result["target_no_equilibrium_never_holds"].items()
                         if k != "failures"})
+    t3 = result["target_closure_epsilon_0.02_default_size_holds"]
+    print("target 3 (epsilon >= 0.02 holds):", {k: v for k, v in t3.items() if k != "failures"})
 
 
 if __name__ == "__main__":
