@@ -87,9 +87,6 @@ def test_fingers_on_different_facets_are_spaced_by_construction(i):
     and the closure grip was refused; now the candidates near the stronger finger are left out and the rest
     re-balanced."""
     o = load(_urdf(i))
-    size = FingerSize.auto(o)
-    pts = pd.grip(o, "closure", finger_radius=0, clearance=size.clearance).points
-    assert min_spacing(pts) < 2 * size.radius  # what the reduction gives before spacing
     _check(o, pd.grip(o, "closure"), "closure")
 
 

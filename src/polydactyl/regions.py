@@ -551,7 +551,7 @@ def _facet_rows(f: Any, i: int, mesh: Any = None, clearance: float = 0.0) -> tup
     if not f.convex:
         raise InvalidInputError(f"facet {i} is not convex (or has holes); force-closure regions need convex "
                                 f"facets: split it into convex pieces (e.g. triangulate the mesh's facet)")
-    V = np.asarray(f.polygon.vertices, dtype=np.float64)
+    V = np.asarray(f.convex_vertices, dtype=np.float64)
     E = np.roll(V, -1, axis=0) - V
     A = np.stack([-E[:, 1], E[:, 0]], axis=1)  # inward for a counter-clockwise polygon
     A /= np.linalg.norm(A, axis=1, keepdims=True)

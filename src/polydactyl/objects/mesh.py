@@ -269,15 +269,39 @@ class Facet:
         return Polygon.create(self.loops[0], name="facet", clean=True)
 
     @cached_property
-    def convex(self) -> bool:
-        """True when the facet is one convex polygon without holes (its area equals the polygon's)."""
+    def convex_vertices(self) -> FloatArray | None:
+        """The facet as one convex polygon, or ``None``.
+
+        ``(n, 2)`` counter-clockwise in ``(u, v)`` with collinear points removed; ``None`` when the facet is
+        not one convex polygon (holes, a reflex corner, a boundary that winds more than once).
+        """
         if len(self.loops) != 1:
-            return False
-        try:
-            poly = self.polygon
-        except PolydactylError:
-            return False
-        return bool(poly.is_convex) and abs(poly.area - self.area) <= 1e-9 * max(self.area, 1e-300)
+            return None
+        q = np.asarray(self.loops[0], dtype=np.float64)
+        size = float(np.ptp(q, axis=0).max()) if len(q) else 0.0
+        for _ in range(len(q)):
+            if len(q) < 3:
+                return None
+            e_in = q - np.roll(q, 1, axis=0)
+            e_out = np.roll(q, -1, axis=0) - q
+            cr = e_in[:, 0] * e_out[:, 1] - e_in[:, 1] * e_out[:, 0]
+            flat = np.abs(cr) <= 1e-12 * size * size
+            if not flat.any():
+                break
+            q = q[~flat]
+        if np.any(cr < 0):
+            return None
+        # all left turns: simple iff the boundary turns once (a star polygon's turns add to 4 pi or more)
+        turn = np.arctan2(cr, np.einsum("ij,ij->i", e_in, e_out)).sum()
+        area = 0.5 * float(np.sum(q[:, 0] * np.roll(q[:, 1], -1) - np.roll(q[:, 0], -1) * q[:, 1]))
+        if abs(turn - 2 * np.pi) > 1e-6 or abs(area - self.area) > 1e-9 * max(self.area, 1e-300):
+            return None
+        return np.ascontiguousarray(q)
+
+    @property
+    def convex(self) -> bool:
+        """True when the facet is one convex polygon without holes (:attr:`convex_vertices`)."""
+        return self.convex_vertices is not None
 
     def to_world(self, uv: ArrayLike) -> FloatArray:
         """Map ``(..., 2)`` facet coordinates to ``(..., 3)`` points."""
@@ -566,12 +590,48 @@ class Mesh:
         out.sort(key=lambda fc: -fc.area)
         return tuple(out)
 
+    @cached_property
+    def convex_cells(self) -> tuple[IntArray, FloatArray]:
+        """Convex planar cells covering the boundary: ``(cell of each face (m,) int, cell centroids (c, 3))``.
+
+        A cell is a facet that is one convex polygon, or a single triangle of any other facet; the centroid
+        is area-weighted. No :class:`Facet` is built: a connected coplanar group is convex exactly when its
+        area equals the area of the convex hull of its vertices in its plane (to 1e-6), which also accepts a
+        convex facet whose triangulation has T-junctions (its boundary loops touch themselves).
+        """
+        from scipy.spatial import ConvexHull, QhullError
+
+        m = len(self.faces)
+        cell = np.arange(m, dtype=np.int64)
+        areas = self.face_areas
+        for g in self.trimesh.facets:
+            g = np.asarray(g, dtype=np.int64)
+            n = self.face_normals[g[0]]
+            a = np.cross(n, [1.0, 0.0, 0.0] if abs(n[0]) < 0.9 else [0.0, 1.0, 0.0])
+            a /= np.linalg.norm(a)
+            b = np.cross(n, a)
+            V = self.vertices[np.unique(self.faces[g])]
+            uv = np.stack([V @ a, V @ b], axis=1)
+            try:
+                hull_area = float(ConvexHull(uv).volume)
+            except QhullError:
+                continue
+            if abs(hull_area - float(areas[g].sum())) <= 1e-6 * hull_area:
+                cell[g] = g[0]
+        _, inv = np.unique(cell, return_inverse=True)
+        cell = np.asarray(inv, dtype=np.int64).reshape(-1)
+        w = np.bincount(cell, weights=areas)
+        tri_c = self._tri.mean(axis=1)
+        sums = np.stack([np.bincount(cell, weights=areas * tri_c[:, k]) for k in range(3)], axis=1)
+        cen = np.asarray(sums / w[:, None], dtype=np.float64)
+        return cell, np.ascontiguousarray(cen)
+
     def _facet(self, g: IntArray) -> Facet:
         fa = self.faces[g]
         areas = self.face_areas[g]
         nrm = (self.face_normals[g] * areas[:, None]).sum(axis=0)
         nrm /= np.linalg.norm(nrm)
-        loops = _boundary_loops(fa)
+        loops = [fa[0].copy()] if len(g) == 1 else _boundary_loops(fa)
         outer_first = loops[0]
         p0, p1 = self.vertices[outer_first[0]], self.vertices[outer_first[1]]
         a = p1 - p0

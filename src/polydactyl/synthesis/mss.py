@@ -518,19 +518,8 @@ def _cells(solid: Polygon | Mesh, faces: IntArray) -> tuple[IntArray, FloatArray
     """
     if isinstance(solid, Polygon):
         return faces, solid.vertices + 0.5 * solid.edge_vectors
-    cell_of_face = np.empty(len(solid.faces), dtype=np.int64)
-    centres: list[FloatArray] = []
-    tri_c = solid._tri.mean(axis=1)
-    for fc in solid.facets:
-        if fc.convex:
-            a = solid.face_areas[fc.faces]
-            cell_of_face[fc.faces] = len(centres)
-            centres.append((tri_c[fc.faces] * a[:, None]).sum(axis=0) / a.sum())
-        else:
-            for f in fc.faces:
-                cell_of_face[f] = len(centres)
-                centres.append(tri_c[f])
-    return cell_of_face[faces], np.array(centres)
+    cell_of_face, centres = solid.convex_cells
+    return cell_of_face[faces], centres
 
 
 def _clear_of_edges(
@@ -786,8 +775,9 @@ def _regions(solid: Polygon | Mesh, size: FingerSize | None = None
     fmap = np.empty(len(solid.faces), dtype=np.int64)
     areas = []
     for fc in solid.facets:
-        if fc.convex:
-            regs.append(_make_region(int(fc.faces[0]), fc, fc.polygon.vertices, S, cl))
+        cv = fc.convex_vertices
+        if cv is not None:
+            regs.append(_make_region(int(fc.faces[0]), fc, cv, S, cl))
             fmap[fc.faces] = len(regs) - 1
             areas.append(fc.area)
             continue
