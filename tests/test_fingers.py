@@ -172,3 +172,14 @@ def test_auto_size_and_cli_defaults(capsys):
 def test_sharp_angle_is_validated():
     with pytest.raises(InvalidInputError, match="sharp_angle"):
         FingerSize(0.0, 0.0, sharp_angle=math.pi)
+
+
+def test_indexed_edge_distance_is_exact():
+    """The k-d tree path for many points and edges gives the brute-force distances (long edges cut)."""
+    from polydactyl.fingers import _indexed_segment_distance, _segment_distance
+
+    rng = np.random.default_rng(5)
+    a = rng.normal(size=(400, 3))
+    S = np.stack([a, a + rng.normal(size=(400, 3)) * rng.uniform(0.01, 3.0, (400, 1))], axis=1)
+    P = rng.normal(size=(3000, 3)) * 1.5
+    assert np.allclose(_indexed_segment_distance(P, S), _segment_distance(P, S), rtol=0, atol=1e-12)

@@ -202,7 +202,59 @@ def edge_distance(solid: Any, points: Any, angle: float = math.radians(20.0),
         from scipy.spatial import cKDTree
 
         return np.asarray(cKDTree(S).query(P)[0], dtype=np.float64)
-    return np.asarray(_segment_distance(P, np.ascontiguousarray(S)))
+    S = np.ascontiguousarray(S, dtype=np.float64)
+    if len(P) * len(S) <= 2_000_000:
+        return np.asarray(_segment_distance(P, S))
+    return _indexed_segment_distance(P, S)
+
+
+def _seg_dist(P: FloatArray, A: FloatArray, B: FloatArray) -> FloatArray:
+    """Distances of points ``P`` to segments ``AB`` (row by row)."""
+    d = B - A
+    ll = np.einsum("ij,ij->i", d, d)
+    t = np.clip(np.einsum("ij,ij->i", P - A, d) / np.where(ll > 0, ll, 1.0), 0.0, 1.0)
+    return np.asarray(np.linalg.norm(P - A - t[:, None] * d, axis=1))
+
+
+def _indexed_segment_distance(P: FloatArray, S: FloatArray) -> FloatArray:
+    """Exact point-to-segments distances through a k-d tree of the segments' midpoints.
+
+    A segment of half-length ``h`` whose midpoint is ``r`` away is at least ``r - h`` away. The distance to
+    the segments of the 8 nearest midpoints bounds the answer from above (``ub``), so only segments whose
+    midpoints lie within ``ub + max h`` can be nearer: those are measured exactly. Linear in the points for
+    a mesh's sharp edges instead of points x edges (a 51,692-face mesh: 0.76 s a call before).
+    """
+    from scipy.spatial import cKDTree
+
+    # long edges are cut into pieces no longer than twice the median (the distance to an edge is the
+    # smallest to its pieces), so that the search radius ub + max h stays small
+    L = np.linalg.norm(S[:, 1] - S[:, 0], axis=1)
+    cap = 2.0 * float(np.median(L)) if float(np.median(L)) > 0 else float(L.max() or 1.0)
+    parts = np.maximum(1, np.ceil(L / cap)).astype(np.int64)
+    if parts.max() > 1:
+        e = np.repeat(np.arange(len(S)), parts)
+        start = np.repeat(np.cumsum(parts) - parts, parts)
+        t0 = (np.arange(len(e)) - start) / parts[e]
+        t1 = t0 + 1.0 / parts[e]
+        d = S[e, 1] - S[e, 0]
+        S = np.stack([S[e, 0] + t0[:, None] * d, S[e, 0] + t1[:, None] * d], axis=1)
+    mid = 0.5 * (S[:, 0] + S[:, 1])
+    half = 0.5 * np.linalg.norm(S[:, 1] - S[:, 0], axis=1)
+    tree = cKDTree(mid)
+    k = min(8, len(S))
+    _, nn = tree.query(P, k=k)
+    nn = np.asarray(nn).reshape(len(P), k)
+    rows = np.repeat(np.arange(len(P)), k)
+    ub = _seg_dist(P[rows], S[nn.reshape(-1), 0], S[nn.reshape(-1), 1]).reshape(len(P), k).min(axis=1)
+    out = ub.copy()
+    cand = tree.query_ball_point(P, ub + half.max())
+    lens = np.fromiter((len(c) for c in cand), dtype=np.int64, count=len(P))
+    if lens.sum():
+        i = np.repeat(np.arange(len(P)), lens)
+        j = np.fromiter((x for c in cand for x in c), dtype=np.int64, count=int(lens.sum()))
+        d = _seg_dist(P[i], S[j, 0], S[j, 1])
+        np.minimum.at(out, i, d)
+    return np.asarray(out)
 
 
 def min_spacing(points: Any) -> float:

@@ -37,7 +37,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from .._typing import FloatArray, IntArray
+from .._typing import ArrayLike, FloatArray, IntArray
 from .._validate import make_rng, real_scalar
 from ..closure import ClosureResult, force_closure
 from ..convex import caratheodory, steinitz
@@ -771,23 +771,68 @@ def _regions(solid: Polygon | Mesh, size: FingerSize | None = None
             regs.append(_Region(i, solid.vertices[i], d, None, solid.inward_normals[i], A, h,
                                 solid.vertices[i] + 0.5 * L * d))
         return regs, np.arange(solid.n), solid.edge_lengths.copy()
-    regs = []
-    fmap = np.empty(len(solid.faces), dtype=np.int64)
-    areas = []
-    for fc in solid.facets:
-        cv = fc.convex_vertices
-        if cv is not None:
-            regs.append(_make_region(int(fc.faces[0]), fc, cv, S, cl))
-            fmap[fc.faces] = len(regs) - 1
-            areas.append(fc.area)
-            continue
-        # a non-convex facet (holes, pinched vertices, a boundary that touches itself): one region per
-        # triangle, so the region is the union of convex pieces and never a forced polygon
-        for fi, tri in zip(fc.faces, fc.triangles, strict=True):
-            regs.append(_make_region(int(fi), fc, tri, S, cl))
-            fmap[fi] = len(regs) - 1
-            areas.append(float(solid.face_areas[fi]))
-    return regs, fmap, np.array(areas)
+    lazy = _MeshRegions(solid, S, cl)
+    return lazy, lazy.cell, lazy.areas  # type: ignore[return-value]
+
+
+@dataclass(frozen=True)
+class _Frame:
+    """A plane frame: ``x = origin + u a + v b``, with the inward normal (what :func:`_make_region` reads)."""
+
+    origin: FloatArray
+    a: FloatArray
+    b: FloatArray
+    inward_normal: FloatArray
+
+    def to_world(self, uv: ArrayLike) -> FloatArray:
+        q = np.asarray(uv, dtype=np.float64)
+        return np.asarray(self.origin + q[..., :1] * self.a + q[..., 1:2] * self.b)
+
+
+class _MeshRegions:
+    """The minimal search's regions of a mesh, built on first use (a tuple search touches a few of them).
+
+    One region per convex cell (:attr:`polydactyl.objects.Mesh.convex_cells`): a convex facet (its polygon
+    is the convex hull of its vertices in its plane), or a single triangle of any other facet (holes,
+    pinched vertices, a boundary that touches itself), so a region is never a forced polygon.
+    """
+
+    def __init__(self, solid: Mesh, S: FloatArray | None, cl: float) -> None:
+        self.solid, self.S, self.cl = solid, S, cl
+        self.cell, self.centres = solid.convex_cells
+        self.areas = np.bincount(self.cell, weights=solid.face_areas)
+        order = np.argsort(self.cell, kind="stable")
+        self.members = np.split(order, np.cumsum(np.bincount(self.cell))[:-1])
+        self.cache: dict[int, _Region] = {}
+
+    def __len__(self) -> int:
+        return len(self.areas)
+
+    def __getitem__(self, c: int) -> _Region:
+        c = int(c)
+        if c not in self.cache:
+            self.cache[c] = self._build(c)
+        return self.cache[c]
+
+    def _build(self, c: int) -> _Region:
+        from scipy.spatial import ConvexHull
+
+        m = self.solid
+        fs = self.members[c]
+        n_in = m.inward_normals[fs[0]]
+        V = m.vertices[np.unique(m.faces[fs])] if len(fs) > 1 else m.vertices[m.faces[fs[0]]]
+        a = V[1] - V[0]
+        a = a - (a @ n_in) * n_in
+        a /= np.linalg.norm(a)
+        b = np.cross(-n_in, a)  # a x b is the outward normal, as for Facet
+        o = self.centres[c]
+        fr = _Frame(o, a, b, n_in)
+        uv = np.stack([(V - o) @ a, (V - o) @ b], axis=1)
+        if len(fs) > 1:
+            uv = uv[ConvexHull(uv).vertices]  # counter-clockwise
+        elif _signed_area(uv) < 0:
+            uv = uv[::-1]
+        return _make_region(int(fs[0]), fr, uv, self.S, self.cl)
 
 
 def _signed_area(q: FloatArray) -> float:
