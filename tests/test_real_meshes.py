@@ -163,3 +163,33 @@ def test_budgets_are_validated():
         pd.grip("box:2,1,0.5", "minimal", evaluations=1.5)
     with pytest.raises(pd.InvalidInputError, match="finger radius"):
         pd.grip("box:2,1,0.5", finger_radius=-1.0)
+
+
+def test_a_proof_that_no_grip_exists_is_a_result(tmp_path, capsys):
+    """An exceptional object has no frictionless closure grip: the CLI says so and exits 0, a dataset keeps
+    its equilibrium grip and records the proof instead of a failed task."""
+    import json
+
+    from polydactyl.cli import main
+
+    with pytest.raises(pd.NoGraspExists, match="exceptional"):
+        pd.grip("sphere", "closure")
+    assert issubclass(pd.NoGraspExists, pd.InfeasibleError)
+    assert main(["grip", "cylinder:1,2", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["exists"] is False and "surface of revolution" in doc["reason"]
+    assert main(["grip", "sphere", "--minimal"]) == 0
+    assert "no minimal grip exists" in capsys.readouterr().out
+    pytest.importorskip("pyarrow")
+    from polydactyl.dataset import DatasetOptions, build_dataset, read_dataset
+
+    folder = tmp_path / "objs"
+    folder.mkdir()
+    (folder / "ball.json").write_text(json.dumps({"type": "sphere", "r": 0.04}))
+    s = build_dataset([folder], tmp_path / "ds", DatasetOptions(tasks=("grips", "minimal")), workers=1)
+    assert s.done == 1 and s.failed_tasks == 0
+    objects, grasps = read_dataset(tmp_path / "ds")
+    proofs = json.loads(objects["no_grasp_exists"].iloc[0])
+    assert set(proofs) == {"grip:closure", "grip:minimal"}
+    assert json.loads(objects["task_errors"].iloc[0]) == {}
+    assert grasps["task"].tolist() == ["grip:equilibrium"] and bool(grasps["equilibrium"].iloc[0])

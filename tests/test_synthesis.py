@@ -117,8 +117,10 @@ def test_cli_grip(tmp_path, capsys):
     assert png.stat().st_size > 1000
     assert main(["grip", "box:2,1,0.5", "--equilibrium", "--plot", str(tmp_path / "b.png")]) == 0
     assert "equilibrium grip" in capsys.readouterr().out
-    assert main(["grip", "disc", "--closure"]) == 2
-    assert "exceptional" in capsys.readouterr().err
+    # a proof that none exists is an answer (issue 27), not a failure
+    assert main(["grip", "disc", "--closure"]) == 0
+    out = capsys.readouterr().out
+    assert "no closure grip exists" in out and "exceptional" in out
 
 
 def test_real_mesh_regression_degenerate_pivots():

@@ -32,6 +32,7 @@ _WHERE = {
     "InfeasibleError": ".errors",
     "InvalidInputError": ".errors",
     "MissingDependencyError": ".errors",
+    "NoGraspExists": ".errors",
     "PolydactylError": ".errors",
     "SolverError": ".errors",
     "FingerSize": ".fingers",
@@ -96,6 +97,7 @@ if TYPE_CHECKING:
         InfeasibleError,
         InvalidInputError,
         MissingDependencyError,
+        NoGraspExists,
         PolydactylError,
         SolverError,
     )
@@ -173,6 +175,7 @@ __all__ = [
     "min_singular_value",
     "MissingDependencyError",
     "MultiBodyError",
+    "NoGraspExists",
     "parallel_jaw",
     "parse_cone",
     "PeriodicSpline",

@@ -425,10 +425,20 @@ def grip_cmd(obj: str, k_eq: bool, k_cl: bool, k_min: bool, evaluations: int, bu
         raise click.UsageError(f"--{' and --'.join(kinds)} exclude each other: pick one kind of grip")
     kind = kinds[0] if kinds else "closure"
 
+    from .errors import NoGraspExists
+
     o = _load(obj)
     size = _finger_size(o, finger_radius, clearance, point_fingers)
-    g = grip(o, kind, budget=budget, evaluations=evaluations,  # type: ignore[arg-type]
-             finger_radius=size.radius, clearance=size.clearance)
+    try:
+        g = grip(o, kind, budget=budget, evaluations=evaluations,  # type: ignore[arg-type]
+                 finger_radius=size.radius, clearance=size.clearance)
+    except NoGraspExists as none:
+        # a proof that no grip of this kind exists is an answer, not a failure
+        if as_json:
+            _echo_json({"object": obj, "kind": kind, "exists": False, "reason": str(none)})
+        else:
+            click.echo(f"no {kind} grip exists: {none}")
+        return
     if plot_path is not None:
         from .viz import plot_grip
 

@@ -33,7 +33,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InvalidInputError, MissingDependencyError
+from .errors import InvalidInputError, MissingDependencyError, NoGraspExists
 
 __all__ = ["DatasetOptions", "build_dataset", "expand_inputs", "label_object", "read_dataset"]
 
@@ -226,6 +226,7 @@ def label_object(path: str | os.PathLike[str], options: DatasetOptions) -> dict[
                            "schema": SCHEMA_VERSION}
     grasps: list[dict[str, Any]] = []
     errors: dict[str, str] = {}
+    none_exist: dict[str, str] = {}
     timings: dict[str, float] = {}
     deadline = t0 + options.time_limit
     use_alarm = hasattr(signal, "SIGALRM") and _in_main_thread()
@@ -254,9 +255,12 @@ def label_object(path: str | os.PathLike[str], options: DatasetOptions) -> dict[
                 raise _Timeout
             ts = time.perf_counter()
             try:
-                grasps += _run_task(task, o, key, options, size, ref, scale, deadline, force_closure, epsilon)
+                grasps += _run_task(task, o, key, options, size, ref, scale, deadline, force_closure, epsilon,
+                                    none_exist)
             except _Timeout:
                 raise
+            except NoGraspExists as exc:  # a proof that none exists: an answer, not a failure
+                none_exist[task] = str(exc)
             except Exception as exc:  # noqa: BLE001 - one task failing does not lose the others
                 errors[task] = f"{type(exc).__name__}: {exc}"
             timings[task] = time.perf_counter() - ts
@@ -280,7 +284,7 @@ def label_object(path: str | os.PathLike[str], options: DatasetOptions) -> dict[
             signal.setitimer(signal.ITIMER_REAL, 0)
             signal.signal(signal.SIGALRM, old)
     row.update(task_errors=json.dumps(errors), timings=json.dumps(timings), grasps=len(grasps),
-               seconds=time.perf_counter() - t0)
+               seconds=time.perf_counter() - t0, no_grasp_exists=json.dumps(none_exist))
     return {"key": key, "object": row, "grasps": grasps, "error": None}
 
 
@@ -308,7 +312,8 @@ def _object_columns(o: Any, info: dict[str, Any]) -> dict[str, Any]:
 
 
 def _run_task(task: str, o: Any, key: str, opt: DatasetOptions, size: Any, ref: Any, scale: float,
-              deadline: float, force_closure: Any, epsilon: Any) -> list[dict[str, Any]]:
+              deadline: float, force_closure: Any, epsilon: Any,
+              none_exist: dict[str, str] | None = None) -> list[dict[str, Any]]:
     from .synthesis import grip, plan
 
     rows: list[dict[str, Any]] = []
@@ -316,8 +321,15 @@ def _run_task(task: str, o: Any, key: str, opt: DatasetOptions, size: Any, ref: 
         kinds = ("equilibrium", "closure") if task == "grips" else ("minimal",)
         for kind in kinds:
             ts = time.perf_counter()
-            g = grip(o, kind, budget=opt.budget, seed=opt.seed,  # type: ignore[arg-type]
-                     finger_radius=size.radius, clearance=size.clearance)
+            try:
+                g = grip(o, kind, budget=opt.budget, seed=opt.seed,  # type: ignore[arg-type]
+                         finger_radius=size.radius, clearance=size.clearance)
+            except NoGraspExists as exc:
+                # an exceptional object: the equilibrium grip is kept, the proof recorded per kind
+                if none_exist is None:
+                    raise
+                none_exist[f"grip:{kind}"] = str(exc)
+                continue
             eps = epsilon(g.points, g.normals, 0.0, torque_reference=ref, torque_scale=scale).value \
                 if g.closure else 0.0
             rows.append(_grasp_row(key, f"grip:{kind}", 0, g.points, g.normals, mu=0.0, model="frictionless",

@@ -15,6 +15,7 @@ __all__ = [
     "InfeasibleError",
     "InvalidInputError",
     "MissingDependencyError",
+    "NoGraspExists",
     "PolydactylError",
     "SolverError",
 ]
@@ -34,6 +35,14 @@ class DegenerateGeometryError(PolydactylError, ValueError):
 
 class InfeasibleError(PolydactylError, ValueError):
     """A construction that provably has no solution for this input."""
+
+
+class NoGraspExists(InfeasibleError):
+    """A proof that no grasp of the kind asked for exists, as opposed to a search that found none.
+
+    An exceptional object has no frictionless closure grasp (Mishra, Schwartz and Sharir 1987). The command
+    line and datasets report it as a result (exit 0, ``"exists": false``), not a failure.
+    """
 
 
 class SolverError(PolydactylError, RuntimeError):

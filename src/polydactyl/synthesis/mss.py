@@ -41,7 +41,7 @@ from .._typing import ArrayLike, FloatArray, IntArray
 from .._validate import make_rng, real_scalar
 from ..closure import ClosureResult, force_closure
 from ..convex import caratheodory, steinitz
-from ..errors import DegenerateGeometryError, InfeasibleError, InvalidInputError, SolverError
+from ..errors import DegenerateGeometryError, InfeasibleError, InvalidInputError, NoGraspExists, SolverError
 from ..fingers import FingerSize, edge_distance, min_spacing, sharp_edges
 from ..objects.mesh import Mesh
 from ..objects.polygon import Polygon
@@ -293,7 +293,7 @@ def _check_full_rank(W: FloatArray, name: str) -> None:
     """Refuse closure on boundary wrenches (a sample of them) that span fewer than D dimensions."""
     sv = np.linalg.svd(W / np.sqrt(len(W)), compute_uv=False)
     if sv[-1] < 1e-9 * sv[0]:
-        raise InfeasibleError(
+        raise NoGraspExists(
             f"{name}: its boundary wrenches span only {int(np.sum(sv > 1e-9 * sv[0]))} of {W.shape[1]} "
             "dimensions, so no frictionless force-closure grip exists (an exceptional object)"
         )
@@ -432,18 +432,18 @@ def _grip_unit(solid: Polygon | Mesh, name: str, original: str, analytic: bool |
     """
     if not size.point:
         if kind != "equilibrium" and analytic:
-            raise InfeasibleError(_exceptional_reason(original, solid.dimension))
+            raise NoGraspExists(_exceptional_reason(original, solid.dimension))
         return _grip_reference(solid, name, kind, budget, seed, t0, size, unit)
     if isinstance(solid, Mesh):
         if kind != "equilibrium" and analytic:
-            raise InfeasibleError(_exceptional_reason(original, 3))
+            raise NoGraspExists(_exceptional_reason(original, 3))
         fast = _mesh_fast(solid, name, "closure" if kind == "minimal" else kind)
         g = _certify(fast[0], name, *fast[1:5], solid.centroid, solid.largest_radius, fast[5], t0, solid)
         if (g.equilibrium if kind == "equilibrium" else g.closure):
             return g if kind != "minimal" else _minimal(solid, name, g, budget, seed, t0)
         # the fused reduction's answer failed its certificate: redo it the slow, robust way below
     elif kind != "equilibrium" and analytic:
-        raise InfeasibleError(_exceptional_reason(original, solid.dimension))
+        raise NoGraspExists(_exceptional_reason(original, solid.dimension))
     return _grip_reference(solid, name, kind, budget, seed, t0)
 
 
