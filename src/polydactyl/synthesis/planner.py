@@ -315,6 +315,7 @@ def plan(
     evaluated = 0
     best_eps = 0.0
     history: list[tuple[float, float]] = []
+    cost = [0.0, 0]  # seconds and grasps of batched epsilon calls
 
     def score(idx: IntArray) -> FloatArray:
         nonlocal evaluated, best_eps
@@ -329,9 +330,13 @@ def plan(
         val = np.zeros(len(idx))
         good = np.flatnonzero(~dup)
         if len(good):
+            te = time.perf_counter()
             q = epsilon(P[idx[good]], Nn[idx[good]], mu, norm=norm, cone=cone,  # type: ignore[arg-type]
                         torque_reference=c0, torque_scale=rho)
             val[good] = np.asarray(q.value)
+            if len(good) >= 64:  # batches as large as the final one: the per-grasp cost it will have
+                cost[0] += time.perf_counter() - te
+                cost[1] += len(good)
         evaluated += len(idx)
         m = float(val.max()) if len(val) else 0.0
         if m > best_eps:
@@ -368,8 +373,9 @@ def plan(
     ranked = sorted(found.items(), key=lambda kv: -kv[1])[:keep]
 
     # ---- refinement: coordinate ascent over pool neighbours (the final certification's share of the time
-    # is kept back: about 0.1 ms per returned grasp)
-    t_end = t0 + cap - 2e-4 * top
+    # is kept back: an epsilon and a closure decision per returned grasp, at the measured batched cost)
+    per = cost[0] / cost[1] if cost[1] else 1e-3
+    t_end = t0 + cap - 3.0 * per * min(top, len(ranked))
 
     def spent() -> bool:
         nonlocal capped
