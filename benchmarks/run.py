@@ -15,7 +15,8 @@ BENCHMARKS = [
     "closure_throughput", "objects_throughput", "grip_scaling", "finger_counts", "antipodal_pairs",
     "epsilon_throughput", "planner_vs_baseline", "grip_retention", "antipodal_face_pairs",
     "enclosing_triangle", "groping", "passive_dynamics", "gait_acceptance", "regions", "projection",
-    "physics_agreement", "physics_speed", "gripper_poses", "linf_epsilon", "startup", "icr",
+    "physics_agreement", "physics_speed", "gripper_poses", "linf_epsilon", "startup", "icr", "budgets",
+    "corpus_synthesis",
 ]
 
 

@@ -85,3 +85,33 @@ def test_pybullet_files_and_urdfs_load_with_default_options():
         assert os.path.basename(f) in msg
         assert any(w in msg for w in ("degenerate", "open", "non-manifold", "oriented", "volume", "intersect",
                                       "bodies", "triangle", "URDF", "not found", "collision")), msg
+
+
+@pytest.mark.slow
+def test_default_synthesis_succeeds_on_random_objects():
+    """The issue's objects (random_urdfs 000-023, default finger size): every MSS equilibrium, closure and
+    minimal grip and every antipodal search succeeds, each grip certified and spaced.
+
+    Before: 4 of random_urdfs 000-011 failed the default ``grip`` (non-simple facets, spacing refusals). The
+    whole corpus is measured by ``benchmarks/corpus_synthesis.py`` (docs/objects.md)."""
+    import polydactyl as pd
+    from polydactyl.fingers import FingerSize, edge_distance, min_spacing
+    from polydactyl.synthesis.antipodal import antipodal_face_pairs
+
+    root = pybullet_data.getDataPath()
+    failures = []
+    for i in range(24):
+        o = pd.load(os.path.join(root, "random_urdfs", f"{i:03d}", f"{i:03d}.urdf"))
+        size = FingerSize.auto(o)
+        for kind in ("equilibrium", "closure", "minimal"):
+            try:
+                g = pd.grip(o, kind)
+            except PolydactylError as exc:
+                failures.append((i, kind, str(exc)))
+                continue
+            assert g.equilibrium and (kind == "equilibrium" or g.closure)
+            assert min_spacing(g.points) >= 2 * size.radius * (1 - 1e-9)
+            assert edge_distance(o, g.points).min() >= size.clearance * (1 - 1e-6)
+        if len(antipodal_face_pairs(o, 0.5, top=5).points) == 0:
+            failures.append((i, "antipodal", "no pair"))
+    assert not failures, failures
