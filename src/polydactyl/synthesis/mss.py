@@ -1050,6 +1050,10 @@ def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: _Budget, s
             seen.add(tup)
             tuples.append(tup)
     rng = make_rng(seed)
+    if len(tuples) > budget.tuples:
+        # the budget covers only part of them: a seeded shuffle spreads it over the closure grip's faces
+        # (in lexicographic order the first hundreds share six of their seven faces)
+        tuples = [tuples[i] for i in rng.permutation(len(tuples))]
     p = areas / areas.sum()
     best: tuple[float, FloatArray, FloatArray, tuple[int, ...]] | None = None
     tried = 0
