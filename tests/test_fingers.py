@@ -102,7 +102,7 @@ def test_grips_keep_the_clearance_and_the_spacing(spec, kind):
 
 @pytest.mark.slow
 def test_minimal_grips_with_and_without_finger_size():
-    g = pd.grip(BOX, "minimal", budget=5)
+    g = pd.grip(BOX, "minimal", budget=5, finger_radius=0)
     assert g.fingers == 7 and g.closure and g.size.point
     sized = pd.grip(BOX, "minimal", budget=5, finger_radius=0.004, clearance=0.004)
     assert sized.fingers == 7 and sized.closure
@@ -122,7 +122,7 @@ def test_a_clearance_the_object_cannot_give_is_refused_with_the_reason():
 
 def test_plan_keeps_contacts_clear_of_the_edges():
     o = pd.load("box:2,1,0.5")
-    bare = pd.plan(o, 3, 0.5, budget=1.5, seed=1)
+    bare = pd.plan(o, 3, 0.5, budget=1.5, seed=1, finger_radius=0)
     sized = pd.plan(o, 3, 0.5, budget=1.5, seed=1, finger_radius=0.05, clearance=0.1)
     for g in sized.grasps:
         assert edge_distance(o, g.points).min() >= 0.1
