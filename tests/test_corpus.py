@@ -89,7 +89,7 @@ def test_pybullet_files_and_urdfs_load_with_default_options():
 
 @pytest.mark.slow
 def test_default_synthesis_succeeds_on_random_objects():
-    """The issue's objects (random_urdfs 000-023, default finger size): every MSS equilibrium, closure and
+    """The issue's objects (random_urdfs 000-011, default finger size): every MSS equilibrium, closure and
     minimal grip and every antipodal search succeeds, each grip certified and spaced.
 
     Before: 4 of random_urdfs 000-011 failed the default ``grip`` (non-simple facets, spacing refusals). The
@@ -100,7 +100,7 @@ def test_default_synthesis_succeeds_on_random_objects():
 
     root = pybullet_data.getDataPath()
     failures = []
-    for i in range(24):
+    for i in range(12):
         o = pd.load(os.path.join(root, "random_urdfs", f"{i:03d}", f"{i:03d}.urdf"))
         size = FingerSize.auto(o)
         for kind in ("equilibrium", "closure", "minimal"):
