@@ -145,6 +145,7 @@ def summarise(rows: list[dict], tasks: tuple[str, ...]) -> dict:
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--sample", type=int, default=0, help="every k-th input so that about N are taken")
+    ap.add_argument("--offset", type=int, default=0, help="with --sample: start at the k-th input")
     ap.add_argument("--glob", default=None, help="inputs matching this pattern instead of the whole corpus")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--tasks", default=",".join(TASKS))
@@ -153,7 +154,7 @@ def main(argv: list[str] | None = None) -> None:
     tasks = tuple(a.tasks.split(","))
     files = sorted(glob.glob(a.glob)) if a.glob else corpus()
     if a.sample:
-        files = files[:: max(1, len(files) // a.sample)][: a.sample]
+        files = files[a.offset:: max(1, len(files) // a.sample)][: a.sample]
     out = Path(a.out)
     partial = out.with_suffix(".partial.jsonl")
     done: dict[str, dict] = {}
@@ -176,7 +177,8 @@ def main(argv: list[str] | None = None) -> None:
            "budgets": {"new": "minimal 300 face tuples, plan 1000 evaluations",
                        "old": "minimal 2 s, plan 1 s", "task_cap_seconds": TASK_CAP},
            "finger_size": "4% of the largest radius (radius and clearance)", "mu": 0.5,
-           "selection": a.glob or ("corpus" if not a.sample else f"every k-th of the corpus, {a.sample}"),
+           "selection": a.glob or ("corpus" if not a.sample else
+                                   f"every k-th of the corpus from input {a.offset}, {a.sample}"),
            **summarise(rows, tasks)}
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_suffix(".tmp")
