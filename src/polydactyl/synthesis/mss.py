@@ -559,11 +559,10 @@ def _clear_of_edges(
         dropped = int(np.sum(~keep))
         # a cell drawn all the way to its centroid (factor 0) puts its points on one spot (and two cells may
         # meet at one): one candidate, with their summed weight
-        grid = np.c_[np.round((pts - c0) / (1e-8 * rho)), np.round(nrm / 1e-8)]
-        _, first, inv = np.unique(grid, axis=0, return_index=True, return_inverse=True)
+        first, inv = _coincident(pts, nrm, rho)
         merged = len(first) < len(pts)
         if merged:
-            w = np.asarray(np.bincount(np.asarray(inv).reshape(-1), weights=w), dtype=np.float64)
+            w = np.asarray(np.bincount(inv, weights=w), dtype=np.float64)
             pts, nrm, faces = pts[first], nrm[first], faces[first]
     else:
         dropped, merged = 0, False
@@ -615,6 +614,28 @@ def _spaced(g: Grip, solid: Polygon | Mesh, name: str, mode: str, t0: float, siz
         return g
     return _certify(mode, name, pts, nrm, f / f.sum(), fa, solid.centroid, solid.largest_radius, g.candidates,
                     t0, solid, size)
+
+
+def _coincident(pts: FloatArray, nrm: FloatArray, rho: float) -> tuple[IntArray, IntArray]:
+    """Groups of points closer than ``1e-8 rho`` with normals closer than ``1e-8``: (first of each, group).
+
+    A k-d tree pairs them (a rounding grid missed pairs that straddle a cell border, which the closure
+    decision then refused as duplicate contacts).
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
+    n = len(pts)
+    pairs = cKDTree(pts).query_pairs(1e-8 * rho, output_type="ndarray")
+    if len(pairs):
+        pairs = pairs[np.linalg.norm(nrm[pairs[:, 0]] - nrm[pairs[:, 1]], axis=1) <= 1e-8]
+    if not len(pairs):
+        return np.arange(n, dtype=np.int64), np.arange(n, dtype=np.int64)
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+    _, label = connected_components(graph, directed=False)
+    _, first, inv = np.unique(label, return_index=True, return_inverse=True)
+    return np.asarray(first, dtype=np.int64), np.asarray(inv, dtype=np.int64).reshape(-1)
 
 
 def _respaced(g: Grip, solid: Polygon | Mesh, name: str, mode: str, pts: FloatArray, nrm: FloatArray,
@@ -1113,6 +1134,8 @@ def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: _Budget, s
             # its deepest point by a different random factor, which breaks the symmetry of the vertices
             alt = _tuple_lp(sub, c0, rho, t_fixed=0.5 * sol[0] if j == 0 else None, rng=rng, centre=j == 0)
             if alt is None:
+                if j == 0:
+                    break  # no deepest positions: nothing to shrink toward
                 continue
             if j == 0:
                 deep_pts = alt[1]
