@@ -594,10 +594,11 @@ def _execute(paths: list[Path], options: DatasetOptions, workers: int | None, sc
         for p in paths:
             yield label_object(p, options)
         return
-    import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor, as_completed
+    from concurrent.futures import as_completed
 
-    with ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context("spawn")) as pool:
+    from ._workers import process_pool
+
+    with process_pool(n) as pool:
         futs = [pool.submit(label_object, str(p), options) for p in paths]
         for fut in as_completed(futs):
             yield fut.result()

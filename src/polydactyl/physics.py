@@ -620,10 +620,10 @@ def verify_many(obj: Any, grasps: list[Any], *, workers: int | None = None, prog
             out.append(_verify_one(j))
             tick(i + 1)
     else:
-        import multiprocessing as mp
+        from ._workers import process_pool
 
-        with mp.get_context("spawn").Pool(min(workers, n)) as pool:
-            for i, r in enumerate(pool.imap(_verify_one, jobs)):
+        with process_pool(min(workers, n)) as pool:
+            for i, r in enumerate(pool.map(_verify_one, jobs)):
                 out.append(r)
                 tick(i + 1)
     if progress:
