@@ -442,3 +442,61 @@ def test_every_option_of_every_command_survives_hostile_values(hostile_files, ca
                         bad.append(f"{name} {p.opts[0]} {v!r}: rc {rc}: {err.strip()[:120]}")
     assert runs > 300
     assert not bad, "\n".join(bad[:20])
+
+
+# ---------------------------------------------------------------- round 3: resources, refusals, documents
+
+_MEASURE = """
+import atexit, resource, sys
+resource.setrlimit(resource.RLIMIT_AS, (12 << 30, 12 << 30))  # a regression fails here, not the machine
+peak = lambda: resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # noqa: E731
+atexit.register(lambda: sys.stderr.write(f"\\nPEAK_KB {peak()}\\n"))
+from polydactyl.cli import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+def _run_measured(args, cwd, timeout=120):
+    """Run a command in a fresh interpreter: (exit code, stdout, stderr, peak resident memory in GB)."""
+    import subprocess
+    import sys
+
+    r = subprocess.run([sys.executable, "-c", _MEASURE, *args], cwd=cwd, capture_output=True, text=True,
+                       timeout=timeout)
+    peak = [int(ln.split()[1]) for ln in r.stderr.splitlines() if ln.startswith("PEAK_KB")]
+    return r.returncode, r.stdout, r.stderr, (peak[-1] / 2**20 if peak else float("nan"))
+
+
+def _big_grasp(path, n, dim):
+    rng = np.random.default_rng(0)
+    if dim == 2:
+        t = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
+        P = np.c_[np.cos(t), np.sin(t)]
+    else:
+        P = rng.normal(size=(n, 3))
+        P /= np.linalg.norm(P, axis=1)[:, None]
+    path.write_text(json.dumps({"dimension": dim, "mu": 0.3, "contacts": [
+        {"point": p.tolist(), "normal": (-p).tolist()} for p in P]}))
+    return path
+
+
+@pytest.mark.parametrize("method", ["auto", "highs"])
+def test_analyze_50000_planar_contacts_in_linear_memory(tmp_path, method):
+    """100,000 wrenches in R^3: an LP of that size, answered in well under 2 GB (it used to grow to 24 GB:
+    a dense -I in the HiGHS form)."""
+    g = _big_grasp(tmp_path / "g.json", 50_000, 2)
+    rc, out, err, peak = _run_measured(["analyze", str(g), "--method", method, "--json"], tmp_path)
+    assert rc == 0, err[-500:]
+    doc = json.loads(out)
+    assert doc["force_closure"] is True
+    assert peak < 2.0, f"peak {peak:.2f} GB"
+
+
+@pytest.mark.slow
+def test_analyze_50000_spatial_contacts_exact_cones_in_linear_memory(tmp_path):
+    """50,000 exact friction cones (an SOCP with 50,000 second-order cones), assembled sparse."""
+    g = _big_grasp(tmp_path / "g.json", 50_000, 3)
+    rc, out, err, peak = _run_measured(["analyze", str(g), "--json"], tmp_path)
+    assert rc == 0, err[-500:]
+    assert json.loads(out)["force_closure"] is True
+    assert peak < 2.0, f"peak {peak:.2f} GB"

@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from ._typing import FloatArray
+from ._typing import FloatArray, IntArray
 from .errors import MissingDependencyError, SolverError
 
 __all__ = ["socp_margin"]
@@ -84,7 +84,9 @@ def socp_margin(
         allowed[:, 3] = torsion > 0
     Ma = M[:, allowed.ravel()]
     colnorm = np.linalg.norm(Ma, axis=0)
-    U, S, _ = np.linalg.svd(Ma / np.where(colnorm > 0, colnorm, 1.0), full_matrices=True)
+    # only the singular values are needed (full_matrices=True would build a (k r)^2 matrix: 180 GB at
+    # k = 50,000 hard contacts); every matrix below is assembled sparse, memory linear in k
+    S = np.linalg.svd(Ma / np.where(colnorm > 0, colnorm, 1.0), compute_uv=False)
     rank = int(np.sum(S > rank_tol * S[0]))
     # whiten the wrench rows: the balance constraint is invariant under invertible row transforms
     U2, S2, _ = np.linalg.svd(M, full_matrices=False)
@@ -97,37 +99,43 @@ def socp_margin(
     A_eq[-1, 0 : k * r : r] = 1.0
     b_eq = np.zeros(rows_eq)
     b_eq[-1] = 1.0
-    blocks_A = [A_eq]
-    blocks_b = [b_eq]
     cones = [clarabel.ZeroConeT(rows_eq)]
-    n_nn = k * (3 if soft else 1)
-    A_nn = np.zeros((n_nn, n))
-    row = 0
-    for i in range(k):
-        A_nn[row, i * r] = -1.0
-        A_nn[row, it] = 1.0
-        row += 1
-        if soft:
-            g = torsion[i]
-            for sgn in (1.0, -1.0):
-                A_nn[row, i * r] = -g
-                A_nn[row, it] = g
-                A_nn[row, i * r + 3] = sgn
-                row += 1
-    blocks_A.append(A_nn)
-    blocks_b.append(np.zeros(n_nn))
+    idx = np.arange(k)
+    normal = idx * r  # the column of each contact's normal force
+    rows_l: list[IntArray] = []
+    cols_l: list[IntArray] = []
+    vals_l: list[FloatArray] = []
+
+    def put(rw: IntArray, cl: IntArray | int, v: FloatArray | float) -> None:
+        rows_l.append(rw)
+        cols_l.append(np.broadcast_to(cl, rw.shape).astype(np.int64))
+        vals_l.append(np.broadcast_to(np.asarray(v, dtype=np.float64), rw.shape))
+
+    # nonnegative rows: f_n,i - t >= 0 (and for soft contacts gamma_i (f_n,i - t) -+ m_i >= 0)
+    per = 3 if soft else 1
+    n_nn = k * per
+    base = rows_eq + idx * per
+    put(base, normal, -1.0)
+    put(base, it, 1.0)
+    if soft:
+        for j, sgn in ((1, 1.0), (2, -1.0)):
+            put(base + j, normal, -torsion)
+            put(base + j, it, torsion)
+            put(base + j, normal + 3, sgn)
     cones.append(clarabel.NonnegativeConeT(n_nn))
-    for i in range(k):
-        A_s = np.zeros((3, n))
-        A_s[0, i * r] = -mu[i]
-        A_s[0, it] = mu[i]
-        A_s[1, i * r + 1] = -1.0
-        A_s[2, i * r + 2] = -1.0
-        blocks_A.append(A_s)
-        blocks_b.append(np.zeros(3))
-        cones.append(clarabel.SecondOrderConeT(3))
-    A = sp.csc_matrix(np.vstack(blocks_A))
-    b = np.concatenate(blocks_b)
+    # one second-order cone per contact: (mu_i (f_n,i - t), f_t1, f_t2)
+    soc = rows_eq + n_nn + idx * 3
+    put(soc, normal, -mu)
+    put(soc, it, mu)
+    put(soc + 1, normal + 1, -1.0)
+    put(soc + 2, normal + 2, -1.0)
+    cones.extend(clarabel.SecondOrderConeT(3) for _ in range(k))
+    m_rows = rows_eq + n_nn + 3 * k
+    er, ec = np.nonzero(A_eq)
+    A = sp.csc_matrix((np.concatenate([A_eq[er, ec], *vals_l]),
+                       (np.concatenate([er, *rows_l]), np.concatenate([ec, *cols_l]))), shape=(m_rows, n))
+    b = np.zeros(m_rows)
+    b[:rows_eq] = b_eq
     q = np.zeros(n)
     q[it] = -1.0
     P = sp.csc_matrix((n, n))

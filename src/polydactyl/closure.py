@@ -267,22 +267,26 @@ def _highs_one(W: FloatArray, tol: Tolerances) -> tuple[float, FloatArray, Float
     Ws, scale = _scaled_columns(W, tol.rank)
     sv = np.linalg.svd(Ws, compute_uv=False)
     rank = int(np.sum(sv > tol.rank * max(sv[0], 1e-300)))
+    # max t over alpha_i = t + s_i, s >= 0: only the D + 1 equality rows (sum alpha = 1, W^T alpha = 0),
+    # memory and work linear in N (the form alpha_i >= t as N inequality rows over a dense -I is N^2
+    # numbers, 80 GB at N = 1e5, and slow in HiGHS even when sparse). The equality rows are the same
+    # linear functionals in both forms, so their duals are the same certificate.
     c = np.zeros(N + 1)
     c[-1] = -1.0
-    A_eq = np.zeros((D + 1, N + 1))
+    A_eq = np.empty((D + 1, N + 1))
     A_eq[:D, :N] = Ws.T
+    A_eq[:D, N] = Ws.sum(axis=0)
     A_eq[D, :N] = 1.0
+    A_eq[D, N] = N
     b_eq = np.zeros(D + 1)
     b_eq[D] = 1.0
-    A_ub = np.hstack([-np.eye(N), np.ones((N, 1))])
     res = linprog(
-        c, A_ub=A_ub, b_ub=np.zeros(N), A_eq=A_eq, b_eq=b_eq,
-        bounds=[(None, None)] * (N + 1), method="highs",
+        c, A_eq=A_eq, b_eq=b_eq, bounds=[(0, None)] * N + [(None, None)], method="highs",
     )
     if res.status == 0:
         y = -np.asarray(res.eqlin.marginals)[:D]
         x = np.asarray(res.x)
-        return -float(res.fun), x[:N], y / scale, rank, STATUS_OPTIMAL  # type: ignore[arg-type]
+        return -float(res.fun), x[:N] + x[N], y / scale, rank, STATUS_OPTIMAL  # type: ignore[arg-type]
     if res.status == 2:
         # 0 not in the affine hull: find c with c . w_i >= 1 for all i
         sep = linprog(
