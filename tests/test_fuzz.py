@@ -10,6 +10,7 @@ never a traceback.
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import warnings
 
@@ -500,3 +501,119 @@ def test_analyze_50000_spatial_contacts_exact_cones_in_linear_memory(tmp_path):
     assert rc == 0, err[-500:]
     assert json.loads(out)["force_closure"] is True
     assert peak < 2.0, f"peak {peak:.2f} GB"
+
+
+def _closure_doc(obj="box:0.1,0.06,0.04"):
+    g = pd.grip(pd.load(obj), "closure")
+    return {"dimension": 3, "object": obj, "mu": 0.0,
+            "contacts": [{"point": p.tolist(), "normal": n.tolist()} for p, n in zip(g.points, g.normals,
+                                                                                    strict=True)]}
+
+
+def _round3_refusals():
+    """(label, thunk, fragment of the expected message): nonsense that used to be accepted or crashed."""
+    box = "box:0.1,0.06,0.04"
+    doc = _closure_doc(box)
+    neg = {**doc, "mu": -0.5}
+    far = {**doc, "contacts": [{**c, "point": (np.asarray(c["point"]) * 10).tolist()}
+                               for c in doc["contacts"]]}
+    nan_doc = {**doc, "contacts": [{"point": [np.nan, 0, 0], "normal": [1, 0, 0]}] + doc["contacts"][1:]}
+    out = []
+    if importlib.util.find_spec("mujoco"):
+        from pathlib import Path
+
+        from polydactyl.physics import verify, verify_passive
+
+        passive = str(Path(__file__).parent.parent / "examples" / "passive" / "three_fingers_stiff.json")
+        out += [
+            ("verify mu -0.5 in the file", lambda: verify(box, neg), "mu must be >= 0"),
+            ("verify torsion nan", lambda: verify(box, doc, model="soft", torsion=np.nan), "torsion"),
+            ("verify mu nan", lambda: verify(box, doc, mu=np.nan), "mu"),
+            ("verify contacts 10x outside the box", lambda: verify(box, far), "off the surface"),
+            ("verify an empty grasp", lambda: verify(box, (np.empty((0, 3)), np.empty((0, 3)))),
+             "no contacts"),
+            ("verify an empty document", lambda: verify(box, {"contacts": []}), "contacts"),
+            ("verify_passive max_steps 0", lambda: verify_passive(passive, max_steps=0), "max_steps"),
+            ("verify_passive max_steps 5", lambda: verify_passive(passive, max_steps=5), "max_steps"),
+            ("verify_passive seed 'a'", lambda: verify_passive(passive, seed="a"), "seed"),
+        ]
+    if importlib.util.find_spec("fcl"):
+        cube = pd.load("box:0.05,0.05,0.05")
+        out += [
+            ("gripper_poses pose_error nan", lambda: pd.gripper_poses(cube, pose_error=(np.nan, 0.1)),
+             "pose_error"),
+            ("gripper_poses pose_error of length 1", lambda: pd.gripper_poses(cube, pose_error=(0.1,)),
+             "pose_error"),
+            ("gripper_poses pose_error inf", lambda: pd.gripper_poses(cube, pose_error=(0.01, np.inf)),
+             "pose_error"),
+            ("gripper_poses seed 'a'", lambda: pd.gripper_poses(cube, seed="a"), "seed"),
+        ]
+    spec = {"name": "huge", "kind": "parallel_jaw", "max_opening": 1e300, "min_opening": 0, "tcp_offset": 0.1,
+            "grip_force": 50, "palm": {"extents": [0.1, 0.1, 0.1]},
+            "finger": {"thickness": 0.01, "width": 0.02, "length": 0.05, "tip_beyond_tcp": 0.0},
+            "pad": {"width": 0.02, "height": 0.02}}
+    out.append(("gripper spec with a 1e300 stroke", lambda: pd.load_gripper(spec), "more than 10 m"))
+    if importlib.util.find_spec("plotly"):
+        from polydactyl.viz.web import view
+
+        out += [
+            ("view a grasp with a NaN contact", lambda: view(box, nan_doc), "NaN"),
+            ("view a grasp 10x off the box", lambda: view(box, far), "off the surface"),
+        ]
+    return out
+
+
+_R3 = _round3_refusals()
+
+
+@pytest.mark.parametrize("label,thunk,fragment", _R3, ids=[r[0] for r in _R3])
+def test_round3_nonsense_is_refused(label, thunk, fragment):
+    import time
+
+    t0 = time.perf_counter()
+    with pytest.raises(PolydactylError) as exc:
+        thunk()
+    assert fragment in str(exc.value), str(exc.value)
+    assert time.perf_counter() - t0 < _BOUND_S
+
+
+def test_round3_valid_documents_still_verify_and_view():
+    """The new checks refuse nonsense only: the box's own closure grip verifies and draws."""
+    doc = _closure_doc()
+    pytest.importorskip("mujoco")
+    from polydactyl.physics import verify
+
+    v = verify("box:0.1,0.06,0.04", doc)
+    assert v.holds
+    pytest.importorskip("plotly")
+    from polydactyl.viz.web import view
+
+    assert view("box:0.1,0.06,0.04", doc) is not None
+
+
+@pytest.mark.parametrize("side", [0.078, 0.079])
+def test_round3_cube_fits_the_franka_stroke(side):
+    """A 78 (79) mm cube fits the Franka's 80 mm stroke: pairs are tested by the narrowest chord between the
+    faces' admissible regions, not by their centroids (sqrt(78^2 + 26^2) = 82.2 mm)."""
+    pytest.importorskip("fcl")
+    res = pd.gripper_poses(pd.load(f"box:{side},{side},{side}"), "franka", top=3)
+    assert len(res.poses) == 3
+    assert all(abs(p.width - side) < 1e-9 for p in res.poses)
+
+
+def test_round3_triangle_gap_against_sampling():
+    """The triangle-triangle distance of the pair filter against dense sampling of both triangles."""
+    from polydactyl.grippers.poses import _triangle_gap
+
+    rng = np.random.default_rng(3)
+    T1 = rng.normal(size=(40, 3, 3))
+    T2 = rng.normal(size=(40, 3, 3)) + np.array([3.0, 0, 0])
+    got = _triangle_gap(T1, T2)
+    u = rng.dirichlet(np.ones(3), size=4000)
+    for i in range(len(T1)):
+        a, b = u @ T1[i], u @ T2[i]
+        from scipy.spatial import cKDTree
+
+        d, _ = cKDTree(b).query(a)
+        assert got[i] <= d.min() + 1e-12
+        assert got[i] >= d.min() - 0.05 * (1 + d.min())

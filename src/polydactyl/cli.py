@@ -263,47 +263,18 @@ def _short(v: Any) -> str:
     return str(v)
 
 
-SURFACE_DISTANCE = 1e-4
-"""How far (relative to the object's largest radius) a contact may be from the surface it is said to touch."""
-SURFACE_ANGLE = 1e-2
-"""How far (radians) a contact normal may be from the inward normal (cone) of the surface there."""
-
-
 def _on_object(o: Any, doc: Any, target: str, grasp: str) -> Any:
     """Check a grasp document against its object; refuse naming the first contacts that are off.
 
     Contacts must be on the surface and their normals inward there (filled in where the document omits
-    them).
+    them): :func:`polydactyl.objects.surface_check.require_on_object`, the check every reader shares.
     """
     import dataclasses
 
-    from .errors import InvalidInputError
-    from .objects.surface_check import check_contacts
+    from .objects.surface_check import require_on_object
 
-    if o.dimension != doc.points.shape[1]:
-        raise InvalidInputError(f"{target} is {o.dimension}D but the grasp in {grasp} is "
-                                f"{doc.points.shape[1]}D")
-    missing = ~np.all(np.isfinite(doc.normals), axis=1)
-    chk = check_contacts(o, doc.points, doc.normals)
-    off = np.flatnonzero(chk.distance > SURFACE_DISTANCE)
-    if len(off):
-        i = int(off[0])
-        raise InvalidInputError(
-            f"{grasp}: contact {i} at {_short(doc.points[i].tolist())} is {chk.distance[i]:.3g} x the "
-            f"largest radius off the surface of {target} ({len(off)} of {len(doc.points)} contacts are; the "
-            f"tolerance is {SURFACE_DISTANCE:g}): is the grasp for this object, in its frame and units?")
-    bad = np.flatnonzero(~missing & (chk.angle > SURFACE_ANGLE))
-    if len(bad):
-        i = int(bad[0])
-        hint = " (outward? contact normals point into the object)" if chk.angle[i] > np.pi / 2 else ""
-        raise InvalidInputError(
-            f"{grasp}: contact {i}'s normal {_short(doc.normals[i].tolist())} is {chk.angle[i]:.3g} rad from "
-            f"the inward normal of {target} there, {_short(chk.normal[i].tolist())}{hint}; {len(bad)} of "
-            f"{len(doc.points)} normals are (tolerance {SURFACE_ANGLE:g} rad); omit a normal to have it "
-            "filled in from the surface")
-    if missing.any():
-        doc = dataclasses.replace(doc, normals=np.where(missing[:, None], chk.normal, doc.normals))
-    return doc
+    normals = require_on_object(o, doc.points, doc.normals, source=grasp, target=target)
+    return dataclasses.replace(doc, normals=normals)
 
 
 @cli.command()
@@ -1340,6 +1311,15 @@ def poses_cmd(obj: str, gripper: str, mu: float, top: int, angles: int, shake: b
     o = _load(obj)
     warned = _warn(size_warnings(o, g))
     if not isinstance(g, GripperSpec):
+        ctx = click.get_current_context()
+        given = [opt for opt, name in (("--shake", "shake"), ("--plot", "plot_path"), ("--angles", "angles"))
+                 if ctx.get_parameter_source(name) not in (None, click.core.ParameterSource.DEFAULT)]
+        if given:
+            raise click.UsageError(
+                f"{', '.join(given)} {'apply' if len(given) > 1 else 'applies'} only to parallel-jaw "
+                f"grippers; {g.name} is a hand (palm poses: the shake test closes two jaws, the figure and "
+                "--angles sweep a jaw chord); drop "
+                f"{'them' if len(given) > 1 else 'it'}, or use --html to see the hand's poses")
         hp = hand_poses(o, g, mu=mu)
         doc = {"object": obj, **hp.to_dict(), "warnings": warned}
         doc["poses"] = doc["poses"][:top]
@@ -1350,8 +1330,10 @@ def poses_cmd(obj: str, gripper: str, mu: float, top: int, angles: int, shake: b
         click.echo(f"{obj}: {len(hp)} palm poses for {g.name} ({g.fingers} fingertips, reach {g.reach:g} m) "
                    f"over {hp.grasps_reached} of {hp.grasps} planned grasps, {hp.seconds:.2f} s")
         for i, hpose in enumerate(hp.poses[:top]):
+            # the palm's x axis too: poses differing only by the roll about the approach are distinct
             click.echo(f"  #{i + 1}: palm at {_short(hpose.pose[:3, 3].tolist())}  approach "
-                       f"{_short(hpose.pose[:3, 2].tolist())}  epsilon {hpose.epsilon:.4g}")
+                       f"{_short(hpose.pose[:3, 2].tolist())}  palm x {_short(hpose.pose[:3, 0].tolist())}  "
+                       f"epsilon {hpose.epsilon:.4g}")
         return
     res = gripper_poses(o, g, mu=mu, top=top, angles=angles)
     shaken: list[Any] = []
@@ -1362,7 +1344,7 @@ def poses_cmd(obj: str, gripper: str, mu: float, top: int, angles: int, shake: b
     if plot_path:
         from .viz.grippers import plot_gripper_poses
 
-        plot_gripper_poses(o, res, g, plot_path)
+        plot_gripper_poses(o, res, g, plot_path, n=len(res.poses))  # every reported pose (--top)
     _write_view(o, {"object": obj, **res.to_dict()}, html_path)
     if as_json:
         doc = {"object": obj, **res.to_dict(), "warnings": warned}

@@ -66,7 +66,18 @@ def _vec(doc: str, where: str, v: Any, d: int | None) -> list[float]:
         raise InvalidInputError(f"{doc}: {where} must be a list of numbers, got {v!r}")
     if d is not None and len(v) != d:
         raise InvalidInputError(f"{doc}: {where} has {len(v)} coordinates, expected {d}")
+    if not all(math.isfinite(x) for x in v):
+        raise InvalidInputError(f"{doc}: {where} contains NaN or infinity ({v}); fix or drop the contact")
     return [float(x) for x in v]
+
+
+def _friction(doc: str, where: str, v: Any) -> float:
+    """A friction coefficient or torsion length: a finite number >= 0 (the one check every reader uses)."""
+    if not isinstance(v, (int, float)) or isinstance(v, bool):
+        raise InvalidInputError(f"{doc}: {where} must be a number, got {v!r}")
+    if not math.isfinite(v) or v < 0:
+        raise InvalidInputError(f"{doc}: {where} must be >= 0 and finite (0 is frictionless), got {v!r}")
+    return float(v)
 
 
 def parse_grasp(data: Any, source: str = "<grasp>", *, normals_optional: bool = False) -> GraspDocument:
@@ -114,14 +125,12 @@ def parse_grasp(data: Any, source: str = "<grasp>", *, normals_optional: bool = 
         d = dim if dim is not None else len(p)
         pts.append(p)
         nrm.append(_vec(source, f"contact {i} normal", c["normal"], d) if "normal" in c else [math.nan] * d)
+        if "normal" in c and not any(nrm[-1]):
+            raise InvalidInputError(f"{source}: contact {i} normal is the zero vector; give the inward "
+                                    "normal")
         m = c.get("mu", mu0[i] if isinstance(mu0, list) else mu0)
-        if not isinstance(m, (int, float)) or isinstance(m, bool):
-            raise InvalidInputError(f"{source}: contact {i} mu must be a number, got {m!r}")
-        mus.append(float(m))
-        tq = c.get("torsion", data.get("torsion", 0.0))
-        if not isinstance(tq, (int, float)) or isinstance(tq, bool):
-            raise InvalidInputError(f"{source}: contact {i} torsion must be a number, got {tq!r}")
-        tors.append(float(tq))
+        mus.append(_friction(source, f"contact {i} mu", m))
+        tors.append(_friction(source, f"contact {i} torsion", c.get("torsion", data.get("torsion", 0.0))))
     if len({len(p) for p in pts}) != 1 or len(pts[0]) not in (2, 3):
         raise InvalidInputError(
             f"{source}: every contact point must have 2 or 3 coordinates, all the same"

@@ -40,7 +40,7 @@ from typing import Any
 import numpy as np
 
 from ._typing import FloatArray
-from ._validate import make_rng
+from ._validate import make_rng, real_scalar
 from .errors import InvalidInputError, MissingDependencyError
 from .units import physics_size_warnings
 
@@ -243,8 +243,12 @@ def _grasp_arrays(grasp: Any) -> tuple[FloatArray, FloatArray, FloatArray, str, 
     elif isinstance(grasp, GraspDocument):
         doc, model = grasp, grasp.model
     elif isinstance(grasp, tuple) and len(grasp) == 2:
-        p = np.asarray(grasp[0], dtype=np.float64)
-        n = np.asarray(grasp[1], dtype=np.float64)
+        from ._validate import real_array
+
+        p = real_array(grasp[0], "grasp points", ndim=2, last=3, what="a (k, 3) array of contact points")
+        n = real_array(grasp[1], "grasp normals", ndim=2, last=3, what="a (k, 3) array of contact normals")
+        if len(p) != len(n):
+            raise InvalidInputError(f"the grasp has {len(p)} points but {len(n)} normals")
         return p, n, np.zeros(len(p)), "frictionless", np.zeros(len(p)), 0.0
     else:
         raise InvalidInputError(
@@ -439,6 +443,22 @@ def _as_object(obj: Any) -> Any:
     return o
 
 
+VERIFY_DISTANCE = 1e-3
+"""How far (relative to the object's largest radius) a verified contact may be from the simulated surface
+(looser than the analysis's 1e-4: a smooth object is simulated as its mesh approximation)."""
+
+
+def _check_grasp(o: Any, P: FloatArray, N: FloatArray) -> None:
+    """The grasp is 3D, has contacts, and they are on the object (the shared check of every reader)."""
+    from .objects.surface_check import require_on_object
+
+    if P.ndim != 2 or P.shape[1] != 3:
+        raise InvalidInputError("physics verification needs a 3D grasp (points with 3 coordinates)")
+    if len(P) == 0:
+        raise InvalidInputError("the grasp has no contacts; verify needs at least one")
+    require_on_object(o, P, N, distance_tol=VERIFY_DISTANCE, angle_tol=None)
+
+
 def verify(obj: Any, grasp: Any, *, settings: PhysicsSettings | None = None, model: str | None = None,
            mu: float | None = None, torsion: float | None = None, decompose: bool = True,
            seed: int = 0) -> Verification:
@@ -474,15 +494,17 @@ def verify(obj: Any, grasp: Any, *, settings: PhysicsSettings | None = None, mod
     mujoco = _mujoco()
     t0 = time.perf_counter()
     s = settings or PhysicsSettings()
-    o = _as_object(obj)
+    from .objects import load
+
+    src = load(obj)
+    o = _as_object(src)
     P, N, mus, mdl, tors, radius = _grasp_arrays(grasp)
-    if P.shape[1] != 3:
-        raise InvalidInputError("physics verification needs a 3D grasp (points with 3 coordinates)")
+    _check_grasp(src, P, N)  # on the object itself (a smooth surface, not its simulated mesh)
     N = N / np.linalg.norm(N, axis=1, keepdims=True)
     if mu is not None:
-        mus = np.full(len(P), float(mu))
+        mus = np.full(len(P), real_scalar(mu, "mu", lo=0.0))
     if torsion is not None:
-        tors = np.full(len(P), float(torsion))
+        tors = np.full(len(P), real_scalar(torsion, "torsion", lo=0.0))
     if model is not None:
         mdl = model
     if mdl not in ("frictionless", "hard", "soft"):
@@ -719,8 +741,11 @@ def verify_passive(spec: Any, *, kicks: int = 6, seed: int = 0, max_steps: int =
     if not isinstance(spec, PassiveSpec):
         raise InvalidInputError(f"verify_passive takes a passive spec (dict, path or PassiveSpec), got "
                                 f"{type(spec).__name__}")
-    if not isinstance(kicks, int) or not 1 <= kicks <= 100:
+    if isinstance(kicks, bool) or not isinstance(kicks, int) or not 1 <= kicks <= 100:
         raise InvalidInputError(f"kicks must be an integer in [1, 100], got {kicks!r}")
+    if isinstance(max_steps, bool) or not isinstance(max_steps, int) or not 1 <= max_steps <= 10**8:
+        raise InvalidInputError(f"max_steps must be an integer in [1, 1e8], got {max_steps!r}")
+    make_rng(seed)  # a bad seed is refused before any simulation
     g = spec.grasp
     if "rigid" in g.kinds:
         raise InvalidInputError(
@@ -748,6 +773,12 @@ def verify_passive(spec: Any, *, kicks: int = 6, seed: int = 0, max_steps: int =
     dt = min(1e-3, 0.02 * 2 * math.pi / w_max)
     duration = min(max(8 * 2 * math.pi / w_min, 0.5), max_steps * dt)
     nsteps = int(round(duration / dt))
+    need = math.ceil(2 * math.pi / w_min / dt)
+    if nsteps < need:  # a run shorter than the slowest mode's period decides nothing
+        raise InvalidInputError(
+            f"max_steps={max_steps} covers {max_steps * dt:.3g} s, less than one period of the grasp's "
+            f"slowest mode ({2 * math.pi / w_min:.3g} s at the time step {dt:.3g} s); pass max_steps >= "
+            f"{need}")
     fm = 1e-3 * mass
     spc = mujoco.MjSpec()
     spc.option.timestep = dt

@@ -40,6 +40,7 @@ import numpy as np
 
 from .._jit import njit
 from .._typing import FloatArray, IntArray
+from .._validate import make_rng
 from ..errors import DegenerateGeometryError, InvalidInputError, MissingDependencyError
 from ..units import size_warnings
 from .spec import GripperSpec, HandSpec, load_gripper
@@ -363,6 +364,51 @@ def _robustness(tri: FloatArray, inward: FloatArray, R: FloatArray, c: FloatArra
     return float(ok.mean())
 
 
+def _pose_error(pose_error: Any) -> tuple[float, float]:
+    """``(translation, rotation)`` bounds of the pose perturbations: two finite numbers >= 0."""
+    from .._validate import real_array, real_scalar
+
+    e = real_array(pose_error, "pose_error", ndim=1, last=2,
+                   what="a pair (translation in object units, rotation in radians)")
+    return (real_scalar(e[0], "pose_error translation", lo=0.0),
+            real_scalar(e[1], "pose_error rotation (radians)", lo=0.0, hi=math.pi))
+
+
+def _segment_gap(P0: FloatArray, P1: FloatArray, Q0: FloatArray, Q1: FloatArray) -> FloatArray:
+    """Distance between segments ``P0 P1`` and ``Q0 Q1``, row by row (Ericson's clamped closest points)."""
+    d1, d2, r = P1 - P0, Q1 - Q0, P0 - Q0
+    a = np.einsum("ij,ij->i", d1, d1)
+    e = np.einsum("ij,ij->i", d2, d2)
+    f = np.einsum("ij,ij->i", d2, r)
+    c = np.einsum("ij,ij->i", d1, r)
+    b = np.einsum("ij,ij->i", d1, d2)
+    den = a * e - b * b
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.where(den > 1e-300 * np.maximum(a * e, 1e-300), np.clip((b * f - c * e) / den, 0, 1), 0.0)
+        t = np.where(e > 0, (b * s + f) / e, 0.0)
+        s = np.where(t < 0, np.where(a > 0, np.clip(-c / a, 0, 1), 0.0), s)
+        s = np.where(t > 1, np.where(a > 0, np.clip((b - c) / a, 0, 1), 0.0), s)
+    t = np.clip(t, 0, 1)
+    return np.asarray(np.linalg.norm(P0 + s[:, None] * d1 - (Q0 + t[:, None] * d2), axis=1))
+
+
+def _triangle_gap(T1: FloatArray, T2: FloatArray) -> FloatArray:
+    """Distance between triangles ``T1[i]`` and ``T2[i]`` (``(n, 3, 3)``) that do not cross.
+
+    The least of the six vertex-triangle and the nine edge-edge distances.
+    """
+    from ..icr import _point_triangle_distance
+
+    best = np.full(len(T1), np.inf)
+    for A, B in ((T1, T2), (T2, T1)):
+        for v in range(3):
+            best = np.minimum(best, _point_triangle_distance(A[:, v], B[:, 0], B[:, 1], B[:, 2]))
+    for u in range(3):
+        for v in range(3):
+            best = np.minimum(best, _segment_gap(T1[:, u], T1[:, (u + 1) % 3], T2[:, v], T2[:, (v + 1) % 3]))
+    return best
+
+
 def _vertex_faces(faces: IntArray, nv: int) -> tuple[IntArray, IntArray]:
     """CSR incidence: the faces at vertex v are ``idx[ptr[v]:ptr[v + 1]]``."""
     v = faces.reshape(-1)
@@ -438,6 +484,8 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
     from .._validate import real_scalar
 
     margin = real_scalar(margin, "margin", lo=0.0)
+    pose_error = _pose_error(pose_error)
+    make_rng(seed)
     if pad_clearance is None:
         pad_clearance = 0.5 * g.pad_clearance
     if not (isinstance(pad_clearance, (int, float)) and math.isfinite(pad_clearance) and pad_clearance >= 0):
@@ -453,8 +501,9 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
                                 f"with contacts {size.clearance:g} from the sharp edges (the {g.name} pads' "
                                 "half size)")
     T, _ = shrink_triangles(m, size.clearance, size.sharp_angle)
-    cen = T.mean(axis=1)
-    cw = np.linalg.norm(cen[fp.faces[:, 1]] - cen[fp.faces[:, 0]], axis=1)
+    # the narrowest chord between the two faces' admissible (clearance-shrunk) regions: a pair whose
+    # centroids are farther apart than the stroke may still fit (opposite halves of a cube's faces)
+    cw = _triangle_gap(T[fp.faces[:, 0]], T[fp.faces[:, 1]])
     fits = np.flatnonzero((cw <= g.max_opening) & (cw >= g.min_opening))
     if not len(fits):
         raise InvalidInputError(

@@ -34,8 +34,14 @@ BUILTIN_GRIPPERS = {"franka": "franka.json", "panda": "franka.json", "robotiq_2f
                     "hand3": "hand3.json"}
 
 
-def _num(d: dict[str, Any], key: str, where: str, *, positive: bool = True, allow_zero: bool = False
-         ) -> float:
+MAX_LENGTH = 10.0
+"""The largest length (metres) a spec may give: larger ones are a unit mistake (a stroke of 1e300)."""
+MAX_FORCE = 1e5
+"""The largest grip force (newtons) a spec may give."""
+
+
+def _num(d: dict[str, Any], key: str, where: str, *, positive: bool = True, allow_zero: bool = False,
+         hi: float = MAX_LENGTH) -> float:
     if key not in d:
         raise InvalidInputError(f"{where}: missing field {key!r} (see the generic spec: polydactyl poses "
                                 "--gripper generic, or docs/grippers.md)")
@@ -44,6 +50,10 @@ def _num(d: dict[str, Any], key: str, where: str, *, positive: bool = True, allo
         raise InvalidInputError(f"{where}: {key} must be a finite number, got {v!r}")
     if positive and (v < 0 or (v == 0 and not allow_zero)):
         raise InvalidInputError(f"{where}: {key} must be {'>= 0' if allow_zero else '> 0'}, got {v!r}")
+    if v > hi:
+        unit = "N" if hi == MAX_FORCE else "m"
+        raise InvalidInputError(f"{where}: {key} = {v!r} is more than {hi:g} {unit}; spec lengths are in "
+                                "metres and forces in newtons")
     return float(v)
 
 
@@ -57,9 +67,11 @@ def _section(d: dict[str, Any], key: str, where: str) -> dict[str, Any]:
 def _extents(s: dict[str, Any], where: str) -> FloatArray:
     e = s.get("extents")
     ok = isinstance(e, list) and len(e) == 3 and all(
-        isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) and x > 0 for x in e)
+        isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) and 0 < x <= MAX_LENGTH
+        for x in e)
     if not ok:
-        raise InvalidInputError(f"{where}: extents must be three positive lengths [x, y, z], got {e!r}")
+        raise InvalidInputError(f"{where}: extents must be three positive lengths [x, y, z] of at most "
+                                f"{MAX_LENGTH:g} m, got {e!r}")
     return np.asarray(e, dtype=np.float64)
 
 
@@ -176,7 +188,7 @@ def parse_gripper(d: Any, where: str = "gripper spec") -> GripperSpec | HandSpec
     p = _section(d, "pad", where)
     spec = GripperSpec(
         name, desc, _num(d, "max_opening", where), _num(d, "min_opening", where, allow_zero=True),
-        _num(d, "tcp_offset", where), _num(d, "grip_force", where),
+        _num(d, "tcp_offset", where), _num(d, "grip_force", where, hi=MAX_FORCE),
         _extents(_section(d, "palm", where), f"{where}: palm"),
         _num(f, "thickness", f"{where}: finger"), _num(f, "width", f"{where}: finger"),
         _num(f, "length", f"{where}: finger"), _num(f, "tip_beyond_tcp", f"{where}: finger", allow_zero=True),

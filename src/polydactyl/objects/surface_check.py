@@ -17,7 +17,12 @@ import numpy as np
 from .._typing import FloatArray
 from ..errors import InvalidInputError
 
-__all__ = ["SurfaceCheck", "check_contacts"]
+__all__ = ["SURFACE_ANGLE", "SURFACE_DISTANCE", "SurfaceCheck", "check_contacts", "require_on_object"]
+
+SURFACE_DISTANCE = 1e-4
+"""How far (relative to the object's largest radius) a contact may be from the surface it is said to touch."""
+SURFACE_ANGLE = 1e-2
+"""How far (radians) a contact normal may be from the inward normal (cone) of the surface there."""
 
 
 @dataclass(frozen=True)
@@ -159,3 +164,61 @@ def check_contacts(obj: Any, points: Any, normals: Any) -> SurfaceCheck:
     else:  # pragma: no cover - every object kind is covered above
         raise InvalidInputError(f"cannot locate contacts on a {type(obj).__name__}")
     return SurfaceCheck(r.distance / size, r.nearest, r.normal, r.angle)
+
+
+def _short(v: Any) -> str:
+    return "[" + ", ".join(f"{float(x):.6g}" for x in v) + "]"
+
+
+def require_on_object(obj: Any, points: Any, normals: Any, *, source: str = "the grasp",
+                      target: str | None = None, distance_tol: float = SURFACE_DISTANCE,
+                      angle_tol: float | None = SURFACE_ANGLE) -> FloatArray:
+    """Refuse contacts off ``obj``'s surface, or normals not inward there; return the normals completed.
+
+    The one check of a grasp against its object, used by every command that reads a grasp for an object
+    (``analyze``, ``quality``, ``regions --from``, ``verify``, ``view``).
+
+    Parameters
+    ----------
+    obj : Polygon, Mesh, Curve or Surface
+    points, normals : (k, d) float
+        Rows of NaN in ``normals`` are filled in from the surface.
+    source, target : str
+        Names of the grasp and the object, for messages.
+    distance_tol : float
+        Largest distance from the surface, relative to the largest radius.
+    angle_tol : float or None
+        Largest angle (radians) between a normal and the admissible inward normals; None skips the check.
+
+    Raises
+    ------
+    InvalidInputError
+        Naming the first offending contact, how many there are, and the likely cause.
+    """
+    target = target or str(getattr(obj, "name", "the object"))
+    P = np.asarray(points, dtype=np.float64)
+    N = np.asarray(normals, dtype=np.float64)
+    if P.ndim != 2 or P.shape[1] != obj.dimension:
+        raise InvalidInputError(f"{target} is {obj.dimension}D but the grasp in {source} has "
+                                f"{P.shape[-1] if P.ndim == 2 else '?'}-dimensional points")
+    if len(P) == 0:
+        raise InvalidInputError(f"{source}: no contacts; a grasp needs at least one")
+    missing = ~np.all(np.isfinite(N), axis=1)
+    chk = check_contacts(obj, P, N)
+    off = np.flatnonzero(~(chk.distance <= distance_tol))
+    if len(off):
+        i = int(off[0])
+        raise InvalidInputError(
+            f"{source}: contact {i} at {_short(P[i])} is {chk.distance[i]:.3g} x the largest radius off the "
+            f"surface of {target} ({len(off)} of {len(P)} contacts are; the tolerance is {distance_tol:g}): "
+            "is the grasp for this object, in its frame and units?")
+    if angle_tol is not None:
+        bad = np.flatnonzero(~missing & (chk.angle > angle_tol))
+        if len(bad):
+            i = int(bad[0])
+            hint = " (outward? contact normals point into the object)" if chk.angle[i] > np.pi / 2 else ""
+            raise InvalidInputError(
+                f"{source}: contact {i}'s normal {_short(N[i])} is {chk.angle[i]:.3g} rad from the inward "
+                f"normal of {target} there, {_short(chk.normal[i])}{hint}; {len(bad)} of {len(P)} normals "
+                f"are (tolerance {angle_tol:g} rad); omit a normal to have it filled in from the surface")
+    return np.where(missing[:, None], chk.normal, N)

@@ -373,10 +373,24 @@ def view(obj: Any = None, result: Any = None, *, html: str | os.PathLike[str] | 
             o = None
     dim, G, F = _geometry(o) if o is not None else (_doc_dimension(doc), None, None)
     name = getattr(o, "name", None) or (doc.get("object") if isinstance(doc, dict) else None) or "object"
-    dims = {int(a.shape[-1]) for a in _doc_points(doc)}
+    pts = _doc_points(doc)
+    dims = {int(a.shape[-1]) for a in pts}
     if dims - {dim}:
         raise InvalidInputError(f"a {max(dims)}D result cannot be drawn on the {dim}D object {name!r}: give "
                                 "the object the result was computed on")
+    for a in pts:
+        if not np.all(np.isfinite(a)):
+            bad = a[~np.all(np.isfinite(a), axis=1)][0]
+            raise InvalidInputError(f"the {kind} document has a point with NaN or infinity ({bad.tolist()}); "
+                                    "fix or drop it")
+    if o is not None:
+        contacts = _doc_contacts(doc)
+        if len(contacts):
+            from ..objects.surface_check import require_on_object
+
+            # the same check as every command that reads a grasp for an object (looser: drawing only)
+            require_on_object(o, contacts, np.full_like(contacts, np.nan), source=f"the {kind} document",
+                              target=str(name), distance_tol=1e-3, angle_tol=None)
     page = _Page(dim, _extent(G, *_doc_points(doc)))
     if G is not None:
         if F is None:
@@ -428,6 +442,32 @@ def _doc_points(doc: Any) -> list[Any]:
 
     walk(doc)
     return out
+
+
+def _doc_contacts(doc: Any) -> FloatArray:
+    """Every contact point of a document (``contacts`` lists of grasps, plans and poses), as one array."""
+    out: list[FloatArray] = []
+
+    def walk(x: Any) -> None:
+        if isinstance(x, dict):
+            for k, v in x.items():
+                if k == "contacts" and isinstance(v, list) and v:
+                    try:
+                        a = np.asarray([c["point"] if isinstance(c, dict) else c for c in v], dtype=float)
+                    except (TypeError, ValueError, KeyError):
+                        continue
+                    if a.ndim == 2 and a.shape[1] in (2, 3):
+                        out.append(a)
+                    continue
+                walk(v)
+        elif isinstance(x, list):
+            for v in x[:2000]:
+                walk(v)
+
+    walk(doc)
+    if not out or len({a.shape[1] for a in out}) != 1:
+        return np.empty((0, 3))
+    return np.concatenate(out)
 
 
 def _draw(page: _Page, kind: str, doc: Any, o: Any, G: Any) -> tuple[str, list[Any] | None, list[str]]:
