@@ -237,3 +237,88 @@ def test_the_summary_counts_failed_tasks(tmp_path, capsys):
     assert s.failed_tasks == sum(len(e) for e in errs.values()) >= 1
     assert s.task_failures == {"grips": s.failed_tasks}
     assert "InfeasibleError" in errs["flat.stl"]["grips"]
+
+
+# ------------------------------------------------------------------------- round-3 hardening (#30)
+
+
+def test_a_single_path_is_one_input(tmp_path, monkeypatch):
+    """A str or PathLike is one input, never iterated character by character (which took "/" as a folder
+    and walked the whole file system)."""
+    folder = _objects(tmp_path, n=1)
+    one = folder / "box0.stl"
+    for inputs in (str(one), one):
+        out = tmp_path / f"ds-{type(inputs).__name__}"
+        s = build_dataset(inputs, out, FAST, workers=1)
+        assert s.objects == 1 and s.done == 1
+    with pytest.raises(InvalidInputError, match="iterable of paths"):
+        build_dataset(3, tmp_path / "x", FAST, workers=1)
+    with pytest.raises(InvalidInputError, match="paths"):
+        build_dataset([str(one), 3], tmp_path / "x", FAST, workers=1)
+    with pytest.raises(InvalidInputError, match="empty"):
+        build_dataset([], tmp_path / "x", FAST, workers=1)
+    assert not (tmp_path / "x").exists()
+
+
+def test_bad_destinations_are_refused_and_nothing_is_created(tmp_path):
+    folder = _objects(tmp_path, n=1)
+    afile = tmp_path / "afile"
+    afile.write_text("x")
+    with pytest.raises(InvalidInputError, match="is a file"):
+        build_dataset([folder], afile, FAST, workers=1)
+    with pytest.raises(InvalidInputError, match="cannot create"):
+        build_dataset([folder], afile / "sub", FAST, workers=1)
+    with pytest.raises(InvalidInputError, match="cannot create"):
+        build_dataset([folder], "/proc/polydactyl-nope/ds", FAST, workers=1)
+
+
+def test_scheduler_errors_are_quick_and_leave_no_folder(tmp_path):
+    pytest.importorskip("distributed")
+    folder = _objects(tmp_path, n=1)
+    out = tmp_path / "ds"
+    with pytest.raises(InvalidInputError, match="scheduler address"):
+        build_dataset([folder], out, FAST, scheduler="notaurl")
+    t0 = time.perf_counter()
+    with pytest.raises(InvalidInputError, match="no Dask scheduler answered"):
+        build_dataset([folder], out, FAST, scheduler="tcp://127.0.0.1:9")  # a closed port
+    assert time.perf_counter() - t0 < 15.0
+    assert not out.exists()
+    rc = main(["dataset", str(folder), "--out", str(out), "--scheduler", "notaurl"])
+    assert rc == 2 and not out.exists()
+
+
+@pytest.mark.parametrize("kw,match", [
+    ({"gripper": "foo"}, "neither a built-in"),
+    ({"gripper": "hand3", "tasks": ("poses",)}, "is a hand"),
+    ({"gripper": "robotiq_2f85"}, "only by the poses task"),
+])
+def test_a_gripper_that_cannot_apply_is_refused(kw, match):
+    with pytest.raises(InvalidInputError, match=match):
+        DatasetOptions(**kw)
+
+
+def test_an_empty_dataset_reads_as_frames_with_the_schema(tmp_path):
+    folder = tmp_path / "objs"
+    folder.mkdir()
+    (folder / "bad.stl").write_bytes(b"solid x\nendsolid x\n")
+    out = tmp_path / "ds"
+    s = build_dataset([folder], out, FAST, workers=1)
+    assert s.done == 0 and s.failed == 1
+    objects, grasps = read_dataset(out)
+    assert len(objects) == 0 and len(grasps) == 0
+    from polydactyl.dataset import GRASP_COLUMNS, OBJECT_COLUMNS
+
+    assert list(objects.columns) == list(OBJECT_COLUMNS) and list(grasps.columns) == list(GRASP_COLUMNS)
+    with pytest.raises(InvalidInputError, match="not a dataset"):
+        read_dataset(tmp_path / "nothing-here")
+
+
+def test_the_schema_constants_are_the_written_columns(tmp_path):
+    """OBJECT_COLUMNS and GRASP_COLUMNS (what an empty dataset reads as) are exactly what is written."""
+    from polydactyl.dataset import GRASP_COLUMNS, OBJECT_COLUMNS
+
+    out = tmp_path / "ds"
+    build_dataset([_objects(tmp_path, n=1) / "box0.stl"], out, FAST, workers=1)
+    objects, grasps = read_dataset(out)
+    assert set(objects.columns) == set(OBJECT_COLUMNS)
+    assert set(grasps.columns) == set(GRASP_COLUMNS)

@@ -617,3 +617,18 @@ def test_round3_triangle_gap_against_sampling():
         d, _ = cKDTree(b).query(a)
         assert got[i] <= d.min() + 1e-12
         assert got[i] >= d.min() - 0.05 * (1 + d.min())
+
+
+@pytest.mark.parametrize("what", ["object", "passive"])
+def test_round3_non_utf8_files_are_library_errors(tmp_path, what):
+    bad = tmp_path / "bad.json"
+    bad.write_bytes(b"\xff\xfe\x00garbage\x80")
+    if what == "object":
+        with pytest.raises(PolydactylError, match="UTF-8"):
+            pd.load(str(bad))
+    else:
+        pytest.importorskip("mujoco")
+        from polydactyl.physics import verify_passive
+
+        with pytest.raises(PolydactylError, match="UTF-8"):
+            verify_passive(str(bad))

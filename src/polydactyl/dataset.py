@@ -42,6 +42,19 @@ DEFAULT_TASKS = ("grips", "plan:3", "antipodal")
 INPUT_EXTENSIONS = (".stl", ".obj", ".ply", ".off", ".glb", ".urdf", ".json")
 SCHEMA_VERSION = 1
 
+OBJECT_COLUMNS = (
+    "object_key", "path", "sha256", "version", "options", "schema", "name", "kind", "dimension", "vertices",
+    "faces", "volume", "area", "centroid", "largest_radius", "exceptional", "wrench_rank", "model", "repairs",
+    "units", "scale", "finger_radius", "clearance", "task_errors", "timings", "no_grasp_exists", "grasps",
+    "seconds")
+"""The columns of ``objects/*.parquet`` (docs/datasets.md); an empty dataset reads as frames with them."""
+GRASP_COLUMNS = (
+    "object_key", "task", "rank", "fingers", "dimension", "points", "normals", "forces", "mu", "model",
+    "cone", "torsion", "torque_reference", "torque_scale", "equilibrium", "force_closure", "margin",
+    "epsilon", "finger_radius", "clearance", "min_edge_distance", "seconds", "verify_holds", "verify_held",
+    "verify_escaped", "gripper", "pose", "width", "opening", "robustness")
+"""The columns of ``grasps/*.parquet``."""
+
 
 def _need(module: str) -> Any:
     import importlib
@@ -134,6 +147,21 @@ class DatasetOptions:
             raise InvalidInputError(f"scale must be a number > 0, got {sc!r}")
         if not (isinstance(self.finger_fraction, (int, float)) and 0 <= self.finger_fraction < 0.5):
             raise InvalidInputError(f"finger_fraction must be in [0, 0.5), got {self.finger_fraction!r}")
+        if not isinstance(self.gripper, str):
+            raise InvalidInputError(f"gripper must be a built-in name or a spec file's path, got "
+                                    f"{self.gripper!r}")
+        if "poses" in self.tasks or self.gripper != "franka":
+            # refused now, not as one task failure per object after the whole run
+            from .grippers import GripperSpec, load_gripper
+
+            g = load_gripper(self.gripper)
+            if not isinstance(g, GripperSpec):
+                raise InvalidInputError(f"gripper {self.gripper!r} is a hand; the poses task places "
+                                        "parallel-jaw grippers (franka, robotiq_2f85 or a parallel_jaw spec)")
+            if "poses" not in self.tasks:
+                raise InvalidInputError(f"gripper {self.gripper!r} is used only by the poses task, which is "
+                                        f"not among the tasks {', '.join(self.tasks)}: add it (--tasks "
+                                        "...,poses) or drop --gripper")
 
 
 def expand_inputs(inputs: Iterable[str | os.PathLike[str]]) -> list[Path]:
@@ -501,16 +529,81 @@ def build_dataset(
     -------
     DatasetSummary
     """
-    from .io import write_json
-
     _need("pyarrow")
     options = options or DatasetOptions()
+    if not isinstance(options, DatasetOptions):
+        raise InvalidInputError(f"options must be a DatasetOptions, got {type(options).__name__}")
+    if isinstance(out, bytes) or not isinstance(out, (str, os.PathLike)):
+        raise InvalidInputError(f"out must be a folder path (str or path), got {type(out).__name__}")
     outp = Path(out)
-    paths = expand_inputs(inputs)
+    if outp.exists() and not outp.is_dir():
+        raise InvalidInputError(f"{outp}: is a file, not a folder; choose a folder for the dataset")
+    paths = expand_inputs(_input_list(inputs))
     if (outp / "objects").is_dir() and any((outp / "objects").iterdir()) and not resume:
         raise InvalidInputError(f"{outp}: already holds a dataset; pass resume=True (--resume) to continue "
                                 "it or choose another folder")
-    (outp / "objects").mkdir(parents=True, exist_ok=True)
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise InvalidInputError(f"workers must be an integer >= 1, got {workers!r}")
+    # everything that can be refused is refused before the folder is made: a failed run leaves nothing
+    client = _connect(scheduler) if scheduler is not None else None
+    try:
+        (outp / "objects").mkdir(parents=True, exist_ok=True)
+        if not os.access(outp / "objects", os.W_OK):
+            raise PermissionError(13, "not writable")
+    except OSError as exc:
+        if client is not None and client is not scheduler:
+            client.close()
+        raise InvalidInputError(f"{outp}: cannot create the dataset folder ({exc.strerror or exc}); choose a "
+                                "writable location") from None
+    try:
+        return _build(paths, outp, options, workers, scheduler, client, resume, progress)
+    finally:
+        if client is not None and client is not scheduler:
+            client.close()
+
+
+def _input_list(inputs: Any) -> list[str | os.PathLike[str]]:
+    """A single path is one input (a string is not iterated character by character); else paths."""
+    if isinstance(inputs, (str, os.PathLike)):
+        return [inputs]
+    if isinstance(inputs, bytes) or not isinstance(inputs, Iterable):
+        raise InvalidInputError(f"inputs must be a path or an iterable of paths (files, folders, globs), got "
+                                f"{type(inputs).__name__}")
+    items = list(inputs)
+    bad = [x for x in items if isinstance(x, bytes) or not isinstance(x, (str, os.PathLike))]
+    if bad:
+        raise InvalidInputError(f"inputs must be paths (str or path objects); got {bad[0]!r} "
+                                f"({type(bad[0]).__name__})")
+    if not items:
+        raise InvalidInputError("inputs is empty: give at least one file, folder or glob")
+    return items
+
+
+SCHEDULER_TIMEOUT = 5.0
+"""Seconds to wait for a Dask scheduler before giving up (distributed's own default is 30)."""
+
+
+def _connect(scheduler: Any) -> Any:
+    """A connected ``dask.distributed.Client`` for an address, or the client given; else a clear error."""
+    if hasattr(scheduler, "submit"):
+        return scheduler
+    if not isinstance(scheduler, str) or "://" not in scheduler or not scheduler.split("://", 1)[1]:
+        raise InvalidInputError(f"scheduler must be a Dask scheduler address such as tcp://HOST:8786 (or a "
+                                f"dask.distributed.Client), got {scheduler!r}")
+    distributed = _need("distributed")
+    try:
+        return distributed.Client(scheduler, timeout=SCHEDULER_TIMEOUT)
+    except (OSError, TimeoutError, ValueError, RuntimeError) as exc:
+        why = str(exc).splitlines()[0][:160] if str(exc) else type(exc).__name__
+        raise InvalidInputError(f"no Dask scheduler answered at {scheduler} within {SCHEDULER_TIMEOUT:g} s "
+                                f"({why}); start one (dask scheduler; dask worker {scheduler}) or drop "
+                                "--scheduler to use local processes") from None
+
+
+def _build(paths: list[Path], outp: Path, options: DatasetOptions, workers: int | None, scheduler: Any,
+           client: Any, resume: bool, progress: bool | None) -> DatasetSummary:
+    from .io import write_json
+
     for stray in list(outp.rglob(".*.tmp")):  # a killed run's partial writes
         stray.unlink()
     todo: list[Path] = []
@@ -528,7 +621,7 @@ def build_dataset(
     bar = _progress(len(todo), progress)
     used_workers: Any = None
     try:
-        for result in _execute(todo, options, workers, scheduler):
+        for result in _execute(todo, options, workers, client):
             _commit(outp, result)
             for task in json.loads(result["object"].get("task_errors") or "{}"):
                 task_failures[task] = task_failures.get(task, 0) + 1
@@ -572,20 +665,15 @@ def _progress(total: int, progress: bool | None) -> Any:
     return tqdm(total=total, unit="object", file=sys.stderr, dynamic_ncols=True)
 
 
-def _execute(paths: list[Path], options: DatasetOptions, workers: int | None, scheduler: Any
+def _execute(paths: list[Path], options: DatasetOptions, workers: int | None, client: Any
              ) -> Iterator[dict[str, Any]]:
     if not paths:
         return
-    if scheduler is not None:
+    if client is not None:
         distributed = _need("distributed")
-        client = scheduler if hasattr(scheduler, "submit") else distributed.Client(scheduler)
-        try:
-            futures = [client.submit(label_object, str(p), options, pure=False) for p in paths]
-            for fut in distributed.as_completed(futures):
-                yield fut.result()
-        finally:
-            if client is not scheduler:
-                client.close()
+        futures = [client.submit(label_object, str(p), options, pure=False) for p in paths]
+        for fut in distributed.as_completed(futures):
+            yield fut.result()
         return
     n = os.cpu_count() or 1 if workers is None else int(workers)
     if n < 1:
@@ -608,8 +696,11 @@ def read_dataset(out: str | os.PathLike[str]) -> tuple[Any, Any]:
     """The dataset's two tables as pandas DataFrames: ``(objects, grasps)``."""
     pq = _need("pyarrow.parquet")
     outp = Path(out)
+    if not (outp / "objects").is_dir():
+        raise InvalidInputError(f"{outp}: not a dataset (no objects/ folder); build one with polydactyl "
+                                "dataset or build_dataset")
     tables = []
-    for name in ("objects", "grasps"):
+    for name, columns in (("objects", OBJECT_COLUMNS), ("grasps", GRASP_COLUMNS)):
         files = sorted((outp / name).glob("*.parquet"))
         if files:
             import pyarrow as pa
@@ -619,5 +710,5 @@ def read_dataset(out: str | os.PathLike[str]) -> tuple[Any, Any]:
         else:
             import pandas as pd
 
-            tables.append(pd.DataFrame())
+            tables.append(pd.DataFrame(columns=list(columns)))
     return tables[0], tables[1]

@@ -1507,13 +1507,10 @@ def parse_spec(data: Any, source: str = "<spec>") -> PassiveSpec:
 
 def read_spec(path: str) -> PassiveSpec:
     """Read a passive-grasp JSON file (see :func:`parse_spec`)."""
-    import json
+    from .io import read_json
 
     try:
-        with open(path, encoding="utf-8") as fh:
-            data = json.load(fh)
+        data = read_json(path, "a passive-grasp .json document")
     except OSError as e:
         raise InvalidInputError(f"{path}: cannot read ({e.strerror})") from None
-    except json.JSONDecodeError as e:
-        raise InvalidInputError(f"{path}: not JSON ({e.msg} at line {e.lineno})") from None
     return parse_spec(data, path)

@@ -542,6 +542,12 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
                                 f"[{g.min_opening:g}, {g.max_opening:g}]")
     P = np.asarray(chords)
     F = np.asarray(faces, dtype=np.int64)
+    # one chord once: coplanar triangles of one face pair can give the same witness (a pose is a chord and
+    # an approach angle about it, so the same chord twice would repeat every one of its poses)
+    key = np.round(P.reshape(len(P), 6) / (1e-9 * float(m.largest_radius)))
+    _, first = np.unique(key, axis=0, return_index=True)
+    first = np.sort(first)
+    P, F = P[first], F[first]
     N = np.stack([m.inward_normals[F[:, 0]], m.inward_normals[F[:, 1]]], axis=1)
     W = np.linalg.norm(P[:, 1] - P[:, 0], axis=1)
     X = (P[:, 1] - P[:, 0]) / W[:, None]

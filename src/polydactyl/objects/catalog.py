@@ -8,7 +8,6 @@ and ``cube`` are unit (radius 1, side 1) unless sized.
 from __future__ import annotations
 
 import difflib
-import json
 import os
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -210,6 +209,7 @@ def parse_spec(spec: str) -> tuple[ShapeSpec, tuple[float, ...]]:
 
 
 def _from_json(path: Path, clean: bool, tol: Tolerances) -> GraspObj:
+    from ..io import read_json
     from .polygon import Polygon
     from .smooth import (
         Ellipse,
@@ -222,10 +222,7 @@ def _from_json(path: Path, clean: bool, tol: Tolerances) -> GraspObj:
         SurfaceOfRevolution,
     )
 
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as exc:
-        raise InvalidInputError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno})") from None
+    data = read_json(path, "an object .json document (polygon vertices or a shape)")
     name = str(path)
     if isinstance(data, dict) and "contacts" in data and "vertices" not in data:
         raise InvalidInputError(
