@@ -632,3 +632,64 @@ def test_round3_non_utf8_files_are_library_errors(tmp_path, what):
 
         with pytest.raises(PolydactylError, match="UTF-8"):
             verify_passive(str(bad))
+
+
+def _documents(tmp_path, capsys):
+    """Every kind of document a command writes that holds grasps, for the 10 x 6 x 4 cm box."""
+    box = "box:0.1,0.06,0.04"
+    docs = {}
+    for name, argv in (("grip", ["grip", box, "--json"]),
+                       ("plan", ["plan", box, "--fingers", "3", "--top", "2", "--json"])):
+        assert main(argv) == 0
+        docs[name] = tmp_path / f"{name}.json"
+        docs[name].write_text(capsys.readouterr().out)
+    if importlib.util.find_spec("fcl"):
+        assert main(["poses", box, "--top", "2", "--json"]) == 0
+        docs["poses"] = tmp_path / "poses.json"
+        docs["poses"].write_text(capsys.readouterr().out)
+    plan = json.loads(docs["plan"].read_text())
+    docs["jsonl"] = tmp_path / "plan.jsonl"
+    docs["jsonl"].write_text("".join(json.dumps(r) + "\n" for r in plan["results"]))
+    if importlib.util.find_spec("pyarrow"):
+        import trimesh
+
+        from polydactyl.dataset import DatasetOptions, build_dataset, read_dataset
+
+        trimesh.creation.box(extents=(0.1, 0.06, 0.04)).export(tmp_path / "box.stl")
+        build_dataset([tmp_path / "box.stl"], tmp_path / "ds", DatasetOptions(tasks=("antipodal",), top=2),
+                      workers=1)
+        _, grasps = read_dataset(tmp_path / "ds")
+        docs["dataset-row"] = tmp_path / "row.json"
+        docs["dataset-row"].write_text(grasps.iloc[0].to_json())
+    return box, docs
+
+
+def test_round3_every_grasp_reader_reads_every_document_kind(tmp_path, capsys):
+    """analyze, quality, regions --from, verify and view read a grasp, plan results, JSON lines, gripper poses
+    and a dataset row alike (quality and regions refused plan --json output that verify and view took)."""
+    box, docs = _documents(tmp_path, capsys)
+    readers = [["analyze", "{doc}"], ["analyze", box, "--grasp", "{doc}"],
+               ["quality", "{doc}", "--object", box],
+               ["regions", box, "--method", "icr", "--from", "{doc}", "--mu", "0.5", "--point-fingers"]]
+    if importlib.util.find_spec("mujoco"):
+        readers.append(["verify", box, "{doc}", "--workers", "1"])
+    if importlib.util.find_spec("plotly"):
+        readers.append(["view", box, "{doc}", "--html", str(tmp_path / "v.html")])
+    bad = []
+    for kind, path in docs.items():
+        for r in readers:
+            argv = [a.replace("{doc}", str(path)) for a in r]
+            if kind == "grip" and argv[0] == "regions":
+                argv[argv.index("--mu") + 1] = "0"  # a frictionless grip: frictionless regions
+            rc = main(argv)
+            err = capsys.readouterr().err
+            if kind in ("poses", "dataset-row") and argv[0] == "regions":  # two soft fingers: said precisely
+                if rc != 2 or "soft contacts" not in err:
+                    bad.append(f"{kind}: regions: {rc}: {err.strip()[:200]}")
+            elif rc != 0:
+                bad.append(f"{kind}: {' '.join(argv[:2])}: {err.strip()[:200]}")
+    assert not bad, "\n".join(bad)
+    with pytest.raises(PolydactylError, match="expected a grasp document"):
+        from polydactyl.io import grasp_documents
+
+        grasp_documents({"vertices": [[0, 0], [1, 0], [0, 1]]}, "poly.json")

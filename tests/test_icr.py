@@ -165,3 +165,45 @@ def test_more_real_meshes(name):
     pb = pytest.importorskip("pybullet_data")
     m = pd.load(str(Path(pb.getDataPath()) / name))
     _check(icr(m, _planned(m, 3, 0.5), mu=0.5), 0.5)
+
+
+# ------------------------------------------------------------------ the finger size (#30: regions hug edges)
+
+
+def _region_points(res, n=4000):
+    """Every region vertex and ``n`` points sampled in the regions (one per region each)."""
+    V = np.concatenate([p for r in res.regions for p in r.pieces])
+    P, _ = res.sample(n, seed=1)
+    return np.concatenate([V, P.reshape(-1, res.dimension)])
+
+
+@pytest.mark.parametrize("spec,k,mu", [("box:0.1,0.06,0.04", 3, 0.5), ("box:2,1,1", 4, 0.5),
+                                        ("icosahedron", 3, 0.5), ("regular-polygon:6", 3, 0.4)])
+def test_regions_keep_the_finger_clearance_from_sharp_edges(spec, k, mu):
+    """Every point of every region is at least the clearance from the sharp edges (it was 0.0 mm on the
+    box: regions ran up to the faces' borders); the regions are still certified."""
+    from polydactyl.fingers import FingerSize, edge_distance
+
+    o = pd.load(spec)
+    size = FingerSize.auto(o)
+    g = pd.plan(o, k, mu, budget=1.5, top=1, seed=0, finger_radius=size.radius,
+                clearance=size.clearance).best
+    res = icr(o, g, mu=mu)
+    assert res.clearance == pytest.approx(size.clearance) and res.clearance > 0
+    d = edge_distance(o, _region_points(res))
+    assert d.min() >= size.clearance * (1 - 1e-9), (d.min(), size.clearance)
+    _check(res, mu, n=3000)
+    # point fingers: the regions reach the edges, and cover more
+    pts = icr(o, g, mu=mu, finger_radius=0)
+    assert pts.clearance == 0 and pts.fraction > res.fraction
+    assert edge_distance(o, _region_points(pts)).min() < 0.1 * size.clearance
+
+
+def test_a_grasp_closer_to_an_edge_than_the_clearance_is_refused():
+    box = pd.load("box:2,1,1")
+    g = pd.plan(box, 4, 0.5, budget=1, top=1, seed=0, finger_radius=0).best
+    from polydactyl.fingers import edge_distance
+
+    c = 2 * float(edge_distance(box, g.points).min()) + 1e-3
+    with pytest.raises(InvalidInputError, match="closer than the finger clearance"):
+        icr(box, g, mu=0.5, finger_radius=c, clearance=c)

@@ -224,10 +224,15 @@ def view_cmd(obj: str, result: str | None, html_path: str, title: str | None) ->
     RESULT.json is a grasp document or the --json output of grip, plan, antipodal, concurrent, regions,
     triangle, grope, gait or poses. Meshes and surfaces turn in 3D; gaits and groping play as animations.
     """
-    from .io import read_json
+    from .io import read_grasp_dicts, read_json
     from .viz.web import view
 
-    doc = read_json(result, "a grasp document or a command's --json output") if result is not None else None
+    doc: Any = None
+    if result is not None and result.lower().endswith((".jsonl", ".ndjson")):
+        docs = read_grasp_dicts(result)
+        doc = docs[0] if len(docs) == 1 else {"results": docs}
+    elif result is not None:
+        doc = read_json(result, "a grasp document or a command's --json output")
     view(_load(obj), doc, html=html_path, title=title)
     click.echo(f"wrote {html_path}")
 
@@ -299,14 +304,13 @@ def analyze(target: str, grasp_path: str | None, mu: float | None, cone: str | N
     import dataclasses
 
     from .analysis import analyze_grasp
-    from .io import read_grasp
 
     if grasp_path is None:
         grasp = target
-        doc = read_grasp(grasp)
+        doc = _one_grasp(grasp)
     else:
         grasp = grasp_path
-        doc = read_grasp(grasp, normals_optional=True)
+        doc = _one_grasp(grasp, normals_optional=True)
         o = _load(target)
         doc = _on_object(o, doc, target, grasp)
         doc = dataclasses.replace(
@@ -633,10 +637,9 @@ def concurrent(obj: str, alpha: float, family: int | None, mu: float, as_json: b
 def quality(grasp: str, obj: str | None, mu: float | None, cone: str, task: str | None,
             as_json: bool) -> None:
     """Grasp quality of GRASP.json: epsilon (L1, L-infinity), volume, smallest singular value."""
-    from .io import read_grasp
     from .quality import quality_report
 
-    doc = read_grasp(grasp, normals_optional=obj is not None)
+    doc = _one_grasp(grasp, normals_optional=obj is not None)
     if obj is not None:
         import dataclasses
 
@@ -1043,7 +1046,8 @@ def regions(obj: str, method: str, from_path: str | None, keep: float, fingers: 
 
     --method ponce (default): Ponce et al.'s regions on the facets of a polyhedron, 3 or 4 fingers; they keep
     the finger clearance from sharp edges (default 4% of the largest radius). --method icr: regions around
-    any force-closure grasp of a polygon or mesh (--from GRASP.json, or the planner's best), certified.
+    any force-closure grasp of a polygon or mesh (--from GRASP.json, or the planner's best), certified, also
+    keeping the finger clearance.
     """
     if method == "icr":
         _regions_icr(obj, from_path, keep, fingers, mu, pyramid, as_json, plot_path, html_path,
@@ -1103,24 +1107,23 @@ def _regions_icr(obj: str, from_path: str | None, keep: float, fingers: int, mu:
     from .icr import icr
 
     o = _load(obj)
+    size = _finger_size(o, *finger)  # the regions (and the grasp they grow from) keep the finger clearance
     if from_path is not None:
-        from .io import read_json
-
-        grasp: Any = read_json(from_path, "a grasp document")
+        grasp: Any = _one_grasp(from_path, parsed=False)
         source = from_path
     elif mu == 0:
         from .synthesis import grip
 
-        grasp = grip(o, "minimal")
+        grasp = grip(o, "minimal", finger_radius=size.radius, clearance=size.clearance)
         source = f"a minimal {grasp.fingers}-finger frictionless grip"
     else:
         from .synthesis import plan
 
-        size = _finger_size(o, *finger)  # the planned contacts keep the finger clearance from sharp edges
         grasp = plan(o, fingers, mu, top=1, cone=f"pyramid:{pyramid}", finger_radius=size.radius,
                      clearance=size.clearance).best
         source = f"the planner's best {fingers}-finger grasp (epsilon {grasp.epsilon:.4g})"
-    res = icr(o, grasp, mu=mu, keep=keep, cone=f"pyramid:{pyramid}")
+    res = icr(o, grasp, mu=mu, keep=keep, cone=f"pyramid:{pyramid}", finger_radius=size.radius,
+              clearance=size.clearance)
     doc = {"object": obj, **res.to_dict(), "source": source}
     if plot_path is not None:
         from .viz.results import plot_icr
@@ -1199,27 +1202,27 @@ def dataset_cmd(inputs: tuple[str, ...], out_dir: str, tasks: str, gripper: str,
 
 
 def _read_grasps(path: str) -> list[Any]:
-    """A grasp document, a result with ``results`` (plan), or a JSON-lines file of grasp documents."""
-    import json
+    """Every grasp of a document of any kind a command writes, as dicts.
 
-    from .errors import InvalidInputError
+    A grasp, plan results, JSON lines, poses or a dataset row (:data:`polydactyl.io.GRASP_DOCUMENT_KINDS`).
+    """
+    from .io import read_grasp_dicts
 
-    try:
-        text = open(path, encoding="utf-8").read()
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InvalidInputError(f"{path}: cannot read it as UTF-8 text ({exc})") from exc
-    docs: list[Any] = []
-    try:
-        if path.endswith((".jsonl", ".ndjson")):
-            docs = [json.loads(line) for line in text.splitlines() if line.strip()]
-        else:
-            d = json.loads(text)
-            docs = d["results"] if isinstance(d, dict) and isinstance(d.get("results"), list) else [d]
-    except json.JSONDecodeError as exc:
-        raise InvalidInputError(f"{path}: not valid JSON ({exc.msg}, line {exc.lineno})") from exc
-    if not docs:
-        raise InvalidInputError(f"{path}: no grasps in it")
-    return docs
+    return read_grasp_dicts(path)
+
+
+def _one_grasp(path: str, normals_optional: bool = False, *, parsed: bool = True) -> Any:
+    """The grasp of ``path`` for a command that takes one.
+
+    The first (a plan's best) when the document holds several, said on stderr. ``parsed=False`` gives the
+    document's dict instead of a validated :class:`~polydactyl.io.GraspDocument`.
+    """
+    from .io import parse_grasp
+
+    docs = _read_grasps(path)
+    if len(docs) > 1:
+        _warn([f"{path} holds {len(docs)} grasps; using the first (a plan's best); verify takes them all"])
+    return parse_grasp(docs[0], path, normals_optional=normals_optional) if parsed else docs[0]
 
 
 @cli.command("verify")

@@ -123,6 +123,8 @@ class ICRResult:
     seconds: float
     object: str = ""
     stats: dict[str, Any] = field(default_factory=dict)
+    finger_radius: float = 0.0
+    clearance: float = 0.0
 
     @property
     def statement(self) -> str:
@@ -139,7 +141,8 @@ class ICRResult:
                 f"{100 * (1 - self.g):.3g}% of the grasp's {self.epsilon:.4g}, because every moved vertex "
                 "wrench of the wrench space stays beyond (1 - g) of each of its facets (checked at the "
                 f"regions' vertices; g = {self.g:.3g}). Regions cover {100 * self.fraction:.3g}% of the "
-                f"surface {unit}.")
+                f"surface {unit}" + (f", every point at least {self.clearance:.4g} from the sharp edges."
+                                     if self.clearance > 0 else "."))
 
     @property
     def fraction(self) -> float:
@@ -175,6 +178,7 @@ class ICRResult:
                 "worst_case_epsilon": self.worst_case_epsilon, "keep": self.keep,
                 "torque_reference": self.torque_reference.tolist(), "torque_scale": self.torque_scale,
                 "fraction": self.fraction, "seconds": self.seconds, "statement": self.statement,
+                "finger_radius": self.finger_radius, "clearance": self.clearance,
                 "regions": [r.to_dict() for r in self.regions],
                 "grasp": {"contacts": [{"point": r.point.tolist(), "normal": r.normal.tolist()}
                                        for r in self.regions], "mu": self.mu}}
@@ -338,6 +342,55 @@ def _clip_halfspaces(poly: FloatArray, grad: FloatArray, off: FloatArray, limit:
 
 # ------------------------------------------------------------------------------------------- geometry
 
+
+class _Clearance:
+    """Clips a face (or a polygon edge) to the points at least ``clearance`` from every sharp edge (corner).
+
+    For each sharp segment ``S`` near the face, with ``y`` its point nearest the reference point ``r`` and
+    ``u`` the unit vector from ``y`` to ``r``, every point of ``S`` satisfies ``(z - y) . u <= 0`` (``y`` is
+    the nearest point of a convex set), so every ``x`` with ``(x - y) . u >= clearance`` is at least
+    ``clearance`` from ``S``: one exact half-space per segment, convex pieces kept convex.
+    """
+
+    def __init__(self, o: Any, size: Any) -> None:
+        from .fingers import sharp_edges
+
+        self.c = float(size.clearance)
+        self.S = np.empty((0, 2, o.dimension))
+        if self.c > 0:
+            S = sharp_edges(o, size.sharp_angle)
+            self.S = S if o.dimension == 3 else np.stack([S, S], axis=1)  # 2D corners as points
+        if len(self.S):
+            from scipy.spatial import cKDTree
+
+            mid = 0.5 * (self.S[:, 0] + self.S[:, 1])
+            self.half = float(0.5 * np.linalg.norm(self.S[:, 1] - self.S[:, 0], axis=1).max())
+            self.tree = cKDTree(mid)
+        self.tiny = 1e-12 * float(o.largest_radius)
+
+    def clip(self, poly: FloatArray, r: FloatArray | None) -> FloatArray:
+        """``poly`` clipped; ``r`` the reference point (default the centroid of ``poly``)."""
+        if self.c <= 0 or not len(self.S):
+            return poly
+        centre = poly.mean(axis=0)
+        reach = float(np.linalg.norm(poly - centre, axis=1).max()) + self.c + self.half
+        near = self.tree.query_ball_point(centre, reach)
+        if not near:
+            return poly
+        A, B = self.S[near, 0], self.S[near, 1]
+        ref = centre if r is None else np.asarray(r, dtype=float)
+        d = B - A
+        ll = np.einsum("ij,ij->i", d, d)
+        t = np.clip(np.einsum("ij,ij->i", ref - A, d) / np.where(ll > 0, ll, 1.0), 0.0, 1.0)
+        y = A + t[:, None] * d
+        u = ref - y
+        nu = np.linalg.norm(u, axis=1)
+        if np.any(nu <= self.tiny):  # the reference is on a sharp edge: nothing of this face is admissible
+            return poly[:0]
+        u = u / nu[:, None]
+        # (x - y) . u >= c  <=>  -u . x + (u . y + c) <= 0
+        return _clip_halfspaces(poly, -u, np.einsum("ij,ij->i", u, y) + self.c, 0.0)
+
 def _mesh_adjacency(faces: IntArray) -> list[list[int]]:
     e = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), axis=1)
     owner = np.tile(np.arange(len(faces)), 3)
@@ -399,7 +452,8 @@ def _point_triangle_distance(p: FloatArray, A: FloatArray, B: FloatArray, C: Flo
 # ------------------------------------------------------------------------------------------- the regions
 
 def icr(obj: Any, grasp: Any, mu: float | None = None, *, keep: float = 0.25, cone: str = "pyramid:8",
-        max_faces: int = 20_000) -> ICRResult:
+        max_faces: int = 20_000, finger_radius: float | None = None, clearance: float | None = None
+        ) -> ICRResult:
     """Independent contact regions around a force-closure grasp, certified (see the module docstring).
 
     Parameters
@@ -418,6 +472,15 @@ def icr(obj: Any, grasp: Any, mu: float | None = None, *, keep: float = 0.25, co
         3D pyramid model ``pyramid:M`` (inscribed).
     max_faces : int
         At most this many faces per region.
+    finger_radius, clearance : float, optional
+        The finger size (:mod:`polydactyl.fingers`; default 4% of the largest radius, the clearance equal
+        to the radius; ``finger_radius=0`` for the papers' point fingers). Every point of every region keeps
+        ``clearance`` from the sharp edges (3D) or corners (2D), as the contacts of every synthesis do: each
+        face is clipped, besides the certificate's half-planes, by one half-plane per nearby sharp edge
+        ``S`` that separates it from the ball-swept edge, ``(x - y) . u >= clearance`` with ``y`` the point
+        of ``S`` nearest a reference point ``r`` of the face and ``u`` the unit vector from ``y`` to ``r``
+        (exact: every point of ``S`` lies on the far side of ``y``). The grasp's contacts must keep the
+        clearance themselves.
 
     Returns
     -------
@@ -444,6 +507,19 @@ def icr(obj: Any, grasp: Any, mu: float | None = None, *, keep: float = 0.25, co
         raise InvalidInputError("keep must be in (0, 1): keep = 1 leaves no room to move a contact")
     max_faces = int(real_scalar(max_faces, "max_faces", lo=1, hi=_MAX_FACES_PER_REGION))
     P, N, mu_doc = _grasp_arrays(grasp, o.dimension)
+    from .fingers import FingerSize, edge_distance
+
+    size = FingerSize.resolve(o, finger_radius, clearance)
+    if size.clearance > 0:
+        ed = edge_distance(o, P, size.sharp_angle)
+        close = np.flatnonzero(ed < size.clearance * (1 - 1e-9))
+        if len(close):
+            i0 = int(close[0])
+            raise InvalidInputError(
+                f"contact {i0} is {ed[i0]:.4g} from a sharp edge, closer than the finger clearance "
+                f"{size.clearance:.4g} the regions keep; grow them around a grasp that keeps it (the "
+                "planner's or grip's, with the same finger size), or pass finger_radius=0 (--point-fingers)")
+    clear = _Clearance(o, size)
     mu = float(mu if mu is not None else (mu_doc if mu_doc is not None else 0.0))
     mu = real_scalar(mu, "mu", lo=0.0, hi=1e6)
     model = parse_cone(cone)
@@ -468,9 +544,9 @@ def icr(obj: Any, grasp: Any, mu: float | None = None, *, keep: float = 0.25, co
     cert = _Certificate(W, contact, edge, o.dimension, 1.0 - keep)
     e0 = cert.epsilon
     if o.dimension == 2:
-        regions, normals = _grow_polygon(o, P, N, wr, cert)
+        regions, normals = _grow_polygon(o, P, N, wr, cert, clear)
     else:
-        regions, normals = _grow_mesh(o, P, N, wr, cert, max_faces)
+        regions, normals = _grow_mesh(o, P, N, wr, cert, max_faces, clear)
     g = max(r.g for r in regions)
     surface = float(o.perimeter if isinstance(o, Polygon) else o.area)
     return ICRResult(regions=regions, epsilon=e0, g=g, worst_case_epsilon=(1.0 - g) * e0, keep=keep,
@@ -478,7 +554,8 @@ def icr(obj: Any, grasp: Any, mu: float | None = None, *, keep: float = 0.25, co
                      torque_reference=ref, torque_scale=rho, surface_measure=surface,
                      seconds=time.perf_counter() - t0, object=str(getattr(o, "name", "")),
                      stats={"piece_normals": normals,
-                            "epsilon_hull_vs_quality": abs(e0 - float(eps.value))})
+                            "epsilon_hull_vs_quality": abs(e0 - float(eps.value))},
+                     finger_radius=size.radius, clearance=size.clearance)
 
 
 def _grasp_arrays(grasp: Any, d: int) -> tuple[FloatArray, FloatArray, float | None]:
@@ -486,6 +563,10 @@ def _grasp_arrays(grasp: Any, d: int) -> tuple[FloatArray, FloatArray, float | N
         from .io import parse_grasp
 
         doc = parse_grasp(grasp, "the grasp")
+        if doc.model == "soft" or np.any(np.asarray(doc.torsion) > 0):
+            raise InvalidInputError("icr certifies frictionless contacts and hard contacts with friction; "
+                                    "this grasp has soft contacts (torsional friction, e.g. gripper poses or "
+                                    "antipodal pairs); regions around two soft fingers are not supported")
         mus = np.unique(np.asarray(doc.mu, dtype=float))
         if len(mus) > 1:
             raise InvalidInputError("icr needs one friction coefficient for every contact; pass mu=")
@@ -523,7 +604,13 @@ def _region(i: int, p: FloatArray, n: FloatArray, cert: _Certificate, wr: _Wrenc
     while frontier and len(faces) < max_faces:
         nxt: list[int] = []
         for f in frontier:
-            poly = piece_of(f)
+            poly = piece_of(f, p if f == first else None)
+            if len(poly) < (2 if poly.shape[-1] == 2 else 3):  # the clearance leaves nothing of it
+                for h in neighbours(f):
+                    if h not in seen:
+                        seen.add(h)
+                        nxt.append(h)
+                continue
             F = wr.forces(normal_of(f))
             pair = _pairing(W0, wr, F, poly.mean(axis=0) if f != first else p)
 
@@ -549,7 +636,7 @@ def _region(i: int, p: FloatArray, n: FloatArray, cert: _Certificate, wr: _Wrenc
 
 
 def _grow_mesh(o: Any, P: FloatArray, N: FloatArray, wr: _Wrenches, cert: _Certificate,
-               max_faces: int) -> tuple[list[ContactRegion], list[list[FloatArray]]]:
+               max_faces: int, clear: _Clearance) -> tuple[list[ContactRegion], list[list[FloatArray]]]:
     V = np.asarray(o.vertices, dtype=float)
     Fc = np.asarray(o.faces)
     normals = np.asarray(o.inward_normals, dtype=float)
@@ -558,8 +645,8 @@ def _grow_mesh(o: Any, P: FloatArray, N: FloatArray, wr: _Wrenches, cert: _Certi
     for i, (p, n) in enumerate(zip(P, N, strict=True)):
         f0 = _locate_mesh(V, Fc, normals, p, n)
         W0 = wr.at(p, wr.forces(n))[0]
-        pieces, faces, gs = _region(i, p, n, cert, wr, W0, f0, lambda f: V[Fc[f]], lambda f: adj[f],
-                                    lambda f: normals[f], max_faces)
+        pieces, faces, gs = _region(i, p, n, cert, wr, W0, f0, lambda f, r: clear.clip(V[Fc[f]], r),
+                                    lambda f: adj[f], lambda f: normals[f], max_faces)
         if not pieces:
             raise InfeasibleError(f"contact {i}: no region certified around it")  # pragma: no cover
         measure = float(sum(_piece_measure(x) for x in pieces))
@@ -568,8 +655,8 @@ def _grow_mesh(o: Any, P: FloatArray, N: FloatArray, wr: _Wrenches, cert: _Certi
     return regions, all_normals
 
 
-def _grow_polygon(o: Any, P: FloatArray, N: FloatArray, wr: _Wrenches,
-                  cert: _Certificate) -> tuple[list[ContactRegion], list[list[FloatArray]]]:
+def _grow_polygon(o: Any, P: FloatArray, N: FloatArray, wr: _Wrenches, cert: _Certificate,
+                  clear: _Clearance) -> tuple[list[ContactRegion], list[list[FloatArray]]]:
     V = np.asarray(o.vertices, dtype=float)
     nE = len(V)
     normals = np.asarray(o.inward_normals, dtype=float)
@@ -585,7 +672,8 @@ def _grow_polygon(o: Any, P: FloatArray, N: FloatArray, wr: _Wrenches,
             raise InvalidInputError(f"contact {np.round(p, 6).tolist()} is not on an edge of the polygon "
                                     "with its normal")
         W0 = wr.at(p, wr.forces(n))[0]
-        pieces, faces, gs = _region(i, p, n, cert, wr, W0, k0, lambda k: np.array([A[k], B[k]]),
+        pieces, faces, gs = _region(i, p, n, cert, wr, W0, k0,
+                                    lambda k, r: clear.clip(np.array([A[k], B[k]]), r),
                                     lambda k: [(k - 1) % nE, (k + 1) % nE], lambda k: normals[k], nE)
         measure = float(sum(_piece_measure(x) for x in pieces))
         regions.append(ContactRegion(i, p.copy(), n.copy(), np.array(faces), pieces, measure, max(gs)))

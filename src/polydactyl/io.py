@@ -24,7 +24,8 @@ import numpy as np
 from ._typing import FloatArray
 from .errors import InvalidInputError
 
-__all__ = ["GraspDocument", "atomic_write_text", "read_grasp", "read_json", "read_points", "write_json"]
+__all__ = ["GRASP_DOCUMENT_KINDS", "GraspDocument", "atomic_write_text", "grasp_documents", "read_grasp",
+           "read_grasp_dicts", "read_grasps", "read_json", "read_points", "write_json"]
 
 
 @dataclass(frozen=True)
@@ -179,6 +180,110 @@ def read_grasp(path: str | os.PathLike[str], *, normals_optional: bool = False) 
     """
     data = read_json(path, "a grasp .json document")
     return parse_grasp(data, str(path), normals_optional=normals_optional)
+
+
+GRASP_DOCUMENT_KINDS = (
+    "a grasp document (``contacts``: the output of grip, analyze, concurrent, a plan result)",
+    "a list of results (``results``: plan --json; or a JSON list of grasp documents)",
+    "JSON lines (.jsonl / .ndjson), one grasp document per line",
+    "gripper poses (``poses``: poses --json; each pose's two contacts as soft fingers)",
+    "a dataset row (``points`` and ``normals``, as read_dataset gives them, e.g. row.to_json())",
+)
+"""Every document kind from which :func:`grasp_documents` takes grasps."""
+
+
+def _row_document(row: dict[str, Any], top: dict[str, Any]) -> dict[str, Any]:
+    """A dataset row (or a pose: points and normals as arrays) as a grasp document."""
+    P, N = row.get("points", row.get("contacts")), row.get("normals")
+    if not isinstance(P, list) or not isinstance(N, list) or len(P) != len(N):
+        raise InvalidInputError("a grasp given by points and normals needs two lists of the same length")
+    doc = {k: v for k, v in row.items() if k not in ("points", "normals", "contacts", "forces")}
+    for k in ("mu", "cone", "model", "torsion", "object", "torque_reference", "torque_scale", "dimension"):
+        if k not in doc and k in top:
+            doc[k] = top[k]
+    doc["contacts"] = [{"point": p, "normal": n} for p, n in zip(P, N, strict=True)]
+    return doc
+
+
+def grasp_documents(data: Any, source: str = "<grasp>") -> list[dict[str, Any]]:
+    """Every grasp of a decoded document of any kind a command writes (:data:`GRASP_DOCUMENT_KINDS`).
+
+    Fields the items leave out (``mu``, ``cone``, ``object``, the torque frame) are taken from the
+    enclosing document. Each returned dict is a grasp document for :func:`parse_grasp`.
+
+    Raises
+    ------
+    InvalidInputError
+        A document of none of these kinds, naming what was found and what is expected.
+    """
+    expected = "expected " + "; or ".join(GRASP_DOCUMENT_KINDS)
+    if isinstance(data, list):
+        items, top = data, {}
+    elif not isinstance(data, dict):
+        raise InvalidInputError(f"{source}: a {type(data).__name__} is not a grasp; {expected}")
+    elif "contacts" in data:
+        return [data]
+    elif isinstance(data.get("results"), list):
+        items, top = data["results"], data
+    elif isinstance(data.get("poses"), list):
+        st = data.get("settings")
+        settings: dict[str, Any] = st if isinstance(st, dict) else {}
+        top = {**data, "model": "soft", "torsion": settings.get("torsion", 0.0), "cone": "pyramid:8"}
+        items = data["poses"]
+    elif "points" in data and "normals" in data:
+        items, top = [data], {}
+    else:
+        raise InvalidInputError(f"{source}: a JSON object with the keys {sorted(data)[:8]} is not a grasp; "
+                                f"{expected}")
+    out: list[dict[str, Any]] = []
+    for i, it in enumerate(items):
+        if not isinstance(it, dict):
+            raise InvalidInputError(f"{source}: item {i} is a {type(it).__name__}, not a grasp; {expected}")
+        if isinstance(it.get("contacts"), list) and all(isinstance(c, dict) for c in it["contacts"]):
+            doc = dict(it)
+            for k in ("mu", "cone", "model", "torsion", "object", "torque_reference", "torque_scale"):
+                if k not in doc and k in top:
+                    doc[k] = top[k]
+            out.append(doc)
+        elif "normals" in it and ("points" in it or "contacts" in it):
+            out.append(_row_document(it, top))
+        else:
+            raise InvalidInputError(f"{source}: item {i} has no contacts; {expected}")
+    if not out:
+        raise InvalidInputError(f"{source}: no grasps in it")
+    return out
+
+
+def read_grasps(path: str | os.PathLike[str], *, normals_optional: bool = False) -> list[GraspDocument]:
+    """Every grasp of a file of any kind a command writes (see :func:`grasp_documents`), validated."""
+    docs = read_grasp_dicts(path)
+    return [parse_grasp(d, f"{path}" if len(docs) == 1 else f"{path} grasp {i}",
+                        normals_optional=normals_optional) for i, d in enumerate(docs)]
+
+
+def read_grasp_dicts(path: str | os.PathLike[str]) -> list[dict[str, Any]]:
+    """The grasp documents (dicts, not yet validated) of a file of any kind a command writes."""
+    p = Path(path)
+    if p.suffix.lower() in (".jsonl", ".ndjson"):
+        if not p.is_file():
+            raise InvalidInputError(f"{p}: no such file; pass the path of a .jsonl file of grasp documents")
+        try:
+            lines = p.read_text(encoding="utf-8").splitlines()
+        except UnicodeDecodeError:
+            raise InvalidInputError(f"{p}: not a UTF-8 text file; expected JSON lines of grasps") from None
+        docs: list[dict[str, Any]] = []
+        for n, line in enumerate(lines, 1):
+            if not line.strip():
+                continue
+            try:
+                docs += grasp_documents(json.loads(line), f"{p} line {n}")
+            except json.JSONDecodeError as exc:
+                raise InvalidInputError(f"{p}: line {n} is not valid JSON ({exc.msg})") from None
+        if not docs:
+            raise InvalidInputError(f"{p}: no grasps in it")
+    else:
+        docs = grasp_documents(read_json(p, "a grasp .json document"), str(p))
+    return docs
 
 
 def read_json(path: str | os.PathLike[str], what: str = "a .json document") -> Any:

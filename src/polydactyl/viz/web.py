@@ -358,7 +358,20 @@ def view(obj: Any = None, result: Any = None, *, html: str | os.PathLike[str] | 
 
         check_output(html, HTML_FORMATS, "html")
     doc = _document(result)
-    kind = result_kind(doc)
+    try:
+        kind = result_kind(doc)
+    except InvalidInputError:
+        # any other document holding grasps (a dataset row, a list of grasp documents): drawn as grasps
+        from ..io import grasp_documents
+
+        try:
+            grasps = grasp_documents(doc, "the document")
+        except InvalidInputError:
+            raise InvalidInputError("not a result polydactyl can draw: expected a grasp document (contacts), "
+                                    "a dataset row, or the --json output of grip, plan, antipodal, "
+                                    "concurrent, regions, triangle, grope, gait or poses") from None
+        doc = grasps[0] if len(grasps) == 1 else {"results": grasps}
+        kind = result_kind(doc)
     o = None
     if obj is not None:
         from ..objects import load
