@@ -157,3 +157,21 @@ def test_grips_and_plans_far_from_the_origin(scale, shift):
         assert pd.force_closure(back, g.normals).closure
     p = pd.plan(m, 3, 0.5, budget=2)
     assert p.grasps and all(q.certificate.closure for q in p.grasps)
+
+
+@pytest.mark.parametrize("spec", ["regular-polygon:6", "regular-polygon:8", "box:2,1,0.5",
+                                  "box:0.1,0.06,0.04", "icosahedron", "octahedron:1", "ellipse:2,1"])
+@pytest.mark.parametrize("kind", ["equilibrium", "closure", "minimal"])
+def test_every_finger_of_a_grip_pushes(spec, kind):
+    """No grip lists a finger that carries nothing (a hexagon's equilibrium grip had one at 2.5e-12 of the
+    largest force): idle fingers leave an equilibrium grip, and a closure grip reports forces in which every
+    finger pushes; the forces still balance."""
+    import polydactyl as pd
+
+    o = pd.load(spec)
+    g = pd.grip(o, kind)
+    f = np.asarray(g.forces, dtype=float)
+    assert f.min() > 1e-6 * f.max(), f
+    w = pd.wrench(g.points, g.normals, torque_reference=o.centroid, torque_scale=o.largest_radius)
+    assert np.linalg.norm(f @ w) <= 1e-9 * np.abs(w).max()
+    assert g.equilibrium and (kind == "equilibrium" or g.closure)

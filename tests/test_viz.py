@@ -70,3 +70,21 @@ def test_3d_friction_cones_open_outward_at_atan_mu():
 def test_plot_functions_refuse_bad_shapes():
     with pytest.raises(pd.InvalidInputError, match=r"\(k, 3\)"):
         viz.plot_grasp_3d([[1, 0]], [[-1, 0]])
+
+
+def test_figures_number_contacts_as_the_text_and_json_do():
+    """Figure legends use the 0-based contact numbers of the printed text and the JSON (they were 1-based)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import polydactyl as pd
+    from polydactyl.icr import icr
+    from polydactyl.viz.results import plot_icr
+
+    box = pd.load("box:2,1,1")
+    res = icr(box, pd.plan(box, 3, 0.5, budget=1, top=1, seed=0).best, mu=0.5)
+    fig = plot_icr(box, res)
+    legends = [ax.get_legend() for ax in fig.axes if ax.get_legend()]
+    labels = {t.get_text() for lg in legends for t in lg.get_texts()}
+    assert {f"contact {r.contact}" for r in res.regions} <= labels, labels
+    assert "contact 3" not in labels

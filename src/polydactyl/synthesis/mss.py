@@ -264,10 +264,25 @@ def boundary_wrenches(
     return pts, nrm, W, w, faces
 
 
+_IDLE = 1e-9
+"""A finger whose force is at most this share of the largest carries nothing (rounding of an exact zero)."""
+
+
 def _certify(kind: str, name: str, pts: FloatArray, nrm: FloatArray, forces: FloatArray, faces: IntArray,
              c0: FloatArray, rho: float, candidates: int, t0: float, solid: Any = None,
              size: FingerSize | None = None) -> Grip:
+    forces = np.asarray(forces, dtype=np.float64)
+    idle = forces <= _IDLE * float(forces.max()) if len(forces) else np.zeros(0, dtype=bool)
+    if kind == "equilibrium" and idle.any() and (~idle).sum() >= 2:
+        # a finger that carries nothing is not part of a positive grip: it goes (the rest still balance)
+        keep = ~idle
+        pts, nrm, forces, faces = pts[keep], nrm[keep], forces[keep] / forces[keep].sum(), faces[keep]
     cert = force_closure(pts, nrm, torque_reference=c0, torque_scale=rho)
+    if kind != "equilibrium" and idle.any() and cert.closure:
+        # closure needs every finger; the reduction's weights left one idle, so report the max-margin
+        # certificate's forces instead, in which every finger pushes (each at least the margin's share)
+        f = np.asarray(cert.forces, dtype=np.float64)
+        forces = f / f.sum()
     w = wrench(pts, nrm, torque_reference=c0, torque_scale=rho)
     residual = float(np.linalg.norm(forces @ w))
     sv = np.linalg.svd(w, compute_uv=False)

@@ -117,7 +117,7 @@ def plot_gait(gait: Any, *, snapshots: int = 6, ax: Any = None, title: str | Non
         for k, f in enumerate(s["fingers"]):
             ax.plot(*f["point"], "o", ms=6, mfc=f"C{k}" if f["contact"] else "none", mec=f"C{k}",
                     alpha=0.3 + 0.7 * rank / (len(idx) - 1),
-                    label=f"finger {k + 1}" if rank == len(idx) - 1 else "_nolegend_")
+                    label=f"finger {k}" if rank == len(idx) - 1 else "_nolegend_")
     ax.set_aspect("equal")
     ax.set_xlabel("x")
     ax.set_ylabel("y")

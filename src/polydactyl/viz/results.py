@@ -236,10 +236,10 @@ def plot_regions(obj: Any, regions: Any, *, title: str | None = None, path: Path
         r = regions.results[0]
         for j, p in enumerate(r.patches):
             if len(p) == 2:  # a segment (three fingers in a common plane)
-                ax.plot(*p.T, color=f"C{j}", lw=4, label=f"finger {j + 1}: segment")
+                ax.plot(*p.T, color=f"C{j}", lw=4, label=f"finger {j}: segment")
             else:
                 ax.add_collection3d(Poly3DCollection([p], facecolor=f"C{j}", edgecolor="k", alpha=0.9,
-                                                     label=f"finger {j + 1}: patch"))
+                                                     label=f"finger {j}: patch"))
             c = p.mean(axis=0)
             ax.quiver(*c, *(0.3 * obj.largest_radius * r.normals[j]), color=f"C{j}",
                       label="inward normal" if j == 0 else "_nolegend_")
@@ -283,7 +283,7 @@ def plot_icr(obj: Any, result: Any, *, title: str | None = None, path: Path = No
         for r in result.regions:
             for j, piece in enumerate(r.pieces):
                 ax.plot(piece[:, 0], piece[:, 1], "-", color=f"C{r.contact % 10}", lw=5, alpha=0.8,
-                        label=f"region {r.contact + 1}" if j == 0 else "_nolegend_")
+                        label=f"contact {r.contact}" if j == 0 else "_nolegend_")
             ax.plot(*r.point, "o", color="k", ms=4, label="grasp" if r.contact == 0 else "_nolegend_")
         ax.legend(fontsize=7)
         return _finish(fig, ax, title, path)
@@ -297,7 +297,7 @@ def plot_icr(obj: Any, result: Any, *, title: str | None = None, path: Path = No
     ax.add_collection3d(Poly3DCollection(tri, facecolor="0.85", edgecolor="0.6", linewidths=0.2, alpha=0.25))
     for r in result.regions:
         ax.add_collection3d(Poly3DCollection(r.pieces, facecolor=f"C{r.contact % 10}", edgecolor="none",
-                                             alpha=0.9, label=f"region {r.contact + 1}"))
+                                             alpha=0.9, label=f"contact {r.contact}"))
         ax.scatter(*r.point, color="k", s=12)
     ax.legend(fontsize=7, loc="upper left")
     return _finish_3d(fig, ax, obj, title, path)

@@ -510,7 +510,7 @@ def _draw(page: _Page, kind: str, doc: Any, o: Any, G: Any) -> tuple[str, list[A
         for i, r in enumerate(rs[:5]):
             tag = f"region {i + 1}, facets {r['facets']}"
             for j, p in enumerate(r["patches"]):
-                page.patch(np.asarray(p), f"{tag}: finger {j + 1}", _COLORS[j % 10])
+                page.patch(np.asarray(p), f"{tag}: finger {j}", _COLORS[j % 10])
             if i == 0 and r.get("grasp"):
                 page.grasp(r["grasp"], "a grasp of region 1")
         for t in page.traces[1:]:
