@@ -190,13 +190,79 @@ def _object_level_calls():
 def test_object_level_functions_raise_only_library_errors():
     """Every argument of every object-level function, mutated: only library errors, and booleans, strings,
     complex numbers and objects are never accepted where numbers go."""
+    pytest.importorskip("fcl")
+    _mutate_all(_object_level_calls())
+
+
+def _round3_calls(tmp):
+    """Valid base calls of the functions the third campaign reached: physics, hands, grippers, datasets,
+    the viewer, ICR."""
+    import itertools
+
+    import trimesh
+
+    from polydactyl.icr import icr
+
+    box = pd.load("box:0.1,0.06,0.04")
+    doc = _closure_doc()
+    planned = pd.plan(box, 3, 0.5, top=1, budget=0.5, seed=0).best
+    out = [
+        ("gripper_poses-r3", pd.gripper_poses, (box,), {"mu": 0.5, "top": 2, "pairs": 10, "angles": 2,
+                                                        "perturbations": 4, "pose_error": (0.005, 0.05),
+                                                        "seed": 0}),
+        ("hand_poses", pd.hand_poses, (box,), {"mu": 0.5, "grasps": 1, "directions": 8, "rolls": 2,
+                                               "budget": 0.3, "seed": 0}),
+        ("icr", icr, (box, planned), {"mu": 0.5, "keep": 0.25, "cone": "pyramid:8", "max_faces": 100}),
+    ]
+    if importlib.util.find_spec("mujoco"):
+        from pathlib import Path
+
+        from polydactyl.physics import PhysicsSettings, verify, verify_passive
+
+        fast = PhysicsSettings(random=2, ladder=(0.5,))
+        passive = str(Path(__file__).parent.parent / "examples" / "passive" / "three_fingers_stiff.json")
+        out += [("verify", verify, ("box:0.1,0.06,0.04", doc), {"settings": fast, "model": None, "mu": None,
+                                                                "torsion": None, "seed": 0}),
+                ("verify_passive", verify_passive, (passive,), {"kicks": 1, "seed": 0, "max_steps": 5000})]
+    if importlib.util.find_spec("plotly"):
+        from polydactyl.viz.web import view
+
+        out.append(("view", view, ("box:0.1,0.06,0.04", doc), {"title": "t"}))
+    if importlib.util.find_spec("pyarrow"):
+        from polydactyl.dataset import DatasetOptions, build_dataset
+
+        trimesh.creation.box(extents=(0.1, 0.06, 0.04)).export(tmp / "box.stl")
+        fresh = itertools.count()
+
+        def build(inputs, out=None, options=None, **kw):  # a fresh folder per call
+            return build_dataset(inputs, tmp / f"ds{next(fresh)}" if out is None else out, options, **kw)
+
+        out.append(("build_dataset", build, ([str(tmp / "box.stl")],),
+                    {"options": DatasetOptions(tasks=("grips",)), "workers": 1, "resume": False,
+                     "progress": False}))
+    return out
+
+
+@pytest.mark.slow
+def test_round3_functions_raise_only_library_errors(tmp_path):
+    """The fuzz table over verify, verify_passive, hand_poses, gripper_poses, icr, build_dataset and view:
+    0 foreign exceptions, 0 silently accepted nonsense, 0 calls over 10 s."""
+    pytest.importorskip("fcl")
+    _mutate_all(_round3_calls(tmp_path))
+
+
+_VALID_ODD = ("retention(subset=list)",  # [1, 2] is a valid subset
+              "gripper_poses-r3(pose_error=list)",  # (1 m, 2 rad) are valid bounds
+              "view(title=string)", "build_dataset(resume=bool)", "build_dataset(progress=bool)")
+
+
+def _mutate_all(calls):
     import time
 
-    pytest.importorskip("fcl")
     foreign, coerced, slow = [], [], []
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        for name, f, args, kw in _object_level_calls():
+        for name, f, args, kw in calls:
             f(*args, **kw)  # the base call works
             trials = [(f"{name}({k}={lab})", args, {**kw, k: v})
                       for k in kw for lab, v in _SCALARS_WIDE.items()]
@@ -215,7 +281,7 @@ def test_object_level_functions_raise_only_library_errors():
                     if time.perf_counter() - t0 > _BOUND_S:
                         slow.append(label)
                 if any(t in label for t in ("=complex", "=string", "=bool", "=object", "=list")) and \
-                        label not in ("retention(subset=list)",):  # [1, 2] is a valid subset
+                        label not in _VALID_ODD:
                     coerced.append(label)
     assert not foreign, f"{len(foreign)} foreign exceptions:\n" + "\n".join(foreign[:30])
     assert not coerced, "silently coerced: " + ", ".join(coerced)
@@ -326,6 +392,20 @@ def hostile_files(tmp_path):
          "mu": 0.3}
     (tmp_path / "grasp.json").write_text(json.dumps(g))
     f["grasp"] = tmp_path / "grasp.json"
+    (tmp_path / "grasp3.json").write_text(json.dumps(_closure_doc()))
+    f["grasp3"] = tmp_path / "grasp3.json"
+    far = _closure_doc()
+    far["contacts"] = [{**c, "point": [10 * x for x in c["point"]]} for c in far["contacts"]]
+    (tmp_path / "far.json").write_text(json.dumps(far))
+    f["far"] = tmp_path / "far.json"
+    neg = {**_closure_doc(), "mu": -0.5}
+    (tmp_path / "negmu.json").write_text(json.dumps(neg))
+    f["negmu"] = tmp_path / "negmu.json"
+    import trimesh
+
+    (tmp_path / "objs").mkdir()
+    trimesh.creation.box(extents=(0.1, 0.06, 0.04)).export(tmp_path / "objs" / "box.stl")
+    f["objs"] = tmp_path / "objs"
     f["dir"] = tmp_path
     return f
 
@@ -384,6 +464,33 @@ _CLI = [a.split() for a in (
     "poses {junk-stl}",
     "poses box:0.05,0.05,0.05 --gripper nope",
     "dataset {binary} --out {grasp}",
+    "verify box:0.1,0.06,0.04 {negmu}",
+    "verify box:0.1,0.06,0.04 {far}",
+    "verify box:0.1,0.06,0.04 {grasp3} --mu nan",
+    "verify box:0.1,0.06,0.04 {empty}",
+    "verify box:0.1,0.06,0.04 {list}",
+    "verify box:1,1,1 {grasp}",
+    "view box:0.1,0.06,0.04 {nan} --html {dir}/v.html",
+    "view box:0.1,0.06,0.04 {far} --html {dir}/v.html",
+    "view box:0.1,0.06,0.04 {binary} --html {dir}/v.html",
+    "poses box:0.1,0.06,0.04 --gripper hand3 --shake",
+    "poses box:0.1,0.06,0.04 --gripper hand3 --plot {dir}/p.png",
+    "poses box:0.1,0.06,0.04 --gripper {grasp}",
+    "dataset {objs} --out {dir}/ds1 --gripper foo",
+    "dataset {objs} --out {dir}/ds2 --scheduler notaurl",
+    "dataset {objs} --out {grasp}",
+    "dataset {objs} --out /proc/nope/ds",
+    "dataset {objs} --out {dir}/ds3 --gripper hand3 --tasks poses",
+    "quality {list}",
+    "quality {binary}",
+    "regions box:0.1,0.06,0.04 --method icr --from {binary}",
+    "regions box:0.1,0.06,0.04 --method icr --from {list}",
+    "regions box:0.1,0.06,0.04 --method icr --from {far} --mu 0.5",
+    "regions box:0.1,0.06,0.04 --method icr --from {grasp3} --mu 0.5",
+    "passive {list}",
+    "info regular-polygon:100000000",
+    "info icosphere:100",
+    "analyze {negmu}",
 )]
 
 
@@ -409,7 +516,10 @@ _BASE_ARGS = {"info": ["box:2,1,0.5"], "analyze": ["{grasp}"], "grip": ["box:2,1
               "grope": ["regular-polygon:6"], "demo": ["--out", "{dir}/demo", "--no-figure"],
               "gait": ["ellipse:2,1", "--rotate", "30"],
               "regions": ["octahedron:1", "--fingers", "4", "--mu", "0.1"],
-              "poses": ["box:0.05,0.04,0.03", "--angles", "2", "--top", "1"]}
+              "poses": ["box:0.05,0.04,0.03", "--angles", "2", "--top", "1"],
+              "verify": ["box:0.1,0.06,0.04", "{grasp3}"],
+              "view": ["box:0.1,0.06,0.04", "{grasp3}", "--html", "{dir}/v.html"],
+              "dataset": ["{objs}", "--out", "{dir}/dsx", "--tasks", "grips"]}
 _HOSTILE_VALUES = ["nan", "-1", "1e300", "abc", "", "99999999999999999999"]
 
 
@@ -693,3 +803,65 @@ def test_round3_every_grasp_reader_reads_every_document_kind(tmp_path, capsys):
         from polydactyl.io import grasp_documents
 
         grasp_documents({"vertices": [[0, 0], [1, 0], [0, 1]]}, "poly.json")
+
+
+_MEASURE_MANY = """
+import atexit, json, resource, sys, warnings
+resource.setrlimit(resource.RLIMIT_AS, (12 << 30, 12 << 30))
+peak = lambda: resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # noqa: E731
+atexit.register(lambda: sys.stderr.write(f"\\nPEAK_KB {peak()}\\n"))
+from polydactyl.cli import main
+warnings.simplefilter("ignore")
+codes = [main(a) for a in json.load(open(sys.argv[1]))]
+sys.stderr.write(f"\\nCODES {json.dumps(codes)}\\n")
+"""
+
+
+@pytest.mark.slow
+def test_round3_every_hostile_command_stays_under_2_gb(hostile_files, tmp_path):
+    """The whole hostile command table in one fresh interpreter: its peak resident memory (the largest of
+    any case) stays under 2 GB, and every case exits 0 or 2."""
+    import subprocess
+    import sys
+
+    subs = {k: str(v) for k, v in hostile_files.items()}
+    argvs = [[a.format(**subs) for a in argv] for argv in _CLI]
+    (tmp_path / "cases.json").write_text(json.dumps(argvs))
+    r = subprocess.run([sys.executable, "-c", _MEASURE_MANY, str(tmp_path / "cases.json")], cwd=tmp_path,
+                       capture_output=True, text=True, timeout=900)
+    codes = json.loads([ln for ln in r.stderr.splitlines() if ln.startswith("CODES")][-1].split(" ", 1)[1])
+    peak = int([ln for ln in r.stderr.splitlines() if ln.startswith("PEAK_KB")][-1].split()[1]) / 2**20
+    odd = [(" ".join(a), c) for a, c in zip(argvs, codes, strict=True) if c not in (0, 2)]
+    assert not odd, odd
+    assert peak < 2.0, f"peak {peak:.2f} GB"
+
+
+def test_round3_left_from_the_previous_round():
+    """The octahedron's regions at mu 1e-12 (4 fingers cannot hold it without friction: no region, quickly,
+    with the reason); grips and plans far from the origin equal the centred ones; hostile sizes refused."""
+    import time
+
+    import trimesh
+
+    from polydactyl.regions import force_closure_regions
+    from polydactyl.synthesis import antipodal as ap
+
+    t0 = time.perf_counter()
+    res = force_closure_regions("octahedron:1", fingers=4, mu=1e-12, top=1, finger_radius=0)
+    assert not res.results and res.reason and time.perf_counter() - t0 < _BOUND_S
+    ref = None
+    for off in (0.0, 1e3, 1e6):
+        m = trimesh.creation.box(extents=(0.1, 0.06, 0.04))
+        m.apply_translation([off, -off, 0.5 * off])
+        o = pd.load((m.vertices, m.faces))
+        got = (pd.plan(o, 3, 0.5, top=1, seed=0).best.epsilon, pd.grip(o, "minimal").margin)
+        ref = ref or got
+        assert got == pytest.approx(ref, rel=1e-6)
+    with pytest.raises(PolydactylError, match="at most 100,000 sides"):
+        pd.load("regular-polygon:100000000")
+    with pytest.raises(PolydactylError, match="starts"):
+        ap.concurrent_grasp(pd.load("ellipse:2,1"), starts=ap.MAX_STARTS_CURVE + 1)
+    with pytest.raises(PolydactylError, match="starts"):
+        ap.three_finger_grasp(pd.load("ellipsoid:3,2,1"), starts=ap.MAX_STARTS_SURFACE + 1)
+    with pytest.raises(PolydactylError, match="starts"):
+        ap.surface_double_normals(pd.load("ellipsoid:3,2,1"), starts=ap.MAX_STARTS_DOUBLE_NORMALS + 1)

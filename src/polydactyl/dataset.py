@@ -542,8 +542,12 @@ def build_dataset(
     if (outp / "objects").is_dir() and any((outp / "objects").iterdir()) and not resume:
         raise InvalidInputError(f"{outp}: already holds a dataset; pass resume=True (--resume) to continue "
                                 "it or choose another folder")
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
-        raise InvalidInputError(f"workers must be an integer >= 1, got {workers!r}")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
+                                or not 1 <= workers <= 1024):
+        raise InvalidInputError(f"workers must be an integer in [1, 1024], got {workers!r}")
+    for name, flag in (("resume", resume), ("progress", progress)):
+        if not isinstance(flag, bool) and not (name == "progress" and flag is None):
+            raise InvalidInputError(f"{name} must be True or False, got {flag!r}")
     # everything that can be refused is refused before the folder is made: a failed run leaves nothing
     client = _connect(scheduler) if scheduler is not None else None
     try:

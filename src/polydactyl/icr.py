@@ -520,8 +520,7 @@ def icr(obj: Any, grasp: Any, mu: float | None = None, *, keep: float = 0.25, co
                 f"{size.clearance:.4g} the regions keep; grow them around a grasp that keeps it (the "
                 "planner's or grip's, with the same finger size), or pass finger_radius=0 (--point-fingers)")
     clear = _Clearance(o, size)
-    mu = float(mu if mu is not None else (mu_doc if mu_doc is not None else 0.0))
-    mu = real_scalar(mu, "mu", lo=0.0, hi=1e6)
+    mu = real_scalar(mu if mu is not None else (mu_doc if mu_doc is not None else 0.0), "mu", lo=0.0, hi=1e6)
     model = parse_cone(cone)
     if o.dimension == 3 and (model.kind != "pyramid" or model.side != "inscribed"):
         raise InvalidInputError("icr certifies with an inscribed pyramid: use cone='pyramid:M'")

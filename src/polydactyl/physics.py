@@ -493,6 +493,8 @@ def verify(obj: Any, grasp: Any, *, settings: PhysicsSettings | None = None, mod
     """
     mujoco = _mujoco()
     t0 = time.perf_counter()
+    if settings is not None and not isinstance(settings, PhysicsSettings):
+        raise InvalidInputError(f"settings must be a PhysicsSettings, got {type(settings).__name__}")
     s = settings or PhysicsSettings()
     from .objects import load
 
@@ -1061,6 +1063,8 @@ def shake_test(obj: Any, pose: Any, gripper: Any = "franka", *, mu: float = 0.5,
 
     mujoco = _mujoco()
     t0 = _time.perf_counter()
+    if settings is not None and not isinstance(settings, ShakeSettings):
+        raise InvalidInputError(f"settings must be a ShakeSettings, got {type(settings).__name__}")
     s = settings or ShakeSettings()
     g = load_gripper(gripper)
     if not isinstance(g, GripperSpec):

@@ -120,9 +120,16 @@ def _smooth(cls: str, *args: Any, **kwargs: Any) -> Any:
     return getattr(smooth, cls)(*args, **kwargs)
 
 
+MAX_SIDES = 100_000
+"""The most sides of a ``regular-polygon`` spec (more is unbounded work: 1e8 sides took 40 s and 16 GB)."""
+
+
 def _regular(name: str, k: float, r: float) -> Polygon:
     from .polygon import regular_polygon
 
+    if k > MAX_SIDES:
+        raise InvalidInputError(f"{name}: at most {MAX_SIDES:,} sides (a polygon that fine is a circle to "
+                                "rounding; use disc:R for the smooth circle)")
     return regular_polygon(int(k), r, name=name)
 
 

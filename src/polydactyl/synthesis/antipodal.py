@@ -60,6 +60,12 @@ __all__ = [
     "three_finger_grasp",
 ]
 
+# Bounds on the random or Fibonacci starts of the smooth searches: each call stays within about 10 s on one
+# core (measured per start on an ellipse and an ellipsoid), so hostile counts are refused, not run.
+MAX_STARTS_CURVE = 1_000
+MAX_STARTS_SURFACE = 500
+MAX_STARTS_DOUBLE_NORMALS = 4_000
+
 
 @dataclass(frozen=True)
 class AntipodalPair:
@@ -363,7 +369,7 @@ def concurrent_grasp(curve: Any, alpha: float = 1.0, *, mu: float = 0.01, starts
 
     best = None
     s0 = np.array([0.0, 1 / 3, 2 / 3])
-    starts = integer(starts, "starts", lo=1, hi=100_000)
+    starts = integer(starts, "starts", lo=1, hi=MAX_STARTS_CURVE)  # about 9 ms each: bounded work
     for k in range(starts):
         x0 = c.parameter_at((s0 + rng.uniform()) * c.arc_length) if k else c.parameter_at(s0 * c.arc_length)
         res = minimize(objective, x0, jac=True, method="BFGS", options={"gtol": 1e-12, "maxiter": 500})
@@ -636,7 +642,7 @@ def surface_double_normals(surface: Any, *, starts: int = 200, tol: float = 1e-1
         return [SurfacePair(np.stack([p, -p]), np.stack([-d, d]), "degenerate", 2 * float(rf(d)),
                             note="every diameter of the sphere is a double normal (infinitely many "
                                  "antipodal pairs); this is one representative")]
-    starts = integer(starts, "starts", lo=1, hi=1_000_000)
+    starts = integer(starts, "starts", lo=1, hi=MAX_STARTS_DOUBLE_NORMALS)  # about 2 ms each
     k = np.arange(starts) + 0.5
     z = 1 - 2 * k / starts
     ang = np.pi * (1 + 5**0.5) * k
@@ -825,7 +831,7 @@ def three_finger_grasp(surface: Any, alpha: float = 1.0, *, mu: float = 0.01, st
         return -float(sum(di**alpha for di in d))
 
     best: Any = None
-    starts = integer(starts, "starts", lo=1, hi=100_000)
+    starts = integer(starts, "starts", lo=1, hi=MAX_STARTS_SURFACE)  # about 18 ms each
     for _ in range(starts):
         u, v = s.sample_params(3, rng)
         x0 = np.column_stack([u, v]).ravel()

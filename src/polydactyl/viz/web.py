@@ -353,6 +353,8 @@ def view(obj: Any = None, result: Any = None, *, html: str | os.PathLike[str] | 
         A document none of the commands writes, or a 3D result on a 2D object (and vice versa).
     """
     _go()
+    if title is not None and not isinstance(title, str):
+        raise InvalidInputError(f"title must be a string, got {type(title).__name__}")
     if html is not None:
         from .._output import HTML_FORMATS, check_output
 
