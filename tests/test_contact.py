@@ -180,9 +180,9 @@ def test_more_unbounded_work_is_refused_up_front():
 
     with pytest.raises(InvalidInputError, match="at most 20 turns"):
         plan_gait("ellipse:2,1", rotate=1e300)
-    with pytest.raises(InvalidInputError, match="starts must be <= 100000"):
+    with pytest.raises(InvalidInputError, match="starts must be <= 1000 "):
         concurrent_grasp(pd.load("ellipse:2,1"), starts=10**9)
-    with pytest.raises(InvalidInputError, match="starts must be <= 1000000"):
+    with pytest.raises(InvalidInputError, match="starts must be <= 4000 "):
         surface_double_normals(pd.load("ellipsoid:3,2,1"), starts=10**9)
     g = passive.PassiveGrasp.create([[1, 0], [-1, 0]], [[-1, 0], [1, 0]], 0.5, [[-1, 0], [1, 0]],
                                     stiffness=np.eye(2))
