@@ -195,3 +195,23 @@ def test_shake_test_holds_a_good_grasp_and_drops_a_weak_one():
     far = res.poses[0].pose.copy()
     far[:3, 3] += far[:3, 2] * -0.2
     assert shake_test(m, far, "franka", mu=0.5).stage == "close"
+
+
+def test_poses_are_distinct_grasps_modulo_the_jaw_symmetry():
+    """No two poses are the same physical grasp: neither equal, nor equal after the half-turn about the
+    approach that swaps the two jaws (a subdivided box repeated 24 of 1,000 through chords found from both
+    faces of a pair)."""
+    pytest.importorskip("fcl")
+    import trimesh
+
+    m = trimesh.creation.box(extents=(0.06, 0.05, 0.04)).subdivide().subdivide()
+    res = pd.gripper_poses(pd.load((m.vertices, m.faces)), "franka", top=1000)
+    assert len(res.poses) == 1000
+    flip = np.diag([-1.0, -1.0, 1.0])
+    keys = set()
+    for p in res.poses:
+        R, t = p.pose[:3, :3], p.pose[:3, 3]
+        a = tuple(np.round(np.r_[t, R.ravel()] / 1e-9).astype(np.int64))
+        b = tuple(np.round(np.r_[t, (R @ flip).ravel()] / 1e-9).astype(np.int64))
+        keys.add(min(a, b))
+    assert len(keys) == len(res.poses)

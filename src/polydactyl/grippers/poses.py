@@ -542,9 +542,13 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
                                 f"[{g.min_opening:g}, {g.max_opening:g}]")
     P = np.asarray(chords)
     F = np.asarray(faces, dtype=np.int64)
-    # one chord once: coplanar triangles of one face pair can give the same witness (a pose is a chord and
-    # an approach angle about it, so the same chord twice would repeat every one of its poses)
-    key = np.round(P.reshape(len(P), 6) / (1e-9 * float(m.largest_radius)))
+    # one chord once: coplanar triangles of one face pair can give the same witness, and the pair (j, i)
+    # the reverse of (i, j)'s; a pose is a chord and an approach angle about it, and the jaws are symmetric
+    # (a half-turn about the approach swaps the fingers), so a repeated chord in either direction would
+    # repeat every one of its poses
+    ends = np.round(P / (1e-9 * float(m.largest_radius)))
+    flip = np.array([tuple(a) > tuple(b) for a, b in zip(ends[:, 0], ends[:, 1], strict=True)], dtype=bool)
+    key = np.where(flip[:, None, None], ends[:, ::-1], ends).reshape(len(P), 6)
     _, first = np.unique(key, axis=0, return_index=True)
     first = np.sort(first)
     P, F = P[first], F[first]
