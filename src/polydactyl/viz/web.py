@@ -433,24 +433,18 @@ def _doc_dimension(doc: Any) -> int:
     raise InvalidInputError("nothing to draw: give the object, or a result with points")
 
 
-def _doc_points(doc: Any) -> list[Any]:
-    """Every point array of a document (for the extent of the page)."""
-    out: list[Any] = []
+def _collect(doc: Any, pick: Any) -> list[FloatArray]:
+    """Walk a document; ``pick(key, value)`` gives an array to keep, or None to look inside the value."""
+    out: list[FloatArray] = []
 
     def walk(x: Any) -> None:
         if isinstance(x, dict):
             for k, v in x.items():
-                if k in ("point", "points", "vertices", "triangle", "fingers", "patches", "midpoints",
-                         "concurrency", "contacts", "hull"):
-                    try:
-                        a = np.asarray(v if k != "contacts" else [c["point"] for c in v], dtype=float)
-                    except (TypeError, ValueError, KeyError):
-                        walk(v)
-                        continue
-                    if a.ndim >= 1 and a.shape[-1] in (2, 3) and a.size:
-                        out.append(a.reshape(-1, a.shape[-1]))
-                        continue
-                walk(v)
+                a = pick(k, v)
+                if a is not None:
+                    out.append(a)
+                else:
+                    walk(v)
         elif isinstance(x, list):
             for v in x[:2000]:
                 walk(v)
@@ -459,27 +453,38 @@ def _doc_points(doc: Any) -> list[Any]:
     return out
 
 
+_POINT_KEYS = ("point", "points", "vertices", "triangle", "fingers", "patches", "midpoints", "concurrency",
+               "contacts", "hull")
+
+
+def _doc_points(doc: Any) -> list[Any]:
+    """Every point array of a document (for the extent of the page)."""
+
+    def pick(k: str, v: Any) -> FloatArray | None:
+        if k not in _POINT_KEYS:
+            return None
+        try:
+            a = np.asarray(v if k != "contacts" else [c["point"] for c in v], dtype=float)
+        except (TypeError, ValueError, KeyError):
+            return None
+        return a.reshape(-1, a.shape[-1]) if a.ndim >= 1 and a.shape[-1] in (2, 3) and a.size else None
+
+    return _collect(doc, pick)
+
+
 def _doc_contacts(doc: Any) -> FloatArray:
     """Every contact point of a document (``contacts`` lists of grasps, plans and poses), as one array."""
-    out: list[FloatArray] = []
 
-    def walk(x: Any) -> None:
-        if isinstance(x, dict):
-            for k, v in x.items():
-                if k == "contacts" and isinstance(v, list) and v:
-                    try:
-                        a = np.asarray([c["point"] if isinstance(c, dict) else c for c in v], dtype=float)
-                    except (TypeError, ValueError, KeyError):
-                        continue
-                    if a.ndim == 2 and a.shape[1] in (2, 3):
-                        out.append(a)
-                    continue
-                walk(v)
-        elif isinstance(x, list):
-            for v in x[:2000]:
-                walk(v)
+    def pick(k: str, v: Any) -> FloatArray | None:
+        if k != "contacts" or not isinstance(v, list) or not v:
+            return None
+        try:
+            a = np.asarray([c["point"] if isinstance(c, dict) else c for c in v], dtype=float)
+        except (TypeError, ValueError, KeyError):
+            return np.empty((0, 0))
+        return a if a.ndim == 2 and a.shape[1] in (2, 3) else np.empty((0, 0))
 
-    walk(doc)
+    out = [a for a in _collect(doc, pick) if a.size]
     if not out or len({a.shape[1] for a in out}) != 1:
         return np.empty((0, 3))
     return np.concatenate(out)
