@@ -102,3 +102,43 @@ def test_numba_kernels_fall_back_when_no_cache_is_writable(tmp_path):
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=600)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip().splitlines()[-1] == "[True, True, True]"
+
+
+def test_no_kernel_compiles_per_call():
+    """After a warm-up, repeated calls of the hot paths compile nothing (a kernel dispatched through
+    ``literally`` once went through numba's compile path, reloading from the disk cache, on every call:
+    16 ms per epsilon). Counts every Dispatcher.compile across repeated calls."""
+    import numpy as np
+    from numba.core import dispatcher
+
+    import polydactyl as pd
+
+    box = pd.load("box:2,1,0.5")
+    P3 = np.array([[1.0, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0]])
+    T = np.linspace(0, 2 * np.pi, 4, endpoint=False)
+    P2 = np.c_[np.cos(T), np.sin(T)]
+
+    def work():
+        pd.epsilon(P3, -P3, 0.5)
+        pd.epsilon(P3[None].repeat(5, 0), -P3[None].repeat(5, 0), 0.5)
+        pd.epsilon(P2, -P2, 0.3)
+        pd.force_closure(P3, -P3, 0.5, cone="pyramid:8")
+        pd.force_closure(P3[None].repeat(7, 0), -P3[None].repeat(7, 0), 0.5, cone="pyramid:8")
+        pd.plan(box, 3, 0.5, top=1, evaluations=200, seed=0)
+        pd.grip(box, "minimal")
+
+    work()  # compiles (or loads from the cache) once
+    calls = []
+    orig = dispatcher.Dispatcher.compile
+
+    def counting(self, sig):
+        calls.append(getattr(self, "__name__", str(self)))
+        return orig(self, sig)
+
+    dispatcher.Dispatcher.compile = counting
+    try:
+        for _ in range(3):
+            work()
+    finally:
+        dispatcher.Dispatcher.compile = orig
+    assert not calls, f"{len(calls)} compilations in repeated calls: {sorted(set(calls))}"
