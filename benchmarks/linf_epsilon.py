@@ -94,7 +94,9 @@ def main() -> None:
                "support_ms": {"median": 1e3 * float(np.median(ts)), "max": 1e3 * float(np.max(ts))}}
         if tq:
             row["qhull_ms"] = {"median": 1e3 * float(np.median(tq)), "max": 1e3 * float(np.max(tq))}
-            row["minkowski_hull_ms"] = {"median": 1e3 * float(np.median(tm)), "max": 1e3 * float(np.max(tm))}
+            if tm:
+                row["minkowski_hull_ms"] = {"median": 1e3 * float(np.median(tm)),
+                                            "max": 1e3 * float(np.max(tm))}
             row["speedup_vs_qhull_median"] = float(np.median(tq) / np.median(ts))
             row["max_relative_difference"] = float(np.max(rel))
         else:
@@ -108,7 +110,7 @@ def main() -> None:
     print(box)
     out = {"benchmark": "linf_epsilon", "machine": platform.processor() or platform.machine(),
            "python": platform.python_version(), "polydactyl": pd.__version__, "rows": rows, "box_grip": box,
-           "target_ms": 50}
+           "target_ms": {"median": 20, "max": 100}}
     RESULTS.mkdir(exist_ok=True)
     write_json(RESULTS / "linf_epsilon.json", out)
 

@@ -325,3 +325,37 @@ def test_hull_metrics_refuse_sizes_they_cannot_finish(rng):
     pw = _wrenches(q, -q, 0.3)
     with pytest.raises(pd.SolverError, match=r"did not converge in 0.05 s .* it lies in \["):
         linf_epsilon_support(pw.wrenches[0], pw.contact_index, time_limit=0.05)
+
+
+@pytest.mark.parametrize("k", [5, 6, 7])
+def test_linf_epsilon_is_the_support_functions_minimum(k):
+    """At 5-7 contacts (where the incremental hull meets Qhull's precision checks and is rebuilt), the value
+    is the minimum over unit directions of the support function h(u) = sum_i max(0, max_j u . w_ij): attained
+    in the returned direction, and no random direction goes below it (an independent check of the
+    inradius, without any hull)."""
+    from polydactyl.contact import as_contact_arrays
+    from polydactyl.quality import linf_epsilon_support
+    from polydactyl.wrench import primitive_wrenches
+
+    rng = np.random.default_rng(k)
+    done = 0
+    while done < 3:
+        p = rng.normal(size=(k, 3))
+        p /= np.linalg.norm(p, axis=1, keepdims=True)
+        n = -p + 0.35 * rng.normal(size=(k, 3))
+        n /= np.linalg.norm(n, axis=1, keepdims=True)
+        if not pd.force_closure(p, n, 0.5, cone="pyramid:8").closure:
+            continue
+        pw = primitive_wrenches(as_contact_arrays(p, n, 0.5), "pyramid:8")
+        W, ci = pw.wrenches[0], pw.contact_index
+        eps, u, _ = linf_epsilon_support(W, ci)
+
+        def h(U, W=W, ci=ci):
+            V = U @ W.T
+            return sum(np.maximum(0.0, V[:, ci == i].max(axis=1)) for i in range(k))
+
+        assert h(u[None])[0] == pytest.approx(eps, rel=1e-9)
+        U = rng.normal(size=(20000, 6))
+        U /= np.linalg.norm(U, axis=1, keepdims=True)
+        assert h(U).min() >= eps * (1 - 1e-9)
+        done += 1
