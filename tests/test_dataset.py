@@ -322,3 +322,18 @@ def test_the_schema_constants_are_the_written_columns(tmp_path):
     objects, grasps = read_dataset(out)
     assert set(objects.columns) == set(OBJECT_COLUMNS)
     assert set(grasps.columns) == set(GRASP_COLUMNS)
+
+
+def test_the_summary_says_where_the_time_went(tmp_path):
+    """Per-task worker seconds in the summary and the manifest (what objects/s/core is made of): every task
+    run appears, and the totals are the objects' own timings summed."""
+    out = tmp_path / "ds"
+    s = build_dataset([_objects(tmp_path, n=2)], out, FAST, workers=1)
+    assert {"load", "grips", "antipodal"} <= set(s.task_seconds)
+    assert all(v > 0 for v in s.task_seconds.values())
+    assert sum(s.task_seconds.values()) <= s.seconds * 1.01 + 0.05  # one worker: within the wall time
+    objects, _ = read_dataset(out)
+    per = [json.loads(t) for t in objects["timings"]]
+    assert s.task_seconds["grips"] == pytest.approx(sum(p["grips"] for p in per), rel=1e-6, abs=1e-5)
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["task_seconds"] == pytest.approx(s.task_seconds, rel=1e-6)

@@ -1192,6 +1192,9 @@ def dataset_cmd(inputs: tuple[str, ...], out_dir: str, tasks: str, gripper: str,
     click.echo(f"{summary.out}: {summary.objects} objects: {summary.done} labelled, {summary.skipped} "
                f"already done, {summary.failed} failed; {summary.failed_tasks} failed tasks; "
                f"{summary.grasps} grasps in {summary.seconds:.1f} s")
+    if summary.task_seconds:
+        click.echo("  worker time by task: "
+                   + ", ".join(f"{k} {v:.3g} s" for k, v in summary.task_seconds.items()))
     if summary.task_failures:
         click.echo("  failed tasks: " + ", ".join(f"{k} {v}" for k, v in summary.task_failures.items())
                    + " (each object's task_errors column says why)")

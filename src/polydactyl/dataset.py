@@ -490,6 +490,9 @@ class DatasetSummary:
     failures: list[dict[str, str]] = field(default_factory=list)
     failed_tasks: int = 0
     task_failures: dict[str, int] = field(default_factory=dict)
+    task_seconds: dict[str, float] = field(default_factory=dict)
+    """Worker seconds spent per task over the objects labelled in this run (``load`` included): what the
+    objects/s/core figure is made of."""
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready."""
@@ -622,6 +625,7 @@ def _build(paths: list[Path], outp: Path, options: DatasetOptions, workers: int 
     done = failed = ngrasps = 0
     failures: list[dict[str, str]] = []
     task_failures: dict[str, int] = {}
+    task_seconds: dict[str, float] = {}
     bar = _progress(len(todo), progress)
     used_workers: Any = None
     try:
@@ -629,6 +633,8 @@ def _build(paths: list[Path], outp: Path, options: DatasetOptions, workers: int 
             _commit(outp, result)
             for task in json.loads(result["object"].get("task_errors") or "{}"):
                 task_failures[task] = task_failures.get(task, 0) + 1
+            for task, sec in json.loads(result["object"].get("timings") or "{}").items():
+                task_seconds[task] = task_seconds.get(task, 0.0) + float(sec)
             if result["error"] is None:
                 done += 1
                 ngrasps += len(result["grasps"])
@@ -642,7 +648,8 @@ def _build(paths: list[Path], outp: Path, options: DatasetOptions, workers: int 
         bar.close()
     summary = DatasetSummary(str(outp), len(paths), done, skipped, failed, ngrasps,
                              time.perf_counter() - t0, used_workers, failures,
-                             sum(task_failures.values()), dict(sorted(task_failures.items())))
+                             sum(task_failures.values()), dict(sorted(task_failures.items())),
+                             {k: round(v, 6) for k, v in task_seconds.items()})
     fail_dir = outp / "failures"
     recorded = sorted(q.name for q in fail_dir.glob("*.json")) if fail_dir.is_dir() else []
     write_json(outp / "manifest.json", {**summary.to_dict(), "options": asdict(options),
