@@ -82,10 +82,12 @@ class _Pool(ProcessPoolExecutor):
 
         super().__init__(max_workers=workers, mp_context=mp.get_context("spawn"),
                          initializer=_exit_with_parent, initargs=(os.getpid(),))
-        with _main_hidden():
-            # start every worker now, not lazily at some later submit, so all of them start hidden
-            for _ in range(workers):
-                self._spawn_process()  # type: ignore[attr-defined]
+        spawn = getattr(self, "_spawn_process", None)  # CPython 3.9+; without it workers start lazily
+        if spawn is not None:
+            with _main_hidden():
+                # start every worker now, not lazily at some later submit, so all of them start hidden
+                for _ in range(workers):
+                    spawn()
 
 
 @contextlib.contextmanager
