@@ -229,8 +229,7 @@ def view_cmd(obj: str, result: str | None, html_path: str, title: str | None) ->
 
     doc: Any = None
     if result is not None and result.lower().endswith((".jsonl", ".ndjson")):
-        docs = read_grasp_dicts(result)
-        doc = docs[0] if len(docs) == 1 else {"results": docs}
+        doc = read_grasp_dicts(result)  # a list of grasp documents: view draws them as grasps
     elif result is not None:
         doc = read_json(result, "a grasp document or a command's --json output")
     view(_load(obj), doc, html=html_path, title=title)

@@ -164,8 +164,10 @@ class DatasetOptions:
                                         "...,poses) or drop --gripper")
 
 
-def expand_inputs(inputs: Iterable[str | os.PathLike[str]]) -> list[Path]:
+def expand_inputs(inputs: Iterable[str | os.PathLike[str]] | str | os.PathLike[str]) -> list[Path]:
     """Files, folders (searched recursively for object files) and globs, as a sorted list without repeats.
+
+    A single path is one input (a string is never iterated character by character).
 
     Raises
     ------
@@ -173,7 +175,7 @@ def expand_inputs(inputs: Iterable[str | os.PathLike[str]]) -> list[Path]:
         An input that matches nothing.
     """
     out: set[Path] = set()
-    for item in inputs:
+    for item in _input_list(inputs):
         s = str(item)
         p = Path(s)
         if p.is_dir():
@@ -541,7 +543,7 @@ def build_dataset(
     outp = Path(out)
     if outp.exists() and not outp.is_dir():
         raise InvalidInputError(f"{outp}: is a file, not a folder; choose a folder for the dataset")
-    paths = expand_inputs(_input_list(inputs))
+    paths = expand_inputs(inputs)
     if (outp / "objects").is_dir() and any((outp / "objects").iterdir()) and not resume:
         raise InvalidInputError(f"{outp}: already holds a dataset; pass resume=True (--resume) to continue "
                                 "it or choose another folder")

@@ -74,11 +74,9 @@ def _vec(doc: str, where: str, v: Any, d: int | None) -> list[float]:
 
 def _friction(doc: str, where: str, v: Any) -> float:
     """A friction coefficient or torsion length: a finite number >= 0 (the one check every reader uses)."""
-    if not isinstance(v, (int, float)) or isinstance(v, bool):
-        raise InvalidInputError(f"{doc}: {where} must be a number, got {v!r}")
-    if not math.isfinite(v) or v < 0:
-        raise InvalidInputError(f"{doc}: {where} must be >= 0 and finite (0 is frictionless), got {v!r}")
-    return float(v)
+    from ._validate import real_scalar
+
+    return real_scalar(v, f"{doc}: {where}", lo=0.0)
 
 
 def parse_grasp(data: Any, source: str = "<grasp>", *, normals_optional: bool = False) -> GraspDocument:
