@@ -11,7 +11,8 @@ For primitive wrenches ``w_1..w_N`` (rows of ``W``, shape ``(N, D)``) we solve
 Two observations make a tiny dense simplex both fast and well conditioned:
 
 * the constraint ``W^T alpha = 0`` is invariant under any invertible change of wrench coordinates, so we
-  first scale the columns of ``W`` to unit norm and orthonormalise them (modified Gram-Schmidt, twice):
+  first scale the columns of ``W`` to unit norm and orthonormalise them (modified Gram-Schmidt, with a
+  second pass where the first cancelled much):
   ``W S^{-1} = Q R``. The LP on ``Q`` has the same ``t*`` and ``alpha``, its data are O(1) whatever the units,
   and Gram-Schmidt reveals the rank on the way;
 * substituting ``beta = alpha - t`` leaves ``r + 1`` equality rows (``r = rank W``) over ``N + 1`` columns,
@@ -39,18 +40,26 @@ STATUS_FAILED = 2  # iteration limit or numerical trouble: the caller falls back
 
 
 @njit()
-def _pivot(T: FloatArray, basis: IntArray, row: int, col: int) -> None:  # pragma: no cover - numba
+def _pivot(
+    T: FloatArray, basis: IntArray, row: int, col: int, pr: FloatArray
+) -> None:  # pragma: no cover - numba
+    """Pivot on ``T[row, col]``; ``pr`` (``>= T.shape[1]``) is workspace for the scaled pivot row."""
     nrow, ncol = T.shape
     inv = 1.0 / T[row, col]
+    # the scaled pivot row in its own buffer: the row updates below then read memory they do not write,
+    # and the compiler vectorises them (twice as fast as updating from the tableau's own row)
     for j in range(ncol):
-        T[row, j] *= inv
-    T[row, col] = 1.0
+        pr[j] = T[row, j] * inv
+    pr[col] = 1.0
     for i in range(nrow):
-        if i != row:
+        if i == row:
+            for j in range(ncol):
+                T[i, j] = pr[j]
+        else:
             f = T[i, col]
             if f != 0.0:
                 for j in range(ncol):
-                    T[i, j] -= f * T[row, j]
+                    T[i, j] -= f * pr[j]
                 T[i, col] = 0.0
     basis[row] = col
 
@@ -66,6 +75,7 @@ def _run_simplex(
     # A column with a negative reduced cost but no positive entry cannot be unbounded here (both phases
     # have bounded objectives): it is rounding noise. Block it until the next pivot changes the tableau.
     blocked = np.zeros(nenter, dtype=np.bool_)
+    pr = np.empty(T.shape[1])
     while True:
         col = -1
         if it < switch:
@@ -102,7 +112,7 @@ def _run_simplex(
         if row < 0:
             blocked[col] = True
             continue
-        _pivot(T, basis, row, col)
+        _pivot(T, basis, row, col, pr)
         for j in range(nenter):
             blocked[j] = False
         it += 1
@@ -119,9 +129,14 @@ def _solve_one(
     feas_tol: float,
     alpha_out: FloatArray,
     cert_out: FloatArray,
+    QT: FloatArray,
+    R: FloatArray,
+    tbuf: FloatArray,
 ) -> tuple[int, float, int]:  # pragma: no cover - numba
+    """One margin LP; ``QT (D, N)``, ``R (D, D)`` and ``tbuf`` are workspace reused across a batch."""
     N, D = W.shape
-    # --- whitening: column scaling, then modified Gram-Schmidt with reorthogonalisation.
+    # --- whitening: column scaling, then modified Gram-Schmidt with reorthogonalisation, on the
+    # transposed wrenches (rows of QT are contiguous: every inner loop below runs over N unit-stride).
     scale = np.empty(D)
     smax = 0.0
     for j in range(D):
@@ -139,31 +154,43 @@ def _solve_one(
         if scale[j] <= rank_tol * smax:
             zero[j] = True
             scale[j] = 1.0
-    Q = np.zeros((N, D))
-    R = np.zeros((D, D))
+    R[:, :] = 0.0
     indep = np.zeros(D, dtype=np.int64)
-    v = np.empty(N)
     r = 0
     for j in range(D):
         if zero[j]:
             continue
+        v = QT[r]
+        inv_s = 1.0 / scale[j]
         for i in range(N):
-            v[i] = W[i, j] / scale[j]
-        for _ in range(2):
-            for k in range(r):
-                h = 0.0
-                for i in range(N):
-                    h += Q[i, k] * v[i]
-                R[k, j] += h
-                for i in range(N):
-                    v[i] -= h * Q[i, k]
+            v[i] = W[i, j] * inv_s
         nv = 0.0
         for i in range(N):
             nv += v[i] * v[i]
         nv = np.sqrt(nv)
-        if nv > rank_tol:
+        for _ in range(2):
+            if r == 0:
+                break
+            for k in range(r):
+                qk = QT[k]
+                h = 0.0
+                for i in range(N):
+                    h += qk[i] * v[i]
+                R[k, j] += h
+                for i in range(N):
+                    v[i] -= h * qk[i]
+            n0 = nv
+            nv = 0.0
             for i in range(N):
-                Q[i, r] = v[i] / nv
+                nv += v[i] * v[i]
+            nv = np.sqrt(nv)
+            # "twice is enough" (Giraud et al. 2005): a second pass only when the first cancelled much
+            if nv > 0.7 * n0:
+                break
+        if nv > rank_tol:
+            inv_n = 1.0 / nv
+            for i in range(N):
+                v[i] *= inv_n
             R[r, j] = nv
             indep[r] = j
             r += 1
@@ -171,15 +198,18 @@ def _solve_one(
     m = r + 1
     ns = N + 2  # beta_1..beta_N, t+, t-
     ncol = ns + m + 1
-    T = np.zeros((m + 1, ncol))
+    T = tbuf[: (m + 1) * ncol].reshape((m + 1, ncol))
+    T[:, :] = 0.0
     basis = np.empty(m, dtype=np.int64)
     for k in range(r):
         s = 0.0
+        qk = QT[k]
+        Tk = T[k]
         for i in range(N):
-            T[k, i] = Q[i, k]
-            s += Q[i, k]
-        T[k, N] = s
-        T[k, N + 1] = -s
+            Tk[i] = qk[i]
+            s += qk[i]
+        Tk[N] = s
+        Tk[N + 1] = -s
     for i in range(N):
         T[r, i] = 1.0
     T[r, N] = N
@@ -217,7 +247,7 @@ def _solve_one(
                     bval = abs(T[k, j])
                     best = j
             if best >= 0:
-                _pivot(T, basis, k, best)
+                _pivot(T, basis, k, best, tbuf[(m + 1) * ncol :])
     # phase two: minimise -t = -(t+ - t-)
     for j in range(ncol):
         T[m, j] = 0.0
@@ -267,6 +297,97 @@ def _map_back(
 
 
 @njit()
+def _verified(W: FloatArray, st: int, alpha: FloatArray, c: FloatArray) -> bool:  # pragma: no cover
+    """A posteriori check of one solution, in the original coordinates.
+
+    Optimal: ``|sum_i alpha_i w_i| <= 1e-8 max|w|`` and ``|sum alpha - 1| <= 1e-8``. Infeasible: the
+    Farkas direction separates, ``c . w_i > 1e-9 |c| max|w_i|`` for every ``i`` (the tableau can lose
+    phase one on highly degenerate sets, e.g. two exactly opposite frictional contacts: a closure grasp
+    reported "0 not in the affine hull").
+    """
+    N, D = W.shape
+    if st == 0:
+        wmax = 0.0
+        for i in range(N):
+            for j in range(D):
+                wmax = max(wmax, abs(W[i, j]))
+        wmax = max(wmax, 1e-300)
+        for j in range(D):
+            s = 0.0
+            for i in range(N):
+                s += alpha[i] * W[i, j]
+            if not abs(s) <= 1e-8 * wmax:  # NaN fails too
+                return False
+        tot = 0.0
+        for i in range(N):
+            tot += alpha[i]
+        return abs(tot - 1.0) <= 1e-8
+    cn = 0.0
+    for j in range(D):
+        cn += c[j] * c[j]
+    wn = 0.0
+    for i in range(N):
+        s = 0.0
+        for j in range(D):
+            s += W[i, j] * W[i, j]
+        wn = max(wn, s)
+    size = max(np.sqrt(cn * wn), 1e-300)
+    for i in range(N):
+        s = 0.0
+        for j in range(D):
+            s += c[j] * W[i, j]
+        if not s > 1e-9 * size:
+            return False
+    return True
+
+
+@njit()
+def combination_forces(
+    alpha: FloatArray, t: FloatArray, W: FloatArray, F: FloatArray, k: int
+) -> tuple[FloatArray, FloatArray, FloatArray]:  # pragma: no cover - numba
+    """Contact forces of the optimal combinations, clipped into the cones and normalised to sum 1.
+
+    ``a = max(alpha, 0) / sum`` (0 where ``alpha`` is NaN); returns the weight per contact ``(B, k)``, the
+    force per contact ``sum_m a F`` ``(B, k, dF)`` and the residual ``|sum a w|`` (``inf`` where ``t`` is
+    not finite). Edges are contact-major, ``m = N / k`` per contact.
+    """
+    B, N, D = W.shape
+    dF = F.shape[2]
+    m = N // k
+    weights = np.zeros((B, k))
+    forces = np.zeros((B, k, dF))
+    residual = np.empty(B)
+    a = np.empty(N)
+    net = np.empty(D)
+    for b in range(B):
+        tot = 0.0
+        for i in range(N):
+            x = alpha[b, i]
+            x = x if x > 0.0 else 0.0  # NaN -> 0
+            a[i] = x
+            tot += x
+        inv = 1.0 / tot if tot > 0.0 else 0.0
+        for j in range(D):
+            net[j] = 0.0
+        for i in range(N):
+            x = a[i] * inv
+            c = i // m
+            weights[b, c] += x
+            for j in range(dF):
+                forces[b, c, j] += x * F[b, i, j]
+            for j in range(D):
+                net[j] += x * W[b, i, j]
+        if np.isfinite(t[b]):
+            s = 0.0
+            for j in range(D):
+                s += net[j] * net[j]
+            residual[b] = np.sqrt(s)
+        else:
+            residual[b] = np.inf
+    return weights, forces, residual
+
+
+@njit()
 def margin_lp_batch(
     W: FloatArray,
     rank_tol: float,
@@ -293,7 +414,8 @@ def margin_lp_batch(
         Dual direction ``c`` (see module docstring), in the original wrench coordinates.
     rank : (B,) int
     status : (B,) int
-        0 optimal, 1 infeasible, 2 failed.
+        0 optimal, 1 infeasible, 2 failed (including a solution that fails its a posteriori check,
+        :func:`_verified`): the caller falls back to HiGHS.
     """
     B, N, D = W.shape
     t = np.empty(B)
@@ -301,8 +423,15 @@ def margin_lp_batch(
     cert = np.zeros((B, D))
     rank = np.empty(B, dtype=np.int64)
     status = np.empty(B, dtype=np.int64)
+    QT = np.empty((D, N))
+    R = np.empty((D, D))
+    tbuf = np.empty((D + 3) * (N + D + 4))  # the largest tableau, then one pivot row
     for b in range(B):
-        st, tb, rb = _solve_one(W[b], rank_tol, piv_tol, opt_tol, feas_tol, alpha[b], cert[b])
+        st, tb, rb = _solve_one(
+            W[b], rank_tol, piv_tol, opt_tol, feas_tol, alpha[b], cert[b], QT, R, tbuf
+        )
+        if st != 2 and not _verified(W[b], st, alpha[b], cert[b]):
+            st = 2
         t[b] = tb
         rank[b] = rb
         status[b] = st

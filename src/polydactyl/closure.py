@@ -41,7 +41,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from ._simplex import STATUS_FAILED, STATUS_INFEASIBLE, STATUS_OPTIMAL, margin_lp_batch
+from ._simplex import STATUS_FAILED, STATUS_INFEASIBLE, STATUS_OPTIMAL, combination_forces, margin_lp_batch
 from ._socp import socp_margin
 from ._tol import DEFAULT_TOLERANCES, Tolerances
 from ._typing import ArrayLike, FloatArray, IntArray
@@ -165,24 +165,7 @@ def _solve_lp(
         t, alpha, cert, rank, status = margin_lp_batch(
             W, tol.rank, tol.pivot, tol.optimality, tol.feasibility
         )
-        # a posteriori check of every optimal solution; anything doubtful goes to HiGHS
-        ok = status == STATUS_OPTIMAL
-        resid = np.full(B, np.inf)
-        if np.any(ok):
-            resid[ok] = np.abs(np.einsum("bn,bnd->bd", alpha[ok], W[ok])).max(axis=1) / np.maximum(
-                np.abs(W[ok]).max(axis=(1, 2)), 1e-300
-            )
-            ok_sum = np.abs(alpha[ok].sum(axis=1) - 1.0) <= 1e-8
-            bad = np.flatnonzero(ok)[(resid[ok] > 1e-8) | ~ok_sum]
-            status[bad] = STATUS_FAILED
-        # ... and of every infeasibility claim: its Farkas certificate must separate 0 from every wrench
-        # (the tableau can lose phase one on highly degenerate sets, e.g. two exactly opposite frictional
-        # contacts: a closure grasp reported "0 not in the affine hull")
-        inf_ = np.flatnonzero(status == STATUS_INFEASIBLE)
-        if inf_.size:
-            cw = np.einsum("bnd,bd->bn", W[inf_], cert[inf_])
-            size = np.linalg.norm(cert[inf_], axis=1) * np.linalg.norm(W[inf_], axis=2).max(axis=1)
-            status[inf_[cw.min(axis=1) <= 1e-9 * np.maximum(size, 1e-300)]] = STATUS_FAILED
+        # every solution passed its a posteriori check in the kernel; anything doubtful goes to HiGHS
         for g in np.flatnonzero(status == STATUS_FAILED).tolist():
             try:
                 t[g], alpha[g], cert[g], rank[g], status[g] = _highs_one(W[g], tol)
@@ -219,22 +202,18 @@ def _solve_lp(
     direction = _unit_rows(cert)
     margin = N * t
     # forces from the combination (clipped into the cones inside the boundary band)
-    a = np.where(np.isfinite(alpha), alpha, 0.0)
-    a = np.clip(a, 0.0, None)
-    tot = a.sum(axis=1, keepdims=True)
-    a = np.where(tot > 0, a / np.where(tot > 0, tot, 1.0), 0.0)
     k = arr.count
-    m = N // k
-    a3 = a.reshape(B, k, m)
-    if arr.model == "frictionless":
-        forces = a3[:, :, 0]
-    else:
-        forces = np.einsum("bkm,bkmd->bkd", a3, pw.edge_forces.reshape(B, k, m, pw.edge_forces.shape[-1]))
+    weights, vec_forces, residual = combination_forces(
+        np.ascontiguousarray(alpha), t, W, np.ascontiguousarray(pw.edge_forces), k
+    )
+    forces = weights if arr.model == "frictionless" else vec_forces
     tors = None
     if arr.model == "soft":
-        tors = np.einsum("bkm,bkm->bk", a3, pw.edge_torsion.reshape(B, k, m))
-    residual = np.linalg.norm(np.einsum("bn,bnd->bd", a, W), axis=1)
-    residual = np.where(np.isfinite(t), residual, np.inf)
+        a = np.where(np.isfinite(alpha), alpha, 0.0)
+        a = np.clip(a, 0.0, None)
+        tot = a.sum(axis=1, keepdims=True)
+        a = np.where(tot > 0, a / np.where(tot > 0, tot, 1.0), 0.0)
+        tors = np.einsum("bkm,bkm->bk", a.reshape(B, k, N // k), pw.edge_torsion.reshape(B, k, N // k))
     return _Solution(
         t=t,
         margin=margin,
