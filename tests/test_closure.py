@@ -229,6 +229,55 @@ def test_exact_certificate_is_dual_to_the_cones(rng):
         assert (w @ c >= -slack - 1e-6).all()
 
 
+@pytest.mark.parametrize("k", [2, 3, 4, 5])
+def test_margin_false_gives_the_socp_verdicts_and_valid_certificates(rng, k):
+    """Pyramids settle most grasps (margin=False); verdicts equal the SOCP's, certificates hold exactly."""
+    p, n = random_grasps(rng, 300, k, 3, spread=0.4)
+    mu = rng.choice([0.0, 0.2, 0.5, 1.0], size=(300, k))
+    mu[:, 0] = 0.3
+    ex = pd.force_closure(p, n, mu=mu)
+    fast = pd.force_closure(p, n, mu=mu, margin=False)
+    np.testing.assert_array_equal(fast.closure, ex.closure)
+    np.testing.assert_array_equal(fast.equilibrium, ex.equilibrium)
+    np.testing.assert_array_equal(fast.boundary, ex.boundary)
+    np.testing.assert_array_equal(fast.rank, ex.rank)
+    eq_ex = pd.equilibrium(p, n, mu=mu)
+    eq_fast = pd.equilibrium(p, n, mu=mu, margin=False)
+    np.testing.assert_array_equal(eq_fast.equilibrium, eq_ex.equilibrium)
+    np.testing.assert_array_equal(eq_fast.boundary, eq_ex.boundary)
+    settled = np.isnan(fast.margin)
+    assert settled.mean() > 0.9 and fast.method == "pyramids+socp"
+    # where the SOCP ran, its margin is reported
+    np.testing.assert_allclose(fast.margin[~settled], ex.margin[~settled], atol=1e-7)
+    # closure: balancing forces inside every exact cone (normal parts sum to 1)
+    f = fast.forces
+    fn = np.einsum("bkd,bkd->bk", f, n)
+    ft = np.linalg.norm(f - fn[..., None] * n, axis=-1)
+    c = fast.closure
+    if c.any():
+        assert (ft[c] <= mu[c] * fn[c] + 1e-12).all() and (fn[c] > 0).all()
+        assert fast.residual[c].max() < 1e-9
+        np.testing.assert_allclose(fn[c].sum(axis=1), 1.0, atol=1e-9)
+        np.testing.assert_allclose(fast.combination[c], fn[c], atol=1e-12)
+    # no closure: no wrench of the exact cones has c . w < 0 (sampled on the cones' boundary)
+    many = friction_edges(n, mu, "pyramid:90")
+    for b in np.flatnonzero(~fast.closure & ~fast.boundary)[:60]:
+        w = pd.wrench(p[b][:, None, :], many[b], torque_reference=fast.torque_reference[b],
+                      torque_scale=fast.torque_scale[b])
+        assert (w @ fast.direction[b] >= -1e-9).all()
+
+
+def test_margin_false_on_linear_cones_changes_nothing(rng):
+    p, n = random_grasps(rng, 50, 4, 3)
+    a = pd.force_closure(p, n, mu=0.5, cone="pyramid:8")
+    b = pd.force_closure(p, n, mu=0.5, cone="pyramid:8", margin=False)
+    np.testing.assert_array_equal(a.margin, b.margin)
+    soft = pd.force_closure(p, n, mu=0.5, model="soft", torsion=0.1, margin=False)
+    assert soft.method == "socp" and np.isfinite(soft.margin).all()  # soft contacts: the SOCP for all
+    with pytest.raises(InvalidInputError, match="margin must be True or False"):
+        pd.force_closure(p, n, mu=0.5, margin="no")
+
+
 def test_exact_soft_and_hard(rng):
     p, n = random_grasps(rng, 40, 2, 3, spread=0.05)
     hard = pd.force_closure(p, n, mu=0.8)
