@@ -6,8 +6,12 @@ Peers decide one grasp at a time (that is how they are used); we decide the batc
 with the linprog reference on every grasp; disagreements are counted separately for grasps our result
 marks ``boundary`` (allowed) and the rest (must be zero).
 
-Run: ``python benchmarks/closure_throughput.py [--grasps 10000] [--peer-grasps 1000]``; results go to
-``benchmarks/results/closure_throughput.json``.
+A second part times exact friction cones (``cone="exact"``, the default) on the same kind of grasps:
+the SOCP for every grasp (``margin=True``) against ``margin=False``, where the inscribed and circumscribed
+pyramids settle most grasps and only the rest go to the SOCP; verdicts are compared grasp by grasp.
+
+Run: ``python benchmarks/closure_throughput.py [--grasps 10000] [--peer-grasps 1000] [--exact-grasps 4000]``;
+results go to ``benchmarks/results/closure_throughput.json``.
 """
 
 from __future__ import annotations
@@ -115,6 +119,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--grasps", type=int, default=10000)
     ap.add_argument("--peer-grasps", type=int, default=1000)
+    ap.add_argument("--exact-grasps", type=int, default=4000)
+    ap.add_argument("--socp-grasps", type=int, default=400, help="grasps timed on the SOCP-for-all path")
     ap.add_argument("--out", default=str(RESULTS / "closure_throughput.json"))
     args = ap.parse_args()
     rng = np.random.default_rng(2026)
@@ -173,8 +179,51 @@ def main():
               f"vs best | mismatches outside boundary "
               f"{case['verdict_mismatches_vs_linprog_outside_boundary']} "
               f"(boundary {case['boundary_count']})")
+    results["exact_cones"] = exact_cones(rng, args.exact_grasps, args.socp_grasps)
     write_json(args.out, results)
     print(f"wrote {args.out}")
+
+
+def exact_cones(rng, grasps, socp_grasps):
+    """Exact cones: the SOCP for every grasp vs margin=False (pyramids first), same grasps, same process."""
+    out = []
+    pd.force_closure(*make_grasps(rng, 4, 4), mu=0.5, margin=False)  # compile / load the cache
+    for k in (3, 4):
+        p, n = make_grasps(rng, grasps, k)
+        t0 = time.perf_counter()
+        fast = pd.force_closure(p, n, mu=0.5, margin=False)
+        t_fast = (time.perf_counter() - t0) / grasps
+        ins = pd.force_closure(p, n, mu=0.5, cone="pyramid:8")
+        cir = pd.force_closure(p, n, mu=0.5, cone="pyramid:8:circumscribed")
+        t0 = time.perf_counter()
+        ex = pd.force_closure(p, n, mu=0.5)  # every grasp through the SOCP: the reference verdicts
+        t_all = (time.perf_counter() - t0) / grasps
+        m = min(socp_grasps, grasps)
+        t0 = time.perf_counter()
+        pd.force_closure(p[:m], n[:m], mu=0.5)
+        t_socp = (time.perf_counter() - t0) / m
+        ok = ~ins.boundary & ~cir.boundary & ~ex.boundary
+        case = {
+            "contacts": k,
+            "grasps": grasps,
+            "closure_fraction": float(ex.closure.mean()),
+            "socp_us_per_grasp": t_all * 1e6,
+            "socp_us_per_grasp_small_batch": t_socp * 1e6,
+            "margin_false_us_per_grasp": t_fast * 1e6,
+            "speedup": t_all / t_fast,
+            "solved_by_socp": int(np.isfinite(fast.margin).sum()),
+            "pyramids_8_agree": float((ins.closure == cir.closure).mean()),
+            "bracket_exceptions": int(((ins.closure & ~ex.closure) | (ex.closure & ~cir.closure))[ok].sum()),
+            "verdict_mismatches": int((fast.closure != ex.closure).sum()),
+            "equilibrium_mismatches": int((fast.equilibrium != ex.equilibrium).sum()),
+            "boundary_mismatches": int((fast.boundary != ex.boundary).sum()),
+        }
+        out.append(case)
+        print(f"exact k={k}: SOCP {case['socp_us_per_grasp']:.0f} us/grasp | margin=False "
+              f"{case['margin_false_us_per_grasp']:.1f} us/grasp (x{case['speedup']:.0f}; "
+              f"{case['solved_by_socp']} of {grasps} to the SOCP) | 8-edge pyramids agree "
+              f"{100 * case['pyramids_8_agree']:.1f}% | mismatches {case['verdict_mismatches']}")
+    return out
 
 
 if __name__ == "__main__":
