@@ -49,6 +49,7 @@ nav:
       - Grippers and hands: grippers.md
       - Datasets: datasets.md
       - Figures and interactive pages: viewer.md
+      - Performance: performance.md
   - Command line:
       - Overview and JSON: cli.md
       - Reference: cli-reference.md

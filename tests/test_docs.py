@@ -25,7 +25,10 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
-SKIP_PREFIXES = ("python -m pip", "pip ", "ruff ", "mypy", "python -m pytest", "bash .ci/run", "mkdocs ")
+SKIP_PREFIXES = (
+    "python -m pip", "pip ", "ruff ", "mypy", "python -m pytest", "bash .ci/run", "mkdocs ",
+    "python benchmarks/",  # measurements, minutes each: run by hand, never in the tests
+)
 SLOW_PYTHON = {"datasets.md"}  # builds a dataset with worker processes
 SLOW_SHELL = {"README.md", "grippers.md", "physics.md", "datasets.md", "synthesis.md"}
 
