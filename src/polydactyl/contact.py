@@ -24,7 +24,6 @@ from typing import Literal
 
 import numpy as np
 
-from ._jit import njit
 from ._tol import DEFAULT_TOLERANCES, Tolerances
 from ._typing import ArrayLike, FloatArray
 from ._validate import real_array
@@ -397,44 +396,14 @@ def _check_duplicates(p: FloatArray, n: FloatArray, tol: Tolerances) -> None:
     if p.shape[1] > 64:  # linear in the contacts (a k x k table of 50,000 contacts is 37 GiB)
         _check_duplicates_tree(p, n, tol)
         return
-    g, i, j = _first_duplicate(np.ascontiguousarray(p), np.ascontiguousarray(n), tol.duplicate)
+    from ._pairs import first_duplicate  # numba: loaded on the first decision, not at import
+
+    g, i, j = first_duplicate(np.ascontiguousarray(p), np.ascontiguousarray(n), tol.duplicate)
     if g >= 0:
         where = f"grasp {g}: " if p.shape[0] > 1 else ""
         raise InvalidInputError(
             f"{where}contacts {i} and {j} are duplicates (same point and normal); remove one"
         )
-
-
-@njit()
-def _first_duplicate(p: FloatArray, n: FloatArray, tol: float) -> tuple[int, int, int]:  # pragma: no cover
-    """First (grasp, i, j), i < j, with |p_i - p_j| <= tol * (largest distance) and |n_i - n_j| <= tol.
-
-    ``(-1, -1, -1)`` when there is none. One pass over the k^2 pairs of each grasp, no k x k table.
-    """
-    B, k, d = p.shape
-    for g in range(B):
-        far = 0.0
-        for i in range(k):
-            for j in range(i + 1, k):
-                s = 0.0
-                for c in range(d):
-                    e = p[g, i, c] - p[g, j, c]
-                    s += e * e
-                if s > far:
-                    far = s
-        lim = (tol * max(np.sqrt(far), 1e-300)) ** 2
-        for i in range(k):
-            for j in range(i + 1, k):
-                s = 0.0
-                sn = 0.0
-                for c in range(d):
-                    e = p[g, i, c] - p[g, j, c]
-                    s += e * e
-                    e = n[g, i, c] - n[g, j, c]
-                    sn += e * e
-                if s <= lim and sn <= tol * tol:
-                    return g, i, j
-    return -1, -1, -1
 
 
 def _check_duplicates_tree(p: FloatArray, n: FloatArray, tol: Tolerances) -> None:
