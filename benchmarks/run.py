@@ -111,9 +111,15 @@ def _rows() -> list[dict[str, str]]:
         return "<br>".join(parts), "-", "linear (slope <= 1.1)"
 
     def dataset(d: Any) -> tuple[str, str, str]:
-        full = d["full corpus, 2 workers"]
-        return (f"{full['objects_per_hour_per_core'] / 3600:.2f} objects/s/core (full corpus)", "-",
-                ">= 1 object/s/core")
+        one = d["subset"]["1 worker"]
+        mini = d["subset"]["1 worker, with minimal grips"]
+        full = d.get("full corpus, 2 workers")
+        text = (f"{one['objects_per_second_per_core']:.2f} objects/s/core; with minimal grips "
+                f"{mini['objects_per_second_per_core']:.2f} (60 objects, 1 worker)")
+        if full:
+            text += (f"; full corpus, 2 workers: {full['objects_per_hour_per_core'] / 3600:.2f} per core"
+                     + (" (an earlier version)" if full.get("from_an_earlier_run") else ""))
+        return text, "-", ">= 1 object/s/core; >= 0.5 with minimal grips"
 
     def cold(d: Any) -> tuple[str, str, str]:
         return (f"cold {d['cold_s']:.0f} s, warm {d['warm_s']:.0f} s ({d['cached_kernels']} kernels)", "-",

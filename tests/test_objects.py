@@ -155,6 +155,28 @@ def _box_tm():
     return trimesh.creation.box(extents=(1, 2, 3))
 
 
+def test_file_refusals_say_whether_repair_loads_them(tmp_path):
+    """A refused file's message says, having tried, whether repair=True loads it and what it changes."""
+    tm = _box_tm()
+    v, f = np.asarray(tm.vertices), np.asarray(tm.faces)
+    open_box = tmp_path / "open.obj"
+    trimesh.Trimesh(v, f[1:], process=False).export(open_box)
+    with pytest.raises(DegenerateGeometryError, match=r"open .*repair=True \(CLI: --repair\) loads it, "
+                                                      r"changing: .*filled") as exc:
+        pd.load(str(open_box))
+    assert "to attempt a repair" not in str(exc.value)
+    assert pd.load(str(open_box), repair=True).volume == pytest.approx(6.0)
+    # a flat sheet encloses nothing: repair cannot make it a solid, and says so
+    sheet = tmp_path / "sheet.obj"
+    trimesh.Trimesh([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0.5, 0.5, 0]],
+                    [[0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4]], process=False).export(sheet)
+    with pytest.raises(DegenerateGeometryError, match=r"repair=True \(CLI: --repair\) does not fix it: "):
+        pd.load(str(sheet))
+    with pytest.raises(DegenerateGeometryError) as plain:
+        pd.load(str(sheet), repair=True)
+    assert "does not fix it" not in str(plain.value)
+
+
 def test_mesh_validation_errors_and_repair():
     tm = _box_tm()
     v, f = np.asarray(tm.vertices), np.asarray(tm.faces)

@@ -193,3 +193,14 @@ def test_a_proof_that_no_grip_exists_is_a_result(tmp_path, capsys):
     assert set(proofs) == {"grip:closure", "grip:minimal"}
     assert json.loads(objects["task_errors"].iloc[0]) == {}
     assert grasps["task"].tolist() == ["grip:equilibrium"] and bool(grasps["equilibrium"].iloc[0])
+
+
+@pytest.mark.parametrize("name", ["TwoJointRobot_w_fixedJoints.urdf"])
+def test_repair_never_refuses_what_loads_as_given(name):
+    """These load by default (the union of their bodies); repair=True used to drop faces first and then
+    refuse them as several bodies. A mesh that loads as given is returned as given."""
+    path = os.path.join(D, name)
+    plain = pd.load(path)
+    fixed = pd.load(path, repair=True)
+    assert fixed.volume == pytest.approx(plain.volume)
+    assert fixed.repairs == plain.repairs and fixed.model == plain.model

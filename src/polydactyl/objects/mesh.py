@@ -14,6 +14,7 @@ counter-clockwise in ``(u, v)`` — the parametrisation of Ponce et al. (1993).
 from __future__ import annotations
 
 import os
+import warnings
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -379,7 +380,8 @@ class Mesh:
             Used in messages.
         repair : bool
             Merge nearby vertices, drop degenerate faces, fill small holes, fix winding and inversion;
-            ``repairs`` lists what changed. Without it any defect raises.
+            ``repairs`` lists what changed. Without it any defect raises. A mesh that loads as given is
+            returned as given: repair never refuses what the default loads.
         body : int, "largest", "union" or None
             For multi-body input: which body (indices are largest-volume first), or ``"union"``: the
             bodies' union as one solid (manifold3d's mesh booleans; inward-facing bodies are turned outward
@@ -420,6 +422,21 @@ class Mesh:
             Open, non-manifold, inconsistently oriented, inside-out, self-intersecting or zero-volume meshes,
             degenerate faces.
         """
+        args = (vertices, faces, name, body, tolerances, analytic_exceptional, check_self_intersection, merge,
+                exact_union)
+        if repair:
+            try:
+                return cls._create(*args, repair=False)
+            except (DegenerateGeometryError, MultiBodyError):
+                pass  # repair it
+        return cls._create(*args, repair=repair)
+
+    @classmethod
+    def _create(cls, vertices: ArrayLike, faces: ArrayLike, name: str, body: int | str | None,
+                tolerances: Tolerances, analytic_exceptional: bool | None,
+                check_self_intersection: bool | None, merge: bool, exact_union: bool, *, repair: bool
+                ) -> Mesh:
+        """:meth:`create` for one value of ``repair`` (repair=True here repairs even a valid mesh)."""
         try:
             v = np.array(vertices, dtype=np.float64)
             f = np.array(faces)
@@ -738,8 +755,11 @@ def _boundary_loops(fa: IntArray) -> list[IntArray]:
     return loops
 
 
+_REPAIR_HINT = "; pass repair=True (CLI: --repair) to attempt a repair"
+
+
 def _raise_defects(rep: SurfaceReport, name: str, repaired: bool) -> None:
-    hint = "" if repaired else "; pass repair=True (CLI: --repair) to attempt a repair"
+    hint = "" if repaired else _REPAIR_HINT
     if rep.degenerate_faces:
         raise DegenerateGeometryError(f"{name}: {rep.degenerate_faces} degenerate (zero-area) faces{hint}")
     if rep.nonmanifold_edges:
@@ -1288,8 +1308,27 @@ def load_mesh(
     InvalidInputError
         Missing file, unknown extension, unreadable content, several bodies without ``body=``.
     DegenerateGeometryError
-        An invalid surface (see :meth:`Mesh.create`).
+        An invalid surface (see :meth:`Mesh.create`). Without ``repair``, the message says whether
+        ``repair=True`` loads the file (and what it would change) or why it does not, having tried it.
     """
     v, f = read_mesh_arrays(path)
-    return Mesh.create(v, f, name=str(path), repair=repair, body=body, tolerances=tolerances,
-                       check_self_intersection=check_self_intersection)
+    try:
+        return Mesh.create(v, f, name=str(path), repair=repair, body=body, tolerances=tolerances,
+                           check_self_intersection=check_self_intersection)
+    except DegenerateGeometryError as exc:
+        if repair:
+            raise
+        # say whether repair would load it, having tried (a refusal that only suggests it is a guess)
+        msg = str(exc).replace(_REPAIR_HINT, "")
+        try:
+            with np.errstate(all="ignore"), warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # trimesh's mass properties of a failed attempt
+                fixed = Mesh._create(v, f, str(path), body, tolerances, None, check_self_intersection, True,
+                                     True, repair=True)
+        except (DegenerateGeometryError, InvalidInputError) as again:
+            why = str(again).replace(f"{path}: ", "", 1)
+            raise DegenerateGeometryError(
+                f"{msg}; repair=True (CLI: --repair) does not fix it: {why}") from None
+        done = "; ".join(fixed.repairs) or "no change recorded"
+        raise DegenerateGeometryError(
+            f"{msg}; repair=True (CLI: --repair) loads it, changing: {done}") from None
