@@ -337,3 +337,40 @@ def test_the_summary_says_where_the_time_went(tmp_path):
     assert s.task_seconds["grips"] == pytest.approx(sum(p["grips"] for p in per), rel=1e-6, abs=1e-5)
     manifest = json.loads((out / "manifest.json").read_text())
     assert manifest["task_seconds"] == pytest.approx(s.task_seconds, rel=1e-6)
+
+
+def test_a_stored_grasp_is_drawn_on_its_object_as_labelled(tmp_path):
+    """dataset_grasp / view DATASET --object --task --rank: the row's contacts lie on the reloaded object."""
+    from polydactyl.dataset import dataset_grasp
+    from polydactyl.io import grasp_documents, parse_grasp
+    from polydactyl.objects.surface_check import require_on_object
+
+    folder = _objects(tmp_path, n=2)
+    out = tmp_path / "ds"
+    build_dataset([folder], out, DatasetOptions(tasks=("grips", "antipodal"), top=3, units="mm"), workers=1)
+    objects, grasps = read_dataset(out)
+    with pytest.raises(InvalidInputError, match="holds 2 objects; pick one with --object"):
+        dataset_grasp(out)
+    o, doc, row = dataset_grasp(out, "box1.stl", "grip:closure")
+    assert o.units == "m" and o.scale == pytest.approx(1e-3)  # loaded as labelled: millimetres
+    want = grasps[(grasps["object_key"] == row["object_key"]) & (grasps["task"] == "grip:closure")]
+    np.testing.assert_allclose(parse_grasp(grasp_documents(doc)[0]).points,
+                               np.array(want.iloc[0]["points"].tolist()))
+    P, N = np.array(want.iloc[0]["points"].tolist()), np.array(want.iloc[0]["normals"].tolist())
+    require_on_object(o, P, N, source="the row", target="its object")
+    _, by_key, _ = dataset_grasp(out, str(row["object_key"])[:8], "antipodal", rank=1)
+    assert by_key["task"] == "antipodal" and by_key["rank"] == 1
+    with pytest.raises(InvalidInputError, match="no grasps of task 'plan:3'; it has"):
+        dataset_grasp(out, "box1.stl", "plan:3")
+    with pytest.raises(InvalidInputError, match="no grasp of rank 7"):
+        dataset_grasp(out, "box1.stl", "antipodal", rank=7)
+    with pytest.raises(InvalidInputError, match="no object match"):
+        dataset_grasp(out, "nothing.stl")
+    pytest.importorskip("plotly", reason="pages need the viz extra")
+    page = tmp_path / "row.html"
+    assert main(["view", str(out), "--object", "box0.stl", "--task", "antipodal", "--html", str(page)]) == 0
+    assert page.stat().st_size > 10_000
+    assert main(["view", str(out), "--object", "box0.stl", "--repair", "--html", str(page)]) != 0
+    (folder / "box0.stl").write_bytes((folder / "box1.stl").read_bytes())  # the file changed since
+    with pytest.raises(InvalidInputError, match="changed since it was labelled"):
+        dataset_grasp(out, "box0.stl")

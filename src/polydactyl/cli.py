@@ -218,15 +218,43 @@ def info(obj: str, as_json: bool, repair: bool, body: str | None, clean: bool, u
 @click.option("--html", "html_path", required=True, metavar="FILE.html", type=_HTML,
               help="The page to write (self-contained HTML; needs the viz extra).")
 @click.option("--title", default=None, help="The page's title (default: the object and the result).")
-def view_cmd(obj: str, result: str | None, html_path: str, title: str | None) -> None:
+@click.option("--object", "object_key", default=None, metavar="KEY",
+              help="OBJECT is a dataset folder: the object whose grasp to draw (its key, a unique prefix of "
+                   "it, or its file's name; default: the only one).")
+@click.option("--task", default=None, metavar="TASK",
+              help="Dataset: the grasp's task, e.g. grip:closure or plan:3 (default: the object's first).")
+@click.option("--rank", default=0, show_default=True, type=int, help="Dataset: the grasp's rank in its task.")
+def view_cmd(obj: str, result: str | None, html_path: str, title: str | None, object_key: str | None,
+             task: str | None, rank: int) -> None:
     """Write an interactive page of OBJECT and a result on it.
 
     RESULT.json is a grasp document or the --json output of grip, plan, antipodal, concurrent, regions,
     triangle, grope, gait or poses. Meshes and surfaces turn in 3D; gaits and groping play as animations.
+    OBJECT may also be a dataset folder: --object, --task and --rank pick one stored grasp, drawn on its
+    object as it was labelled (same file, units and scale).
     """
+    from pathlib import Path
+
     from .io import read_grasp_dicts, read_json
     from .viz.web import view
 
+    if Path(obj).is_dir() and (Path(obj) / "objects").is_dir():
+        from .dataset import dataset_grasp
+
+        ctx = click.get_current_context()
+        given = [k for k, v in ctx.meta.get("object_options", {}).items() if v not in (None, False)]
+        if result is not None or given:
+            what = "a RESULT file" if result is not None else "--" + given[0]
+            raise PolydactylError(f"{obj} is a dataset: it records its objects and their loading options, "
+                                  f"so {what} does not apply; pick a grasp with --object, --task, --rank")
+        o, row_doc, row = dataset_grasp(obj, object_key, task, rank)
+        name = Path(str(row["path"])).name
+        view(o, row_doc, html=html_path, title=title or f"{name}: {row_doc['task']}, rank {rank}")
+        click.echo(f"wrote {html_path} ({name}, {row_doc['task']}, rank {rank})")
+        return
+    if object_key is not None or task is not None or rank != 0:
+        raise PolydactylError("--object, --task and --rank pick a grasp of a dataset; OBJECT is not a "
+                              "dataset folder (one with objects/ and grasps/)")
     doc: Any = None
     if result is not None and result.lower().endswith((".jsonl", ".ndjson")):
         doc = read_grasp_dicts(result)  # a list of grasp documents: view draws them as grasps

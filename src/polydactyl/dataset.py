@@ -35,7 +35,9 @@ import numpy as np
 
 from .errors import InvalidInputError, MissingDependencyError, NoGraspExists
 
-__all__ = ["DatasetOptions", "build_dataset", "expand_inputs", "label_object", "read_dataset"]
+__all__ = [
+    "DatasetOptions", "build_dataset", "dataset_grasp", "expand_inputs", "label_object", "read_dataset",
+]
 
 TASKS = ("grips", "minimal", "plan:3", "plan:4", "antipodal", "poses", "verify")
 DEFAULT_TASKS = ("grips", "plan:3", "antipodal")
@@ -725,3 +727,94 @@ def read_dataset(out: str | os.PathLike[str]) -> tuple[Any, Any]:
 
             tables.append(pd.DataFrame(columns=list(columns)))
     return tables[0], tables[1]
+
+
+def dataset_grasp(out: str | os.PathLike[str], object: str | None = None, task: str | None = None,
+                  rank: int = 0) -> tuple[Any, dict[str, Any], dict[str, Any]]:
+    """One stored grasp of a dataset with its object, loaded as it was labelled.
+
+    Parameters
+    ----------
+    out : path-like
+        The dataset folder.
+    object : str, optional
+        The object: its ``object_key`` (or a unique prefix of it), its file's name or path. May be left out
+        when the dataset holds one object.
+    task : str, optional
+        The grasp's task (``grip:closure``, ``plan:3``, ...); default: the first task the object has.
+    rank : int
+        The grasp's rank within its task (0 is the best).
+
+    Returns
+    -------
+    (object, grasp document, object row)
+        The object loaded from its recorded path with the recorded units and scale; the grasp as a grasp
+        document (what ``polydactyl view`` and every reader take); the object's row as a dict.
+
+    Raises
+    ------
+    InvalidInputError
+        No such dataset, object, task or rank (the message lists what there is), or the object's file
+        changed since it was labelled (its sha256 differs).
+    """
+    from .objects import load
+
+    objects, grasps = read_dataset(out)
+    if not len(objects):
+        raise InvalidInputError(f"{out}: the dataset holds no objects")
+    keys = [str(k) for k in objects["object_key"]]
+    paths = [str(p) for p in objects["path"]]
+    if object is None:
+        if len(keys) > 1:
+            raise InvalidInputError(f"{out}: the dataset holds {len(keys)} objects; pick one with --object "
+                                    f"KEY (a key, or a file name), e.g. {keys[0]} ({Path(paths[0]).name})")
+        hit = [0]
+    else:
+        want = str(object)
+        hit = [i for i, k in enumerate(keys) if k == want]
+        hit = hit or [i for i, p in enumerate(paths) if p == want or Path(p).name == want]
+        hit = hit or [i for i, k in enumerate(keys) if k.startswith(want)]
+        if len(hit) != 1:
+            some = ", ".join(f"{k} ({Path(p).name})" for k, p in list(zip(keys, paths, strict=True))[:5])
+            what = "no object" if not hit else f"{len(hit)} objects"
+            raise InvalidInputError(f"{out}: {what} match {want!r}; give a key or a file name, e.g. {some}")
+    row = {k: v for k, v in objects.iloc[hit[0]].to_dict().items()}
+    key = str(row["object_key"])
+    mine = grasps[grasps["object_key"] == key]
+    if not len(mine):
+        errs = row.get("task_errors") or "{}"
+        raise InvalidInputError(f"{out}: object {key} ({Path(str(row['path'])).name}) has no stored grasps "
+                                f"(task errors: {errs})")
+    tasks = list(dict.fromkeys(str(t) for t in mine["task"]))
+    task = tasks[0] if task is None else str(task)
+    if task not in tasks:
+        raise InvalidInputError(f"{out}: object {key} has no grasps of task {task!r}; it has "
+                                f"{', '.join(tasks)}")
+    of_task = mine[mine["task"] == task]
+    ranks = sorted(int(r) for r in of_task["rank"])
+    if isinstance(rank, bool) or not isinstance(rank, (int, np.integer)) or int(rank) not in ranks:
+        raise InvalidInputError(f"{out}: object {key}, task {task}: no grasp of rank {rank!r}; ranks "
+                                f"{ranks[0]}..{ranks[-1]}")
+    g = of_task[of_task["rank"] == int(rank)].iloc[0]
+    path = Path(str(row["path"]))
+    if not path.is_file():
+        raise InvalidInputError(f"{out}: object {key}'s file {path} is gone; it was labelled from there")
+    if hashlib.sha256(path.read_bytes()).hexdigest() != str(row["sha256"]):
+        raise InvalidInputError(f"{out}: {path} changed since it was labelled (its sha256 differs); the "
+                                "stored grasps belong to the old file")
+    opts = json.loads(str(row["options"]))
+    scale = opts.get("scale", 1.0)
+    o = load(str(path), units=opts.get("units"), scale=None if scale == 1.0 else scale)
+    doc = {k: _plain(v) for k, v in g.to_dict().items()}
+    doc = {k: v for k, v in doc.items() if v is not None and not (isinstance(v, float) and math.isnan(v))}
+    doc["object"] = str(path)
+    return o, doc, row
+
+
+def _plain(v: Any) -> Any:
+    """A Parquet cell as plain Python (lists of floats, full precision; JSON text would round)."""
+    if isinstance(v, np.ndarray):
+        return [_plain(x) for x in v] if v.dtype == object else v.tolist()
+    if isinstance(v, np.generic):
+        return v.item()
+    return v

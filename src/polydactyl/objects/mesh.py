@@ -747,7 +747,7 @@ def _boundary_loops(fa: IntArray) -> list[IntArray]:
             if y == x0:
                 break
             loop.append(y)
-            cands = [z for z in nxt[y] if (y, z) not in used]
+            cands = [z for z in nxt.get(y, []) if (y, z) not in used]
             if not cands:
                 break
             x, y = y, cands[0]
@@ -1196,6 +1196,14 @@ def _repair(v: FloatArray, f: IntArray, tol: Tolerances, repairs: list[str]) -> 
         trimesh.repair.fill_holes(tm)
         if len(tm.faces) > before:
             repairs.append(f"filled holes with {len(tm.faces) - before} faces")
+    if not tm.is_watertight:
+        # trimesh fills triangular and quadrilateral holes only: close every other boundary loop with a fan
+        # of triangles about its centroid (the result is validated like any input)
+        V, F, n_loops, n_edges = _fan_fill(np.asarray(tm.vertices), np.asarray(tm.faces))
+        if n_loops:
+            tm = trimesh.Trimesh(V, F, process=False, validate=False)
+            repairs.append(f"closed {n_loops} holes ({n_edges} boundary edges) with triangle fans about "
+                           "their centroids")
     if not tm.is_winding_consistent:
         trimesh.repair.fix_winding(tm)
         repairs.append("made the face winding consistent")
@@ -1205,6 +1213,34 @@ def _repair(v: FloatArray, f: IntArray, tol: Tolerances, repairs: list[str]) -> 
     if len(tm.faces) != nf0 and not repairs:
         repairs.append(f"face count changed from {nf0} to {len(tm.faces)}")
     return np.asarray(tm.vertices, dtype=np.float64), np.asarray(tm.faces, dtype=np.int64)
+
+
+def _fan_fill(v: FloatArray, f: IntArray) -> tuple[FloatArray, IntArray, int, int]:
+    """Close each closed boundary loop with a fan about its centroid: ``(v, f, loops, edges)``.
+
+    A boundary edge ``x -> y`` (its reverse in no face) gets the face ``(y, x, c)``, ``c`` the loop's
+    centroid, so the new faces are wound consistently with the old ones. Open chains (a pinched boundary
+    that does not return to its start) are left alone.
+    """
+    e = np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]])
+    edges = {(int(x), int(y)) for x, y in e}
+    bnd = {(x, y) for x, y in edges if (y, x) not in edges}
+    new_v: list[FloatArray] = []
+    new_f: list[tuple[int, int, int]] = []
+    n_edges = 0
+    for loop in _boundary_loops(f):
+        if len(loop) < 3 or (int(loop[-1]), int(loop[0])) not in bnd:
+            continue
+        c = len(v) + len(new_v)
+        new_v.append(v[loop].mean(axis=0))
+        for i in range(len(loop)):
+            x, y = int(loop[i]), int(loop[(i + 1) % len(loop)])
+            new_f.append((y, x, c))
+        n_edges += len(loop)
+    if not new_v:
+        return v, f, 0, 0
+    return (np.vstack([v, np.array(new_v)]), np.vstack([f, np.array(new_f, dtype=np.int64)]), len(new_v),
+            n_edges)
 
 
 def read_mesh_arrays(path: str | os.PathLike[str]) -> tuple[FloatArray, IntArray]:
