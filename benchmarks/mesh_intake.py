@@ -6,8 +6,9 @@ verdict on repair, which the loader finds by trying it: "loads it, changing: ...
 load succeeds, "does not fix it" when it fails (refusals that repair does not address, such as several bodies
 without ``body=``, say neither). Every repair load records what it changed in ``Mesh.repairs``.
 
-Run: ``python benchmarks/mesh_intake.py [--workers 2]``; writes ``results/mesh_intake.json``. Target (issue
-#31): >= 99.5% of the corpus loads with repair, every repair recorded.
+Run: ``python benchmarks/mesh_intake.py [--workers 2]``; writes ``results/mesh_intake.json``. Each load is
+capped at ``CAP_S`` seconds (recorded as "timeout"). Target (issue #31): >= 99.5% of the corpus loads with
+repair, every repair recorded.
 """
 
 from __future__ import annotations
@@ -35,33 +36,56 @@ def corpus() -> list[str]:
                   + glob.glob(os.path.join(root, "**", "*.urdf"), recursive=True))
 
 
+CAP_S = 60.0  # per load; a load that takes longer is recorded as "timeout"
+
+
+class _Cap(Exception):
+    pass
+
+
+def _alarm(*_: object) -> None:
+    raise _Cap
+
+
 def one(path: str) -> dict:
+    import signal
     import warnings
 
     import polydactyl as pd
     from polydactyl.errors import PolydactylError
 
     warnings.simplefilter("ignore")
+    signal.signal(signal.SIGALRM, _alarm)
     row: dict = {"path": path}
     t0 = time.perf_counter()
     try:
+        signal.setitimer(signal.ITIMER_REAL, CAP_S)
         pd.load(path)
         row["default"] = "ok"
+    except _Cap:
+        row["default"], row["says"] = "timeout", "neither"
     except PolydactylError as exc:
         msg = str(exc)
         row["default"] = type(exc).__name__
         row["message"] = msg
         row["says"] = ("loads" if "repair=True (CLI: --repair) loads it" in msg
                        else "does_not_fix" if "does not fix it" in msg else "neither")
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
     row["default_s"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     try:
+        signal.setitimer(signal.ITIMER_REAL, CAP_S)
         m = pd.load(path, repair=True)
         row["repair"] = "ok"
         row["repairs"] = list(getattr(m, "repairs", ()))
+    except _Cap:
+        row["repair"], row["repair_message"] = "timeout", f"over {CAP_S:g} s"
     except PolydactylError as exc:
         row["repair"] = type(exc).__name__
         row["repair_message"] = str(exc)
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
     row["repair_s"] = time.perf_counter() - t0
     return row
 
@@ -100,6 +124,8 @@ def main() -> None:
         "default_refusals_by_type": dict(Counter(r["default"] for r in refused)),
         "refusals_with_a_wrong_repair_verdict": wrong,
         "refusals_with_no_repair_verdict_by_type": dict(neither),
+        "slowest_repair_loads_s": sorted(([round(r["repair_s"], 1), r["path"]] for r in rows),
+                                         reverse=True)[:10],
         "still_refused_with_repair": [{"path": r["path"], "error": r.get("repair_message", "")[:300]}
                                       for r in rows if r["repair"] != "ok"],
     }

@@ -469,6 +469,10 @@ class Mesh:
             if (not exact_union or body not in (None, "union") or len(f) > SELF_INTERSECTION_AUTO_FACES
                     or not _winding_closed(f)):
                 raise
+            if _flat(v, f):
+                # a closed surface around (almost) no volume (a sheet, or a sheet whose holes repair closed)
+                # bounds no solid to take, and CGAL spends minutes on such coplanar input
+                raise
             V, F, note = _exact_union(v, f)
             if V is None:
                 exc.args = (f"{exc}; {note}",)
@@ -914,6 +918,14 @@ def _pieces(v: FloatArray, f: IntArray, lab: IntArray, n: int, tol: Tolerances, 
             return f"body {b} is not a manifold solid ({m.status()})"
         parts.append(m)
     return parts, hulls
+
+
+def _flat(v: FloatArray, f: IntArray) -> bool:
+    """The surface encloses at most 1e-9 of its bounding box's volume (in absolute value)."""
+    t = v[f]
+    vol = abs(float(np.einsum("ij,ij->i", t[:, 0], np.cross(t[:, 1], t[:, 2])).sum()) / 6.0)
+    box = float(np.prod(np.maximum(np.ptp(v, axis=0), 1e-300)))
+    return vol <= 1e-9 * box or not np.isfinite(vol)
 
 
 def _winding_closed(f: IntArray) -> bool:

@@ -898,6 +898,11 @@ def _shrunk(rg: _Region, z: FloatArray, lam: float) -> _Region:
     return _Region(rg.face, rg.o, rg.a, rg.b, rg.n, rg.A, lam * rg.h + (1 - lam) * (rg.A @ zq), rg.centre)
 
 
+def _cross3(a: FloatArray, b: FloatArray) -> FloatArray:
+    """``a x b`` of two 3-vectors (np.cross costs 20x more on one pair, called thousands of times)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
 def _tuple_lp(
     regs: list[_Region], c0: FloatArray, rho: float, t_fixed: float | None = None,
     rng: np.random.Generator | None = None, centre: bool = False, slack: float = 0.0,
@@ -932,9 +937,9 @@ def _tuple_lp(
             A_eq[2, base + 1] = taua
         elif rg.b is not None:
             A_eq[:3, base] = rg.n
-            A_eq[3:6, base] = np.cross(rel, rg.n)
-            A_eq[3:6, base + 1] = np.cross(rg.a, rg.n) / rho
-            A_eq[3:6, base + 2] = np.cross(rg.b, rg.n) / rho
+            A_eq[3:6, base] = _cross3(rel, rg.n)
+            A_eq[3:6, base + 1] = _cross3(rg.a, rg.n) / rho
+            A_eq[3:6, base + 2] = _cross3(rg.b, rg.n) / rho
         A_eq[D, base] = 1.0
         # region: A (beta, gamma) - h alpha <= 0
         for r in range(len(rg.h)):
