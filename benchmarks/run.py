@@ -132,6 +132,11 @@ def _rows() -> list[dict[str, str]]:
                 f"import numpy, scipy.optimize {r['import numpy, scipy.optimize']['median_s']:.2f} s",
                 "import <= 1 s, --help <= 0.5 s")
 
+    def intake(d: Any) -> tuple[str, str, str]:
+        return (f"{100 * d['default_share']:.1f}% / {100 * d['repair_share']:.1f}% of {d['files']:,} files "
+                f"({len(d['refusals_with_a_wrong_repair_verdict'])} wrong repair verdicts)", "-",
+                ">= 99.5% with repair")
+
     row("batched force-closure decisions, 3 contacts x 8-edge pyramids", "closure_throughput", closure(3))
     row("batched force-closure decisions, 4 contacts x 8-edge pyramids", "closure_throughput", closure(4))
     row("exact cones, margin=False (pyramids, then the SOCP), 3 contacts", "closure_throughput", exact(3))
@@ -143,6 +148,7 @@ def _rows() -> list[dict[str, str]]:
     row("dataset, default tasks", "dataset", dataset)
     row("first polydactyl demo without compiled kernels", "cold_start", cold)
     row("start-up", "startup", startup)
+    row("pybullet_data loaded by default / with repair=True", "mesh_intake", intake)
     return rows
 
 
