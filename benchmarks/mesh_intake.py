@@ -20,20 +20,10 @@ from collections import Counter
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+from dataset import corpus  # the same inputs as the dataset benchmark (benchmarks/ is on the path)
+
 HERE = Path(__file__).parent
 RESULTS = HERE / "results"
-
-
-def corpus() -> list[str]:
-    import glob
-    import os
-
-    import pybullet_data
-
-    root = pybullet_data.getDataPath()
-    return sorted(glob.glob(os.path.join(root, "**", "*.obj"), recursive=True)
-                  + glob.glob(os.path.join(root, "**", "*.stl"), recursive=True)
-                  + glob.glob(os.path.join(root, "**", "*.urdf"), recursive=True))
 
 
 CAP_S = 60.0  # per load; a load that takes longer is recorded as "timeout"
