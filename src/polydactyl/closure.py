@@ -714,6 +714,20 @@ def _verdicts(sol: _Solution) -> tuple[Any, Any]:
     return _view(closure, sol.batched), _view(eq, sol.batched)
 
 
+def _closure_of_arrays(
+    arr: ContactArrays, cone: str | ConeModel, torque_reference: ArrayLike | None,
+    torque_scale: ArrayLike | None, tolerances: Tolerances,
+) -> tuple[BoolArray, IntArray, BoolArray]:
+    """``(closure, rank, boundary)`` of contacts validated already (linear cones; no second validation)."""
+    cone_m = parse_cone(cone)
+    if arr.dimension == 3 and arr.model != "frictionless" and cone_m.kind == "exact":
+        raise InvalidInputError("exact 3D cones need the SOCP: call force_closure")
+    sol = _solve_lp(arr, cone_m, torque_reference, torque_scale, "simplex", tolerances)
+    margin = _closure_margin(sol)
+    D = 3 if sol.dimension == 2 else 6
+    return (margin > tolerances.boundary) & (sol.rank == D), sol.rank, np.abs(margin) <= tolerances.boundary
+
+
 def force_closure(
     points: ArrayLike,
     normals: ArrayLike,

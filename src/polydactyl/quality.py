@@ -46,7 +46,7 @@ import numpy as np
 from ._hull import HULL_DEGENERATE, HULL_FAILED, HULL_OK, hull_offsets, hull_offsets_batch
 from ._tol import DEFAULT_TOLERANCES, Tolerances
 from ._typing import ArrayLike, FloatArray, IntArray
-from .closure import force_closure
+from .closure import _closure_of_arrays
 from .contact import ConeModel, ContactArrays, ContactModel, as_contact_arrays, parse_cone, tangent_basis
 from .errors import InvalidInputError, SolverError
 from .wrench import default_torque_frame, primitive_wrenches
@@ -582,13 +582,9 @@ def epsilon(
         normalize, tolerances, support_ok=True,
     )
     B, _, D = W.shape
-    fc = force_closure(
-        arr.points, arr.normals, arr.mu, cone=c, model=arr.model, torsion=arr.torsion,
-        torque_reference=ref, torque_scale=rho, tolerances=tolerances,
-    )
-    closure = np.atleast_1d(np.asarray(fc.closure, dtype=bool))
-    rank = np.atleast_1d(np.asarray(fc.rank))
-    bnd = np.atleast_1d(np.asarray(fc.boundary, dtype=bool))
+    # the contacts are validated already: decide closure on them as they are (force_closure would validate
+    # them again, a third of the time of one small epsilon)
+    closure, rank, bnd = _closure_of_arrays(arr, c, ref, rho, tolerances)
     value = np.zeros(B)
     direction = np.full((B, D), np.nan)
     reasons = [""] * B
