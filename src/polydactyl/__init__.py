@@ -55,6 +55,13 @@ _WHERE = {
     "Superquadric": ".objects",
     "SurfaceOfRevolution": ".objects",
     "load": ".objects",
+    "CertifiedTolerances": ".robust",
+    "Perturbation": ".robust",
+    "RobustEpsilon": ".robust",
+    "PerturbedGrasps": ".robust",
+    "perturb": ".robust",
+    "certified_tolerances": ".robust",
+    "robust_epsilon": ".robust",
     "PhysicsSettings": ".physics",
     "Verification": ".physics",
     "verify": ".physics",
@@ -131,6 +138,15 @@ if TYPE_CHECKING:
         volume,
     )
     from .reactive import EnclosingTriangle, grope, min_enclosing_triangle, parallel_jaw
+    from .robust import (
+        CertifiedTolerances,
+        Perturbation,
+        PerturbedGrasps,
+        RobustEpsilon,
+        certified_tolerances,
+        perturb,
+        robust_epsilon,
+    )
     from .synthesis import Grip, Plan, PlannedGrasp, grip, plan
     from .wrench import cross2, hat, wrench, wrench_map
 
@@ -180,6 +196,13 @@ __all__ = [
     "parse_cone",
     "PeriodicSpline",
     "PhysicsSettings",
+    "CertifiedTolerances",
+    "Perturbation",
+    "RobustEpsilon",
+    "PerturbedGrasps",
+    "perturb",
+    "certified_tolerances",
+    "robust_epsilon",
     "Plan",
     "plan",
     "PlannedGrasp",
