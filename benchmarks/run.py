@@ -28,7 +28,7 @@ BENCHMARKS = [
     "epsilon_throughput", "planner_vs_baseline", "grip_retention", "antipodal_face_pairs",
     "enclosing_triangle", "groping", "passive_dynamics", "gait_acceptance", "regions", "projection",
     "physics_agreement", "physics_speed", "gripper_poses", "linf_epsilon", "startup", "icr", "budgets",
-    "corpus_synthesis", "memory_audit", "cold_start",
+    "corpus_synthesis", "memory_audit", "cold_start", "robust_epsilon",
 ]
 RESULTS = HERE / "results"
 DOC = HERE.parent / "docs" / "performance.md"
@@ -145,7 +145,15 @@ def _rows() -> list[dict[str, str]]:
     row("L-infinity epsilon", "linf_epsilon", linf)
     row("MSS grip reduction on one big wrench set", "grip_scaling", grip)
     row("peak memory against input size", "memory_audit", memory)
+    def robust(d: Any) -> tuple[str, str, str]:
+        by = d["evaluations_per_second"]["by_fingers"]
+        dex = sorted(r["dexnet_ms_per_evaluation"] for r in d["rows"])[len(d["rows"]) // 2]
+        return (f"{by['3']:,.0f} / {by['4']:,.0f} perturbed evaluations/s (3 / 4 contacts); "
+                f"{d['negatives']['negatives_per_second']:.0f} negatives/s",
+                f"Dex-Net's recipe {dex:.0f} ms per evaluation", ">= 10,000 evaluations/s")
+
     row("dataset, default tasks", "dataset", dataset)
+    row("robust epsilon, 100 perturbations per grasp", "robust_epsilon", robust)
     row("first polydactyl demo without compiled kernels", "cold_start", cold)
     row("start-up", "startup", startup)
     row("pybullet_data loaded by default / with repair=True", "mesh_intake", intake)

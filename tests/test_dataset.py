@@ -39,7 +39,7 @@ def _table(out):
     o = objects.drop(columns=[c for c in drop if c in objects])
     o = o.sort_values("object_key").reset_index(drop=True)
     g = grasps.drop(columns=[c for c in drop if c in grasps])
-    g = g.sort_values(["object_key", "task", "rank"]).reset_index(drop=True)
+    g = g.sort_values(["object_key", "task", "label", "rank"]).reset_index(drop=True)
     return o, g
 
 
@@ -374,3 +374,82 @@ def test_a_stored_grasp_is_drawn_on_its_object_as_labelled(tmp_path):
     (folder / "box0.stl").write_bytes((folder / "box1.stl").read_bytes())  # the file changed since
     with pytest.raises(InvalidInputError, match="changed since it was labelled"):
         dataset_grasp(out, "box0.stl")
+
+
+def _decide(r):
+    P, N = np.array(r["points"].tolist()), np.array(r["normals"].tolist())
+    kw = {"torque_reference": np.asarray(r["torque_reference"]), "torque_scale": r["torque_scale"]}
+    if str(r["cone"]).startswith("pyramid"):
+        kw["cone"] = r["cone"]
+    if r["model"] == "soft":
+        kw.update(model="soft", torsion=r["torsion"])
+    return pd.force_closure(P, N, r["mu"], **kw)
+
+
+def test_negatives_and_robustness_labels(tmp_path):
+    """Each negative fails as its reason says (decided again); positives have consistent robustness labels."""
+    folder = _objects(tmp_path, n=2)
+    out = tmp_path / "ds"
+    opts = DatasetOptions(tasks=("grips", "plan:3", "antipodal"), top=2, evaluations=300, negatives=2,
+                          robust=16)
+    s = build_dataset([folder], out, opts, workers=1)
+    assert s.done == 2
+    objects, g = read_dataset(out)
+    for (key, task), grp in g.groupby(["object_key", "task"]):
+        assert (grp.label == "negative").sum() == 2 * (grp.label == "positive").sum(), (key, task)
+    neg, pos = g[g.label == "negative"], g[g.label == "positive"]
+    assert set(neg.reason) <= {"no_equilibrium", "not_closure"}
+    assert set(neg.sampling) == {"near_miss", "random"}
+    assert pos.reason.isna().all() and set(pos.sampling) == {"synthesis"}
+    radius = dict(zip(objects.object_key, objects.largest_radius, strict=True))
+    for _, r in neg.iterrows():
+        c = _decide(r)
+        fails = not c.equilibrium if r.task == "grip:equilibrium" else not c.closure
+        assert fails, r.task
+        assert (r.reason == "no_equilibrium") == (not c.equilibrium)
+        assert r.epsilon == 0.0 and r.forces is None
+        assert r.robust_epsilon is None or np.isnan(r.robust_epsilon)
+        if r.sampling == "near_miss":  # a positive's fingers, moved by less than the object's size
+            same = (pos.object_key == r.object_key) & (pos.task == r.task) & (pos["rank"] == r.source_rank)
+            src = pos[same]
+            assert len(src) == 1
+            moved = np.array(r.points.tolist()) - np.array(src.iloc[0].points.tolist())
+            moved = np.linalg.norm(moved, axis=1)
+            assert moved.max() < radius[r.object_key]
+    for _, r in pos.iterrows():
+        assert 0 <= r.robust_q05 <= r.robust_q25 <= r.robust_q50 and 0 <= r.robust_closure <= 1
+        assert 0 <= r.robust_epsilon
+        if r.force_closure:
+            assert 0 <= r.mu_min <= r.mu + 1e-12 and r.com_radius > 0
+            if r.model != "soft":
+                assert len(r.contact_radius) == r.fingers and min(r.contact_radius) >= 0
+
+
+def test_a_certified_grasp_that_physics_drops_is_a_negative(tmp_path, monkeypatch):
+    """With the verify task, a positive whose simulation fails becomes a fails_physics negative."""
+    from polydactyl import physics
+
+    class Dropped:
+        holds = False
+
+        def counts(self):
+            return {"held": 0, "escaped": 3}
+
+    monkeypatch.setattr(physics, "verify", lambda o, doc: Dropped())
+    box = tmp_path / "box.stl"
+    import trimesh
+
+    trimesh.creation.box(extents=(0.06, 0.04, 0.03)).export(box)
+    res = label_object(box, DatasetOptions(tasks=("grips", "verify"), negatives=1))
+    rows = res["grasps"]
+    verified = [r for r in rows if r["verify_holds"] is not None]
+    assert verified and all(r["label"] == "negative" and r["reason"] == "fails_physics" for r in verified)
+    # the sampled negatives are not simulated
+    assert all(r["verify_holds"] is None for r in rows if r["sampling"] != "synthesis")
+
+
+def test_bad_negative_and_robust_options_are_refused():
+    with pytest.raises(InvalidInputError, match="negatives"):
+        DatasetOptions(negatives=-1)
+    with pytest.raises(InvalidInputError, match="robust"):
+        DatasetOptions(robust=True)

@@ -222,3 +222,28 @@ def test_soft_grasps_have_no_contact_radius_and_bad_input_is_refused():
         pd.Perturbation(translation=-1.0)
     with pytest.raises(InvalidInputError, match="keep"):
         pd.certified_tolerances(box, P, N, keep=1.0)
+
+
+def test_quality_robust_on_the_command_line(tmp_path, capsys):
+    """``quality --robust`` reports what the library computes for the same grasp and seed."""
+    import json
+
+    from polydactyl.cli import main
+
+    box = pd.load("box:2,1,0.5")
+    g = pd.plan(box, 3, 0.5, top=1, seed=0, evaluations=600).best
+    f = tmp_path / "g.json"
+    f.write_text(json.dumps(g.to_dict("box:2,1,0.5", 0.5)))
+    assert main(["quality", str(f), "--object", "box:2,1,0.5", "--robust", "--samples", "30", "--seed", "4",
+                 "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    r = pd.robust_epsilon(box, g.points, g.normals, 0.5, samples=30, seed=4)
+    t = pd.certified_tolerances(box, g.points, g.normals, 0.5)
+    assert out["robust"]["mean"] == pytest.approx(r.mean, rel=1e-9)
+    assert out["tolerances"]["mu_min"] == pytest.approx(t.mu_min)
+    assert np.allclose(out["tolerances"]["contact_radius"], t.contact_radius)
+    assert main(["quality", str(f), "--robust"]) == 2
+    assert "--object" in capsys.readouterr().err
+    assert main(["quality", str(f), "--object", "box:2,1,0.5", "--robust", "--samples", "10"]) == 0
+    text = capsys.readouterr().out
+    assert "robust epsilon" in text and "contact radii" in text and "smallest mu" in text

@@ -660,12 +660,21 @@ def concurrent(obj: str, alpha: float, family: int | None, mu: float, as_json: b
               help="3D pyramid model: pyramid:M or pyramid:M:circumscribed (2D cones are exact).")
 @click.option("--task", default=None, metavar="W1,W2,...",
               help="Also report the largest resistible external wrench along this direction (D numbers).")
+@click.option("--robust", is_flag=True,
+              help="Also robust epsilon (perturbed object pose, finger placement, friction, centre of mass) "
+              "and the certified tolerances (contact radii, smallest friction, centre-of-mass radius); needs "
+              "--object.")
+@click.option("--samples", type=_COUNT, default=100, show_default=True, help="Perturbations for --robust.")
+@click.option("--seed", type=click.IntRange(0, 2**32 - 1), default=0, show_default=True,
+              help="Seed of the perturbations.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
-def quality(grasp: str, obj: str | None, mu: float | None, cone: str, task: str | None,
-            as_json: bool) -> None:
+def quality(grasp: str, obj: str | None, mu: float | None, cone: str, task: str | None, robust: bool,
+            samples: int, seed: int, as_json: bool) -> None:
     """Grasp quality of GRASP.json: epsilon (L1, L-infinity), volume, smallest singular value."""
     from .quality import quality_report
 
+    if robust and obj is None:
+        raise PolydactylError("--robust perturbs the grasp on its object: give --object OBJECT")
     doc = _one_grasp(grasp, normals_optional=obj is not None)
     if obj is not None:
         import dataclasses
@@ -684,6 +693,8 @@ def quality(grasp: str, obj: str | None, mu: float | None, cone: str, task: str 
         except ValueError:
             raise PolydactylError(f"--task must be comma-separated numbers, got {task!r}") from None
     out = quality_report(doc, mu=mu, cone=cone, task=direction)
+    if robust:
+        out.update(_robust_report(o, doc, mu, cone, samples, seed))
     if as_json:
         _echo_json(out)
         return
@@ -700,6 +711,36 @@ def quality(grasp: str, obj: str | None, mu: float | None, cone: str, task: str 
         res = out["resistance"]
         click.echo(f"resistance       {res['value']:.6g} along {res['direction']}")
     click.echo(f"torque ref       {_short(out['torque_reference'])}  scale {out['torque_scale']:.6g}")
+    if robust:
+        r, t = out["robust"], out["tolerances"]
+        q = r["quantiles"]
+        click.echo(f"robust epsilon   mean {r['mean']:.6g}  q05 {q['q05']:.6g}  q25 {q['q25']:.6g}  "
+                   f"median {q['q50']:.6g}  closure in {100 * r['closure_probability']:.3g}% of "
+                   f"{r['samples']} perturbations ({100 * r['lost_contact']:.3g}% lost a contact)")
+        radii = "not certified for soft contacts" if t["contact_radius"] is None else \
+            ", ".join("whole surface" if x is None else f"{x:.4g}" for x in t["contact_radius"])
+        click.echo(f"contact radii    {radii}  (keeping {100 * t['keep']:.3g}% of epsilon)")
+        click.echo(f"smallest mu      {t['mu_min']:.4g} (closure there; within {t['mu_precision']:.2g})")
+        com = "any" if t["com_radius"] is None else f"{t['com_radius']:.4g}"
+        click.echo(f"com radius       {com}  (epsilon keeps {100 * t['keep']:.3g}%)")
+
+
+def _robust_report(o: Any, doc: Any, mu: float | None, cone: str, samples: int, seed: int
+                   ) -> dict[str, Any]:
+    """``quality --robust``: robust epsilon and certified tolerances in the object's frame."""
+    from .robust import certified_tolerances, robust_epsilon
+
+    mus = np.unique(np.asarray(doc.mu, dtype=float)) if mu is None else np.array([mu])
+    if len(mus) > 1:
+        raise PolydactylError("--robust needs one friction coefficient for every contact: pass --mu")
+    m = float(mus[0]) if len(mus) else 0.0
+    soft = doc.model == "soft" or bool(np.any(np.asarray(doc.torsion) > 0))
+    tors = float(np.max(doc.torsion)) if soft else 0.0
+    kw: dict[str, Any] = {"model": "soft" if soft else "hard", "torsion": tors, "cone": cone}
+    r = robust_epsilon(o, doc.points, doc.normals, m, samples=samples, seed=seed, **kw)
+    t = certified_tolerances(o, doc.points, doc.normals, m, **kw)
+    return {"robust": r.to_dict(), "tolerances": t.to_dict(),
+            "robust_frame": "torques about the object's centroid over its largest radius"}
 
 
 @cli.command("plan")
@@ -1190,6 +1231,11 @@ def _regions_icr(obj: str, from_path: str | None, keep: float, fingers: int, mu:
 @click.option("--budget", type=_SECONDS, default=None,
               help="A cap in seconds per planning task (results then depend on the machine's load).")
 @click.option("--time-limit", type=_SECONDS, default=120.0, show_default=True, help="Seconds per object.")
+@click.option("--negatives", type=click.IntRange(0, 100), default=0, show_default=True, metavar="R",
+              help="Failing grasps kept per positive, each with its reason (near misses and random ones).")
+@click.option("--robust", type=click.IntRange(0, 10_000), default=0, show_default=True, metavar="N",
+              help="Robustness labels from N perturbations per positive (robust epsilon, certified "
+              "tolerances); 0: none.")
 @click.option("--workers", type=click.IntRange(1, 1024), default=None,
               help="Local processes [default: all cores].")
 @click.option("--scheduler", default=None, metavar="tcp://HOST:PORT",
@@ -1198,7 +1244,8 @@ def _regions_icr(obj: str, from_path: str | None, keep: float, fingers: int, mu:
 @click.option("--json", "as_json", is_flag=True, help="Print the run's summary as JSON.")
 def dataset_cmd(inputs: tuple[str, ...], out_dir: str, tasks: str, gripper: str, units: str | None,
                 scale: float, mu: float, top: int,
-                evaluations: int, budget: float | None, time_limit: float, workers: int | None,
+                evaluations: int, budget: float | None, time_limit: float, negatives: int, robust: int,
+                workers: int | None,
                 scheduler: str | None, resume: bool,
                 as_json: bool) -> None:
     """Label objects (files, folders, globs) into a resumable Parquet grasp dataset.
@@ -1211,7 +1258,7 @@ def dataset_cmd(inputs: tuple[str, ...], out_dir: str, tasks: str, gripper: str,
         raise click.UsageError("--workers and --scheduler exclude each other")
     opts = DatasetOptions(tasks=tuple(t.strip() for t in tasks.split(",") if t.strip()), mu=mu, top=top,
                           evaluations=evaluations, budget=budget, time_limit=time_limit, gripper=gripper,
-                          units=units, scale=scale)
+                          units=units, scale=scale, negatives=negatives, robust=robust)
     summary = build_dataset(inputs, out_dir, opts, workers=workers, scheduler=scheduler, resume=resume)
     if as_json:
         _echo_json(summary.to_dict())

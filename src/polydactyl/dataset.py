@@ -42,7 +42,7 @@ __all__ = [
 TASKS = ("grips", "minimal", "plan:3", "plan:4", "antipodal", "poses", "verify")
 DEFAULT_TASKS = ("grips", "plan:3", "antipodal")
 INPUT_EXTENSIONS = (".stl", ".obj", ".ply", ".off", ".glb", ".urdf", ".json")
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
 
 OBJECT_COLUMNS = (
     "object_key", "path", "sha256", "version", "options", "schema", "name", "kind", "dimension", "vertices",
@@ -54,8 +54,14 @@ GRASP_COLUMNS = (
     "object_key", "task", "rank", "fingers", "dimension", "points", "normals", "forces", "mu", "model",
     "cone", "torsion", "torque_reference", "torque_scale", "equilibrium", "force_closure", "margin",
     "epsilon", "finger_radius", "clearance", "min_edge_distance", "seconds", "verify_holds", "verify_held",
-    "verify_escaped", "gripper", "pose", "width", "opening", "robustness")
+    "verify_escaped", "gripper", "pose", "width", "opening", "robustness", "label", "reason", "sampling",
+    "source_rank", "robust_epsilon", "robust_q05", "robust_q25", "robust_q50", "robust_closure",
+    "robust_lost_contact", "contact_radius", "mu_min", "com_radius")
 """The columns of ``grasps/*.parquet``."""
+ROBUST_COLUMNS = ("robust_epsilon", "robust_q05", "robust_q25", "robust_q50", "robust_closure",
+                  "robust_lost_contact", "contact_radius", "mu_min", "com_radius")
+NEGATIVE_REASONS = ("no_equilibrium", "not_closure", "collides", "unreachable", "fails_physics")
+"""Why a ``negative`` row fails (docs/datasets.md)."""
 
 
 def _need(module: str) -> Any:
@@ -99,6 +105,13 @@ class DatasetOptions:
     gripper : str
         The gripper of the ``poses`` task (a built-in name or a spec file).
     seed : int
+    negatives : int
+        Failing grasps kept per stored positive (0 to 100), each with its ``reason``: half near misses (the
+        positive's fingers perturbed until the grasp fails), half random contacts that fail; for ``poses``,
+        refused poses (``collides``, ``unreachable``). See docs/datasets.md.
+    robust : int
+        Perturbations per positive for the robustness labels (0: none): robust epsilon's mean and
+        quantiles, and the certified tolerances (:mod:`polydactyl.robust`).
     units : {"m", "cm", "mm", "in"}, optional
         The unit of the mesh files' coordinates (see :func:`polydactyl.load`): every object is converted to
         metres. URDFs are in metres already. Undeclared (the default), each file keeps its own numbers; the
@@ -118,6 +131,8 @@ class DatasetOptions:
     gripper: str = "franka"
     units: str | None = None
     scale: float = 1.0
+    negatives: int = 0
+    robust: int = 0
 
     def __post_init__(self) -> None:
         bad = [t for t in self.tasks if t not in TASKS and not (t.startswith("plan:") and t[5:].isdigit())]
@@ -130,6 +145,10 @@ class DatasetOptions:
             raise InvalidInputError(f"mu must be a positive number, got {self.mu!r}")
         if not (isinstance(self.top, int) and 1 <= self.top <= 1000):
             raise InvalidInputError(f"top must be an integer in [1, 1000], got {self.top!r}")
+        for name, hi in (("negatives", 100), ("robust", 10_000)):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int) or not 0 <= v <= hi:
+                raise InvalidInputError(f"{name} must be an integer in [0, {hi}], got {v!r}")
         ev = self.evaluations
         if isinstance(ev, bool) or not isinstance(ev, int) or not 1 <= ev <= 10**9:
             raise InvalidInputError(f"evaluations must be an integer in [1, 1e9], got {ev!r}")
@@ -236,6 +255,8 @@ def _grasp_row(key: str, task: str, rank: int, points: Any, normals: Any, *, mu:
         "min_edge_distance": None if ed is None or not np.isfinite(ed).any() else float(np.min(ed)),
         "seconds": float(seconds), "verify_holds": None, "verify_held": None, "verify_escaped": None,
         "gripper": None, "pose": None, "width": None, "opening": None, "robustness": None,
+        "label": "positive", "reason": None, "sampling": "synthesis", "source_rank": None,
+        **dict.fromkeys(ROBUST_COLUMNS),
     }
 
 
@@ -287,8 +308,13 @@ def label_object(path: str | os.PathLike[str], options: DatasetOptions) -> dict[
                 raise _Timeout
             ts = time.perf_counter()
             try:
-                grasps += _run_task(task, o, key, options, size, ref, scale, deadline, force_closure, epsilon,
-                                    none_exist)
+                rows = _run_task(task, o, key, options, size, ref, scale, deadline, force_closure, epsilon,
+                                 none_exist)
+                if options.robust:
+                    _robust_rows(o, rows, options)
+                if options.negatives:
+                    rows += _negatives(o, key, rows, options, ref, scale)
+                grasps += rows
             except _Timeout:
                 raise
             except NoGraspExists as exc:  # a proof that none exists: an answer, not a failure
@@ -415,28 +441,164 @@ def _run_task(task: str, o: Any, key: str, opt: DatasetOptions, size: Any, ref: 
         from .grippers import gripper_poses
 
         ts = time.perf_counter()
-        gp = gripper_poses(o, opt.gripper, mu=opt.mu, top=opt.top, seed=opt.seed)
+        gp = gripper_poses(o, opt.gripper, mu=opt.mu, top=opt.top, seed=opt.seed,
+                           rejected=opt.negatives * min(opt.top, 1000))
         dt = (time.perf_counter() - ts) / max(1, len(gp))
         torsion = float(gp.settings["torsion"])
-        for r, p in enumerate(gp.poses):
+        n = opt.negatives * len(gp.poses)
+        labelled = [(p, None) for p in gp.poses] + gp.rejected[:n]
+        tn = time.perf_counter()
+        first = len(gp.poses)
+        for i, (p, why) in enumerate(labelled):
+            if i == first:
+                tn = time.perf_counter()
             c = force_closure(p.contacts, p.normals, opt.mu, model="soft", torsion=torsion, cone="pyramid:8",
                               torque_reference=ref, torque_scale=scale)
-            row = _grasp_row(key, task, r, p.contacts, p.normals, mu=opt.mu, model="soft", cone="pyramid:8",
-                             torsion=torsion, closure=c, epsilon=p.epsilon, ref=ref, scale=scale,
-                             size=FingerSize(0.0, float(gp.settings["pad_clearance"])), seconds=dt,
-                             edge_distance=edge_distance(o, p.contacts))
+            row = _grasp_row(key, task, i if why is None else i - first, p.contacts, p.normals, mu=opt.mu,
+                             model="soft", cone="pyramid:8", torsion=torsion, closure=c, epsilon=p.epsilon,
+                             ref=ref, scale=scale, size=FingerSize(0.0, float(gp.settings["pad_clearance"])),
+                             seconds=dt, edge_distance=edge_distance(o, p.contacts))
             row.update(gripper=gp.gripper.name, pose=p.pose.tolist(), width=p.width, opening=p.opening,
                        robustness=p.robustness)
+            if why is not None:
+                row.update(label="negative", reason=why, sampling="refused_pose", forces=None)
             rows.append(row)
+        for row in rows[first:]:  # what labelling them cost (refusing them was part of the search)
+            row["seconds"] = (time.perf_counter() - tn) / (len(rows) - first)
         return rows
     raise InvalidInputError(f"unknown task {task!r}")
+
+
+def _robust_rows(o: Any, rows: list[dict[str, Any]], opt: DatasetOptions) -> None:
+    """Fill the robustness columns of a task's positives (polygons and meshes; see polydactyl.robust)."""
+    from .errors import PolydactylError
+    from .objects import Mesh, Polygon
+    from .robust import certified_tolerances, robust_epsilon
+
+    if not isinstance(o, (Polygon, Mesh)):
+        return
+    groups: dict[tuple[Any, ...], list[dict[str, Any]]] = {}
+    for r in rows:
+        if r["label"] == "positive":
+            g = (r["task"], r["fingers"], r["mu"], r["model"], r["torsion"], r["cone"])
+            groups.setdefault(g, []).append(r)
+    for (_, _, mu, model, torsion, cone), grp in groups.items():
+        P = np.array([r["points"] for r in grp])
+        N = np.array([r["normals"] for r in grp])
+        pyr = cone if str(cone).startswith("pyramid") else "pyramid:8"
+        soft = model == "soft"
+        re = robust_epsilon(o, P, N, mu, model="soft" if soft else "hard", torsion=torsion, cone=pyr,
+                            samples=opt.robust, seed=opt.seed)
+        for i, r in enumerate(grp):
+            r.update(robust_epsilon=float(re.mean[i]), robust_q05=float(re.quantiles[0.05][i]),
+                     robust_q25=float(re.quantiles[0.25][i]), robust_q50=float(re.quantiles[0.5][i]),
+                     robust_closure=float(re.closure_probability[i]),
+                     robust_lost_contact=float(re.lost_contact[i]))
+            if not r["force_closure"]:
+                continue
+            try:
+                t = certified_tolerances(o, P[i], N[i], mu, model=model, torsion=torsion, cone=pyr,
+                                         finger_radius=r["finger_radius"], clearance=r["clearance"])
+            except PolydactylError:  # a contact closer to a sharp edge than the finger's clearance
+                t = certified_tolerances(o, P[i], N[i], mu, model=model, torsion=torsion, cone=pyr,
+                                         finger_radius=0.0, clearance=0.0)
+                t = type(t)(None if t.contact_radius is None else np.zeros(len(P[i])), t.mu_min,
+                            t.mu_precision, t.com_radius, t.keep, t.epsilon, t.seconds)
+            d = t.to_dict()
+            r.update(contact_radius=None if d["contact_radius"] is None else
+                     [math.inf if x is None else x for x in d["contact_radius"]],
+                     mu_min=t.mu_min, com_radius=t.com_radius)
+
+
+def _negatives(o: Any, key: str, rows: list[dict[str, Any]], opt: DatasetOptions, ref: Any, scale: float
+               ) -> list[dict[str, Any]]:
+    """``opt.negatives`` failing grasps per positive of a contact task: near misses, then random ones.
+
+    Near misses: the positive's fingers perturbed (:func:`polydactyl.perturb`: object pose and finger
+    placement, no friction or centre-of-mass change) at doubling sizes until enough draws fail; random: k
+    contacts drawn from a uniform sample of the surface, also making up any shortfall of near misses. A draw
+    fails when it is not in equilibrium (``grip:equilibrium``) or not force closure (every other task) at the
+    task's own friction.
+    """
+    from .closure import force_closure
+    from .objects import Mesh, Polygon
+    from .robust import Perturbation, perturb
+
+    pos = [r for r in rows if r["label"] == "positive" and r["task"] != "poses"]
+    if not pos:
+        return []
+    R = opt.negatives
+    n_near = (R + 1) // 2 if isinstance(o, (Polygon, Mesh)) else 0
+    n_rand = R - n_near
+    pool_P, pool_N = o.sample_boundary(4000, seed=opt.seed) if n_rand else (None, None)
+    out: list[dict[str, Any]] = []
+    count: dict[str, int] = {}
+    for ir, r in enumerate(pos):
+        ts = time.perf_counter()
+        P = np.asarray(r["points"], dtype=np.float64)
+        N = np.asarray(r["normals"], dtype=np.float64)
+        k = len(P)
+        kw: dict[str, Any] = {"torque_reference": ref, "torque_scale": scale}
+        if str(r["cone"]).startswith("pyramid"):
+            kw["cone"] = r["cone"]
+        if r["model"] == "soft":
+            kw.update(model="soft", torsion=r["torsion"])
+        need_eq = r["task"] == "grip:equilibrium"
+        found: list[tuple[Any, Any, Any, str]] = []
+
+        def take(Q: Any, M: Any, how: str, want: int, found: list[tuple[Any, Any, Any, str]] = found,
+                 kw: dict[str, Any] = kw, need_eq: bool = need_eq, mu: float = r["mu"]) -> None:
+            c = force_closure(Q, M, mu, **kw)
+            ok = np.atleast_1d(c.equilibrium if need_eq else c.closure)
+            for j in np.flatnonzero(~ok)[: max(0, want)]:
+                found.append((Q[j], M[j], c[int(j)], how))
+
+        if n_near:
+            size = 1.0
+            for attempt in range(6):
+                pert = Perturbation(0.02 * size, 0.02 * size, 0.02 * size, 0.0, 0.0)
+                d = perturb(o, P, N, r["mu"], perturbation=pert, samples=8 * n_near, seed=opt.seed + attempt)
+                v = np.flatnonzero(d.valid[0])
+                if len(v):
+                    take(d.points[0, v], d.normals[0, v], "near_miss", n_near - len(found))
+                if len(found) >= n_near:
+                    break
+                size *= 2.0
+        if n_rand and pool_P is not None and pool_N is not None:
+            rng = np.random.default_rng([opt.seed, ir, k])
+            want = R - len(found)
+            for _ in range(4):
+                idx = rng.integers(0, len(pool_P), size=(16 * want, k))
+                srt = np.sort(idx, axis=1)
+                idx = idx[np.all(srt[:, 1:] != srt[:, :-1], axis=1)] if k > 1 else idx
+                if len(idx):
+                    take(pool_P[idx], pool_N[idx], "random", R - len(found))
+                if len(found) >= R:
+                    break
+        dt = (time.perf_counter() - ts) / max(1, len(found))
+        for Q, M, c, how in found:
+            rank = count.get(r["task"], 0)
+            count[r["task"]] = rank + 1
+            row = _grasp_row(key, r["task"], rank, Q, M, mu=r["mu"], model=r["model"], cone=r["cone"],
+                             torsion=r["torsion"], closure=c, epsilon=0.0, ref=ref, scale=scale,
+                             size=_Size(r["finger_radius"], r["clearance"]), seconds=dt)
+            why = "no_equilibrium" if not bool(c.equilibrium) else "not_closure"
+            row.update(label="negative", reason=why, sampling=how, source_rank=r["rank"], forces=None)
+            out.append(row)
+    return out
+
+
+@dataclass(frozen=True)
+class _Size:
+    radius: float
+    clearance: float
 
 
 def _verify_rows(o: Any, rows: list[dict[str, Any]]) -> None:
     from .physics import verify
 
     for r in rows:
-        if r["dimension"] != 3:
+        if r["dimension"] != 3 or r["label"] != "positive":
             continue
         doc = {"contacts": [{"point": p, "normal": n}
                             for p, n in zip(r["points"], r["normals"], strict=True)],
@@ -445,6 +607,8 @@ def _verify_rows(o: Any, rows: list[dict[str, Any]]) -> None:
         v = verify(o, doc)
         c = v.counts()
         r.update(verify_holds=bool(v.holds), verify_held=c["held"], verify_escaped=c["escaped"])
+        if not v.holds:  # certified, but the simulation lets it go: a negative for a learner
+            r.update(label="negative", reason="fails_physics")
 
 
 # ------------------------------------------------------------------------------------------ writing

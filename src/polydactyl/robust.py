@@ -1,6 +1,6 @@
 r"""Robustness labels of a grasp: robust epsilon under perturbations, and certified tolerances.
 
-Two kinds of label, for datasets and for :command:`polydactyl quality --robust`:
+Two kinds of label, for datasets and for ``polydactyl quality --robust``:
 
 **Robust epsilon** (:func:`robust_epsilon`), the label of Dex-Net (Mahler et al. 2016, 2017): the mean and
 quantiles of Ferrari–Canny's L1 epsilon over random perturbations of the grasp. Each finger is a line: it
@@ -442,6 +442,14 @@ def robust_epsilon(
 # ------------------------------------------------------------------------------------------ tolerances
 
 
+def _cross_norm(u: FloatArray, e: FloatArray) -> Any:
+    """``|u x e|`` for 3-vectors ``u`` (one, or rows), without ``np.cross``'s overhead."""
+    x = u[..., 1] * e[2] - u[..., 2] * e[1]
+    y = u[..., 2] * e[0] - u[..., 0] * e[2]
+    z = u[..., 0] * e[1] - u[..., 1] * e[0]
+    return np.sqrt(x * x + y * y + z * z)
+
+
 def _region_radius(region: Any, o: Any) -> float:
     """Distance from a region's contact to its boundary (pieces' edges not shared with a neighbour piece)."""
     p = np.asarray(region.point, dtype=np.float64)
@@ -485,14 +493,14 @@ def _region_radius(region: Any, o: Any) -> float:
                 L = float(np.linalg.norm(e))
                 if L == 0:
                     continue
-                off = max(np.linalg.norm(np.cross(a - A, e)), np.linalg.norm(np.cross(b - A, e))) / L
+                off = max(_cross_norm(a - A, e), _cross_norm(b - A, e)) / L
                 if off > tol:
                     continue  # this side of the piece is not on the triangle's edge (u, v)
                 others = [h for h in edge_faces.get((min(u, v), max(u, v)), []) if h != f]
                 covered = []
                 for h in others:
                     q = piece_of[h]
-                    dist = np.linalg.norm(np.cross(q - A, e), axis=1) / L
+                    dist = _cross_norm(q - A, e) / L
                     on = q[dist <= tol]
                     if len(on) >= 2:
                         s = (on - A) @ e / L**2

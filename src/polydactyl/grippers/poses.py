@@ -125,6 +125,7 @@ class GripperPoses:
     collision_free: int
     seconds: float
     settings: dict[str, Any] = field(default_factory=dict)
+    rejected: list[tuple[GripperPose, str]] = field(default_factory=list, repr=False)
 
     def __len__(self) -> int:
         return len(self.poses)
@@ -422,7 +423,7 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
                   pairs: int = 400, angles: int = 24, margin: float = 0.01, perturbations: int = 32,
                   pose_error: tuple[float, float] = (0.005, math.radians(5.0)), robust_top: int = 300,
                   chords_per_pair: int | None = None, target_chords: int = 2000,
-                  pad_clearance: float | None = None, seed: int = 0) -> GripperPoses:
+                  pad_clearance: float | None = None, rejected: int = 0, seed: int = 0) -> GripperPoses:
     """Collision-free parallel-jaw poses on a mesh, ranked by quality (see the module docstring).
 
     Parameters
@@ -455,6 +456,11 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
         Translation (object units) and rotation (radians) bounds of the perturbations.
     robust_top : int
         Robustness is scored for the ``robust_top`` collision-free poses of highest epsilon; the rest keep 0.
+    rejected : int
+        Keep up to this many refused poses in ``GripperPoses.rejected``, each with its reason: ``collides``
+        (a pose whose palm or a finger meets the object, spread evenly over the refused ones) or
+        ``unreachable`` (the witness chord of an antipodal pair too wide or too narrow for the stroke, at the
+        first approach angle). Their ``epsilon`` is the contacts' own; ``robustness`` is 0.
     seed : int
 
     Returns
@@ -515,6 +521,7 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
         rest = rng0.choice(fits[pairs // 2:], size=pairs - pairs // 2, replace=False)
         fits = np.concatenate([fits[: pairs // 2], np.sort(rest)])
     chords, faces = [], []
+    wide: list[tuple[FloatArray, tuple[int, int]]] = []
     for fk in fits:
         i, j = (int(x) for x in fp.faces[fk])
         ok, ch, _ = face_pair_witness(m, i, j, mu, T)
@@ -522,6 +529,16 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
         if ok and g.min_opening <= w <= g.max_opening and w > 0:
             chords.append(ch)
             faces.append((i, j))
+    if rejected:
+        # pairs no pose can take: every chord of the pair misses the stroke (their witness chords, spread)
+        miss = np.flatnonzero((cw > g.max_opening) | (cw < g.min_opening))
+        spread = np.linspace(0, len(miss) - 1, min(len(miss), rejected)).astype(int) if len(miss) \
+            else np.zeros(0, dtype=np.int64)
+        for fk in miss[spread]:
+            i, j = (int(x) for x in fp.faces[fk])
+            ok, ch, _ = face_pair_witness(m, i, j, mu, T)
+            if ok and float(np.linalg.norm(ch[1] - ch[0])) > 0:
+                wide.append((ch, (i, j)))
     per_pair = chords_per_pair if chords_per_pair is not None else int(
         np.clip(np.ceil(target_chords / max(len(chords), 1)), 1, 200))
     if chords and per_pair > 1:
@@ -561,6 +578,7 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
     t_pairs = time.perf_counter() - t0
     col = _Collider(m.vertices, m.faces)
     free: list[tuple[int, int, float]] = []
+    hits: list[tuple[int, int, float]] = []
     for k in range(len(P)):
         opening = min(g.max_opening, float(W[k]) + 2 * margin)
         boxes = g.boxes(opening)
@@ -569,6 +587,8 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
             R = Rs[k, a]
             if not any(col.box_hits(R, C[k] + R @ boxes[b][1], boxes[b][2]) for b in order):
                 free.append((k, a, opening))
+            elif rejected:
+                hits.append((k, a, opening))
     checked = len(P) * angles
     t_collision = time.perf_counter() - t0 - t_pairs
     eps = np.zeros(len(P))
@@ -598,7 +618,44 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
                            "quality": time.perf_counter() - t0 - t_pairs - t_collision}
     if top is not None:
         out = out[:top]
-    return GripperPoses(out, g, float(mu), len(P), checked, n_free, time.perf_counter() - t0, settings)
+    refused = _refused(m, hits, wide, rejected, P, N, F, W, Rs, C, ang, mu, torsion, g, margin) if rejected \
+        else []
+    return GripperPoses(out, g, float(mu), len(P), checked, n_free, time.perf_counter() - t0, settings,
+                        refused)
+
+
+def _refused(m: Any, hits: list[tuple[int, int, float]], wide: list[tuple[FloatArray, tuple[int, int]]],
+             n: int, P: FloatArray, N: FloatArray, F: IntArray, W: FloatArray, Rs: FloatArray,
+             C: FloatArray, ang: FloatArray, mu: float, torsion: float, g: Any, margin: float
+             ) -> list[tuple[GripperPose, str]]:
+    """Up to ``n`` refused poses: colliding ones spread evenly, then chords outside the stroke."""
+    out: list[tuple[GripperPose, str]] = []
+    n_hit = min(len(hits), n - min(len(wide), n // 2)) if wide else min(len(hits), n)
+    pick = [hits[int(i)] for i in np.linspace(0, len(hits) - 1, n_hit).astype(int)] if n_hit else []
+    if pick:
+        ks = np.array([k for k, _, _ in pick])
+        eps = _two_finger_epsilon(m, P[ks], N[ks], mu, torsion)
+        for (k, a, opening), e in zip(pick, eps, strict=True):
+            pose = np.eye(4)
+            pose[:3, :3] = Rs[k, a]
+            pose[:3, 3] = C[k]
+            out.append((GripperPose(pose, float(W[k]), opening, P[k].copy(), N[k].copy(), F[k].copy(),
+                                    float(e), 0.0, 0.0, float(ang[a])), "collides"))
+    rest = wide[: n - len(out)]
+    if rest:
+        Pw = np.array([ch for ch, _ in rest])
+        Fw = np.array([f for _, f in rest], dtype=np.int64)
+        Nw = np.stack([m.inward_normals[Fw[:, 0]], m.inward_normals[Fw[:, 1]]], axis=1)
+        Ww = np.linalg.norm(Pw[:, 1] - Pw[:, 0], axis=1)
+        Rw = _frames((Pw[:, 1] - Pw[:, 0]) / Ww[:, None], np.zeros(1))
+        eps = _two_finger_epsilon(m, Pw, Nw, mu, torsion)
+        for r in range(len(rest)):
+            pose = np.eye(4)
+            pose[:3, :3] = Rw[r, 0]
+            pose[:3, 3] = 0.5 * (Pw[r, 0] + Pw[r, 1])
+            out.append((GripperPose(pose, float(Ww[r]), float(Ww[r]) + 2 * margin, Pw[r].copy(), Nw[r].copy(),
+                                    Fw[r].copy(), float(eps[r]), 0.0, 0.0, 0.0), "unreachable"))
+    return out
 
 
 @dataclass(frozen=True)
