@@ -743,6 +743,11 @@ def _robust_report(o: Any, doc: Any, mu: float | None, cone: str, samples: int, 
             "robust_frame": "torques about the object's centroid over its largest radius"}
 
 
+_TABLE_HELP = ("The object stands on a table: stable (its most probable resting pose), stable:K, an up "
+               "direction UX,UY,UZ (resting on its lowest point) or UX,UY,UZ,H; unreachable contacts and "
+               "poses that meet the table are excluded.")
+
+
 @cli.command("plan")
 @click.argument("obj", metavar="OBJECT")
 @_object_options
@@ -758,13 +763,14 @@ def _robust_report(o: Any, doc: Any, mu: float | None, cone: str, samples: int, 
               help="The epsilon to maximise.")
 @click.option("--cone", default="pyramid:8", show_default=True, help="3D pyramid model.")
 @click.option("--seed", type=click.IntRange(0, 2**32 - 1), default=0, show_default=True)
+@click.option("--table", "table", default=None, metavar="SPEC", help=_TABLE_HELP)
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
 @click.option("--plot", "plot_path", default=None, metavar="FILE", type=_FIGURE,
               help="Draw the best grasp (PNG, SVG, PDF).")
 @_html_option
 @_finger_options
 def plan_cmd(obj: str, fingers: int, mu: float, top: int, evaluations: int, budget: float | None, norm: str,
-             cone: str, seed: int,
+             cone: str, seed: int, table: str | None,
              as_json: bool, plot_path: str | None, html_path: str | None, finger_radius: float | None,
              clearance: float | None, point_fingers: bool) -> None:
     """Plan the k-finger frictional grasps of largest epsilon on OBJECT, certified force closure.
@@ -776,7 +782,7 @@ def plan_cmd(obj: str, fingers: int, mu: float, top: int, evaluations: int, budg
     o = _load(obj)
     size = _finger_size(o, finger_radius, clearance, point_fingers)
     res = plan(o, fingers, mu, top=top, budget=budget, evaluations=evaluations, norm=norm, cone=cone,
-               seed=seed, finger_radius=size.radius, clearance=size.clearance)
+               seed=seed, finger_radius=size.radius, clearance=size.clearance, table=table)
     if plot_path is not None:
         from .viz.results import plot_plan
 
@@ -1233,6 +1239,7 @@ def _regions_icr(obj: str, from_path: str | None, keep: float, fingers: int, mu:
 @click.option("--time-limit", type=_SECONDS, default=120.0, show_default=True, help="Seconds per object.")
 @click.option("--negatives", type=click.IntRange(0, 100), default=0, show_default=True, metavar="R",
               help="Failing grasps kept per positive, each with its reason (near misses and random ones).")
+@click.option("--table", "table", default=None, metavar="SPEC", help=_TABLE_HELP)
 @click.option("--robust", type=click.IntRange(0, 10_000), default=0, show_default=True, metavar="N",
               help="Robustness labels from N perturbations per positive (robust epsilon, certified "
               "tolerances); 0: none.")
@@ -1244,7 +1251,8 @@ def _regions_icr(obj: str, from_path: str | None, keep: float, fingers: int, mu:
 @click.option("--json", "as_json", is_flag=True, help="Print the run's summary as JSON.")
 def dataset_cmd(inputs: tuple[str, ...], out_dir: str, tasks: str, gripper: str, units: str | None,
                 scale: float, mu: float, top: int,
-                evaluations: int, budget: float | None, time_limit: float, negatives: int, robust: int,
+                evaluations: int, budget: float | None, time_limit: float, negatives: int,
+                table: str | None, robust: int,
                 workers: int | None,
                 scheduler: str | None, resume: bool,
                 as_json: bool) -> None:
@@ -1258,7 +1266,7 @@ def dataset_cmd(inputs: tuple[str, ...], out_dir: str, tasks: str, gripper: str,
         raise click.UsageError("--workers and --scheduler exclude each other")
     opts = DatasetOptions(tasks=tuple(t.strip() for t in tasks.split(",") if t.strip()), mu=mu, top=top,
                           evaluations=evaluations, budget=budget, time_limit=time_limit, gripper=gripper,
-                          units=units, scale=scale, negatives=negatives, robust=robust)
+                          units=units, scale=scale, negatives=negatives, robust=robust, table=table)
     summary = build_dataset(inputs, out_dir, opts, workers=workers, scheduler=scheduler, resume=resume)
     if as_json:
         _echo_json(summary.to_dict())
@@ -1372,12 +1380,13 @@ def verify_cmd(obj: str, grasp_path: str, model: str | None, mu: float | None, g
 @click.option("--angles", type=click.IntRange(1, 360), default=24, show_default=True,
               help="Approach directions per chord.")
 @click.option("--shake", is_flag=True, help="Shake-test the reported poses in MuJoCo (the physics extra).")
+@click.option("--table", "table", default=None, metavar="SPEC", help=_TABLE_HELP)
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
 @click.option("--plot", "plot_path", default=None, metavar="FILE", type=_FIGURE,
               help="Draw the best poses (PNG, SVG, PDF).")
 @_html_option
-def poses_cmd(obj: str, gripper: str, mu: float, top: int, angles: int, shake: bool, as_json: bool,
-              plot_path: str | None, html_path: str | None) -> None:
+def poses_cmd(obj: str, gripper: str, mu: float, top: int, angles: int, shake: bool, table: str | None,
+              as_json: bool, plot_path: str | None, html_path: str | None) -> None:
     """Collision-free gripper poses on OBJECT (a mesh or URDF at its real size, in metres).
 
     Parallel jaws: poses from the exact antipodal face pairs, the approach swept about each chord, checked
@@ -1400,8 +1409,12 @@ def poses_cmd(obj: str, gripper: str, mu: float, top: int, angles: int, shake: b
                 f"grippers; {g.name} is a hand (palm poses: the shake test closes two jaws, the figure and "
                 "--angles sweep a jaw chord); drop "
                 f"{'them' if len(given) > 1 else 'it'}, or use --html to see the hand's poses")
-        hp = hand_poses(o, g, mu=mu)
-        doc = {"object": obj, **hp.to_dict(), "warnings": warned}
+        from .table import table_for
+
+        tab = table_for(o, table)
+        hp = hand_poses(o, g, mu=mu, table=tab)
+        doc = {"object": obj, **hp.to_dict(), "warnings": warned,
+               **({} if tab is None else {"table": tab.to_dict()})}
         doc["poses"] = doc["poses"][:top]
         _write_view(o, doc, html_path)
         if as_json:
@@ -1415,7 +1428,7 @@ def poses_cmd(obj: str, gripper: str, mu: float, top: int, angles: int, shake: b
                        f"{_short(hpose.pose[:3, 2].tolist())}  palm x {_short(hpose.pose[:3, 0].tolist())}  "
                        f"epsilon {hpose.epsilon:.4g}")
         return
-    res = gripper_poses(o, g, mu=mu, top=top, angles=angles)
+    res = gripper_poses(o, g, mu=mu, top=top, angles=angles, table=table)
     shaken: list[Any] = []
     if shake:
         from .physics import shake_test

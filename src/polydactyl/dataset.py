@@ -48,7 +48,7 @@ OBJECT_COLUMNS = (
     "object_key", "path", "sha256", "version", "options", "schema", "name", "kind", "dimension", "vertices",
     "faces", "volume", "area", "centroid", "largest_radius", "exceptional", "wrench_rank", "model", "repairs",
     "units", "scale", "finger_radius", "clearance", "task_errors", "timings", "no_grasp_exists", "grasps",
-    "seconds")
+    "seconds", "table")
 """The columns of ``objects/*.parquet`` (docs/datasets.md); an empty dataset reads as frames with them."""
 GRASP_COLUMNS = (
     "object_key", "task", "rank", "fingers", "dimension", "points", "normals", "forces", "mu", "model",
@@ -112,6 +112,11 @@ class DatasetOptions:
     robust : int
         Perturbations per positive for the robustness labels (0: none): robust epsilon's mean and
         quantiles, and the certified tolerances (:mod:`polydactyl.robust`).
+    table : str, optional
+        Every object stands on a table (:func:`polydactyl.table.table_for`: ``stable``, ``stable:K``, an up
+        direction ``"ux,uy,uz"`` or ``"ux,uy,uz,h"``): planned contacts and gripper poses stay above it, and
+        grips or antipodal pairs with a contact a finger cannot reach there become ``unreachable``
+        negatives.
     units : {"m", "cm", "mm", "in"}, optional
         The unit of the mesh files' coordinates (see :func:`polydactyl.load`): every object is converted to
         metres. URDFs are in metres already. Undeclared (the default), each file keeps its own numbers; the
@@ -133,6 +138,7 @@ class DatasetOptions:
     scale: float = 1.0
     negatives: int = 0
     robust: int = 0
+    table: str | None = None
 
     def __post_init__(self) -> None:
         bad = [t for t in self.tasks if t not in TASKS and not (t.startswith("plan:") and t[5:].isdigit())]
@@ -145,6 +151,17 @@ class DatasetOptions:
             raise InvalidInputError(f"mu must be a positive number, got {self.mu!r}")
         if not (isinstance(self.top, int) and 1 <= self.top <= 1000):
             raise InvalidInputError(f"top must be an integer in [1, 1000], got {self.top!r}")
+        if self.table is not None:
+            t = self.table
+            ok = isinstance(t, str) and (t == "stable" or (t.startswith("stable:") and t[7:].isdigit()))
+            if isinstance(t, str) and not ok:
+                try:
+                    ok = 2 <= len([float(x) for x in t.split(",")]) <= 4
+                except ValueError:
+                    ok = False
+            if not ok:
+                raise InvalidInputError(f"table must be stable, stable:K, an up direction 'ux,uy,uz' or "
+                                        f"'ux,uy,uz,h', got {t!r}")
         for name, hi in (("negatives", 100), ("robust", 10_000)):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, int) or not 0 <= v <= hi:
@@ -295,6 +312,13 @@ def label_object(path: str | os.PathLike[str], options: DatasetOptions) -> dict[
         except Exception as exc:  # noqa: BLE001 - recorded, never raised
             return {"key": key, "object": row, "grasps": [], "error": f"{type(exc).__name__}: {exc}"}
         row.update(_object_columns(o, info))
+        try:
+            from .table import table_for
+
+            tab = table_for(o, options.table)
+        except Exception as exc:  # noqa: BLE001 - recorded, never raised
+            return {"key": key, "object": row, "grasps": [], "error": f"table: {type(exc).__name__}: {exc}"}
+        row["table"] = None if tab is None else json.dumps(tab.to_dict())
         timings["load"] = time.perf_counter() - t0
         size = FingerSize.auto(o, radius=options.finger_fraction * float(o.largest_radius)) \
             if options.finger_fraction > 0 else FingerSize()
@@ -309,11 +333,13 @@ def label_object(path: str | os.PathLike[str], options: DatasetOptions) -> dict[
             ts = time.perf_counter()
             try:
                 rows = _run_task(task, o, key, options, size, ref, scale, deadline, force_closure, epsilon,
-                                 none_exist)
+                                 none_exist, tab)
+                if tab is not None:
+                    _unreachable(rows, tab, scale)
                 if options.robust:
                     _robust_rows(o, rows, options)
                 if options.negatives:
-                    rows += _negatives(o, key, rows, options, ref, scale)
+                    rows += _negatives(o, key, rows, options, ref, scale, tab)
                 grasps += rows
             except _Timeout:
                 raise
@@ -371,7 +397,7 @@ def _object_columns(o: Any, info: dict[str, Any]) -> dict[str, Any]:
 
 def _run_task(task: str, o: Any, key: str, opt: DatasetOptions, size: Any, ref: Any, scale: float,
               deadline: float, force_closure: Any, epsilon: Any,
-              none_exist: dict[str, str] | None = None) -> list[dict[str, Any]]:
+              none_exist: dict[str, str] | None = None, tab: Any = None) -> list[dict[str, Any]]:
     from .synthesis import grip, plan
 
     rows: list[dict[str, Any]] = []
@@ -405,7 +431,7 @@ def _run_task(task: str, o: Any, key: str, opt: DatasetOptions, size: Any, ref: 
         left = max(1e-3, deadline - time.perf_counter())
         cap = left if opt.budget is None else min(opt.budget, left)
         res = plan(o, k, opt.mu, top=opt.top, budget=cap, evaluations=opt.evaluations, seed=opt.seed,
-                   finger_radius=size.radius, clearance=size.clearance)
+                   finger_radius=size.radius, clearance=size.clearance, table=tab)
         if res.capped and (opt.budget is None or left < opt.budget):
             raise _Timeout
         dt = (time.perf_counter() - ts) / max(1, len(res.grasps))
@@ -442,7 +468,7 @@ def _run_task(task: str, o: Any, key: str, opt: DatasetOptions, size: Any, ref: 
 
         ts = time.perf_counter()
         gp = gripper_poses(o, opt.gripper, mu=opt.mu, top=opt.top, seed=opt.seed,
-                           rejected=opt.negatives * min(opt.top, 1000))
+                           rejected=opt.negatives * min(opt.top, 1000), table=tab)
         dt = (time.perf_counter() - ts) / max(1, len(gp))
         torsion = float(gp.settings["torsion"])
         n = opt.negatives * len(gp.poses)
@@ -467,6 +493,17 @@ def _run_task(task: str, o: Any, key: str, opt: DatasetOptions, size: Any, ref: 
             row["seconds"] = (time.perf_counter() - tn) / (len(rows) - first)
         return rows
     raise InvalidInputError(f"unknown task {task!r}")
+
+
+def _unreachable(rows: list[dict[str, Any]], tab: Any, scale: float) -> None:
+    """Positives with a contact no finger of their size can reach above the table become negatives."""
+    for r in rows:
+        if r["label"] != "positive" or r["task"] == "poses":
+            continue  # gripper poses are placed above the table already
+        ok = tab.reachable(np.asarray(r["points"]), np.asarray(r["normals"]), r["finger_radius"],
+                           tol=1e-9 * scale)
+        if not np.all(ok):
+            r.update(label="negative", reason="unreachable")
 
 
 def _robust_rows(o: Any, rows: list[dict[str, Any]], opt: DatasetOptions) -> None:
@@ -510,8 +547,8 @@ def _robust_rows(o: Any, rows: list[dict[str, Any]], opt: DatasetOptions) -> Non
                      mu_min=t.mu_min, com_radius=t.com_radius)
 
 
-def _negatives(o: Any, key: str, rows: list[dict[str, Any]], opt: DatasetOptions, ref: Any, scale: float
-               ) -> list[dict[str, Any]]:
+def _negatives(o: Any, key: str, rows: list[dict[str, Any]], opt: DatasetOptions, ref: Any, scale: float,
+               tab: Any = None) -> list[dict[str, Any]]:
     """``opt.negatives`` failing grasps per positive of a contact task: near misses, then random ones.
 
     Near misses: the positive's fingers perturbed (:func:`polydactyl.perturb`: object pose and finger
@@ -583,6 +620,8 @@ def _negatives(o: Any, key: str, rows: list[dict[str, Any]], opt: DatasetOptions
                              torsion=r["torsion"], closure=c, epsilon=0.0, ref=ref, scale=scale,
                              size=_Size(r["finger_radius"], r["clearance"]), seconds=dt)
             why = "no_equilibrium" if not bool(c.equilibrium) else "not_closure"
+            if tab is not None and not np.all(tab.reachable(Q, M, r["finger_radius"], tol=1e-9 * scale)):
+                why = "unreachable"
             row.update(label="negative", reason=why, sampling=how, source_rank=r["rank"], forces=None)
             out.append(row)
     return out

@@ -423,7 +423,8 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
                   pairs: int = 400, angles: int = 24, margin: float = 0.01, perturbations: int = 32,
                   pose_error: tuple[float, float] = (0.005, math.radians(5.0)), robust_top: int = 300,
                   chords_per_pair: int | None = None, target_chords: int = 2000,
-                  pad_clearance: float | None = None, rejected: int = 0, seed: int = 0) -> GripperPoses:
+                  pad_clearance: float | None = None, rejected: int = 0, table: Any = None,
+                  seed: int = 0) -> GripperPoses:
     """Collision-free parallel-jaw poses on a mesh, ranked by quality (see the module docstring).
 
     Parameters
@@ -461,6 +462,9 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
         (a pose whose palm or a finger meets the object, spread evenly over the refused ones) or
         ``unreachable`` (the witness chord of an antipodal pair too wide or too narrow for the stroke, at the
         first approach angle). Their ``epsilon`` is the contacts' own; ``robustness`` is 0.
+    table : Table, str or sequence, optional
+        A support plane under the object (:func:`polydactyl.table.table_for`): a pose with a palm or finger
+        box below it collides (with the table).
     seed : int
 
     Returns
@@ -577,6 +581,11 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
     Rs = _frames(X, ang)
     t_pairs = time.perf_counter() - t0
     col = _Collider(m.vertices, m.faces)
+    from ..table import table_for
+
+    tab = table_for(m, table)
+    if tab is not None:
+        settings["table"] = tab.to_dict()
     free: list[tuple[int, int, float]] = []
     hits: list[tuple[int, int, float]] = []
     for k in range(len(P)):
@@ -585,7 +594,9 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
         order = [1, 2, 0]  # fingers first: they collide most often
         for a in range(angles):
             R = Rs[k, a]
-            if not any(col.box_hits(R, C[k] + R @ boxes[b][1], boxes[b][2]) for b in order):
+            clear = tab is None or tab.boxes_clear([C[k] + R @ b[1] for b in boxes], [R] * len(boxes),
+                                                   [b[2] for b in boxes])
+            if clear and not any(col.box_hits(R, C[k] + R @ boxes[b][1], boxes[b][2]) for b in order):
                 free.append((k, a, opening))
             elif rejected:
                 hits.append((k, a, opening))
@@ -730,7 +741,7 @@ def _fibonacci(n: int) -> FloatArray:
 
 
 def hand_poses(obj: Any, hand: Any = "hand3", mu: float = 0.5, *, grasps: int = 5, directions: int = 64,
-               rolls: int = 8, budget: float = 3.0, seed: int = 0) -> HandPoses:
+               rolls: int = 8, budget: float = 3.0, table: Any = None, seed: int = 0) -> HandPoses:
     """Palm poses for a multi-finger hand from the planner's best grasps (see the module docstring).
 
     Parameters
@@ -745,6 +756,9 @@ def hand_poses(obj: Any, hand: Any = "hand3", mu: float = 0.5, *, grasps: int = 
         Approach directions (a Fibonacci sphere) and roll angles of the palm about each.
     budget : float
         Seconds for the planner.
+    table : Table, str or sequence, optional
+        A support plane under the object (:func:`polydactyl.table.table_for`): the planner keeps contacts
+        reachable above it, and a palm box below it is refused.
     seed : int
 
     Returns
@@ -759,7 +773,11 @@ def hand_poses(obj: Any, hand: Any = "hand3", mu: float = 0.5, *, grasps: int = 
         if isinstance(val, bool) or not isinstance(val, int) or not 1 <= val <= 10_000:
             raise InvalidInputError(f"{name} must be an integer in [1, 10000], got {val!r}")
     r = h.fingertip_radius
-    pl = plan(m, fingers=h.fingers, mu=mu, top=grasps, budget=budget, seed=seed, finger_radius=r, clearance=r)
+    from ..table import table_for
+
+    tab = table_for(m, table)
+    pl = plan(m, fingers=h.fingers, mu=mu, top=grasps, budget=budget, seed=seed, finger_radius=r, clearance=r,
+              table=tab)
     col = _Collider(m.vertices, m.faces)
     A = _fibonacci(directions)
     rolls_a = np.arange(rolls) * (2 * np.pi / rolls)
@@ -791,7 +809,8 @@ def hand_poses(obj: Any, hand: Any = "hand3", mu: float = 0.5, *, grasps: int = 
                 x = np.cos(ro) * u + np.sin(ro) * v
                 R = np.stack([x, np.cross(z, x), z], axis=1)
                 checked += 1
-                if col.box_hits(R, o + R @ pc, pe):
+                below = tab is not None and not tab.boxes_clear(o + R @ pc, R, pe)
+                if below or col.box_hits(R, o + R @ pc, pe):
                     continue
                 pose = np.eye(4)
                 pose[:3, :3] = R

@@ -123,6 +123,8 @@ class Plan:
     capped : bool
         True when the time cap (``budget``) ended the search before its evaluation budget: the result then
         depends on the machine's speed and load.
+    table : Table or None
+        The support plane every contact was kept reachable above (:mod:`polydactyl.table`).
     """
 
     grasps: list[PlannedGrasp]
@@ -137,6 +139,7 @@ class Plan:
     history: list[tuple[float, float]]
     size: FingerSize = field(default_factory=FingerSize)
     capped: bool = False
+    table: Any = None
 
     @property
     def best(self) -> PlannedGrasp:
@@ -149,6 +152,7 @@ class Plan:
             "object": self.object, "fingers": self.fingers, "mu": self.mu, "norm": self.norm,
             "cone": self.cone, "evaluated": self.evaluated, "seconds": self.seconds, "pool": self.pool,
             "capped": self.capped, **self.size.to_dict(),
+            **({} if self.table is None else {"table": self.table.to_dict()}),
             "results": [g.to_dict(self.object, self.mu, self.size) for g in self.grasps],
         }
 
@@ -232,6 +236,7 @@ def plan(
     seed: int = 0,
     finger_radius: float | None = None,
     clearance: float | None = None,
+    table: Any = None,
 ) -> Plan:
     """Plan the best k-finger frictional grasps on an object by epsilon.
 
@@ -266,6 +271,9 @@ def plan(
         No contact closer than this to a sharp edge (:mod:`polydactyl.fingers`; default: the finger
         radius): the pool keeps only the samples that clear the edges. Zero lets epsilon-optimal contacts
         run to the faces' borders, where torque arms are longest.
+    table : Table, str or sequence, optional
+        A support plane under the object (:func:`polydactyl.table.table_for`: ``"stable"``, ``"stable:K"``,
+        an up direction, ...): the pool keeps only contacts a fingertip can reach with the object on it.
 
     Returns
     -------
@@ -307,6 +315,16 @@ def plan(
                 f"no boundary point of {getattr(obj, 'name', 'the object')} is {size.clearance:.3g} from its "
                 "sharp edges; lower clearance"
             )
+        P, Nn, ed = P[ok], Nn[ok], ed[ok]
+        npool = len(P)
+    from ..table import table_for
+
+    tab = table_for(obj, table)
+    if tab is not None:
+        ok = tab.reachable(P, Nn, size.radius, tol=1e-9 * float(obj.largest_radius))
+        if not ok.any():
+            raise InfeasibleError(f"no boundary point of {getattr(obj, 'name', 'the object')} can be reached "
+                                  "above the table")
         P, Nn, ed = P[ok], Nn[ok], ed[ok]
         npool = len(P)
     tree = cKDTree(P)
@@ -436,5 +454,5 @@ def plan(
     return Plan(
         grasps=grasps, object=str(getattr(obj, "name", "object")), fingers=k, mu=mu, norm=norm,
         cone=grasps[0].quality.cone, evaluated=evaluated, seconds=time.perf_counter() - t0, pool=npool,
-        history=history, size=size, capped=capped,
+        history=history, size=size, capped=capped, table=tab,
     )

@@ -126,6 +126,28 @@ class _Page:
             opacity=opacity, flatshading=True, showlegend=True, hoverinfo="skip",
             lighting={"ambient": 0.55, "diffuse": 0.8, "specular": 0.1}))
 
+    def table(self, up: Any, height: float, centre: Any) -> None:
+        """The support plane ``up . x = height``: a square (a segment in 2D) under ``centre``."""
+        u = np.asarray(up, dtype=float)
+        u = u / np.linalg.norm(u)
+        c = np.asarray(centre, dtype=float)
+        foot = c - (c @ u - float(height)) * u
+        half = 1.25 * self.size
+        if self.dim == 2:
+            t = np.array([-u[1], u[0]])
+            ends = np.array([foot - half * t, foot + half * t])
+            self.traces.append(self.go.Scatter(x=ends[:, 0], y=ends[:, 1], mode="lines", name="table",
+                                               line={"color": "#8c7b6b", "width": 4}))
+            return
+        a = np.array([1.0, 0.0, 0.0]) if abs(u[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+        e1 = a - (a @ u) * u
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(u, e1)
+        C = np.array([foot + half * (s1 * e1 + s2 * e2) for s1, s2 in ((-1, -1), (1, -1), (1, 1), (-1, 1))])
+        self.traces.append(self.go.Mesh3d(x=C[:, 0], y=C[:, 1], z=C[:, 2], i=[0, 0], j=[1, 2], k=[2, 3],
+                                          name="table", color="#8c7b6b", opacity=0.35, showlegend=True,
+                                          hoverinfo="name"))
+
     def points(self, P: FloatArray, name: str, color: str, size: float = 7, symbol: str = "circle",
                text: Sequence[str] | None = None) -> None:
         P = np.atleast_2d(np.asarray(P, dtype=float))
@@ -421,6 +443,10 @@ def view(obj: Any = None, result: Any = None, *, html: str | os.PathLike[str] | 
     except (KeyError, TypeError, ValueError, IndexError) as exc:
         raise InvalidInputError(f"a malformed {kind} document ({type(exc).__name__}: {exc}); view the "
                                 "unedited --json output of the command that made it") from None
+    tab = doc.get("table") or (doc.get("settings") or {}).get("table") if isinstance(doc, dict) else None
+    if isinstance(tab, dict) and "up" in tab and "height" in tab and len(tab["up"]) == dim:
+        page.table(tab["up"], float(tab["height"]), o.centroid if o is not None else np.zeros(dim))
+        heading += ", on its table"
     fig = page.figure(title or f"{short_name(str(name), 48)}: {heading}", frames, labels)
     if html is not None:
         write_html(fig, html)
