@@ -1225,7 +1225,7 @@ def _regions_icr(obj: str, from_path: str | None, keep: float, fingers: int, mu:
 @click.option("--out", "out_dir", required=True, metavar="DIR", type=_FOLDER,
               help="The dataset folder (Parquet tables).")
 @click.option("--tasks", default="grips,plan:3,antipodal", show_default=True,
-              help="Comma-separated: grips, minimal, plan:K, antipodal, poses, verify.")
+              help="Comma-separated: grips, minimal, plan:K, antipodal, poses, relabel, verify.")
 @click.option("--gripper", default="franka", show_default=True, help="The gripper of the poses task.")
 @click.option("--units", type=click.Choice(["m", "cm", "mm", "in"]), default=None, help=_UNITS_HELP)
 @click.option("--scale", type=_Real(0.0, 1e12, lo_open=True), default=1.0, metavar="S",
@@ -1240,6 +1240,9 @@ def _regions_icr(obj: str, from_path: str | None, keep: float, fingers: int, mu:
 @click.option("--negatives", type=click.IntRange(0, 100), default=0, show_default=True, metavar="R",
               help="Failing grasps kept per positive, each with its reason (near misses and random ones).")
 @click.option("--table", "table", default=None, metavar="SPEC", help=_TABLE_HELP)
+@click.option("--relabel", "relabel_src", default=None, metavar="FORMAT:PATH",
+              help="For the relabel task: another dataset's grasp file, or a folder of them named like the "
+              "objects (formats: polydactyl formats).")
 @click.option("--robust", type=click.IntRange(0, 10_000), default=0, show_default=True, metavar="N",
               help="Robustness labels from N perturbations per positive (robust epsilon, certified "
               "tolerances); 0: none.")
@@ -1252,7 +1255,7 @@ def _regions_icr(obj: str, from_path: str | None, keep: float, fingers: int, mu:
 def dataset_cmd(inputs: tuple[str, ...], out_dir: str, tasks: str, gripper: str, units: str | None,
                 scale: float, mu: float, top: int,
                 evaluations: int, budget: float | None, time_limit: float, negatives: int,
-                table: str | None, robust: int,
+                table: str | None, relabel_src: str | None, robust: int,
                 workers: int | None,
                 scheduler: str | None, resume: bool,
                 as_json: bool) -> None:
@@ -1266,7 +1269,8 @@ def dataset_cmd(inputs: tuple[str, ...], out_dir: str, tasks: str, gripper: str,
         raise click.UsageError("--workers and --scheduler exclude each other")
     opts = DatasetOptions(tasks=tuple(t.strip() for t in tasks.split(",") if t.strip()), mu=mu, top=top,
                           evaluations=evaluations, budget=budget, time_limit=time_limit, gripper=gripper,
-                          units=units, scale=scale, negatives=negatives, robust=robust, table=table)
+                          units=units, scale=scale, negatives=negatives, robust=robust, table=table,
+                          relabel=relabel_src)
     summary = build_dataset(inputs, out_dir, opts, workers=workers, scheduler=scheduler, resume=resume)
     if as_json:
         _echo_json(summary.to_dict())
@@ -1284,6 +1288,90 @@ def dataset_cmd(inputs: tuple[str, ...], out_dir: str, tasks: str, gripper: str,
         click.echo(f"  failed: {f['path']}: {f['error']}")
     if len(summary.failures) > 10:
         click.echo(f"  ... and {len(summary.failures) - 10} more (see {summary.out}/failures/)")
+
+
+@cli.command("formats")
+@click.option("--json", "as_json", is_flag=True, help="Print the registry as JSON.")
+def formats_cmd(as_json: bool) -> None:
+    """The grasp file formats polydactyl reads and writes, with their frames and sources."""
+    from .formats import REGISTRY
+
+    if as_json:
+        _echo_json({k: c.to_dict() for k, c in REGISTRY.items()})
+        return
+    for c in REGISTRY.values():
+        click.echo(f"{c.name} ({c.kind.replace('_', '-')})\n  source  {c.source}\n  files   {c.files}\n"
+                   f"  frame   {c.frame}\n  scale   {c.scale}\n  object  {c.object_pose}")
+
+
+@cli.command("convert")
+@click.argument("src", metavar="IN")
+@click.argument("dst", metavar="OUT")
+@click.option("--from", "from_fmt", required=True, metavar="FORMAT", help="IN's format (polydactyl formats).")
+@click.option("--to", "to_fmt", required=True, metavar="FORMAT", help="OUT's format.")
+@click.option("--gripper", default="franka", show_default=True,
+              help="The parallel-jaw gripper of the poses (its TCP offset places the frames).")
+@click.option("--object-pose", default=None, metavar="16 NUMBERS",
+              help="GraspNet-1Billion: the object's 4x4 pose in the file's camera frame, row-major, commas.")
+@click.option("--joint-names", default=None, metavar="A,B,...",
+              help="Hand formats whose files name no joints (DexGraspBench): the joints' names, in order.")
+def convert_cmd(src: str, dst: str, from_fmt: str, to_fmt: str, gripper: str, object_pose: str | None,
+                joint_names: str | None) -> None:
+    """Convert a grasp file between dataset formats (the same physical grasps, each format's frame)."""
+    from .formats import convert
+
+    pose = None
+    if object_pose is not None:
+        try:
+            pose = np.array([float(x) for x in object_pose.split(",")]).reshape(4, 4)
+        except ValueError:
+            raise PolydactylError("--object-pose takes 16 comma-separated numbers (row-major 4x4)") from None
+    names = [x.strip() for x in joint_names.split(",")] if joint_names else None
+    n = convert(src, dst, from_fmt, to_fmt, gripper=gripper, object_pose=pose, joint_names=names)
+    click.echo(f"wrote {n} grasps to {dst} ({from_fmt} -> {to_fmt})")
+
+
+@cli.command("relabel")
+@click.argument("grasps", metavar="GRASPS")
+@click.option("--format", "fmt", required=True, metavar="FORMAT",
+              help="GRASPS's format (polydactyl formats).")
+@click.option("--object", "obj", required=True, metavar="OBJECT", help="The object the grasps are of.")
+@click.option("--out", "out_dir", required=True, metavar="DIR", type=_FOLDER, help="The dataset folder.")
+@click.option("--gripper", default="franka", show_default=True, help="The parallel-jaw gripper of the poses.")
+@click.option("--mu", type=_MU, default=0.5, show_default=True, help="Friction of the certification.")
+@click.option("--units", type=click.Choice(["m", "cm", "mm", "in"]), default=None, help=_UNITS_HELP)
+@click.option("--scale", type=_Real(0.0, 1e12, lo_open=True), default=None, metavar="S",
+              help="Multiply the object's coordinates by S [default: the grasp file's object scale].")
+@click.option("--robust", type=click.IntRange(0, 10_000), default=0, show_default=True, metavar="N",
+              help="Robustness labels from N perturbations per certified grasp.")
+@click.option("--json", "as_json", is_flag=True, help="Print the run's summary as JSON.")
+def relabel_cmd(grasps: str, fmt: str, obj: str, out_dir: str, gripper: str, mu: float, units: str | None,
+                scale: float | None, robust: int, as_json: bool) -> None:
+    """Certify another dataset's grasps of OBJECT into a polydactyl dataset (Parquet).
+
+    Each pose is placed open on the mesh, checked for collision and closed until both pads touch; the two
+    contacts are then decided (force closure, epsilon), like polydactyl's own poses.
+    """
+    from .dataset import DatasetOptions, build_dataset
+    from .formats import REGISTRY, read_grasps
+
+    if fmt in REGISTRY and REGISTRY[fmt].kind == "hand":
+        raise PolydactylError(f"{fmt} holds hand configurations: relabelling them needs the hand's "
+                              "kinematics, which polydactyl does not model yet; convert them with polydactyl "
+                              "convert")
+    if scale is None:
+        g = read_grasps(grasps, fmt, gripper=gripper)
+        scale = float(g.object_scale)
+    opts = DatasetOptions(tasks=("relabel",), relabel=f"{fmt}:{grasps}", gripper=gripper, mu=mu, units=units,
+                          scale=scale, robust=robust)
+    summary = build_dataset([obj], out_dir, opts, workers=1)
+    if as_json:
+        _echo_json(summary.to_dict())
+        return
+    click.echo(f"{summary.out}: {summary.grasps} grasps relabelled in {summary.seconds:.1f} s "
+               f"({summary.failed} failed objects; read it with polydactyl.dataset.read_dataset)")
+    for f in summary.failures[:3]:
+        click.echo(f"  failed: {f['path']}: {f['error']}")
 
 
 def _read_grasps(path: str) -> list[Any]:

@@ -39,7 +39,7 @@ __all__ = [
     "DatasetOptions", "build_dataset", "dataset_grasp", "expand_inputs", "label_object", "read_dataset",
 ]
 
-TASKS = ("grips", "minimal", "plan:3", "plan:4", "antipodal", "poses", "verify")
+TASKS = ("grips", "minimal", "plan:3", "plan:4", "antipodal", "poses", "relabel", "verify")
 DEFAULT_TASKS = ("grips", "plan:3", "antipodal")
 INPUT_EXTENSIONS = (".stl", ".obj", ".ply", ".off", ".glb", ".urdf", ".json")
 SCHEMA_VERSION = 2
@@ -56,7 +56,7 @@ GRASP_COLUMNS = (
     "epsilon", "finger_radius", "clearance", "min_edge_distance", "seconds", "verify_holds", "verify_held",
     "verify_escaped", "gripper", "pose", "width", "opening", "robustness", "label", "reason", "sampling",
     "source_rank", "robust_epsilon", "robust_q05", "robust_q25", "robust_q50", "robust_closure",
-    "robust_lost_contact", "contact_radius", "mu_min", "com_radius")
+    "robust_lost_contact", "contact_radius", "mu_min", "com_radius", "source_label")
 """The columns of ``grasps/*.parquet``."""
 ROBUST_COLUMNS = ("robust_epsilon", "robust_q05", "robust_q25", "robust_q50", "robust_closure",
                   "robust_lost_contact", "contact_radius", "mu_min", "com_radius")
@@ -112,6 +112,10 @@ class DatasetOptions:
     robust : int
         Perturbations per positive for the robustness labels (0: none): robust epsilon's mean and
         quantiles, and the certified tolerances (:mod:`polydactyl.robust`).
+    relabel : str, optional
+        ``FORMAT:PATH`` for the ``relabel`` task: certify the grasps another dataset made for each object
+        (:mod:`polydactyl.formats`; FORMAT a key of its registry, PATH a grasp file, or a folder where the
+        file with the object's file name stem is taken), with ``gripper``.
     table : str, optional
         Every object stands on a table (:func:`polydactyl.table.table_for`: ``stable``, ``stable:K``, an up
         direction ``"ux,uy,uz"`` or ``"ux,uy,uz,h"``): planned contacts and gripper poses stay above it, and
@@ -139,6 +143,7 @@ class DatasetOptions:
     negatives: int = 0
     robust: int = 0
     table: str | None = None
+    relabel: str | None = None
 
     def __post_init__(self) -> None:
         bad = [t for t in self.tasks if t not in TASKS and not (t.startswith("plan:") and t[5:].isdigit())]
@@ -188,6 +193,20 @@ class DatasetOptions:
         if not isinstance(self.gripper, str):
             raise InvalidInputError(f"gripper must be a built-in name or a spec file's path, got "
                                     f"{self.gripper!r}")
+        if ("relabel" in self.tasks) != (self.relabel is not None):
+            raise InvalidInputError("the relabel task and relabel='FORMAT:PATH' (CLI: polydactyl relabel, or "
+                                    "--tasks relabel --relabel FORMAT:PATH) go together")
+        if self.relabel is not None:
+            from .formats import REGISTRY
+
+            fmt, _, where = str(self.relabel).partition(":")
+            if fmt not in REGISTRY or REGISTRY[fmt].kind != "parallel_jaw":
+                jaws = [k for k, c in REGISTRY.items() if c.kind == "parallel_jaw"]
+                raise InvalidInputError(f"relabel format {fmt!r}: choose from {', '.join(jaws)} (hand "
+                                        "configurations cannot be relabelled yet: no hand kinematics)")
+            if not where or not Path(where).exists():
+                raise InvalidInputError(f"relabel {self.relabel!r}: {where or 'PATH'} is no grasp file or "
+                                        "folder")
         if "poses" in self.tasks or self.gripper != "franka":
             # refused now, not as one task failure per object after the whole run
             from .grippers import GripperSpec, load_gripper
@@ -196,7 +215,7 @@ class DatasetOptions:
             if not isinstance(g, GripperSpec):
                 raise InvalidInputError(f"gripper {self.gripper!r} is a hand; the poses task places "
                                         "parallel-jaw grippers (franka, robotiq_2f85 or a parallel_jaw spec)")
-            if "poses" not in self.tasks:
+            if "poses" not in self.tasks and "relabel" not in self.tasks:
                 raise InvalidInputError(f"gripper {self.gripper!r} is used only by the poses task, which is "
                                         f"not among the tasks {', '.join(self.tasks)}: add it (--tasks "
                                         "...,poses) or drop --gripper")
@@ -273,6 +292,7 @@ def _grasp_row(key: str, task: str, rank: int, points: Any, normals: Any, *, mu:
         "seconds": float(seconds), "verify_holds": None, "verify_held": None, "verify_escaped": None,
         "gripper": None, "pose": None, "width": None, "opening": None, "robustness": None,
         "label": "positive", "reason": None, "sampling": "synthesis", "source_rank": None,
+        "source_label": None,
         **dict.fromkeys(ROBUST_COLUMNS),
     }
 
@@ -333,7 +353,7 @@ def label_object(path: str | os.PathLike[str], options: DatasetOptions) -> dict[
             ts = time.perf_counter()
             try:
                 rows = _run_task(task, o, key, options, size, ref, scale, deadline, force_closure, epsilon,
-                                 none_exist, tab)
+                                 none_exist, tab, p)
                 if tab is not None:
                     _unreachable(rows, tab, scale)
                 if options.robust:
@@ -397,7 +417,8 @@ def _object_columns(o: Any, info: dict[str, Any]) -> dict[str, Any]:
 
 def _run_task(task: str, o: Any, key: str, opt: DatasetOptions, size: Any, ref: Any, scale: float,
               deadline: float, force_closure: Any, epsilon: Any,
-              none_exist: dict[str, str] | None = None, tab: Any = None) -> list[dict[str, Any]]:
+              none_exist: dict[str, str] | None = None, tab: Any = None, path: Path | None = None
+              ) -> list[dict[str, Any]]:
     from .synthesis import grip, plan
 
     rows: list[dict[str, Any]] = []
@@ -492,7 +513,61 @@ def _run_task(task: str, o: Any, key: str, opt: DatasetOptions, size: Any, ref: 
         for row in rows[first:]:  # what labelling them cost (refusing them was part of the search)
             row["seconds"] = (time.perf_counter() - tn) / (len(rows) - first)
         return rows
+    if task == "relabel":
+        return _relabel_rows(o, key, opt, ref, scale, path)
     raise InvalidInputError(f"unknown task {task!r}")
+
+
+def _relabel_source(opt: DatasetOptions, path: Path | None) -> tuple[str, Path]:
+    fmt, _, where = str(opt.relabel).partition(":")
+    src = Path(where)
+    if src.is_dir():
+        stem = path.stem if path is not None else ""
+        hits = sorted(q for q in src.iterdir() if q.is_file() and q.stem == stem)
+        if not hits:
+            raise InvalidInputError(f"no grasp file named {stem}.* in {src} for this object")
+        src = hits[0]
+    return fmt, src
+
+
+def _relabel_rows(o: Any, key: str, opt: DatasetOptions, ref: Any, scale: float, path: Path | None
+                  ) -> list[dict[str, Any]]:
+    """The ``relabel`` task: another dataset's grasps of this object, certified (polydactyl.formats)."""
+    from .closure import force_closure
+    from .fingers import FingerSize, edge_distance
+    from .formats import read_grasps, relabel
+
+    fmt, src = _relabel_source(opt, path)
+    ts = time.perf_counter()
+    g = read_grasps(src, fmt, gripper=opt.gripper)
+    recs = relabel(g, o, mu=opt.mu)
+    dt = (time.perf_counter() - ts) / max(1, len(recs))
+    rows = []
+    for r in recs:
+        c = None
+        if r["touches"]:
+            c = force_closure(r["contacts"], r["normals"], opt.mu, model="soft", torsion=r["torsion"],
+                              cone="pyramid:8", torque_reference=ref, torque_scale=scale)
+        row = _grasp_row(key, f"relabel:{fmt}", r["index"], r["contacts"], r["normals"], mu=opt.mu,
+                         model="soft", cone="pyramid:8", torsion=r["torsion"], closure=c or _NoContact(),
+                         epsilon=r["epsilon"], ref=ref, scale=scale, size=FingerSize(0.0, 0.0), seconds=dt,
+                         edge_distance=edge_distance(o, r["contacts"]) if r["touches"] else None)
+        row.update(gripper=opt.gripper, pose=np.asarray(r["pose"]).tolist(), width=r["width"],
+                   opening=r["opening"], label=r["label"], reason=r["reason"], sampling="foreign",
+                   source_label=r["source_label"])
+        if row["label"] == "negative":
+            row["forces"] = None
+        rows.append(row)
+    return rows
+
+
+class _NoContact:
+    """The decision of a grasp whose pads touch nothing: neither equilibrium nor closure."""
+
+    closure = False
+    equilibrium = False
+    margin = float("nan")
+    forces = np.zeros((2, 3))
 
 
 def _unreachable(rows: list[dict[str, Any]], tab: Any, scale: float) -> None:
