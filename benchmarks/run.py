@@ -29,6 +29,7 @@ BENCHMARKS = [
     "enclosing_triangle", "groping", "passive_dynamics", "gait_acceptance", "regions", "projection",
     "physics_agreement", "physics_speed", "gripper_poses", "linf_epsilon", "startup", "icr", "budgets",
     "corpus_synthesis", "memory_audit", "cold_start", "robust_epsilon",
+    "relabel",
 ]
 RESULTS = HERE / "results"
 DOC = HERE.parent / "docs" / "performance.md"
@@ -154,6 +155,12 @@ def _rows() -> list[dict[str, str]]:
 
     row("dataset, default tasks", "dataset", dataset)
     row("robust epsilon, 100 perturbations per grasp", "robust_epsilon", robust)
+
+    def relabel(d: Any) -> tuple[str, str, str]:
+        g = d["grasps_per_second"]
+        return (f"{g['median']:,.0f} grasps/s (median; {g['min']:,.0f}-{g['max']:,.0f})", "-", "reported")
+
+    row("relabel 2,000 ACRONYM-style Franka poses per object", "relabel", relabel)
     row("first polydactyl demo without compiled kernels", "cold_start", cold)
     row("start-up", "startup", startup)
     row("pybullet_data loaded by default / with repair=True", "mesh_intake", intake)

@@ -96,11 +96,11 @@ def test_relabelled_poses_agree_with_polydactyl_and_moved_poses_fail(box_poses):
     P = np.concatenate([r["contacts"] for r in rec])
     assert trimesh.proximity.closest_point(tm, P)[1].max() < 1e-9  # the contacts are on the surface
     for r, p in zip(rec, gp.poses, strict=True):
-        assert r["epsilon"] == pytest.approx(p.epsilon, rel=0.3)  # the pads' first touch, near the chord
-        # each contact on its pad's closing line: within the pad around the TCP, across the closing axis
-        R = r["pose"][:3, :3]
-        local = (r["contacts"] - r["pose"][:3, 3]) @ R
-        assert np.all(np.abs(local[:, 1]) <= 0.009 + 1e-9) and np.all(np.abs(local[:, 2]) <= 0.009 + 1e-9)
+        # closing along the line of action finds the very chord the pose was made from
+        assert np.allclose(np.sort(r["contacts"], axis=0), np.sort(p.contacts, axis=0), atol=1e-9)
+        assert r["epsilon"] == pytest.approx(p.epsilon, rel=1e-9)
+        local = (r["contacts"] - r["pose"][:3, 3]) @ r["pose"][:3, :3]
+        assert np.allclose(local[:, 1:], 0.0, atol=1e-9)  # on the closing axis through the TCP
     far = F.JawGrasps(g.poses.copy(), g.widths, g.labels, "franka")
     far.poses[:, :3, 3] += 1.0  # nowhere near the object: the pads close on nothing
     assert {r["reason"] for r in F.relabel(far, m)} == {"no_equilibrium"}

@@ -1349,8 +1349,8 @@ def relabel_cmd(grasps: str, fmt: str, obj: str, out_dir: str, gripper: str, mu:
                 scale: float | None, robust: int, as_json: bool) -> None:
     """Certify another dataset's grasps of OBJECT into a polydactyl dataset (Parquet).
 
-    Each pose is placed open on the mesh, checked for collision and closed until both pads touch; the two
-    contacts are then decided (force closure, epsilon), like polydactyl's own poses.
+    Each pose is placed open on the mesh, checked for collision and closed along its line of action until
+    both pads touch; the two contacts are then decided (force closure, epsilon), like polydactyl's own poses.
     """
     from .dataset import DatasetOptions, build_dataset
     from .formats import REGISTRY, read_grasps

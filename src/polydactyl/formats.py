@@ -9,8 +9,9 @@ parallel-jaw pose is the TCP frame in the object frame, origin midway between th
 values by name.
 
 :func:`relabel` certifies a foreign parallel-jaw grasp set on its object: each pose is placed open on the
-mesh, checked for collision (FCL), and closed: each pad stops at the first face its 3 x 3 rays meet along the
-closing axis (the contact, with that face's normal). The two contacts are then decided (force closure as
+mesh, checked for collision (FCL), and closed along its line of action, the closing axis through the TCP, as
+Dex-Net closes its jaws (Mahler et al. 2017): each pad's contact is the first face the line meets coming
+from that pad, with that face's normal. The two contacts are then decided (force closure as
 two soft fingers, epsilon) exactly like :func:`polydactyl.gripper_poses`' own, optionally shaken in MuJoCo.
 Hands need their kinematics to find the contacts a joint configuration makes; relabelling them is refused
 until hands are models (:mod:`polydactyl.grippers` knows no hand kinematics).
@@ -561,13 +562,13 @@ def convert(src: str | Path, dst: str | Path, from_fmt: str, to_fmt: str, *, gri
 # ------------------------------------------------------------------------------------------ relabelling
 
 
-def close_gripper(mesh: Any, poses: FloatArray, gripper: Any, openings: FloatArray, rays: int = 3
+def close_gripper(mesh: Any, poses: FloatArray, gripper: Any, openings: FloatArray, rays: int = 1
                   ) -> tuple[FloatArray, FloatArray, Any]:
     """Close a parallel-jaw gripper at each pose on the mesh: the pads stop at the first faces they meet.
 
-    Each pad casts ``rays x rays`` rays across its face along the closing axis, from its open position to
-    the TCP plane beyond the midpoint; the pad's contact is the nearest hit (the point it touches first),
-    with that face's inward normal.
+    ``rays = 1`` (default): each pad's contact is where the line of action (the closing axis through the
+    TCP) first meets the surface coming from that pad, with that face's inward normal. ``rays > 1`` casts a
+    ``rays x rays`` grid across each pad and takes the nearest hit (the point a rigid pad touches first).
 
     Returns
     -------
