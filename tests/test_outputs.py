@@ -91,7 +91,7 @@ def test_every_command_takes_the_object_options(tmp_path, capsys):
     for name, cmd in cli.commands.items():
         params = {p.name for p in cmd.params}
         takes_object = any(getattr(p, "metavar", None) and "OBJECT" in str(p.metavar) for p in cmd.params)
-        if takes_object and name not in ("dataset",):
+        if takes_object and name not in ("dataset", "relabel"):  # both label with the dataset loader
             assert {"repair", "body", "clean"} <= params, name
     # two disjoint boxes in one file: by default their union, --body picks one
     import numpy as np
