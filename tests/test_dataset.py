@@ -416,6 +416,10 @@ def test_negatives_and_robustness_labels(tmp_path):
             moved = np.array(r.points.tolist()) - np.array(src.iloc[0].points.tolist())
             moved = np.linalg.norm(moved, axis=1)
             assert moved.max() < radius[r.object_key]
+    # near misses are walked back to just past the closure boundary: their margins sit nearer zero
+    near = neg[neg.sampling == "near_miss"].margin.abs().median()
+    far = neg[neg.sampling == "random"].margin.abs().median()
+    assert near < far, (near, far)
     for _, r in pos.iterrows():
         assert 0 <= r.robust_q05 <= r.robust_q25 <= r.robust_q50 and 0 <= r.robust_closure <= 1
         assert 0 <= r.robust_epsilon

@@ -627,7 +627,8 @@ def _negatives(o: Any, key: str, rows: list[dict[str, Any]], opt: DatasetOptions
     """``opt.negatives`` failing grasps per positive of a contact task: near misses, then random ones.
 
     Near misses: the positive's fingers perturbed (:func:`polydactyl.perturb`: object pose and finger
-    placement, no friction or centre-of-mass change) at doubling sizes until enough draws fail; random: k
+    placement, no friction or centre-of-mass change) at doubling sizes until enough draws fail, each walked
+    back along its own perturbation to within an eighth of where it starts to fail; random: k
     contacts drawn from a uniform sample of the surface, also making up any shortfall of near misses. A draw
     fails when it is not in equilibrium (``grip:equilibrium``) or not force closure (every other task) at the
     task's own friction.
@@ -667,12 +668,29 @@ def _negatives(o: Any, key: str, rows: list[dict[str, Any]], opt: DatasetOptions
 
         if n_near:
             size = 1.0
+            S = 8 * n_near
             for attempt in range(6):
-                pert = Perturbation(0.02 * size, 0.02 * size, 0.02 * size, 0.0, 0.0)
-                d = perturb(o, P, N, r["mu"], perturbation=pert, samples=8 * n_near, seed=opt.seed + attempt)
-                v = np.flatnonzero(d.valid[0])
-                if len(v):
-                    take(d.points[0, v], d.normals[0, v], "near_miss", n_near - len(found))
+                # the same seed at a fraction t of the size draws the same normal variates scaled by t: each
+                # draw moves along its own direction, so a failing draw is walked back to the smallest of 8
+                # equally spaced fractions at which it still fails (within 1/8 of where it starts to)
+                first = np.full(S, -1)
+                draws = []
+                for step, t in enumerate(np.arange(1, 9) / 8.0):
+                    pert = Perturbation(0.02 * size * t, 0.02 * size * t, 0.02 * size * t, 0.0, 0.0)
+                    d = perturb(o, P, N, r["mu"], perturbation=pert, samples=S, seed=opt.seed + attempt)
+                    v = np.flatnonzero(d.valid[0])  # draws that lose a contact are no grasps
+                    fails = np.zeros(S, dtype=bool)
+                    c = None
+                    if len(v):
+                        c = force_closure(d.points[0, v], d.normals[0, v], r["mu"], **kw)
+                        fails[v] = ~np.atleast_1d(c.equilibrium if need_eq else c.closure)
+                    first[(first < 0) & fails] = step
+                    draws.append((d, c, v))
+                for j in np.flatnonzero(first >= 0)[: n_near - len(found)]:
+                    d, c, v = draws[int(first[j])]
+                    assert c is not None  # a draw fails only where closure was decided
+                    cj = c[int(np.searchsorted(v, j))]
+                    found.append((d.points[0, j], d.normals[0, j], cj, "near_miss"))
                 if len(found) >= n_near:
                     break
                 size *= 2.0
