@@ -12,7 +12,30 @@ import numpy as np
 from ._jit import njit
 from ._typing import FloatArray, IntArray
 
-__all__ = ["cast_mesh", "cast_polygon"]
+__all__ = ["cast_mesh", "cast_polygon", "ray_triangle"]
+
+
+@njit(inline="always")
+def ray_triangle(ox: float, oy: float, oz: float, dx: float, dy: float, dz: float, ax: float, ay: float,
+                 az: float, bx: float, by: float, bz: float, cx: float, cy: float, cz: float
+                 ) -> float:  # pragma: no cover - numba
+    """``t`` where the line ``o + t d`` meets triangle ``abc`` (Moller–Trumbore), ``inf`` when it misses."""
+    e1x, e1y, e1z = bx - ax, by - ay, bz - az
+    e2x, e2y, e2z = cx - ax, cy - ay, cz - az
+    px, py, pz = dy * e2z - dz * e2y, dz * e2x - dx * e2z, dx * e2y - dy * e2x
+    det = e1x * px + e1y * py + e1z * pz
+    if abs(det) < 1e-300:
+        return np.inf
+    inv = 1.0 / det
+    sx, sy, sz = ox - ax, oy - ay, oz - az
+    u = (sx * px + sy * py + sz * pz) * inv
+    if u < 0.0 or u > 1.0:
+        return np.inf
+    qx, qy, qz = sy * e1z - sz * e1y, sz * e1x - sx * e1z, sx * e1y - sy * e1x
+    v = (dx * qx + dy * qy + dz * qz) * inv
+    if v < 0.0 or u + v > 1.0:
+        return np.inf
+    return (e2x * qx + e2y * qy + e2z * qz) * inv
 
 
 @njit()
@@ -37,22 +60,8 @@ def cast_mesh(V: FloatArray, F: IntArray, Nf: FloatArray, ptr: IntArray, idx: In
                 if Nf[f, 0] * dx + Nf[f, 1] * dy + Nf[f, 2] * dz <= 0.0:
                     continue  # the finger would leave the object through this face, not enter it
                 a, b, c = F[f, 0], F[f, 1], F[f, 2]
-                e1x, e1y, e1z = V[b, 0] - V[a, 0], V[b, 1] - V[a, 1], V[b, 2] - V[a, 2]
-                e2x, e2y, e2z = V[c, 0] - V[a, 0], V[c, 1] - V[a, 1], V[c, 2] - V[a, 2]
-                px, py, pz = dy * e2z - dz * e2y, dz * e2x - dx * e2z, dx * e2y - dy * e2x
-                det = e1x * px + e1y * py + e1z * pz
-                if det == 0.0:
-                    continue
-                inv = 1.0 / det
-                tx, ty, tz = ox - V[a, 0], oy - V[a, 1], oz - V[a, 2]
-                u = (tx * px + ty * py + tz * pz) * inv
-                if u < 0.0 or u > 1.0:
-                    continue
-                qx, qy, qz = ty * e1z - tz * e1y, tz * e1x - tx * e1z, tx * e1y - ty * e1x
-                v = (dx * qx + dy * qy + dz * qz) * inv
-                if v < 0.0 or u + v > 1.0:
-                    continue
-                t = (e2x * qx + e2y * qy + e2z * qz) * inv
+                t = ray_triangle(ox, oy, oz, dx, dy, dz, V[a, 0], V[a, 1], V[a, 2], V[b, 0], V[b, 1], V[b, 2],
+                                 V[c, 0], V[c, 1], V[c, 2])
                 if -h <= t < best:
                     best = t
                     bf = f

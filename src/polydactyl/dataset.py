@@ -533,7 +533,6 @@ def _relabel_source(opt: DatasetOptions, path: Path | None) -> tuple[str, Path]:
 def _relabel_rows(o: Any, key: str, opt: DatasetOptions, ref: Any, scale: float, path: Path | None
                   ) -> list[dict[str, Any]]:
     """The ``relabel`` task: another dataset's grasps of this object, certified (polydactyl.formats)."""
-    from .closure import force_closure
     from .fingers import FingerSize, edge_distance
     from .formats import read_grasps, relabel
 
@@ -544,10 +543,7 @@ def _relabel_rows(o: Any, key: str, opt: DatasetOptions, ref: Any, scale: float,
     dt = (time.perf_counter() - ts) / max(1, len(recs))
     rows = []
     for r in recs:
-        c = None
-        if r["touches"]:
-            c = force_closure(r["contacts"], r["normals"], opt.mu, model="soft", torsion=r["torsion"],
-                              cone="pyramid:8", torque_reference=ref, torque_scale=scale)
+        c = r["certificate"]  # decided by relabel in the object's frame, the dataset's too
         row = _grasp_row(key, f"relabel:{fmt}", r["index"], r["contacts"], r["normals"], mu=opt.mu,
                          model="soft", cone="pyramid:8", torsion=r["torsion"], closure=c or _NoContact(),
                          epsilon=r["epsilon"], ref=ref, scale=scale, size=FingerSize(0.0, 0.0), seconds=dt,

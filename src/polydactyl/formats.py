@@ -619,7 +619,8 @@ def relabel(grasps: JawGrasps | HandGrasps, obj: Any, *, mu: float = 0.5, physic
     pose is checked at: the file's width plus ``margin`` on each side, else the gripper's stroke),
     ``width`` (the contacts' distance), ``collides``, ``force_closure``, ``equilibrium``, ``epsilon``,
     ``label`` and ``reason`` (``collides``, ``no_equilibrium`` when a pad meets nothing, ``not_closure``,
-    ``fails_physics`` with ``physics=True``), ``source_label`` and ``index``.
+    ``fails_physics`` with ``physics=True``), ``source_label``, ``index`` and ``certificate`` (the
+    :class:`~polydactyl.ClosureResult` of the two contacts; None when a pad meets nothing).
     """
     from .closure import force_closure
     from .grippers import GripperSpec, load_gripper
@@ -647,12 +648,15 @@ def relabel(grasps: JawGrasps | HandGrasps, obj: Any, *, mu: float = 0.5, physic
     closure = np.zeros(len(T), dtype=bool)
     equil = np.zeros(len(T), dtype=bool)
     good = np.flatnonzero(hit & (np.linalg.norm(P[:, 0] - P[:, 1], axis=1) > 1e-9 * rho))
+    certificate: list[Any] = [None] * len(T)
     if len(good):
         c = force_closure(P[good], N[good], mu, model="soft", torsion=torsion, cone="pyramid:8",
                           torque_reference=m.centroid, torque_scale=rho)
         closure[good] = np.atleast_1d(c.closure)
         equil[good] = np.atleast_1d(c.equilibrium)
         eps[good] = _two_finger_epsilon(m, P[good], N[good], mu, torsion)
+        for j, gi in enumerate(good.tolist()):
+            certificate[gi] = c[j]
     out = []
     for i in range(len(T)):
         R = T[i, :3, :3]
@@ -669,6 +673,7 @@ def relabel(grasps: JawGrasps | HandGrasps, obj: Any, *, mu: float = 0.5, physic
                "width": float(np.linalg.norm(P[i, 0] - P[i, 1])) if hit[i] else None, "collides": collides,
                "touches": bool(hit[i]), "equilibrium": bool(equil[i]), "force_closure": bool(closure[i]),
                "epsilon": float(eps[i]), "torsion": torsion, "reason": reason,
+               "certificate": certificate[i],
                "source_label": None if math.isnan(grasps.labels[i]) else float(grasps.labels[i])}
         out.append(rec)
     if physics:

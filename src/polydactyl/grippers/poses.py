@@ -39,6 +39,7 @@ from typing import Any
 import numpy as np
 
 from .._jit import njit
+from .._raycast import ray_triangle
 from .._typing import FloatArray, IntArray
 from .._validate import make_rng
 from ..errors import DegenerateGeometryError, InvalidInputError, MissingDependencyError
@@ -198,22 +199,8 @@ def _first_hits(T: FloatArray, orig: FloatArray, dirs: FloatArray, tmax: float
         dx, dy, dz = dirs[r, 0], dirs[r, 1], dirs[r, 2]
         best = tmax
         for f in range(T.shape[0]):
-            e1x, e1y, e1z = T[f, 1, 0] - T[f, 0, 0], T[f, 1, 1] - T[f, 0, 1], T[f, 1, 2] - T[f, 0, 2]
-            e2x, e2y, e2z = T[f, 2, 0] - T[f, 0, 0], T[f, 2, 1] - T[f, 0, 1], T[f, 2, 2] - T[f, 0, 2]
-            px, py, pz = dy * e2z - dz * e2y, dz * e2x - dx * e2z, dx * e2y - dy * e2x
-            det = e1x * px + e1y * py + e1z * pz
-            if abs(det) < 1e-300:
-                continue
-            inv = 1.0 / det
-            sx, sy, sz = ox - T[f, 0, 0], oy - T[f, 0, 1], oz - T[f, 0, 2]
-            u = (sx * px + sy * py + sz * pz) * inv
-            if u < 0.0 or u > 1.0:
-                continue
-            qx, qy, qz = sy * e1z - sz * e1y, sz * e1x - sx * e1z, sx * e1y - sy * e1x
-            v = (dx * qx + dy * qy + dz * qz) * inv
-            if v < 0.0 or u + v > 1.0:
-                continue
-            t = (e2x * qx + e2y * qy + e2z * qz) * inv
+            t = ray_triangle(ox, oy, oz, dx, dy, dz, T[f, 0, 0], T[f, 0, 1], T[f, 0, 2], T[f, 1, 0],
+                             T[f, 1, 1], T[f, 1, 2], T[f, 2, 0], T[f, 2, 1], T[f, 2, 2])
             if 0.0 <= t < best:
                 best = t
                 face[r] = f
