@@ -89,7 +89,7 @@ def test_dense_hulls_scale_linearly():
 
 
 def test_equals_opencv_where_opencv_works():
-    cv2 = pytest.importorskip("cv2", reason="opencv-python-headless (a test extra) is the independent peer")
+    cv2 = pytest.importorskip("cv2", reason="opencv-python (a test extra) is the independent peer")
     rng = np.random.default_rng(11)
     compared = 0
     for _ in range(200):
