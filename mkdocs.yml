@@ -47,6 +47,7 @@ nav:
       - Passive force closure: passive.md
       - Physics verification: physics.md
       - Grippers and hands: grippers.md
+      - Kinematic hands: hands.md
       - Datasets: datasets.md
       - Figures and interactive pages: viewer.md
       - Performance: performance.md
@@ -62,6 +63,7 @@ nav:
       - Regions and polytopes: api/regions.md
       - Reactive, gaits, passive: api/reactive.md
       - Physics, grippers, datasets: api/physics.md
+      - Kinematic hands: api/hands.md
       - Figures and pages: api/viz.md
   - Gallery: gallery.md
   - Theory: theory.md

@@ -1458,6 +1458,85 @@ def verify_cmd(obj: str, grasp_path: str, model: str | None, mu: float | None, g
             click.echo(f"  #{i + 1}: error: {r['error']}")
 
 
+@cli.command("hands")
+@click.argument("name", required=False, default=None)
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
+def hands_cmd(name: str | None, as_json: bool) -> None:
+    """The built-in kinematic hands, or one hand's joints, couplings and fingertips (NAME or an MJCF/URDF).
+
+    Built-in hands are MuJoCo models found in installed wheels (the hands extra); nothing is downloaded.
+    """
+    from .hands import BUILTIN_HANDS, load_hand
+    from .hands.model import builtin_path
+
+    if name is None:
+        rows = []
+        for n, b in BUILTIN_HANDS.items():
+            try:
+                path: str | None = builtin_path(n)
+            except PolydactylError:
+                path = None
+            rows.append({"name": n, "source": b.source, "installed": path is not None, "path": path,
+                         "install": b.pip})
+        if as_json:
+            _echo_json({"hands": rows})
+            return
+        for r in rows:
+            state = "installed" if r["installed"] else f"not installed: pip install '{r['install']}'"
+            click.echo(f"{r['name']:8s} {r['source']} ({state})")
+        return
+    h = load_hand(name)
+    if as_json:
+        _echo_json(h.to_dict())
+        return
+    click.echo(f"{h.name}: {h.n_joints} joints, {h.to_dict()['degrees_of_freedom']} independent, "
+               f"{len(h.actuators)} actuators, fingertips {', '.join(h.fingertips)} (palm {h.palm})")
+    for w in h.warnings:
+        click.echo(f"  warning: {w}")
+
+
+@cli.command("grasp")
+@click.argument("obj", metavar="OBJECT")
+@_object_options
+@click.option("--hand", default="shadow", show_default=True,
+              help="shadow, inspire, fourier, jaco3, or an MJCF/URDF file (see docs/hands.md).")
+@click.option("--mu", type=_MU, default=0.5, show_default=True, help="Friction of the fingertips.")
+@click.option("--fingers", type=click.IntRange(3, 5), default=3, show_default=True,
+              help="Fingertips in contact (the thumb first).")
+@click.option("--top", type=_COUNT, default=10, show_default=True, help="How many configurations to report.")
+@click.option("--contact-sets", type=_COUNT, default=24, show_default=True,
+              help="Certified contact sets to try.")
+@click.option("--contacts", type=click.Choice(["hand", "planner"]), default="hand", show_default=True,
+              help="Contact sets shaped like the hand's grasp, or the planner's best by epsilon.")
+@click.option("--seed", type=int, default=0, show_default=True, help="Random seed (deterministic results).")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
+def grasp_cmd(obj: str, hand: str, mu: float, fingers: int, top: int, contact_sets: int, contacts: str,
+              seed: int, as_json: bool) -> None:
+    """Hand configurations (palm pose and joint angles) that make certified grasps on OBJECT.
+
+    OBJECT at its real size (metres). Every configuration has its fingertips on the surface, no link
+    inside the object or another link (1 mm), its joints within limits and couplings, and the contacts it
+    makes certified force closure with the fingertips' friction; with pregrasp and squeeze joint targets.
+    """
+    from .hands import hand_grasps
+
+    o = _load(obj)
+    res = hand_grasps(o, hand, mu=mu, fingers=fingers, top=top, contact_sets=contact_sets, contacts=contacts,
+                      seed=seed)
+    if as_json:
+        _echo_json({**res.to_dict(), "object": obj})
+        return
+    click.echo(f"{obj}: {len(res)} configurations of {res.hand.name} ({', '.join(res.fingers)}) from "
+               f"{res.contact_sets} certified contact sets, {res.attempts} attempts, {res.seconds:.2f} s")
+    refused = {k: v for k, v in res.rejected.items() if v}
+    if refused:
+        click.echo("  refused: " + ", ".join(f"{v} {k.replace('_', ' ')}" for k, v in refused.items()))
+    for i, g in enumerate(res.grasps):
+        click.echo(f"  #{i + 1}: epsilon {g.epsilon:.4g}  palm at {_short(g.palm_pose[:3, 3].tolist())}  "
+                   f"penetration {g.penetration * 1000:.2g} mm  tips within "
+                   f"{float(g.tip_distance.max()) * 1000:.2g} mm")
+
+
 @cli.command("poses")
 @click.argument("obj", metavar="OBJECT")
 @_object_options

@@ -11,9 +11,13 @@ _WHERE = {
     "Hand": ".model",
     "IKResult": ".model",
     "load_hand": ".model",
+    "HandGrasp": ".grasps",
+    "HandGrasps": ".grasps",
+    "hand_grasps": ".grasps",
 }
 __getattr__, __dir__ = attach(__name__, _WHERE)
-__all__ = ["BUILTIN_HANDS", "Hand", "IKResult", "load_hand"]
+__all__ = ["BUILTIN_HANDS", "Hand", "HandGrasp", "HandGrasps", "IKResult", "hand_grasps", "load_hand"]
 
 if TYPE_CHECKING:
+    from .grasps import HandGrasp, HandGrasps, hand_grasps
     from .model import BUILTIN_HANDS, Hand, IKResult, load_hand

@@ -182,6 +182,7 @@ class Hand:
     _dadr: IntArray = field(repr=False, default_factory=lambda: np.zeros(0, dtype=np.int64))
     _tip_ids: IntArray = field(repr=False, default_factory=lambda: np.zeros(0, dtype=np.int64))
     _basis: FloatArray = field(repr=False, default_factory=lambda: np.zeros((0, 0)))
+    _joint_tip: IntArray = field(repr=False, default_factory=lambda: np.zeros(0, dtype=np.int64))
     _data: Any = field(repr=False, default=None)
 
     # ------------------------------------------------------------------ coordinates
@@ -818,6 +819,8 @@ def _find_pads(hand: Hand, approach: Any) -> None:
     moves = np.array([[np.linalg.norm(jp[i][:, 6 + j]) > 1e-9 for j in range(hand.n_joints)]
                       for i in range(k)])
     closing = np.zeros(hand.n_joints)
+    hand._joint_tip = np.array([int(np.flatnonzero(moves[:, j])[0]) if moves[:, j].sum() == 1 else -1
+                                for j in range(hand.n_joints)], dtype=np.int64)
     for j in range(hand.n_joints):
         movers = np.flatnonzero(moves[:, j])
         if len(movers) == 1:  # a finger's joint (a wrist, moving every tip, has no closing direction)

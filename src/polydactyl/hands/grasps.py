@@ -1,0 +1,519 @@
+"""Dexterous grasps for kinematic hands: palm pose and joint angles onto certified contacts.
+
+:func:`hand_grasps` starts from what polydactyl certifies, the planner's best force-closure contact sets
+with as many contacts as the hand uses fingertips (Ferrari and Canny 1992's epsilon ranks them), and asks
+the hand to make them:
+
+1. each assignment of contacts to fingertips (the thumb, or the opposing finger, to each contact in turn) is
+   scored by a rigid registration (Kabsch) of the hand's pad points and press directions at mid-range onto
+   the contacts and their inward normals; the best give the initial palm poses;
+2. inverse kinematics (:meth:`polydactyl.hands.Hand.ik`: damped least squares on MuJoCo's Jacobians, a free
+   palm, couplings exact, limits kept) puts every pad point on its contact and turns its press direction
+   towards the normal;
+3. the fingers not in the grasp are set open, half closed or closed, whichever keeps them out of the object;
+4. the configuration is accepted only when every pad point is on the surface (within ``tip_tolerance``), no
+   hand geometry is inside the object by more than ``penetration_tolerance`` (both ways: the hand's surface
+   points against the object's signed distance, the object's vertices against the hand's convex geoms) nor
+   inside another link, and the contacts actually made, projected onto the surface with their faces'
+   normals, are force closure with the fingertips' friction. Their epsilon is reported.
+
+Pregrasp and squeeze joint targets follow DexGraspBench's convention (the grasp's joints opened, resp.
+closed further, by ``pregrasp_open`` and ``squeeze`` of each finger joint's range along its closing
+direction; the palm stays). Everything is deterministic for a given seed.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .._typing import FloatArray
+from ..errors import InvalidInputError
+from .model import Hand, _geom_points, _mujoco, load_hand
+
+__all__ = ["HandGrasp", "HandGrasps", "hand_grasps"]
+
+
+@dataclass(frozen=True)
+class HandGrasp:
+    """One hand configuration that makes a certified grasp.
+
+    Attributes
+    ----------
+    palm_pose : ndarray, shape (4, 4)
+        The hand frame's pose in the object's frame.
+    q : ndarray, shape (n,)
+        Joint values, in :attr:`Hand.joint_names` order (radians, metres for slides).
+    pregrasp, squeeze : ndarray, shape (n,)
+        Joint targets before closing and for pressing (DexGraspBench's convention).
+    fingers : tuple of str
+        The fingertips in contact, in the order of ``points``.
+    points, normals : ndarray, shape (j, 3)
+        The contacts made: each pad point's nearest surface point and that face's inward normal.
+    tip_distance : ndarray, shape (j,)
+        How far each pad point is from the surface.
+    angle : ndarray, shape (j,)
+        Angle (radians) between each press direction and its contact's normal.
+    penetration : float
+        The deepest any hand geometry goes into the object (0 when apart; metres for real sizes).
+    self_penetration : float
+        The deepest any link goes into another (MuJoCo's collision of the hand with itself).
+    force_closure : bool
+    epsilon : float
+        Ferrari-Canny L1 epsilon of the contacts made (pyramid of 8 edges, torques over the object's largest
+        radius about its centroid).
+    planned_epsilon : float
+        The planner's epsilon for the contacts the hand was asked to make.
+    certificate : ClosureResult
+    """
+
+    palm_pose: FloatArray
+    q: FloatArray
+    pregrasp: FloatArray
+    squeeze: FloatArray
+    fingers: tuple[str, ...]
+    points: FloatArray
+    normals: FloatArray
+    tip_distance: FloatArray
+    angle: FloatArray
+    penetration: float
+    self_penetration: float
+    force_closure: bool
+    epsilon: float
+    planned_epsilon: float
+    certificate: Any = field(repr=False, default=None)
+
+    def to_dict(self, hand: Hand) -> dict[str, Any]:
+        """The JSON form (joints keyed by name)."""
+        return {
+            "palm_pose": self.palm_pose.tolist(), "joints": hand.joints(self.q),
+            "pregrasp": hand.joints(self.pregrasp), "squeeze": hand.joints(self.squeeze),
+            "contacts": [{"point": p.tolist(), "normal": n.tolist(), "link": f, "tip_distance": float(d),
+                          "angle": float(a)}
+                         for p, n, f, d, a in zip(self.points, self.normals, self.fingers, self.tip_distance,
+                                                  self.angle, strict=True)],
+            "penetration": self.penetration, "self_penetration": self.self_penetration,
+            "force_closure": self.force_closure, "epsilon": self.epsilon,
+            "planned_epsilon": self.planned_epsilon,
+        }
+
+
+@dataclass
+class HandGrasps:
+    """The result of :func:`hand_grasps`: accepted configurations, best epsilon first, and what was tried."""
+
+    grasps: list[HandGrasp]
+    hand: Hand
+    object: str
+    mu: float
+    fingers: tuple[str, ...]
+    contact_sets: int
+    attempts: int
+    rejected: dict[str, int]
+    seconds: float
+    settings: dict[str, Any]
+
+    def __len__(self) -> int:
+        return len(self.grasps)
+
+    def __iter__(self) -> Any:
+        return iter(self.grasps)
+
+    def __getitem__(self, i: int) -> HandGrasp:
+        return self.grasps[i]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON document of ``polydactyl grasp --json``."""
+        return {
+            "object": self.object, "hand": self.hand.name, "hand_source": self.hand.source,
+            "joint_names": list(self.hand.joint_names), "fingers": list(self.fingers), "mu": self.mu,
+            "frame": "object; palm_pose is the hand frame (the model's root body) in the object's frame",
+            "contact_sets": self.contact_sets, "attempts": self.attempts, "rejected": dict(self.rejected),
+            "seconds": self.seconds, "settings": dict(self.settings),
+            "grasps": [g.to_dict(self.hand) for g in self.grasps],
+        }
+
+
+# ------------------------------------------------------------------------------------ measuring
+class _Geometry:
+    """The hand's collision geometry against one object: penetration both ways, self-collision."""
+
+    def __init__(self, hand: Hand, mesh: Any) -> None:
+        from scipy.spatial import ConvexHull
+
+        mujoco = _mujoco()
+        m = hand.model
+        self.hand = hand
+        self.tm = mesh.trimesh
+        self.geoms = [g for g in range(m.ngeom) if m.geom_contype[g] or m.geom_conaffinity[g]]
+        self.local: list[FloatArray] = []
+        self.planes: list[FloatArray] = []
+        for g in self.geoms:
+            pts = _geom_points(m, g)
+            if len(pts) > 400:
+                pts = pts[np.linspace(0, len(pts) - 1, 400).astype(np.int64)]
+            self.local.append(pts)
+            try:
+                self.planes.append(np.asarray(ConvexHull(pts).equations, dtype=np.float64))
+            except Exception:  # flat or degenerate geometry: checked by its points only
+                self.planes.append(np.zeros((0, 4)))
+        self.body = np.array([m.geom_bodyid[g] for g in self.geoms], dtype=np.int64)
+        V = np.asarray(mesh.vertices, dtype=np.float64)
+        extra, _ = _surface_samples(self.tm, 2000)
+        self.object_points = np.concatenate([V, extra])
+        self.mujoco = mujoco
+
+    def penetration(self, q: FloatArray, pose: FloatArray, skip_tips: bool = False) -> float:
+        """The deepest overlap of hand and object (>= 0)."""
+        d = self.hand._forward(q, pose)
+        R = d.xmat[self.body].reshape(-1, 3, 3)
+        X = d.xpos[self.body]
+        world = [pts @ R[i].T + X[i] for i, pts in enumerate(self.local)]
+        allpts = np.concatenate(world)
+        lo, hi = self.tm.bounds
+        near = np.all((allpts >= lo - 1e-9) & (allpts <= hi + 1e-9), axis=1)
+        depth = 0.0
+        if near.any():
+            sd = self.tm.nearest.signed_distance(allpts[near])  # trimesh: positive inside
+            depth = max(depth, float(np.max(sd)))
+        for i, planes in enumerate(self.planes):
+            if not len(planes):
+                continue
+            local = (self.object_points - X[i]) @ R[i]  # object points in the geom's body frame
+            inside = local @ planes[:, :3].T + planes[:, 3]  # <= 0 inside every facet
+            worst = inside.max(axis=1)
+            if worst.min() < 0:
+                depth = max(depth, float(-worst.min()))
+        return max(depth, 0.0)
+
+    def self_penetration(self, q: FloatArray, pose: FloatArray) -> float:
+        mujoco = self.mujoco
+        m = self.hand.model
+        d = self.hand._data
+        d.qpos[:] = self.hand.qpos(q, pose)
+        mujoco.mj_fwdPosition(m, d)
+        worst = 0.0
+        for c in d.contact[: d.ncon]:
+            worst = max(worst, float(-c.dist))
+        return worst
+
+
+def _surface_samples(tm: Any, n: int) -> tuple[FloatArray, Any]:
+    import trimesh
+
+    pts, face = trimesh.sample.sample_surface_even(tm, n, seed=0) if hasattr(trimesh.sample,
+                                                                             "sample_surface_even") else \
+        trimesh.sample.sample_surface(tm, n, seed=0)
+    return np.asarray(pts, dtype=np.float64), face
+
+
+def _kabsch(A: FloatArray, B: FloatArray, w: FloatArray) -> tuple[FloatArray, FloatArray, float]:
+    """R, t minimising sum w |R a + t - b|^2 over rows; points have weight, directions (w < 0) no offset."""
+    pts = w > 0
+    ca = (w[pts, None] * A[pts]).sum(0) / w[pts].sum()
+    cb = (w[pts, None] * B[pts]).sum(0) / w[pts].sum()
+    A0 = np.where(pts[:, None], A - ca, A)
+    B0 = np.where(pts[:, None], B - cb, B)
+    H = (np.abs(w)[:, None] * A0).T @ B0
+    U, _, Vt = np.linalg.svd(H)
+    D = np.diag([1.0, 1.0, float(np.sign(np.linalg.det(Vt.T @ U.T)) or 1.0)])
+    R = Vt.T @ D @ U.T
+    t = cb - R @ ca
+    res = float((np.abs(w) * np.sum((A0 @ R.T - B0) ** 2, axis=1)).sum())
+    return R, t, res
+
+
+# ------------------------------------------------------------------------------------ synthesis
+def hand_grasps(obj: Any, hand: Any = "shadow", *, mu: float = 0.5, fingers: int | None = None, top: int = 10,
+                contact_sets: int = 24, assignments: int = 2, seed: int = 0, tip_tolerance: float = 1e-3,
+                penetration_tolerance: float = 1e-3, angle_tolerance: float = math.radians(40.0),
+                pregrasp_open: float = 0.25, squeeze: float = 0.05, contacts: str = "hand",
+                evaluations: int | None = None) -> HandGrasps:
+    """Hand configurations (palm pose and joints) that make certified force-closure grasps.
+
+    See the module's documentation for the method and what every accepted grasp satisfies.
+
+    Parameters
+    ----------
+    obj : Mesh, str or trimesh.Trimesh
+        The object at its real size (metres for the built-in hands).
+    hand : str, path or Hand
+        A built-in hand name or an MJCF/URDF file (:func:`polydactyl.hands.load_hand`).
+    mu : float
+        Friction coefficient of the fingertips on the object.
+    fingers : int, optional
+        How many fingertips make contact (the first ones of :attr:`Hand.fingertips`, the thumb first):
+        3 by default; at most 5 (the planner's limit).
+    top : int
+        How many configurations to return at most.
+    contact_sets : int
+        How many of the planner's best contact sets to try.
+    assignments : int
+        How many contact-to-fingertip assignments (the best by registration) to try per set.
+    seed : int
+    tip_tolerance, penetration_tolerance : float
+        Largest pad-point distance from the surface and largest penetration accepted (object units).
+    angle_tolerance : float
+        Largest angle between a press direction and its contact's normal (radians).
+    pregrasp_open, squeeze : float
+        Shares of each finger joint's range that the pregrasp opens and the squeeze closes beyond the grasp.
+    contacts : {"hand", "planner"}
+        Where the contact sets come from. ``hand`` (default): sets shaped like the hand's own grasp, the
+        thumb on a surface point and the other fingertips across the object from it (along the thumb's
+        inward normal), spaced as the hand's fingertips are and kept when force closure (exact cones), best
+        epsilon first. ``planner``: :func:`polydactyl.plan`'s best sets by epsilon (often spread where no
+        hand reaches, since the planner does not know the hand).
+    evaluations : int, optional
+        The planner's evaluation budget with ``contacts="planner"`` (its default when None).
+    """
+    from ..closure import force_closure
+    from ..objects import Mesh, load
+    from ..quality import epsilon as eps_of
+    from ..synthesis.planner import DEFAULT_EVALUATIONS, plan
+
+    t0 = time.perf_counter()
+    h = load_hand(hand)
+    m = load(obj)
+    if not isinstance(m, Mesh):
+        if hasattr(m, "to_mesh") and int(getattr(m, "dimension", 3)) == 3:
+            m = m.to_mesh(3)
+        else:
+            raise InvalidInputError(f"hand grasps need a 3D object; {getattr(m, 'name', m)} is planar")
+    for name, val, lo in (("top", top, 1), ("contact_sets", contact_sets, 1),
+                          ("assignments", assignments, 1)):
+        if isinstance(val, bool) or not isinstance(val, int) or not lo <= val <= 100_000:
+            raise InvalidInputError(f"{name} must be an integer in [{lo}, 100000], got {val!r}")
+    if not (isinstance(mu, int | float) and math.isfinite(mu) and mu > 0):
+        raise InvalidInputError(f"mu must be a positive number (the fingertips' friction), got {mu!r}")
+    if h.n_fingertips < 3:
+        raise InvalidInputError(
+            f"{h.name} has {h.n_fingertips} fingertips; hand grasps certify 3 to 5 point contacts in 3D. "
+            "For a parallel-jaw gripper use gripper_poses (polydactyl poses --gripper)")
+    k = 3 if fingers is None else fingers
+    if isinstance(k, bool) or not isinstance(k, int) or not 3 <= k <= min(5, h.n_fingertips):
+        raise InvalidInputError(f"fingers must be an integer from 3 to {min(5, h.n_fingertips)} ({h.name}'s "
+                                f"fingertips, at most the planner's 5), got {fingers!r}")
+    rho = float(m.largest_radius)
+    c0 = np.asarray(m.centroid, dtype=np.float64)
+    tip_r = _tip_radius(h, k)
+    mid = h.project(0.5 * (h.lower + h.upper))
+    used = np.arange(k)
+    if contacts == "planner":  # the planner's best sets by epsilon, as many contacts as fingertips
+        pl = plan(m, fingers=k, mu=mu, top=contact_sets, seed=seed,
+                  evaluations=evaluations if evaluations is not None else DEFAULT_EVALUATIONS,
+                  finger_radius=tip_r, clearance=tip_r)
+        sets = [(np.asarray(g.points, dtype=np.float64), np.asarray(g.normals, dtype=np.float64),
+                 float(g.epsilon)) for g in pl.grasps]
+    elif contacts == "hand":
+        sets = _hand_shaped_sets(m, h, mid, used, mu, contact_sets, seed, tip_r)
+    else:
+        raise InvalidInputError(f"contacts must be 'hand' or 'planner', got {contacts!r}")
+    geo = _Geometry(h, m)
+    Ph, Dh = h.fingertip_frames(mid)
+    rejected = {"unreachable": 0, "tip_off_surface": 0, "penetrates": 0, "self_collides": 0,
+                "not_closure": 0, "duplicate": 0}
+    out: list[HandGrasp] = []
+    attempts = 0
+    free_joint = np.isin(h._joint_tip, used, invert=True) & (h._joint_tip >= 0)
+    for P, N, planned in sets:
+        if len(out) >= top:
+            break
+        # assignments: contact permutation for the used fingertips, scored by registration
+        scored = []
+        for perm in itertools.permutations(range(k)):
+            A = np.concatenate([Ph[used], Dh[used]])
+            B = np.concatenate([P[list(perm)], N[list(perm)] * 1.0])
+            w = np.concatenate([np.ones(k), -np.full(k, (0.3 * rho) ** 2)])
+            R, t, res = _kabsch(A, B, w)
+            scored.append((res, perm, R, t))
+        scored.sort(key=lambda s: s[0])
+        for _res, perm, R, t in scored[:assignments]:
+            attempts += 1
+            pose0 = np.eye(4)
+            pose0[:3, :3] = R
+            pose0[:3, 3] = t
+            q0 = np.where(free_joint, h.open_q, mid)
+            targets = P[list(perm)]
+            normals = N[list(perm)]
+            # first the pads' directions with their positions, then the positions polished (the directions
+            # and the posture a faint preference): a fingertip cannot always face its normal exactly
+            r = h.ik(targets, fingers=used, normals=normals, q0=q0, pose0=pose0, tol=0.5 * tip_tolerance,
+                     angle_tol=angle_tolerance, max_iter=60)
+            if not r:
+                r = h.ik(targets, fingers=used, normals=normals, q0=r.q, pose0=r.pose,
+                         tol=0.5 * tip_tolerance, angle_tol=angle_tolerance, normal_weight=1e-3,
+                         posture_weight=1e-5, max_iter=100)
+            # each pad is then re-chosen as its fingertip's deepest point along the contact's normal (a
+            # convex tip touching the contact's tangent plane there does not cut into the object) and the
+            # positions polished again
+            hk = h
+            for _ in range(2):
+                if r.position_error.max() > 5 * tip_tolerance:
+                    break
+                hk = _pads_along(hk, r.q, r.pose, used, normals, geo)
+                r = hk.ik(targets, fingers=used, normals=normals, q0=r.q, pose0=r.pose,
+                          tol=0.5 * tip_tolerance, angle_tol=angle_tolerance, normal_weight=1e-3,
+                          posture_weight=1e-5, max_iter=60)
+            if not r:
+                rejected["unreachable"] += 1
+                continue
+            q = r.q.copy()
+            pose = r.pose
+            # the other fingers: open, half closed or closed, whichever keeps them out of the object
+            best_q, best_pen = q, math.inf
+            for target in (h.open_q, mid, h.project(np.where(h.closing > 0, h.upper, h.lower))):
+                trial = h.project(np.where(free_joint, target, q))
+                if np.abs(trial[~free_joint] - q[~free_joint]).max(initial=0.0) > 1e-9:
+                    continue  # the projection moved a grasping joint (a coupling across fingers)
+                pen = geo.penetration(trial, pose)
+                if pen < best_pen:
+                    best_q, best_pen = trial, pen
+                if pen <= penetration_tolerance:
+                    break
+            q = best_q
+            if best_pen > penetration_tolerance:
+                rejected["penetrates"] += 1
+                continue
+            selfpen = geo.self_penetration(q, pose)
+            if selfpen > penetration_tolerance:
+                rejected["self_collides"] += 1
+                continue
+            pads, press = hk.fingertip_frames(q, pose)
+            pads, press = pads[used], press[used]
+            closest, dist, tri = geo.tm.nearest.on_surface(pads)
+            dist = np.asarray(dist, dtype=np.float64)
+            if dist.max() > tip_tolerance:
+                rejected["tip_off_surface"] += 1
+                continue
+            Pm = np.asarray(closest, dtype=np.float64)
+            Nm = -np.asarray(geo.tm.face_normals[np.asarray(tri)], dtype=np.float64)
+            angle = np.arccos(np.clip(np.einsum("ij,ij->i", press, Nm), -1.0, 1.0))
+            cert = force_closure(Pm, Nm, mu, torque_reference=c0, torque_scale=rho)
+            if not bool(cert):
+                rejected["not_closure"] += 1
+                continue
+            e = float(eps_of(Pm, Nm, mu, torque_reference=c0, torque_scale=rho).value)
+            if any(np.abs(g.palm_pose - pose).max() < 1e-6 and np.abs(g.q - q).max() < 1e-6 for g in out):
+                rejected["duplicate"] += 1
+                continue
+            span = h.upper - h.lower
+            grasping = ~free_joint
+            pre = h.project(np.where(grasping, q - h.closing * pregrasp_open * span, q))
+            sq = h.project(np.where(grasping, q + h.closing * squeeze * span, q))
+            out.append(HandGrasp(pose, q, pre, sq, tuple(h.fingertips[i] for i in used), Pm, Nm, dist, angle,
+                                 best_pen, selfpen, True, e, planned, cert))
+            break  # one configuration per contact set
+    out.sort(key=lambda g: -g.epsilon)
+    settings = {"contacts": contacts, "contact_sets": contact_sets, "assignments": assignments, "seed": seed,
+                "tip_tolerance": tip_tolerance, "penetration_tolerance": penetration_tolerance,
+                "angle_tolerance": angle_tolerance, "pregrasp_open": pregrasp_open, "squeeze": squeeze,
+                "fingertip_radius": tip_r, "cone": "exact (certificate); pyramid:8 (epsilon)",
+                "torque_reference": c0.tolist(), "torque_scale": rho}
+    return HandGrasps(out[:top], h, str(m.name), float(mu), tuple(h.fingertips[i] for i in used), len(sets),
+                      attempts, rejected, time.perf_counter() - t0, settings)
+
+
+def _pads_along(h: Hand, q: FloatArray, pose: FloatArray, used: Any, normals: FloatArray, geo: _Geometry
+                ) -> Hand:
+    """The hand with each used fingertip's pad at its geometry's deepest point along its contact's normal.
+
+    At configuration ``q`` and ``pose``; the normals are the contacts' inward normals.
+    """
+    import dataclasses
+
+    d = h._forward(q, pose)
+    pad = h.pad.copy()
+    for j, i in enumerate(used):
+        b = int(h._tip_ids[i])
+        sel = [g for g, body in enumerate(geo.body) if body == b]
+        if not sel:
+            continue
+        local = np.concatenate([geo.local[g] for g in sel])
+        R = d.xmat[b].reshape(3, 3)
+        depth = local @ (R.T @ normals[j])
+        pad[i] = local[int(np.argmax(depth))]
+    return dataclasses.replace(h, pad=pad)
+
+
+def _hand_shaped_sets(m: Any, h: Hand, mid: FloatArray, used: Any, mu: float, n_sets: int, seed: int,
+                      tip_r: float) -> list[tuple[FloatArray, FloatArray, float]]:
+    """Certified contact sets in the hand's own shape: a thumb contact, the others across from it."""
+    from .._validate import make_rng
+    from ..closure import force_closure
+    from ..quality import epsilon as eps_of
+
+    tm = m.trimesh
+    rho = float(m.largest_radius)
+    c0 = np.asarray(m.centroid, dtype=np.float64)
+    P_open, _ = h.fingertip_frames(h.open_q)
+    P_mid, _ = h.fingertip_frames(mid)
+    k = len(used)
+    aperture = float(np.max(np.linalg.norm(P_open[used[1:]] - P_open[used[0]], axis=1)))
+    others = P_mid[used[1:]]
+    spread = others - others.mean(axis=0)
+    lateral = float(np.linalg.norm(spread, axis=1).max()) if k > 2 else 0.0
+    # the fingers' offsets along one lateral direction, as at mid-range (the line of the fingertips)
+    axis = spread[np.argmax(np.linalg.norm(spread, axis=1))] if k > 2 else np.zeros(3)
+    offsets = spread @ (axis / max(float(np.linalg.norm(axis)), 1e-300)) if k > 2 else np.zeros(0)
+    rng = make_rng(seed)
+    n_try = max(8 * n_sets, 200)
+    pts, face = tm.sample(n_try, return_index=True, seed=int(rng.integers(2**31)))
+    pts = np.asarray(pts, dtype=np.float64)
+    nin = -np.asarray(tm.face_normals[face], dtype=np.float64)
+    hits, ray, _ = tm.ray.intersects_location(pts + 1e-6 * rho * nin, nin, multiple_hits=False)
+    far = np.full((n_try, 3), np.nan)
+    far[np.asarray(ray, dtype=np.int64)] = hits
+    out: list[tuple[FloatArray, FloatArray, float]] = []
+    candidates_P, candidates_N = [], []
+    for i in range(n_try):
+        if not np.all(np.isfinite(far[i])):
+            continue
+        width = float(np.linalg.norm(far[i] - pts[i]))
+        if width > 0.95 * aperture or width < 2 * tip_r:
+            continue
+        n = nin[i]
+        helper = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+        u = np.cross(n, helper)
+        u /= np.linalg.norm(u)
+        v = np.cross(n, u)
+        roll = float(rng.uniform(0, 2 * math.pi))
+        t = math.cos(roll) * u + math.sin(roll) * v
+        guess = far[i] + offsets[:, None] * t if k > 2 else far[i][None]
+        near, _, tri = tm.nearest.on_surface(guess)
+        P = np.concatenate([pts[i][None], np.asarray(near, dtype=np.float64)])
+        N = np.concatenate([n[None], -np.asarray(tm.face_normals[np.asarray(tri)], dtype=np.float64)])
+        if k > 2 and np.min(np.linalg.norm(P[1:, None] - P[None, 1:], axis=2) + 1e9 * np.eye(k - 1)) < \
+                min(2 * tip_r, 0.5 * lateral):
+            continue  # fingertips on one spot (the surface turned them together)
+        candidates_P.append(P)
+        candidates_N.append(N)
+    if not candidates_P:
+        return out
+    Pb = np.array(candidates_P)
+    Nb = np.array(candidates_N)
+    cert = force_closure(Pb, Nb, mu, torque_reference=c0, torque_scale=rho)
+    ok = np.flatnonzero(np.atleast_1d(cert.closure))
+    if not len(ok):
+        return out
+    e = np.atleast_1d(eps_of(Pb[ok], Nb[ok], mu, torque_reference=c0, torque_scale=rho).value)
+    order = np.argsort(-e, kind="stable")[:n_sets]
+    return [(Pb[ok[j]], Nb[ok[j]], float(e[j])) for j in order]
+
+
+def _tip_radius(h: Hand, k: int) -> float:
+    """A fingertip's radius of curvature, roughly: half the smallest extent of its collision geometry."""
+    m = h.model
+    radii = []
+    for i in range(k):
+        b = int(h._tip_ids[i])
+        pts = [_geom_points(m, g) for g in range(m.ngeom)
+               if m.geom_bodyid[g] == b and (m.geom_contype[g] or m.geom_conaffinity[g])]
+        if pts:
+            P = np.concatenate(pts)
+            radii.append(0.5 * float(np.min(np.ptp(P, axis=0))))
+    return float(np.median(radii)) if radii else 0.0
