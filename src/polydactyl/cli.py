@@ -6,6 +6,7 @@ stderr, no traceback.
 
 from __future__ import annotations
 
+import json
 import sys
 from typing import Any
 
@@ -13,7 +14,7 @@ import click
 import numpy as np
 
 from . import __version__
-from .errors import PolydactylError
+from .errors import InvalidInputError, PolydactylError
 
 __all__ = ["main"]
 
@@ -1412,15 +1413,27 @@ def _one_grasp(path: str, normals_optional: bool = False, *, parsed: bool = True
               help="Processes for a batch [default: all cores].")
 @click.option("--seed", type=click.IntRange(0, 2**32 - 1), default=0, show_default=True,
               help="Seed of the random load directions.")
+@click.option("--hand", default=None,
+              help="Replay a hand grasp (polydactyl grasp --hand ... --json) with this hand in MuJoCo "
+                   "[default: the hand the document names].")
+@click.option("--index", type=click.IntRange(0, None), default=None,
+              help="With a hand-grasp document, verify only this grasp [default: all].")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
 def verify_cmd(obj: str, grasp_path: str, model: str | None, mu: float | None, gravity: bool, preload: float,
-               workers: int | None, seed: int, as_json: bool) -> None:
+               workers: int | None, seed: int, hand: str | None, index: int | None, as_json: bool) -> None:
     """Verify grasps on OBJECT in MuJoCo: spring fingertips, balanced preloads, a ladder of loads.
 
     Needs the physics extra (pip install 'polydactyl[physics]'). A JSON-lines file (or a plan result) is
-    verified as a batch in a process pool, with progress on stderr.
+    verified as a batch in a process pool, with progress on stderr. A hand-grasp document (from polydactyl
+    grasp --hand) is replayed with the hand itself: pregrasp, grasp, squeeze, then the object's weight along
+    +-x, +-y, +-z (docs/hands.md).
     """
     from .physics import PhysicsSettings, verify, verify_many
+
+    hand_doc = _hand_grasp_document(grasp_path)
+    if hand_doc is not None or hand is not None:
+        _verify_hand_cmd(obj, grasp_path, hand_doc, hand, index, mu, as_json)
+        return
 
     settings = PhysicsSettings(preload=preload, gravity=gravity)
     docs = _read_grasps(grasp_path)
@@ -1456,6 +1469,55 @@ def verify_cmd(obj: str, grasp_path: str, model: str | None, mu: float | None, g
                        f"{c['soft']} soft, {c['escaped']} escaped")
         else:
             click.echo(f"  #{i + 1}: error: {r['error']}")
+
+
+def _hand_grasp_document(path: str) -> dict[str, Any] | None:
+    """The JSON document at ``path`` if it holds hand grasps (palm poses and joints), else None."""
+    if not path.endswith(".json"):
+        return None
+    try:
+        with open(path) as fh:
+            doc = json.load(fh)
+    except (OSError, ValueError):
+        return None  # the grasp readers give the precise error
+    gs = doc.get("grasps") if isinstance(doc, dict) else None
+    if isinstance(gs, list) and gs and isinstance(gs[0], dict) and "palm_pose" in gs[0]:
+        return doc
+    return None
+
+
+def _verify_hand_cmd(obj: str, path: str, doc: dict[str, Any] | None, hand: str | None, index: int | None,
+                     mu: float | None, as_json: bool) -> None:
+    from .physics import verify_hand
+
+    if doc is None:
+        raise InvalidInputError(
+            f"{path} is not a hand-grasp document (polydactyl grasp OBJECT --hand NAME --json writes one); "
+            "--hand replays hand grasps")
+    target: Any = _load(obj)
+    n = len(doc["grasps"])
+    which = range(n) if index is None else [index]
+    if index is not None and index >= n:
+        raise InvalidInputError(f"--index {index} is out of range: {path} holds {n} grasps")
+    rows = []
+    for k, i in enumerate(which):
+        v = verify_hand(target, doc, hand, index=i, mu=mu)
+        rows.append({"index": i, **v.to_dict()})
+        if len(which) > 1:
+            click.echo(f"\rverified {k + 1}/{len(which)}", err=True, nl=k + 1 == len(which))
+    held = sum(r["holds"] for r in rows)
+    if as_json:
+        _echo_json({"object": obj, "grasps": path, "hand": rows[0]["hand"] if rows else hand,
+                    "holds": held, "results": rows})
+        return
+    click.echo(f"{obj}: {held} of {len(rows)} {rows[0]['hand'] if rows else ''} grasps hold (the object's "
+               "weight along +-x, +-y, +-z, hand under position control)")
+    for r in rows:
+        failed = [d["direction"] for d in r["directions"] if not d["held"]]
+        worst = max(d["displacement"] for d in r["directions"])
+        click.echo(f"  #{r['index']}: {'holds' if r['holds'] else 'fails ' + ','.join(failed)}; largest "
+                   f"displacement {worst * 1e3:.3g} mm, penetration {r['penetration'] * 1e3:.3g} mm, "
+                   f"touching {len(r['touching'])} links")
 
 
 @cli.command("hands")
@@ -1647,7 +1709,6 @@ def main(argv: list[str] | None = None) -> int:
     too deeply nested input and memory exhaustion prints one line ``polydactyl: error: ...`` and exits 2;
     anything else is a bug: one line, a request to report it, exit 1 (``--debug`` shows the traceback).
     """
-    import json
     import os
     import signal
 

@@ -184,6 +184,8 @@ class Hand:
     _basis: FloatArray = field(repr=False, default_factory=lambda: np.zeros((0, 0)))
     _joint_tip: IntArray = field(repr=False, default_factory=lambda: np.zeros(0, dtype=np.int64))
     _data: Any = field(repr=False, default=None)
+    _spec: Any = field(repr=False, default=None)
+    _root: str = field(repr=False, default="")
 
     # ------------------------------------------------------------------ coordinates
     @property
@@ -443,6 +445,24 @@ class Hand:
         return IKResult(ok, final[self._qadr].copy(), _pose_of(final), perr, aerr, it, reason)
 
     # ------------------------------------------------------------------ description
+    def mjspec(self, pose: Any = None) -> Any:
+        """A fresh ``mujoco.MjSpec`` of the hand fixed in space, its root body at ``pose`` (4x4).
+
+        The model as read (scenery dropped, no free joint), for building simulations around the hand.
+        """
+        if self._spec is None:
+            raise InvalidInputError(f"the hand {self.name!r} was not made by load_hand; it has no spec")
+        spec = self._spec.copy()
+        if pose is not None:
+            T = _check_pose(pose)
+            root = spec.body(self._root)
+            quat = np.zeros(4)
+            _mujoco().mju_mat2Quat(quat, np.ascontiguousarray(T[:3, :3]).ravel())
+            root.pos = T[:3, 3].tolist()
+            root.quat = quat.tolist()
+            root.alt.type = _mujoco().mjtOrientation.mjORIENTATION_QUAT  # not the file's euler angles
+        return spec
+
     def to_dict(self) -> dict[str, Any]:
         """The hand's description as JSON-ready data (``polydactyl hands NAME --json``)."""
         return {
@@ -556,12 +576,16 @@ def load_hand(name_or_path: Any, *, fingertips: Any = None, palm: str | None = N
     for g in list(spec.worldbody.geoms):  # floors and other scenery
         spec.delete(g)
     spec.option.gravity = [0.0, 0.0, 0.0]
+    fixed = spec.copy()  # the hand fixed where its root body is (the simulations place it)
     root.add_freejoint(name="polydactyl:hand_frame")
     try:
         model = spec.compile()
     except Exception as exc:
         raise InvalidInputError(f"MuJoCo cannot compile the hand {text!r}: {str(exc).strip()}") from exc
-    return _build(model, name, path, source, fingertips, palm, approach)
+    hand = _build(model, name, path, source, fingertips, palm, approach)
+    object.__setattr__(hand, "_spec", fixed)
+    object.__setattr__(hand, "_root", root.name)
+    return hand
 
 
 def _hand_root(spec: Any, keep: str | None, fingertips: Any, text: str) -> Any:

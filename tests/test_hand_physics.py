@@ -1,0 +1,88 @@
+"""A hand grasp replayed with the hand itself in MuJoCo (polydactyl.physics.verify_hand)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+pytest.importorskip("mujoco")
+
+from click.testing import CliRunner  # noqa: E402
+
+from polydactyl.cli import cli, main  # noqa: E402
+from polydactyl.errors import InvalidInputError  # noqa: E402
+from polydactyl.hands import hand_grasps  # noqa: E402
+from polydactyl.physics import HandSimSettings, verify_hand  # noqa: E402
+
+BOX = "box:0.06,0.05,0.04"
+
+
+@pytest.fixture(scope="module")
+def result():
+    return hand_grasps(BOX, "inspire", top=2, contact_sets=8)
+
+
+def test_a_certified_hand_grasp_holds_and_opened_fingers_drop_the_object(result):
+    assert len(result) >= 1
+    v = verify_hand(BOX, result)
+    assert v.holds, v.directions
+    assert [d["direction"] for d in v.directions] == ["+x", "-x", "+y", "-y", "+z", "-z"]
+    assert all(d["held"] and d["displacement"] <= 0.02 for d in v.directions)
+    assert len(v.touching) >= 2 and v.penetration <= 1e-3
+    # the same palm pose with the fingers left at the pregrasp: nothing holds the object
+    doc = result.to_dict()["grasps"][0]
+    opened = dict(doc, joints=doc["pregrasp"], squeeze=doc["pregrasp"])
+    w = verify_hand(BOX, opened, "inspire")
+    assert not w.holds and not w.touching
+    assert all(not d["held"] for d in w.directions)
+    # a free body under its weight for the first check (0.1 s) falls g t^2 / 2 = 4.9 cm, past 2 cm
+    assert max(d["displacement"] for d in w.directions) == pytest.approx(0.5 * 9.81 * 0.1 ** 2, rel=0.05)
+
+
+def test_a_load_far_beyond_the_squeeze_breaks_the_grasp(result):
+    """Servo forces are bounded by kp times the squeeze: 30 g lateral loads pull the object out."""
+    v = verify_hand(BOX, result, settings=HandSimSettings(acceleration=30 * 9.81))
+    assert not v.holds
+    assert any(d["displacement"] > 0.02 for d in v.directions)
+
+
+def test_hand_verification_cli_and_refusals(result, tmp_path, capsys):
+    path = tmp_path / "g.json"
+    path.write_text(json.dumps(result.to_dict()))
+    r = CliRunner().invoke(cli, ["verify", BOX, str(path), "--index", "0", "--json"])
+    assert r.exit_code == 0, r.output
+    doc = json.loads(r.stdout)
+    assert doc["hand"] == "inspire" and doc["holds"] == 1 and len(doc["results"]) == 1
+    with pytest.raises(InvalidInputError, match="made for the hand 'inspire'"):
+        verify_hand(BOX, result.to_dict(), "fourier")
+    with pytest.raises(InvalidInputError, match="out of range"):
+        verify_hand(BOX, result.to_dict(), index=99)
+    bad = dict(result.to_dict()["grasps"][0])
+    bad["joints"] = {"nope": 0.0}
+    with pytest.raises(InvalidInputError, match="do not match the hand"):
+        verify_hand(BOX, bad, "inspire")
+    with pytest.raises(InvalidInputError, match="does not name its hand"):
+        verify_hand(BOX, result.to_dict()["grasps"][0])
+    with pytest.raises(InvalidInputError, match="positive number"):
+        HandSimSettings(kp=-1.0)
+    assert main(["verify", BOX, str(path), "--index", "9"]) == 2
+    assert "out of range" in capsys.readouterr().err
+
+
+def test_the_hand_stays_where_the_palm_pose_puts_it(result):
+    """The simulation's fixed hand and the kinematic model agree on every fingertip (same FK)."""
+    import mujoco
+
+    from polydactyl.physics._model import _as_object
+    from polydactyl.physics.hand import _build_sim
+
+    g = result[0]
+    m, qadr = _build_sim(_as_object(BOX), result.hand, g.palm_pose, 0.5, HandSimSettings(), True)
+    d = mujoco.MjData(m)
+    d.qpos[[qadr[n] for n in result.hand.joint_names]] = g.q
+    mujoco.mj_kinematics(m, d)
+    poses = result.hand.body_poses(g.q, g.palm_pose)
+    for tip in result.hand.fingertips:
+        assert np.allclose(d.xpos[m.body(tip).id], poses[tip][:3, 3], atol=1e-12)
