@@ -29,7 +29,9 @@ def test_a_certified_hand_grasp_holds_and_opened_fingers_drop_the_object(result)
     v = verify_hand(BOX, result)
     assert v.holds, v.directions
     assert [d["direction"] for d in v.directions] == ["+x", "-x", "+y", "-y", "+z", "-z"]
-    assert all(d["held"] and d["displacement"] <= 0.02 for d in v.directions)
+    s = v.settings
+    assert all(d["held"] and d["displacement"] <= s.translation and d["rotation"] <= s.rotation
+               for d in v.directions)
     assert len(v.touching) >= 2 and v.penetration <= 1e-3
     # the same palm pose with the fingers left at the pregrasp: nothing holds the object
     doc = result.to_dict()["grasps"][0]
@@ -37,8 +39,10 @@ def test_a_certified_hand_grasp_holds_and_opened_fingers_drop_the_object(result)
     w = verify_hand(BOX, opened, "inspire")
     assert not w.holds and not w.touching
     assert all(not d["held"] for d in w.directions)
-    # a free body under its weight for the first check (0.1 s) falls g t^2 / 2 = 4.9 cm, past 2 cm
-    assert max(d["displacement"] for d in w.directions) == pytest.approx(0.5 * 9.81 * 0.1 ** 2, rel=0.05)
+    # a free body pushed by a t^2 / 2 passes 5 cm between the first check (0.1 s: 5 cm) and the second
+    # (some directions run into the open hand on the way, and turn past 15 degrees)
+    assert all(d["seconds"] <= 0.2 + 1e-9 for d in w.directions)
+    assert max(d["displacement"] for d in w.directions) == pytest.approx(0.5 * 10 * 0.2 ** 2, rel=0.02)
 
 
 def test_a_load_far_beyond_the_squeeze_breaks_the_grasp(result):

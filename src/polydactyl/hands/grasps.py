@@ -5,11 +5,13 @@ with as many contacts as the hand uses fingertips (Ferrari and Canny 1992's epsi
 the hand to make them:
 
 1. each assignment of contacts to fingertips (the thumb, or the opposing finger, to each contact in turn) is
-   scored by a rigid registration (Kabsch) of the hand's pad points and press directions at mid-range onto
-   the contacts and their inward normals; the best give the initial palm poses;
+   scored by a rigid registration (Kabsch) of the hand's pad points and press directions, in a library of
+   postures (mid-range and seeded random ones without self-collision), onto the contacts and their inward
+   normals; the best give the initial postures and palm poses;
 2. inverse kinematics (:meth:`polydactyl.hands.Hand.ik`: damped least squares on MuJoCo's Jacobians, a free
    palm, couplings exact, limits kept) puts every pad point on its contact and turns its press direction
-   towards the normal;
+   towards the normal, while the palm and the grasping fingers' other links are pushed out of the object's
+   convex pieces;
 3. the fingers not in the grasp are set open, half closed or closed, whichever keeps them out of the object;
 4. the configuration is accepted only when every pad point is on the surface (within ``tip_tolerance``), no
    hand geometry is inside the object by more than ``penetration_tolerance`` (both ways: the hand's surface
@@ -17,9 +19,12 @@ the hand to make them:
    inside another link, and the contacts actually made, projected onto the surface with their faces'
    normals, are force closure with the fingertips' friction. Their epsilon is reported.
 
-Pregrasp and squeeze joint targets follow DexGraspBench's convention (the grasp's joints opened, resp.
-closed further, by ``pregrasp_open`` and ``squeeze`` of each finger joint's range along its closing
-direction; the palm stays). Everything is deterministic for a given seed.
+Pregrasp and squeeze joint targets follow DexGraspBench's convention (joint targets, the palm stays). The
+pregrasp opens the grasping joints by ``pregrasp_open`` of their range. The squeeze makes the position
+servos press with the certificate's own balanced forces: with servo stiffness ``servo_kp`` (the simulation's,
+:class:`polydactyl.physics.HandSimSettings`), the targets ``q + J^T f / kp`` give joint torques ``J^T f``,
+where ``f`` are the contact forces of the force-closure certificate (an internal force: they sum to no
+wrench) scaled to a mean of ``squeeze_force`` per fingertip. Everything is deterministic for a given seed.
 """
 
 from __future__ import annotations
@@ -203,6 +208,46 @@ class _Geometry:
         return worst
 
 
+class _Avoid:
+    """Hand points inside the object, for the IK's penetration term (:meth:`Hand.ik`'s ``avoid``).
+
+    The object is its convex pieces (itself when convex, else CoACD's, as the simulation collides it); a
+    point's depth is how far inside its deepest piece it is, its normal that piece's nearest facet's.
+    """
+
+    def __init__(self, geo: _Geometry, mesh: Any, margin: float, bodies: Any) -> None:
+        from ..physics._model import _collision_meshes
+
+        pieces, _ = _collision_meshes(mesh, True)
+        from scipy.spatial import ConvexHull
+
+        self.planes = [np.asarray(ConvexHull(np.asarray(v)).equations, dtype=np.float64) for v, _ in pieces]
+        self.geo = geo
+        # a few points per collision geom (their extreme points and a spread of the rest)
+        self.local = [pts[np.linspace(0, len(pts) - 1, min(len(pts), 48)).astype(np.int64)]
+                      if int(geo.body[i]) in set(bodies) else pts[:0] for i, pts in enumerate(geo.local)]
+        self.margin = margin
+
+    def __call__(self, q: FloatArray, pose: FloatArray) -> tuple[Any, FloatArray, FloatArray, FloatArray]:
+        geo = self.geo
+        d = geo.hand._forward(q, pose)
+        R = d.xmat[geo.body].reshape(-1, 3, 3)
+        X = d.xpos[geo.body]
+        world = np.concatenate([pts @ R[i].T + X[i] for i, pts in enumerate(self.local)])
+        body = np.concatenate([np.full(len(pts), geo.body[i]) for i, pts in enumerate(self.local)])
+        depth = np.zeros(len(world))
+        normal = np.zeros((len(world), 3))
+        for E in self.planes:
+            f = world @ E[:, :3].T + E[:, 3]  # <= 0 inside every facet
+            j = np.argmax(f, axis=1)
+            dep = -f[np.arange(len(world)), j]
+            better = dep > depth
+            depth[better] = dep[better]
+            normal[better] = E[j[better], :3]
+        sel = depth > self.margin
+        return body[sel], world[sel], depth[sel] - self.margin, normal[sel]
+
+
 def _surface_samples(tm: Any, n: int) -> tuple[FloatArray, Any]:
     import trimesh
 
@@ -228,11 +273,49 @@ def _kabsch(A: FloatArray, B: FloatArray, w: FloatArray) -> tuple[FloatArray, Fl
     return R, t, res
 
 
+def _kabsch_batch(A: FloatArray, B: FloatArray, w: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """:func:`_kabsch` for a batch of sources ``A`` (s, r, 3) onto one target ``B`` (r, 3)."""
+    pts = w > 0
+    ca = np.einsum("r,srk->sk", w[pts], A[:, pts]) / w[pts].sum()
+    cb = (w[pts, None] * B[pts]).sum(0) / w[pts].sum()
+    A0 = np.where(pts[None, :, None], A - ca[:, None], A)
+    B0 = np.where(pts[:, None], B - cb, B)
+    H = np.einsum("r,sri,rj->sij", np.abs(w), A0, B0)
+    U, _, Vt = np.linalg.svd(H)
+    det = np.sign(np.linalg.det(np.einsum("sji,skj->sik", Vt, U)))
+    det[det == 0] = 1.0
+    D = np.zeros((len(A), 3, 3))
+    D[:, 0, 0] = D[:, 1, 1] = 1.0
+    D[:, 2, 2] = det
+    R = np.einsum("sji,sjk,slk->sil", Vt, D, U)
+    t = cb - np.einsum("sij,sj->si", R, ca)
+    res = np.einsum("r,sr->s", np.abs(w), np.sum((np.einsum("sij,srj->sri", R, A0) - B0) ** 2, axis=2))
+    return R, t, res
+
+
+POSTURES = 256
+"""How many seeded random postures (besides mid-range) the palm registration chooses from."""
+
+
+def _postures(h: Hand, mid: FloatArray, grasping: Any, seed: int) -> FloatArray:
+    """Mid-range and random postures of the grasping joints within limits and couplings (others open)."""
+    from .._validate import make_rng
+
+    rng = make_rng(seed)
+    u = rng.uniform(0.05, 0.95, size=(POSTURES, h.n_joints))
+    out = [mid]
+    for row in u:
+        q = h.project(np.where(grasping, h.lower + row * (h.upper - h.lower), h.open_q))
+        out.append(q)
+    return np.array(out)
+
+
 # ------------------------------------------------------------------------------------ synthesis
 def hand_grasps(obj: Any, hand: Any = "shadow", *, mu: float = 0.5, fingers: int | None = None, top: int = 10,
                 contact_sets: int = 24, assignments: int = 2, seed: int = 0, tip_tolerance: float = 1e-3,
                 penetration_tolerance: float = 1e-3, angle_tolerance: float = math.radians(40.0),
-                pregrasp_open: float = 0.25, squeeze: float = 0.05, contacts: str = "hand",
+                pregrasp_open: float = 0.25, squeeze_force: float = 3.0, servo_kp: float = 5.0,
+                contacts: str = "hand",
                 evaluations: int | None = None) -> HandGrasps:
     """Hand configurations (palm pose and joints) that make certified force-closure grasps.
 
@@ -260,8 +343,11 @@ def hand_grasps(obj: Any, hand: Any = "shadow", *, mu: float = 0.5, fingers: int
         Largest pad-point distance from the surface and largest penetration accepted (object units).
     angle_tolerance : float
         Largest angle between a press direction and its contact's normal (radians).
-    pregrasp_open, squeeze : float
-        Shares of each finger joint's range that the pregrasp opens and the squeeze closes beyond the grasp.
+    pregrasp_open : float
+        Share of each grasping joint's range that the pregrasp opens.
+    squeeze_force, servo_kp : float
+        Mean pad force of the squeeze (N) and the position servos' stiffness it assumes (N m/rad; N/m for
+        slides): the squeeze targets are ``q + J^T f / servo_kp``.
     contacts : {"hand", "planner"}
         Where the contact sets come from. ``hand`` (default): sets shaped like the hand's own grasp, the
         thumb on a surface point and the other fingertips across the object from it (along the thumb's
@@ -314,40 +400,55 @@ def hand_grasps(obj: Any, hand: Any = "shadow", *, mu: float = 0.5, fingers: int
     else:
         raise InvalidInputError(f"contacts must be 'hand' or 'planner', got {contacts!r}")
     geo = _Geometry(h, m)
-    Ph, Dh = h.fingertip_frames(mid)
+    # the palm and the grasping fingers' links below their tips: the tips' pads are re-chosen to touch
+    # without cutting in, and the other fingers are placed afterwards
+    from .model import _ancestors
+
+    chain = {b for i in used for b in _ancestors(h.model, int(h._tip_ids[i]))[1:]}
+    avoid = _Avoid(geo, m, 0.25 * penetration_tolerance, chain)
     rejected = {"unreachable": 0, "tip_off_surface": 0, "penetrates": 0, "self_collides": 0,
                 "not_closure": 0, "duplicate": 0}
     out: list[HandGrasp] = []
     attempts = 0
     free_joint = np.isin(h._joint_tip, used, invert=True) & (h._joint_tip >= 0)
+    grasping = ~free_joint
+    postures = _postures(h, mid, grasping, seed)
+    postures = postures[[geo.self_penetration(qp, np.eye(4)) <= penetration_tolerance for qp in postures]]
+    frames = [h.fingertip_frames(qp) for qp in postures]
+    Ps = np.array([f[0][used] for f in frames])
+    Ds = np.array([f[1][used] for f in frames])
+    A_all = np.concatenate([Ps, Ds], axis=1)  # (postures, 2k, 3)
+    w = np.concatenate([np.ones(k), -np.full(k, (0.3 * rho) ** 2)])
     for P, N, planned in sets:
         if len(out) >= top:
             break
-        # assignments: contact permutation for the used fingertips, scored by registration
+        # assignments of contacts to fingertips and a posture each, scored by registration: the palm pose
+        # that best lays the posture's pads and press directions onto the contacts and inward normals
         scored = []
         for perm in itertools.permutations(range(k)):
-            A = np.concatenate([Ph[used], Dh[used]])
-            B = np.concatenate([P[list(perm)], N[list(perm)] * 1.0])
-            w = np.concatenate([np.ones(k), -np.full(k, (0.3 * rho) ** 2)])
-            R, t, res = _kabsch(A, B, w)
-            scored.append((res, perm, R, t))
+            B = np.concatenate([P[list(perm)], N[list(perm)]])
+            Rb, tb, res = _kabsch_batch(A_all, B, w)
+            j = int(np.argmin(res))
+            scored.append((float(res[j]), perm, Rb[j], tb[j], postures[j]))
         scored.sort(key=lambda s: s[0])
-        for _res, perm, R, t in scored[:assignments]:
+        for _res, perm, R, t, posture in scored[:assignments]:
             attempts += 1
             pose0 = np.eye(4)
             pose0[:3, :3] = R
             pose0[:3, 3] = t
-            q0 = np.where(free_joint, h.open_q, mid)
+            q0 = posture
             targets = P[list(perm)]
             normals = N[list(perm)]
             # first the pads' directions with their positions, then the positions polished (the directions
             # and the posture a faint preference): a fingertip cannot always face its normal exactly
             r = h.ik(targets, fingers=used, normals=normals, q0=q0, pose0=pose0, tol=0.5 * tip_tolerance,
                      angle_tol=angle_tolerance, max_iter=60)
-            if not r:
+            if not r or avoid(r.q, r.pose)[2].max(initial=0.0) > 0:
+                # the positions polished with the hand pushed out of the object (the directions and the
+                # posture a faint preference)
                 r = h.ik(targets, fingers=used, normals=normals, q0=r.q, pose0=r.pose,
                          tol=0.5 * tip_tolerance, angle_tol=angle_tolerance, normal_weight=1e-3,
-                         posture_weight=1e-5, max_iter=100)
+                         posture_weight=1e-5, max_iter=100, avoid=avoid)
             # each pad is then re-chosen as its fingertip's deepest point along the contact's normal (a
             # convex tip touching the contact's tangent plane there does not cut into the object) and the
             # positions polished again
@@ -358,7 +459,7 @@ def hand_grasps(obj: Any, hand: Any = "shadow", *, mu: float = 0.5, fingers: int
                 hk = _pads_along(hk, r.q, r.pose, used, normals, geo)
                 r = hk.ik(targets, fingers=used, normals=normals, q0=r.q, pose0=r.pose,
                           tol=0.5 * tip_tolerance, angle_tol=angle_tolerance, normal_weight=1e-3,
-                          posture_weight=1e-5, max_iter=60)
+                          posture_weight=1e-5, max_iter=60, avoid=avoid)
             if not r:
                 rejected["unreachable"] += 1
                 continue
@@ -404,18 +505,39 @@ def hand_grasps(obj: Any, hand: Any = "shadow", *, mu: float = 0.5, fingers: int
             span = h.upper - h.lower
             grasping = ~free_joint
             pre = h.project(np.where(grasping, q - h.closing * pregrasp_open * span, q))
-            sq = h.project(np.where(grasping, q + h.closing * squeeze * span, q))
+            sq = _squeeze(hk, q, pose, used, Pm, Nm, mu, c0, rho, squeeze_force, servo_kp, grasping)
             out.append(HandGrasp(pose, q, pre, sq, tuple(h.fingertips[i] for i in used), Pm, Nm, dist, angle,
                                  best_pen, selfpen, True, e, planned, cert))
             break  # one configuration per contact set
     out.sort(key=lambda g: -g.epsilon)
     settings = {"contacts": contacts, "contact_sets": contact_sets, "assignments": assignments, "seed": seed,
                 "tip_tolerance": tip_tolerance, "penetration_tolerance": penetration_tolerance,
-                "angle_tolerance": angle_tolerance, "pregrasp_open": pregrasp_open, "squeeze": squeeze,
+                "angle_tolerance": angle_tolerance, "pregrasp_open": pregrasp_open,
+                "squeeze_force": squeeze_force, "servo_kp": servo_kp,
                 "fingertip_radius": tip_r, "cone": "exact (certificate); pyramid:8 (epsilon)",
                 "torque_reference": c0.tolist(), "torque_scale": rho}
     return HandGrasps(out[:top], h, str(m.name), float(mu), tuple(h.fingertips[i] for i in used), len(sets),
                       attempts, rejected, time.perf_counter() - t0, settings)
+
+
+def _squeeze(h: Hand, q: FloatArray, pose: FloatArray, used: Any, P: FloatArray, N: FloatArray, mu: float,
+             ref: FloatArray, scale: float, force: float, kp: float, grasping: Any) -> FloatArray:
+    """Squeeze targets: the servos' torques ``kp (target - q) = J^T f`` press with balanced forces ``f``."""
+    from ..closure import force_closure
+
+    r = force_closure(P, N, mu, cone="pyramid:8", torque_reference=ref, torque_scale=scale)
+    f = np.asarray(r.forces, dtype=np.float64).reshape(len(P), -1)[:, :3]
+    norms = np.linalg.norm(f, axis=1)
+    if not r.equilibrium or norms.max() <= 0:
+        f = N.copy()  # no balance to follow: press along the normals
+        norms = np.ones(len(P))
+    # fingers the balance leaves idle still press a little, along their normals
+    floor = 0.05 * norms.max()
+    f = np.where((norms < floor)[:, None], floor * N, f)
+    f *= force / np.linalg.norm(f, axis=1).mean()
+    jp, _ = h.jacobians(q, pose)
+    tau = np.einsum("kcj,kc->j", jp[used][:, :, 6:], f)
+    return h.project(np.where(grasping, q + tau / kp, q))
 
 
 def _pads_along(h: Hand, q: FloatArray, pose: FloatArray, used: Any, normals: FloatArray, geo: _Geometry

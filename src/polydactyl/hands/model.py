@@ -321,7 +321,8 @@ class Hand:
     # ------------------------------------------------------------------ inverse kinematics
     def ik(self, targets: Any, *, fingers: Any = None, normals: Any = None, q0: Any = None, pose0: Any = None,
            free_pose: bool = True, tol: float = 5e-4, angle_tol: float = math.radians(30.0),
-           normal_weight: float = 0.01, posture_weight: float = 1e-3, max_iter: int = 200) -> IKResult:
+           normal_weight: float = 0.01, posture_weight: float = 1e-3, max_iter: int = 200,
+           avoid: Any = None, avoid_weight: float = 1.0) -> IKResult:
         """Joint values (and a hand-frame pose) that put fingertips' pad points on targets.
 
         Damped least squares (Levenberg-Marquardt) on MuJoCo's Jacobians, in coordinates that satisfy the
@@ -349,6 +350,11 @@ class Hand:
         posture_weight : float
             A small pull of the free fingers' joints towards ``q0``, which keeps the problem well posed.
         max_iter : int
+        avoid : callable, optional
+            ``avoid(q, pose)`` returns the hand's points that are inside an obstacle as ``(bodies (p,),
+            points (p, 3), depths (p,), outward normals (p, 3))`` in the targets' frame; each depth becomes a
+            residual (weight ``avoid_weight``) that pushes its point out along the normal.
+        avoid_weight : float
         """
         mujoco = _mujoco()
         T = np.asarray(targets, dtype=np.float64)
@@ -376,6 +382,8 @@ class Hand:
         lam = 1e-3
         best: tuple[float, FloatArray] = (math.inf, qpos.copy())
 
+        hits: list[Any] = [None]  # the last evaluation's penetrating points (for their Jacobian rows)
+
         def residual(qp: FloatArray) -> tuple[FloatArray, FloatArray, float, FloatArray, FloatArray]:
             qq = qp[self._qadr]
             P, D = self.fingertip_frames(qq, _pose_of(qp))
@@ -385,6 +393,9 @@ class Hand:
             if Nrm is not None:
                 parts.append(normal_weight * (D[idx] - Nrm).ravel())
                 ea = np.arccos(np.clip(np.einsum("ij,ij->i", D[idx], Nrm), -1.0, 1.0))
+            if avoid is not None:  # rows in the order of the Jacobian's
+                hits[0] = avoid(qq, _pose_of(qp))
+                parts.append(avoid_weight * np.asarray(hits[0][2], dtype=np.float64))
             parts.append(posture_weight * (qq - qref))
             r = np.concatenate(parts)
             return r, ep, float(r @ r), np.linalg.norm(ep, axis=1), ea
@@ -401,6 +412,8 @@ class Hand:
                 # d(press)/dt = omega x press = -[press]_x omega
                 jd = -np.einsum("kij,kjc->kic", _skew(D[idx]), jr[idx])
                 rows.append(normal_weight * jd.reshape(-1, jr.shape[2]))
+            if avoid is not None:
+                rows.append(avoid_weight * self._depth_rows(qpos, hits[0]))
             post = np.zeros((self.n_joints, 6 + self.n_joints))
             post[:, 6:] = posture_weight * np.eye(self.n_joints)
             rows.append(post)
@@ -444,6 +457,27 @@ class Hand:
                           f"from its normal (tolerance {math.degrees(angle_tol):.3g} deg)")
         return IKResult(ok, final[self._qadr].copy(), _pose_of(final), perr, aerr, it, reason)
 
+    def _depth_rows(self, qpos: FloatArray, hits: Any) -> FloatArray:
+        """Jacobian rows of penetration depths: d(depth) = -n . d(point), columns as in :meth:`jacobians`."""
+        mujoco = _mujoco()
+        bodies, points, _depths, normals = hits
+        out = np.zeros((len(bodies), 6 + self.n_joints))
+        if not len(bodies):
+            return out
+        m, d = self.model, self._data
+        d.qpos[:] = qpos
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        jacp = np.zeros((3, m.nv))
+        for i, (b, p, n) in enumerate(zip(bodies, points, normals, strict=True)):
+            # points and normals are in the object's frame, the model's world (the pose columns follow
+            # MuJoCo's free-joint convention, as in :meth:`jacobians`)
+            mujoco.mj_jac(m, d, jacp, None, np.ascontiguousarray(p, dtype=np.float64), int(b))
+            row = -np.asarray(n, dtype=np.float64) @ jacp
+            out[i, :6] = row[:6]
+            out[i, 6:] = row[self._dadr]
+        return out
+
     # ------------------------------------------------------------------ description
     def mjspec(self, pose: Any = None) -> Any:
         """A fresh ``mujoco.MjSpec`` of the hand fixed in space, its root body at ``pose`` (4x4).
@@ -453,6 +487,19 @@ class Hand:
         if self._spec is None:
             raise InvalidInputError(f"the hand {self.name!r} was not made by load_hand; it has no spec")
         spec = self._spec.copy()
+        # MuJoCo filters contacts between a body and its parent, except when the parent is welded to the
+        # world: fixed in space, the palm would collide with the fingers' first links. The same pairs are
+        # excluded explicitly, as the free hand has them.
+        # (MuJoCo compares weld groups: a body is filtered against every body rigidly attached to its parent)
+        m = self.model
+        weld = np.asarray(m.body_weldid)
+        for b in range(2, m.nbody):
+            group = weld[int(m.body_parentid[b])]
+            if group == 0 or weld[b] == group or not m.body(b).name:
+                continue
+            for a in np.flatnonzero(weld == group):
+                if m.body(int(a)).name:
+                    spec.add_exclude(bodyname1=m.body(int(a)).name, bodyname2=m.body(b).name)
         if pose is not None:
             T = _check_pose(pose)
             root = spec.body(self._root)

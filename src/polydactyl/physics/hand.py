@@ -10,19 +10,21 @@ are the question.
    seconds, then hold for ``settle`` seconds (pregrasp -> grasp and grasp -> squeeze are separate
    stages, as in DexGraspBench: one interpolation from pregrasp to squeeze closes fingers out of order).
 2. **Loads.** From that state, one run per direction: a force of ``acceleration`` times the object's mass
-   (1 g by default, the object's own weight) at its centre of mass along +x, -x, +y, -y, +z, -z of the
-   object frame, held for ``hold`` seconds.
+   (10 m/s^2, DexGraspBench's, about the object's weight) at its centre of mass along +x, -x, +y, -y, +z,
+   -z of the object frame, held for ``hold`` seconds.
 3. **Verdict.** A direction is **held** when, at every check (each ``check`` seconds) and at the end, the
-   centre of mass is within ``translation`` of where it started (before the replay) and the object has
-   turned by at most ``rotation``. The grasp **holds** when every direction is held.
+   centre of mass is within ``translation`` (5 cm) of where it started (before the replay) and the object
+   has turned by at most ``rotation`` (15 degrees), DexGraspBench's thresholds. The grasp **holds** when
+   every direction is held.
 
 The servos, not the file's actuators, drive the joints: the wheels' hands were tuned for their own tasks
 (gymnasium-robotics' Shadow hand has ``kp = 1`` on the fingers; robosuite's grippers drive coupled
 tendons from a robot's controller). One servo per joint, with the couplings' equality constraints kept and
 the targets satisfying them, makes hands comparable; ``kp`` is a stiffness per joint (N m/rad for hinges,
-``kp_slide`` N/m for slides). The object's geoms have contact priority, so their friction ``mu`` (sliding
-only: ``condim`` 3, hard fingers, as the certificate assumes), the elliptic cone and the stiff contact
-``solref`` (two time steps) set every hand-object contact. ``impratio`` and ``noslip_iterations`` keep static
+``kp_slide`` N/m for slides). The object's geoms have contact priority, so their friction (``mu`` sliding
+and DexGraspBench's torsional 0.02, ``condim`` 4; ``torsion=0`` gives the hard fingers the certificate
+assumes), the elliptic cone and the stiff contact ``solref`` (two time steps) set every hand-object
+contact. ``impratio`` and ``noslip_iterations`` keep static
 friction from creeping (MuJoCo's soft contacts creep under a sustained load, mujoco issue 3328).
 """
 
@@ -64,17 +66,22 @@ class HandSimSettings:
     impratio : float
     noslip_iterations : int
     close, squeeze, settle : float
-        Seconds from pregrasp to grasp targets, from grasp to squeeze targets, and holding the squeeze.
+        Seconds from pregrasp to grasp targets, from grasp to squeeze targets, and holding the squeeze (at
+        least five of the servos' slowest time constants, ``(joint damping + kv) / kp``: a hand file's
+        joint damping can make them slow).
+    torsion : float
+        Torsional friction coefficient (a length, m: torque per unit normal force), DexGraspBench's 0.02;
+        0 gives hard-finger contacts (``condim`` 3) as the certificate assumes.
     acceleration : float
-        The external force per unit mass, m/s^2 (9.81: the object's weight; DexGraspBench uses 10).
+        The external force per unit mass, m/s^2 (DexGraspBench's 10, about the object's weight).
     hold : float
         Seconds each load is held.
     check : float
         Seconds between displacement checks (a run stops at the first failed check).
     translation : float
-        Largest displacement of the centre of mass that counts as held, m.
+        Largest displacement of the centre of mass that counts as held, m (DexGraspBench's 5 cm).
     rotation : float
-        Largest rotation that counts as held, radians.
+        Largest rotation that counts as held, radians (DexGraspBench's 15 degrees).
     """
 
     object_mass: float = 0.1
@@ -87,10 +94,11 @@ class HandSimSettings:
     close: float = 0.3
     squeeze: float = 0.2
     settle: float = 0.1
-    acceleration: float = 9.81
+    torsion: float = 0.02
+    acceleration: float = 10.0
     hold: float = 1.0
     check: float = 0.1
-    translation: float = 0.02
+    translation: float = 0.05
     rotation: float = math.radians(15.0)
 
     def __post_init__(self) -> None:
@@ -101,6 +109,8 @@ class HandSimSettings:
                 raise InvalidInputError(f"HandSimSettings.{name} must be a positive number, got {v!r}")
         if not isinstance(self.noslip_iterations, int) or self.noslip_iterations < 0:
             raise InvalidInputError("HandSimSettings.noslip_iterations must be an integer >= 0")
+        if not (isinstance(self.torsion, (int, float)) and math.isfinite(self.torsion) and self.torsion >= 0):
+            raise InvalidInputError(f"HandSimSettings.torsion must be >= 0, got {self.torsion!r}")
         if self.timestep > 0.01 or self.check < self.timestep:
             raise InvalidInputError("HandSimSettings: timestep at most 10 ms, check at least one step")
 
@@ -233,7 +243,8 @@ def _build_sim(o: Any, hand: Any, palm_pose: FloatArray, mu: float, s: HandSimSe
         a.gainprm[0] = kp
         a.biasprm[:3] = [0.0, -kp, -s.damping_time * kp]
     pieces, _ = _collision_meshes(o, decompose)
-    body = add_object(spec, pieces, mass=s.object_mass, friction=[mu, 0.0, 0.0], condim=3,
+    body = add_object(spec, pieces, mass=s.object_mass, friction=[mu, s.torsion, 0.0],
+                      condim=4 if s.torsion > 0 else 3,
                       timestep=s.timestep, name="polydactyl:object")
     for g in body.geoms:
         g.priority = 2  # the object's friction and contact parameters win over the hand file's
@@ -328,7 +339,11 @@ def verify_hand(obj: Any, grasp: Any, hand: Any = None, *, index: int = 0, mu: f
 
     run(s.close, q_pre, q_grasp)
     run(s.squeeze, q_grasp, q_sq)
-    run(s.settle)
+    # the joints' own damping (the file's) slows the servos: settle for five of their slowest time constants
+    dofs = [int(m.jnt_dofadr[m.joint(n).id]) for n in h.joint_names]
+    gains = np.array([float(m.actuator_gainprm[a, 0]) for a in range(m.nu)])
+    lag = float(np.max((m.dof_damping[dofs] + s.damping_time * gains) / gains)) if len(dofs) else 0.0
+    run(max(s.settle, 5.0 * lag))
     gdisp, grot = moved()
     touching = sorted({
         mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, int(m.geom_bodyid[g])) or str(g)
