@@ -519,7 +519,9 @@ _BASE_ARGS = {"info": ["box:2,1,0.5"], "analyze": ["{grasp}"], "grip": ["box:2,1
               "poses": ["box:0.05,0.04,0.03", "--angles", "2", "--top", "1"],
               "verify": ["box:0.1,0.06,0.04", "{grasp3}"],
               "view": ["box:0.1,0.06,0.04", "{grasp3}", "--html", "{dir}/v.html"],
-              "dataset": ["{objs}", "--out", "{dir}/dsx", "--tasks", "grips"]}
+              "dataset": ["{objs}", "--out", "{dir}/dsx", "--tasks", "grips"],
+              # the two-finger panda is refused after the options are read: cheap, and every option parsed
+              "grasp": ["box:0.06,0.05,0.04", "--hand", "panda"]}
 _HOSTILE_VALUES = ["nan", "-1", "1e300", "abc", "", "99999999999999999999"]
 
 

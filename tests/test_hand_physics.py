@@ -90,3 +90,49 @@ def test_the_hand_stays_where_the_palm_pose_puts_it(result):
     poses = result.hand.body_poses(g.q, g.palm_pose)
     for tip in result.hand.fingertips:
         assert np.allclose(d.xpos[m.body(tip).id], poses[tip][:3, 3], atol=1e-12)
+
+
+def test_hand_grasps_in_a_dataset_and_verified_with_the_hand(tmp_path):
+    """The hand:NAME task stores palm poses and joint targets; verify replays them with the hand."""
+    pytest.importorskip("pyarrow")
+    import pandas as pd
+    import trimesh
+
+    from polydactyl.dataset import DatasetOptions, build_dataset
+
+    box = tmp_path / "box.stl"
+    trimesh.creation.box(extents=(0.06, 0.05, 0.04)).export(box)
+    out = tmp_path / "ds"
+    build_dataset([str(box)], str(out), DatasetOptions(tasks=("hand:inspire", "verify"), top=2), workers=1)
+    g = pd.read_parquet(out / "grasps")
+    assert len(g) >= 1 and set(g["task"]) == {"hand:inspire"} and set(g["gripper"]) == {"inspire"}
+    for _, r in g.iterrows():
+        j = json.loads(r["joints"])
+        assert len(j["names"]) == len(j["grasp"]) == len(j["pregrasp"]) == len(j["squeeze"]) == 12
+        assert np.stack(list(r["pose"])).shape == (4, 4) and r["penetration"] <= 1e-3
+        assert r["force_closure"] and r["verify_holds"] is not None
+        assert (r["label"] == "positive") == bool(r["verify_holds"])
+    # the stored configuration is the one hand_grasps returns for the same object and seed
+    res = hand_grasps(str(box), "inspire", top=2)
+    first = json.loads(g.sort_values("rank").iloc[0]["joints"])
+    assert np.allclose(first["grasp"], res[0].q)
+
+
+def test_hand_grasp_figure_and_page(result, tmp_path):
+    pytest.importorskip("plotly")
+    from polydactyl import load
+    from polydactyl.viz.hands import plot_hand_grasp
+    from polydactyl.viz.web import result_kind, view
+
+    png = tmp_path / "h.png"
+    plot_hand_grasp(load(BOX), result, str(png))
+    assert png.stat().st_size > 10_000
+    doc = {**result.to_dict(), "object": BOX}
+    assert result_kind(doc) == "hand"
+    fig = view(BOX, doc)
+    meshes = [t for t in fig.data if t.type == "mesh3d" and (t.name or "").startswith("inspire")]
+    assert len(meshes) == len(result) and meshes[0].visible is not False
+    # the drawn hand is the hand in the grasp: its vertices are the model's geoms placed by FK
+    parts = result.hand.triangles(result[0].q, result[0].palm_pose)
+    assert len(meshes[0].x) == sum(len(v) for _, v, _ in parts)
+    assert np.allclose(np.c_[meshes[0].x, meshes[0].y, meshes[0].z][: len(parts[0][1])], parts[0][1])

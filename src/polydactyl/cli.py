@@ -1226,7 +1226,7 @@ def _regions_icr(obj: str, from_path: str | None, keep: float, fingers: int, mu:
 @click.option("--out", "out_dir", required=True, metavar="DIR", type=_FOLDER,
               help="The dataset folder (Parquet tables).")
 @click.option("--tasks", default="grips,plan:3,antipodal", show_default=True,
-              help="Comma-separated: grips, minimal, plan:K, antipodal, poses, relabel, verify.")
+              help="Comma-separated: grips, minimal, plan:K, antipodal, poses, relabel, hand:NAME, verify.")
 @click.option("--gripper", default="franka", show_default=True, help="The gripper of the poses task.")
 @click.option("--units", type=click.Choice(["m", "cm", "mm", "in"]), default=None, help=_UNITS_HELP)
 @click.option("--scale", type=_Real(0.0, 1e12, lo_open=True), default=1.0, metavar="S",
@@ -1560,8 +1560,8 @@ def hands_cmd(name: str | None, as_json: bool) -> None:
 @cli.command("grasp")
 @click.argument("obj", metavar="OBJECT")
 @_object_options
-@click.option("--hand", default="shadow", show_default=True,
-              help="shadow, inspire, fourier, jaco3, or an MJCF/URDF file (see docs/hands.md).")
+@click.option("--hand", default="inspire", show_default=True,
+              help="inspire, fourier, jaco3, shadow, or an MJCF/URDF file (see docs/hands.md).")
 @click.option("--mu", type=_MU, default=0.5, show_default=True, help="Friction of the fingertips.")
 @click.option("--fingers", type=click.IntRange(3, 5), default=3, show_default=True,
               help="Fingertips in contact (the thumb first).")
@@ -1572,8 +1572,11 @@ def hands_cmd(name: str | None, as_json: bool) -> None:
               help="Contact sets shaped like the hand's grasp, or the planner's best by epsilon.")
 @click.option("--seed", type=int, default=0, show_default=True, help="Random seed (deterministic results).")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
+@click.option("--plot", "plot_path", default=None, metavar="FILE", type=_FIGURE,
+              help="Draw the best grasp: the hand's meshes, the contacts made and their cones.")
+@_html_option
 def grasp_cmd(obj: str, hand: str, mu: float, fingers: int, top: int, contact_sets: int, contacts: str,
-              seed: int, as_json: bool) -> None:
+              seed: int, as_json: bool, plot_path: str | None, html_path: str | None) -> None:
     """Hand configurations (palm pose and joint angles) that make certified grasps on OBJECT.
 
     OBJECT at its real size (metres). Every configuration has its fingertips on the surface, no link
@@ -1585,6 +1588,15 @@ def grasp_cmd(obj: str, hand: str, mu: float, fingers: int, top: int, contact_se
     o = _load(obj)
     res = hand_grasps(o, hand, mu=mu, fingers=fingers, top=top, contact_sets=contact_sets, contacts=contacts,
                       seed=seed)
+    if (plot_path or html_path) and not len(res):
+        _warn([f"no configuration of {res.hand.name} was found on {obj}: nothing to draw"])
+    elif plot_path is not None:
+        from .viz.hands import plot_hand_grasp
+
+        plot_hand_grasp(o if hasattr(o, "faces") else o.to_mesh(3), res, plot_path)
+        click.echo(f"wrote {plot_path}", err=True)
+    if html_path is not None and len(res):
+        _write_view(o, {**res.to_dict(), "object": obj}, html_path)
     if as_json:
         _echo_json({**res.to_dict(), "object": obj})
         return

@@ -42,7 +42,7 @@ __all__ = [
 TASKS = ("grips", "minimal", "plan:3", "plan:4", "antipodal", "poses", "relabel", "verify")
 DEFAULT_TASKS = ("grips", "plan:3", "antipodal")
 INPUT_EXTENSIONS = (".stl", ".obj", ".ply", ".off", ".glb", ".urdf", ".json")
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 
 OBJECT_COLUMNS = (
     "object_key", "path", "sha256", "version", "options", "schema", "name", "kind", "dimension", "vertices",
@@ -56,7 +56,7 @@ GRASP_COLUMNS = (
     "epsilon", "finger_radius", "clearance", "min_edge_distance", "seconds", "verify_holds", "verify_held",
     "verify_escaped", "gripper", "pose", "width", "opening", "robustness", "label", "reason", "sampling",
     "source_rank", "robust_epsilon", "robust_q05", "robust_q25", "robust_q50", "robust_closure",
-    "robust_lost_contact", "contact_radius", "mu_min", "com_radius", "source_label")
+    "robust_lost_contact", "contact_radius", "mu_min", "com_radius", "source_label", "joints", "penetration")
 """The columns of ``grasps/*.parquet``."""
 ROBUST_COLUMNS = ("robust_epsilon", "robust_q05", "robust_q25", "robust_q50", "robust_closure",
                   "robust_lost_contact", "contact_radius", "mu_min", "com_radius")
@@ -85,8 +85,9 @@ class DatasetOptions:
         Any of ``grips`` (MSS equilibrium and closure grips), ``minimal`` (D + 1-finger closure grips),
         ``plan:K`` (the ``top`` best K-finger hard-contact grasps by epsilon), ``antipodal`` (the ``top`` best
         antipodal face pairs of a mesh as soft two-finger grasps), ``poses`` (the ``top`` best collision-free
-        poses of ``gripper`` on a mesh, :func:`polydactyl.gripper_poses`) and ``verify`` (every grasp in
-        MuJoCo).
+        poses of ``gripper`` on a mesh, :func:`polydactyl.gripper_poses`), ``hand:NAME`` (the ``top`` best
+        configurations of a kinematic hand, :func:`polydactyl.hands.hand_grasps`: palm pose in ``pose``,
+        joint targets in ``joints``) and ``verify`` (every grasp in MuJoCo; hand grasps with the hand).
     mu : float
         Friction of planned grasps and antipodal pairs.
     top : int
@@ -146,9 +147,11 @@ class DatasetOptions:
     relabel: str | None = None
 
     def __post_init__(self) -> None:
-        bad = [t for t in self.tasks if t not in TASKS and not (t.startswith("plan:") and t[5:].isdigit())]
+        bad = [t for t in self.tasks if t not in TASKS and not (t.startswith("plan:") and t[5:].isdigit())
+               and not (t.startswith("hand:") and len(t) > 5)]
         if bad or not self.tasks:
-            raise InvalidInputError(f"unknown tasks {bad}; choose from {', '.join(TASKS)} (plan:K, K = 2..5)")
+            raise InvalidInputError(f"unknown tasks {bad}; choose from {', '.join(TASKS)} (plan:K, K = 2..5; "
+                                    "hand:NAME, a built-in hand or an MJCF/URDF file)")
         for t in self.tasks:
             if t.startswith("plan:") and not 2 <= int(t[5:]) <= 5:
                 raise InvalidInputError(f"{t}: planning takes 2 to 5 fingers")
@@ -292,7 +295,7 @@ def _grasp_row(key: str, task: str, rank: int, points: Any, normals: Any, *, mu:
         "seconds": float(seconds), "verify_holds": None, "verify_held": None, "verify_escaped": None,
         "gripper": None, "pose": None, "width": None, "opening": None, "robustness": None,
         "label": "positive", "reason": None, "sampling": "synthesis", "source_rank": None,
-        "source_label": None,
+        "source_label": None, "joints": None, "penetration": None,
         **dict.fromkeys(ROBUST_COLUMNS),
     }
 
@@ -515,7 +518,33 @@ def _run_task(task: str, o: Any, key: str, opt: DatasetOptions, size: Any, ref: 
         return rows
     if task == "relabel":
         return _relabel_rows(o, key, opt, ref, scale, path)
+    if task.startswith("hand:"):
+        return _hand_rows(o, key, task, opt, ref, scale)
     raise InvalidInputError(f"unknown task {task!r}")
+
+
+def _hand_rows(o: Any, key: str, task: str, opt: DatasetOptions, ref: Any, scale: float
+               ) -> list[dict[str, Any]]:
+    """The ``hand:NAME`` task: hand configurations making certified grasps (polydactyl.hands)."""
+    from .fingers import FingerSize, edge_distance
+    from .hands import hand_grasps
+
+    if int(o.dimension) != 3:
+        return []
+    ts = time.perf_counter()
+    res = hand_grasps(o, task[5:], mu=opt.mu, top=opt.top, seed=opt.seed)
+    dt = (time.perf_counter() - ts) / max(1, len(res))
+    rows = []
+    for r, g in enumerate(res):
+        row = _grasp_row(key, task, r, g.points, g.normals, mu=opt.mu, model="hard", cone="exact",
+                         torsion=0.0, closure=g.certificate, epsilon=g.epsilon, ref=ref, scale=scale,
+                         size=FingerSize(0.0, 0.0), seconds=dt, edge_distance=edge_distance(o, g.points))
+        names = list(res.hand.joint_names)
+        row.update(gripper=res.hand.name, pose=np.asarray(g.palm_pose).tolist(), penetration=g.penetration,
+                   joints=json.dumps({"names": names, "grasp": g.q.tolist(), "pregrasp": g.pregrasp.tolist(),
+                                      "squeeze": g.squeeze.tolist(), "links": list(g.fingers)}))
+        rows.append(row)
+    return rows
 
 
 def _relabel_source(opt: DatasetOptions, path: Path | None) -> tuple[str, Path]:
@@ -723,10 +752,20 @@ class _Size:
 
 
 def _verify_rows(o: Any, rows: list[dict[str, Any]]) -> None:
-    from .physics import verify
+    from .physics import verify, verify_hand
 
     for r in rows:
         if r["dimension"] != 3 or r["label"] != "positive":
+            continue
+        if str(r["task"]).startswith("hand:"):  # replayed with the hand itself
+            j = json.loads(r["joints"])
+            hdoc = {"palm_pose": r["pose"], "joints": j["grasp"], "pregrasp": j["pregrasp"],
+                    "squeeze": j["squeeze"]}
+            hv = verify_hand(o, hdoc, r["task"][5:], mu=r["mu"])
+            held = sum(d["held"] for d in hv.directions)
+            r.update(verify_holds=bool(hv.holds), verify_held=held, verify_escaped=len(hv.directions) - held)
+            if not hv.holds:
+                r.update(label="negative", reason="fails_physics")
             continue
         doc = {"contacts": [{"point": p, "normal": n}
                             for p, n in zip(r["points"], r["normals"], strict=True)],

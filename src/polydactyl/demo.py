@@ -93,7 +93,8 @@ def run_demo(out_dir: str | os.PathLike[str] | None = "polydactyl-demo", *,
     The tour: the classical decisions (with certificates), a Mishra-Schwartz-Sharir grip, a minimal
     ``D + 1``-finger grip, an epsilon-optimal plan, Ponce et al.'s independent regions, antipodal pairs,
     concurrent-normal grasps, a finger gait, the minimal enclosing triangle and the groping hand, passive
-    force closure of a compliant grasp, and (with the ``physics`` extra) MuJoCo verification of the grip.
+    force closure of a compliant grasp, (with the ``physics`` extra) MuJoCo verification of the grip, and
+    (with the ``hands`` extra) the Inspire hand's grasp of a box, replayed with the hand in MuJoCo.
 
     Parameters
     ----------
@@ -455,8 +456,37 @@ def _tour_passive(ctx: _Tour, rows: list[dict[str, Any]], grips: list[dict[str, 
                  bool(dec.passive_force_closure), fig, page)
 
 
+def _tour_hand(ctx: _Tour, rows: list[dict[str, Any]], grips: list[dict[str, Any]]) -> dict[str, Any]:
+    title = "A real hand's grasp (the Inspire hand), replayed in MuJoCo"
+    if not (_have("mujoco") and _have("robosuite") and _have("coacd")):
+        return _step("hand", title, "skipped: pip install 'polydactyl[hands]' to grasp with a kinematic hand",
+                     True, None, None, skipped=True)
+    from .hands import hand_grasps
+    from .objects import load
+    from .physics import verify_hand
+    from .viz.hands import plot_hand_grasp
+
+    spec = "box:0.06,0.05,0.04"
+    o = load(spec)
+    res = hand_grasps(o, "inspire", top=1, contact_sets=4)
+    if not len(res):
+        return _step("hand", title, "the Inspire hand found no grasp on the 6 x 5 x 4 cm box", False, None,
+                     None)
+    g = res[0]
+    v = verify_hand(o, res) if ctx.physics else None
+    fig = ctx.save("hand", lambda p: plot_hand_grasp(o, res, p))
+    page = ctx.page("hand", o, {**res.to_dict(), "object": spec},
+                    title="the Inspire hand on a 6 x 5 x 4 cm box: palm pose and joints from IK")
+    held = "" if v is None else (f"; in MuJoCo (the hand's servos, a 100 g box, its weight along six axes) "
+                                 f"it {'holds' if v.holds else 'FAILS'}")
+    return _step("hand", title,
+                 f"{len(g.fingers)} fingertips of the Inspire hand on a 6 x 5 x 4 cm box, force closure "
+                 f"{g.force_closure}, epsilon {g.epsilon:.3g}, penetration {g.penetration * 1000:.2g} mm"
+                 f"{held}", bool(g.force_closure) and (v is None or bool(v.holds)), fig, page)
+
+
 _STEPS = [_tour_decisions, _tour_grip, _tour_physics, _tour_minimal, _tour_plan, _tour_regions, _tour_icr,
-          _tour_antipodal, _tour_concurrent, _tour_gait, _tour_triangle, _tour_passive]
+          _tour_antipodal, _tour_concurrent, _tour_gait, _tour_triangle, _tour_passive, _tour_hand]
 
 
 def _saved(fig: Any, path: Path) -> Any:

@@ -63,7 +63,8 @@ class HandGrasp:
     tip_distance : ndarray, shape (j,)
         How far each pad point is from the surface.
     angle : ndarray, shape (j,)
-        Angle (radians) between each press direction and its contact's normal.
+        Angle (radians) between each contact's normal and the directions its finger pushes its pad (see
+        :func:`hand_grasps`' ``pressing``).
     penetration : float
         The deepest any hand geometry goes into the object (0 when apart; metres for real sizes).
     self_penetration : float
@@ -221,29 +222,45 @@ class _Avoid:
         pieces, _ = _collision_meshes(mesh, True)
         from scipy.spatial import ConvexHull
 
-        self.planes = [np.asarray(ConvexHull(np.asarray(v)).equations, dtype=np.float64) for v, _ in pieces]
+        planes = [np.asarray(ConvexHull(np.asarray(v)).equations, dtype=np.float64) for v, _ in pieces]
+        self.E = np.concatenate(planes)  # every piece's facets, piece after piece
+        self.starts = np.cumsum([0] + [len(e) for e in planes])[:-1]
+        V = np.concatenate([np.asarray(v, dtype=np.float64) for v, _ in pieces])
+        self.lo, self.hi = V.min(axis=0), V.max(axis=0)
         self.geo = geo
         # a few points per collision geom (their extreme points and a spread of the rest)
         self.local = [pts[np.linspace(0, len(pts) - 1, min(len(pts), 48)).astype(np.int64)]
                       if int(geo.body[i]) in set(bodies) else pts[:0] for i, pts in enumerate(geo.local)]
+        self.idx = np.array([i for i, pts in enumerate(self.local) if len(pts)], dtype=np.int64)
+        self.pts = [self.local[i] for i in self.idx]
+        self.body = np.concatenate([np.full(len(self.local[i]), geo.body[i]) for i in self.idx]) \
+            if len(self.idx) else np.zeros(0, dtype=np.int64)
         self.margin = margin
 
     def __call__(self, q: FloatArray, pose: FloatArray) -> tuple[Any, FloatArray, FloatArray, FloatArray]:
         geo = self.geo
-        d = geo.hand._forward(q, pose)
-        R = d.xmat[geo.body].reshape(-1, 3, 3)
-        X = d.xpos[geo.body]
-        world = np.concatenate([pts @ R[i].T + X[i] for i, pts in enumerate(self.local)])
-        body = np.concatenate([np.full(len(pts), geo.body[i]) for i, pts in enumerate(self.local)])
+        if not len(self.idx):
+            return np.zeros(0, dtype=np.int64), np.zeros((0, 3)), np.zeros(0), np.zeros((0, 3))
+        d = geo.hand._forward(q, pose, trusted=True)
+        b = geo.body[self.idx]
+        R = d.xmat[b].reshape(-1, 3, 3)
+        X = d.xpos[b]
+        world = np.concatenate([pts @ R[i].T + X[i] for i, pts in enumerate(self.pts)])
+        body = self.body
+        near = np.flatnonzero(np.all((world > self.lo) & (world < self.hi), axis=1))  # inside the bounds
         depth = np.zeros(len(world))
         normal = np.zeros((len(world), 3))
-        for E in self.planes:
-            f = world @ E[:, :3].T + E[:, 3]  # <= 0 inside every facet
-            j = np.argmax(f, axis=1)
-            dep = -f[np.arange(len(world)), j]
-            better = dep > depth
-            depth[better] = dep[better]
-            normal[better] = E[j[better], :3]
+        if len(near):
+            f = world[near] @ self.E[:, :3].T + self.E[:, 3]  # <= 0 inside every facet of a piece
+            worst = np.maximum.reduceat(f, self.starts, axis=1)  # (points, pieces): inside when < 0
+            piece = np.argmin(worst, axis=1)  # the piece each point is deepest in
+            dep = -worst[np.arange(len(near)), piece]
+            inside = dep > 0
+            ends = np.append(self.starts[1:], len(self.E))
+            for k in np.flatnonzero(inside):
+                a, e = int(self.starts[piece[k]]), int(ends[piece[k]])
+                normal[near[k]] = self.E[a + int(np.argmax(f[k, a:e])), :3]
+            depth[near[inside]] = dep[inside]
         sel = depth > self.margin
         return body[sel], world[sel], depth[sel] - self.margin, normal[sel]
 
@@ -314,6 +331,7 @@ def _postures(h: Hand, mid: FloatArray, grasping: Any, seed: int) -> FloatArray:
 def hand_grasps(obj: Any, hand: Any = "shadow", *, mu: float = 0.5, fingers: int | None = None, top: int = 10,
                 contact_sets: int = 24, assignments: int = 2, seed: int = 0, tip_tolerance: float = 1e-3,
                 penetration_tolerance: float = 1e-3, angle_tolerance: float = math.radians(40.0),
+                pressing: str = "span",
                 pregrasp_open: float = 0.25, squeeze_force: float = 3.0, servo_kp: float = 5.0,
                 contacts: str = "hand",
                 evaluations: int | None = None) -> HandGrasps:
@@ -342,7 +360,13 @@ def hand_grasps(obj: Any, hand: Any = "shadow", *, mu: float = 0.5, fingers: int
     tip_tolerance, penetration_tolerance : float
         Largest pad-point distance from the surface and largest penetration accepted (object units).
     angle_tolerance : float
-        Largest angle between a press direction and its contact's normal (radians).
+        Largest angle (radians) between a contact's inward normal and the directions its finger can push
+        its pad (see ``pressing``).
+    pressing : {"span", "pad"}
+        ``span`` (default): the directions a finger's own joints move its pad point (the span of its
+        Jacobian in the couplings' coordinates, either sign: a one-joint finger pushes along one line, a
+        finger with abduction in a plane or everywhere), at the configuration found. ``pad``: the pad's
+        press direction (where it moves when the finger closes), which the IK must turn to the normal.
     pregrasp_open : float
         Share of each grasping joint's range that the pregrasp opens.
     squeeze_force, servo_kp : float
@@ -407,7 +431,12 @@ def hand_grasps(obj: Any, hand: Any = "shadow", *, mu: float = 0.5, fingers: int
     chain = {b for i in used for b in _ancestors(h.model, int(h._tip_ids[i]))[1:]}
     avoid = _Avoid(geo, m, 0.25 * penetration_tolerance, chain)
     rejected = {"unreachable": 0, "tip_off_surface": 0, "penetrates": 0, "self_collides": 0,
-                "not_closure": 0, "duplicate": 0}
+                "cannot_press": 0, "not_closure": 0, "duplicate": 0}
+    if pressing not in ("span", "pad"):
+        raise InvalidInputError(f"pressing must be 'span' or 'pad', got {pressing!r}")
+    # with "span" the IK reaches positions (the press directions a soft preference) and the pushing angle
+    # is checked at the configuration found; with "pad" the IK itself demands the pads face the normals
+    ik_angle = math.pi if pressing == "span" else angle_tolerance
     out: list[HandGrasp] = []
     attempts = 0
     free_joint = np.isin(h._joint_tip, used, invert=True) & (h._joint_tip >= 0)
@@ -442,12 +471,12 @@ def hand_grasps(obj: Any, hand: Any = "shadow", *, mu: float = 0.5, fingers: int
             # first the pads' directions with their positions, then the positions polished (the directions
             # and the posture a faint preference): a fingertip cannot always face its normal exactly
             r = h.ik(targets, fingers=used, normals=normals, q0=q0, pose0=pose0, tol=0.5 * tip_tolerance,
-                     angle_tol=angle_tolerance, max_iter=60)
+                     angle_tol=ik_angle, max_iter=60)
             if not r or avoid(r.q, r.pose)[2].max(initial=0.0) > 0:
                 # the positions polished with the hand pushed out of the object (the directions and the
                 # posture a faint preference)
                 r = h.ik(targets, fingers=used, normals=normals, q0=r.q, pose0=r.pose,
-                         tol=0.5 * tip_tolerance, angle_tol=angle_tolerance, normal_weight=1e-3,
+                         tol=0.5 * tip_tolerance, angle_tol=ik_angle, normal_weight=1e-3,
                          posture_weight=1e-5, max_iter=100, avoid=avoid)
             # each pad is then re-chosen as its fingertip's deepest point along the contact's normal (a
             # convex tip touching the contact's tangent plane there does not cut into the object) and the
@@ -458,7 +487,7 @@ def hand_grasps(obj: Any, hand: Any = "shadow", *, mu: float = 0.5, fingers: int
                     break
                 hk = _pads_along(hk, r.q, r.pose, used, normals, geo)
                 r = hk.ik(targets, fingers=used, normals=normals, q0=r.q, pose0=r.pose,
-                          tol=0.5 * tip_tolerance, angle_tol=angle_tolerance, normal_weight=1e-3,
+                          tol=0.5 * tip_tolerance, angle_tol=ik_angle, normal_weight=1e-3,
                           posture_weight=1e-5, max_iter=60, avoid=avoid)
             if not r:
                 rejected["unreachable"] += 1
@@ -493,7 +522,13 @@ def hand_grasps(obj: Any, hand: Any = "shadow", *, mu: float = 0.5, fingers: int
                 continue
             Pm = np.asarray(closest, dtype=np.float64)
             Nm = -np.asarray(geo.tm.face_normals[np.asarray(tri)], dtype=np.float64)
-            angle = np.arccos(np.clip(np.einsum("ij,ij->i", press, Nm), -1.0, 1.0))
+            if pressing == "span":
+                angle = _push_angles(hk, q, pose, used, Nm)
+            else:
+                angle = np.arccos(np.clip(np.einsum("ij,ij->i", press, Nm), -1.0, 1.0))
+            if angle.max() > angle_tolerance:
+                rejected["cannot_press"] += 1
+                continue
             cert = force_closure(Pm, Nm, mu, torque_reference=c0, torque_scale=rho)
             if not bool(cert):
                 rejected["not_closure"] += 1
@@ -512,12 +547,27 @@ def hand_grasps(obj: Any, hand: Any = "shadow", *, mu: float = 0.5, fingers: int
     out.sort(key=lambda g: -g.epsilon)
     settings = {"contacts": contacts, "contact_sets": contact_sets, "assignments": assignments, "seed": seed,
                 "tip_tolerance": tip_tolerance, "penetration_tolerance": penetration_tolerance,
-                "angle_tolerance": angle_tolerance, "pregrasp_open": pregrasp_open,
+                "angle_tolerance": angle_tolerance, "pressing": pressing, "pregrasp_open": pregrasp_open,
                 "squeeze_force": squeeze_force, "servo_kp": servo_kp,
                 "fingertip_radius": tip_r, "cone": "exact (certificate); pyramid:8 (epsilon)",
                 "torque_reference": c0.tolist(), "torque_scale": rho}
     return HandGrasps(out[:top], h, str(m.name), float(mu), tuple(h.fingertips[i] for i in used), len(sets),
                       attempts, rejected, time.perf_counter() - t0, settings)
+
+
+def _push_angles(h: Hand, q: FloatArray, pose: FloatArray, used: Any, N: FloatArray) -> FloatArray:
+    """Per used fingertip: the angle between its contact normal and the span of its own joints' motions."""
+    jp, _ = h.jacobians(q, pose)
+    B = h._basis
+    out = np.zeros(len(used))
+    for j, i in enumerate(used):
+        own = h._joint_tip == i
+        J = jp[i][:, 6:][:, own] @ B[own]  # pad velocity per reduced coordinate moving this finger
+        U, sv, _ = np.linalg.svd(J, full_matrices=False)
+        span = U[:, sv > 1e-6 * max(float(sv.max(initial=0.0)), 1e-300)]
+        c = float(np.linalg.norm(span.T @ N[j])) if span.size else 0.0
+        out[j] = math.acos(min(1.0, c))
+    return out
 
 
 def _squeeze(h: Hand, q: FloatArray, pose: FloatArray, used: Any, P: FloatArray, N: FloatArray, mu: float,

@@ -260,13 +260,33 @@ class Hand:
         full[self._qadr] = qq
         return full
 
-    def _forward(self, q: Any, pose: Any = None) -> Any:
+    def _forward(self, q: Any, pose: Any = None, *, trusted: bool = False) -> Any:
+        """Forward kinematics into the hand's own data; ``trusted`` skips the input checks (internal use)."""
         mujoco = _mujoco()
         d = self._data
-        d.qpos[:] = self.qpos(q, pose)
+        if trusted:  # q an array of joint values, pose a rigid 4x4 (from _pose_of or an accepted pose)
+            d.qpos[:] = self.model.qpos0
+            d.qpos[0:3] = pose[:3, 3]
+            quat = np.zeros(4)
+            mujoco.mju_mat2Quat(quat, np.ascontiguousarray(pose[:3, :3]).ravel())
+            d.qpos[3:7] = quat
+            d.qpos[self._qadr] = q
+        else:
+            d.qpos[:] = self.qpos(q, pose)
         mujoco.mj_kinematics(self.model, d)
         mujoco.mj_comPos(self.model, d)
         return d
+
+    def _frames_qpos(self, qpos: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """:meth:`fingertip_frames` from a full ``qpos`` (the IK's inner loop; no checks)."""
+        mujoco = _mujoco()
+        d = self._data
+        d.qpos[:] = qpos
+        mujoco.mj_kinematics(self.model, d)
+        R = d.xmat[self._tip_ids].reshape(-1, 3, 3)
+        P = d.xpos[self._tip_ids] + np.einsum("kij,kj->ki", R, self.pad)
+        D = np.einsum("kij,kj->ki", R, self.press)
+        return P, D
 
     def fingertip_frames(self, q: Any, pose: Any = None) -> tuple[FloatArray, FloatArray]:
         """Pad points and press directions of every fingertip, in the pose's frame.
@@ -305,9 +325,12 @@ class Hand:
         jr : ndarray, shape (k, 3, 6 + n)
             The fingertips' angular velocities.
         """
+        return self._jacobians_at(self._check_q(q), None if pose is None else _check_pose(pose))
+
+    def _jacobians_at(self, q: FloatArray, pose: FloatArray | None) -> tuple[FloatArray, FloatArray]:
         mujoco = _mujoco()
         m = self.model
-        d = self._forward(q, pose)
+        d = self._forward(q, np.eye(4) if pose is None else pose, trusted=True)
         k = self.n_fingertips
         jp = np.zeros((k, 3, m.nv))
         jr = np.zeros((k, 3, m.nv))
@@ -386,14 +409,14 @@ class Hand:
 
         def residual(qp: FloatArray) -> tuple[FloatArray, FloatArray, float, FloatArray, FloatArray]:
             qq = qp[self._qadr]
-            P, D = self.fingertip_frames(qq, _pose_of(qp))
+            P, D = self._frames_qpos(qp)
             ep = P[idx] - T
             parts = [ep.ravel()]
             ea = np.zeros(len(idx))
             if Nrm is not None:
                 parts.append(normal_weight * (D[idx] - Nrm).ravel())
                 ea = np.arccos(np.clip(np.einsum("ij,ij->i", D[idx], Nrm), -1.0, 1.0))
-            if avoid is not None:  # rows in the order of the Jacobian's
+            if avoid is not None:  # rows in the order of the Jacobian's (after the frames: it moves the data)
                 hits[0] = avoid(qq, _pose_of(qp))
                 parts.append(avoid_weight * np.asarray(hits[0][2], dtype=np.float64))
             parts.append(posture_weight * (qq - qref))
@@ -405,10 +428,10 @@ class Hand:
         for it in range(1, max_iter + 1):  # noqa: B007
             if perr.max() <= tol and (Nrm is None or aerr.max() <= angle_tol) and cost < best[0]:
                 best = (cost, qpos.copy())
-            jp, jr = self.jacobians(qpos[self._qadr], _pose_of(qpos))
+            jp, jr = self._jacobians_at(qpos[self._qadr], _pose_of(qpos))
             rows = [jp[idx].reshape(-1, jp.shape[2])]
             if Nrm is not None:
-                _, D = self.fingertip_frames(qpos[self._qadr], _pose_of(qpos))
+                _, D = self._frames_qpos(qpos)
                 # d(press)/dt = omega x press = -[press]_x omega
                 jd = -np.einsum("kij,kjc->kic", _skew(D[idx]), jr[idx])
                 rows.append(normal_weight * jd.reshape(-1, jr.shape[2]))
@@ -476,6 +499,49 @@ class Hand:
             row = -np.asarray(n, dtype=np.float64) @ jacp
             out[i, :6] = row[:6]
             out[i, 6:] = row[self._dadr]
+        return out
+
+    def triangles(self, q: Any, pose: Any = None, *, visual: bool = True
+                  ) -> list[tuple[str, FloatArray, Any]]:
+        """The hand's surface at ``q`` and ``pose``: ``(body name, vertices (v, 3), faces (f, 3))`` per geom.
+
+        Visual geoms (no collision) when the model has them and ``visual``, else the collision geoms; mesh
+        geoms are their meshes, primitives are triangulated. For drawing.
+        """
+        import trimesh
+
+        mujoco = _mujoco()
+        m = self.model
+        d = self._forward(q, pose)
+        coll = [g for g in range(m.ngeom) if m.geom_contype[g] or m.geom_conaffinity[g]]
+        vis = [g for g in range(m.ngeom) if g not in set(coll) and m.geom_rgba[g, 3] > 0
+               and int(m.geom_bodyid[g]) > 0]
+        out = []
+        for g in (vis if visual and vis else coll):
+            t = int(m.geom_type[g])
+            sz = m.geom_size[g]
+            if t == int(mujoco.mjtGeom.mjGEOM_MESH):
+                mid = int(m.geom_dataid[g])
+                V = np.asarray(m.mesh_vert[m.mesh_vertadr[mid]: m.mesh_vertadr[mid] + m.mesh_vertnum[mid]],
+                               dtype=np.float64)
+                F = np.asarray(m.mesh_face[m.mesh_faceadr[mid]: m.mesh_faceadr[mid] + m.mesh_facenum[mid]])
+            else:
+                if t == int(mujoco.mjtGeom.mjGEOM_SPHERE):
+                    tm = trimesh.creation.icosphere(1, radius=float(sz[0]))
+                elif t == int(mujoco.mjtGeom.mjGEOM_CAPSULE):
+                    tm = trimesh.creation.capsule(height=2 * float(sz[1]), radius=float(sz[0]), count=[8, 8])
+                elif t == int(mujoco.mjtGeom.mjGEOM_CYLINDER):
+                    tm = trimesh.creation.cylinder(radius=float(sz[0]), height=2 * float(sz[1]), sections=12)
+                elif t == int(mujoco.mjtGeom.mjGEOM_ELLIPSOID):
+                    tm = trimesh.creation.icosphere(1)
+                    tm.apply_scale(sz[:3])
+                elif t == int(mujoco.mjtGeom.mjGEOM_BOX):
+                    tm = trimesh.creation.box(extents=2 * sz[:3])
+                else:  # planes, height fields: not part of a hand's surface
+                    continue
+                V, F = np.asarray(tm.vertices, dtype=np.float64), np.asarray(tm.faces)
+            R = d.geom_xmat[g].reshape(3, 3)
+            out.append((m.body(int(m.geom_bodyid[g])).name, V @ R.T + d.geom_xpos[g], F))
         return out
 
     # ------------------------------------------------------------------ description

@@ -78,6 +78,9 @@ def result_kind(doc: Any) -> str:
         return "groping" if "triangle" in doc["final"] else "jaws"
     if "poses" in doc:
         return "poses"
+    gs = doc.get("grasps")
+    if isinstance(gs, list) and gs and isinstance(gs[0], dict) and "palm_pose" in gs[0]:
+        return "hand"
     if doc.get("method") == "icr" and "regions" in doc:
         return "icr"
     if "results" in doc:
@@ -624,6 +627,8 @@ def _draw(page: _Page, kind: str, doc: Any, o: Any, G: Any) -> tuple[str, list[A
         return _animate(page, seq, labels, heading, moving=True)
     if kind == "poses":
         return _poses(page, doc), None, []
+    if kind == "hand":
+        return _hand(page, doc), None, []
     raise InvalidInputError(f"cannot draw a {kind!r} result")  # pragma: no cover - result_kind is exhaustive
 
 
@@ -689,6 +694,40 @@ def _poses(page: _Page, doc: dict[str, Any]) -> str:
                 t.visible = "legendonly"
     name = doc.get("gripper", {}).get("name", "gripper") if isinstance(doc.get("gripper"), dict) else "palm"
     return f"the {len(poses)} best {name} poses (pose 1 shown; click the legend for the others)"
+
+
+def _hand(page: _Page, doc: dict[str, Any]) -> str:
+    """A hand-grasp document (``polydactyl grasp --hand --json``): the hand's meshes in the 5 best grasps."""
+    from .hands import hand_grasp_triangles
+
+    try:
+        from ..hands import load_hand
+
+        hand = load_hand(str(doc.get("hand")))
+    except Exception:  # noqa: BLE001 - the contacts are still drawn without the hand's meshes
+        hand = None
+    grasps = doc["grasps"][:5]
+    for i, g in enumerate(grasps):
+        col = _COLORS[i % 10]
+        tag = f"grasp {i + 1}, epsilon {float(g.get('epsilon', float('nan'))):.3g}"
+        first = len(page.traces)
+        if hand is not None:
+            parts = hand_grasp_triangles(hand, g)
+            V = np.concatenate([v for _, v, _ in parts]) if parts else np.zeros((0, 3))
+            offs = np.cumsum([0] + [len(v) for _, v, _ in parts])[:-1]
+            F = np.concatenate([f + o for (_, _, f), o in zip(parts, offs, strict=True)]) if parts else \
+                np.zeros((0, 3), dtype=int)
+            page.traces.append(page.go.Mesh3d(
+                x=V[:, 0], y=V[:, 1], z=V[:, 2], i=F[:, 0], j=F[:, 1], k=F[:, 2], color=col, opacity=0.35,
+                name=f"{hand.name} ({tag})", legendgroup=tag, showlegend=page._show(tag), hoverinfo="name",
+                flatshading=True))
+        page.grasp({"contacts": g.get("contacts", []), "mu": doc.get("mu", 0.0)}, tag, col)
+        if i:
+            for t in page.traces[first:]:
+                t.visible = "legendonly"
+    name = doc.get("hand", "hand")
+    return (f"the {len(grasps)} best {name} grasps (grasp 1 shown; click the legend for the others)"
+            + ("" if hand is not None else f"; the hand {name!r} could not be loaded to draw it"))
 
 
 def write_html(fig: Any, path: str | os.PathLike[str]) -> None:
