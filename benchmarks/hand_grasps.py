@@ -15,8 +15,9 @@ throughput in certified grasps per second per core beside BODex's 49.8 per secon
 (Chen et al. 2025) and DexGraspNet's (Wang et al. 2023: about 1,000 grasps in 30-45 minutes per GPU batch,
 0.4-0.6 per second), and success by epsilon.
 
-Run: ``OMP_NUM_THREADS=1 python benchmarks/hand_grasps.py [HAND ...]``; writes
-``results/hand_grasps.json`` (hands run as separate processes, one core each, when several are given).
+Run: ``OMP_NUM_THREADS=1 python benchmarks/hand_grasps.py [HAND ...]``; writes each hand's rows to
+``results/hand_grasps_HAND.json`` (hands run as separate processes, one core each, two at a time) and the
+summaries of every hand measured so far to ``results/hand_grasps.json``.
 """
 
 from __future__ import annotations
@@ -59,12 +60,36 @@ def objects() -> list[tuple[str, str]]:
     return out
 
 
+def _decompose(item: tuple[str, str]) -> tuple[str, object, float]:
+    """One object's convex pieces (CoACD), keyed as the simulation caches them, and the seconds taken."""
+    import polydactyl as pd
+    from polydactyl.physics import _model
+
+    t = time.perf_counter()
+    try:
+        m = pd.load(item[1])
+        if not hasattr(m, "faces"):
+            m = m.to_mesh(3)
+        _model._collision_meshes(m, True)
+    except pd.PolydactylError:
+        return item[0], {}, 0.0
+    return item[0], dict(_model._PIECES), time.perf_counter() - t
+
+
 def run_hand(hand: str) -> dict:
+    import pickle
+
     import polydactyl as pd
     from polydactyl.hands import hand_grasps, load_hand
-    from polydactyl.physics import verify_hand
+    from polydactyl.physics import _model, verify_hand
     from polydactyl.physics._model import _collision_meshes
 
+    cache = os.environ.get("POLYDACTYL_BENCH_PIECES")
+    decompose_s: dict[str, float] = {}
+    if cache and os.path.exists(cache):
+        with open(cache, "rb") as fh:
+            pieces, decompose_s = pickle.load(fh)
+        _model._PIECES.update(pieces)
     h = load_hand(hand)
     rows = []
     for label, src in objects():
@@ -84,7 +109,7 @@ def run_hand(hand: str) -> dict:
             row["error"] = f"decompose: {exc}"
             rows.append(row)
             continue
-        row["decompose_seconds"] = time.perf_counter() - t
+        row["decompose_seconds"] = decompose_s.get(label, time.perf_counter() - t)
         row["extents_mm"] = (np.ptp(np.asarray(m.vertices), axis=0) * 1000).round(1).tolist()
         t = time.perf_counter()
         try:
@@ -149,36 +174,51 @@ def summarise(rows: list[dict]) -> dict:
 def main(argv: list[str]) -> None:
     from polydactyl.io import write_json
 
-    hands = argv or list(HANDS)
-    if len(hands) == 1:
-        out = run_hand(hands[0])
-        print(json.dumps(out))
+    if len(argv) == 2 and argv[0] in HANDS and argv[1].endswith(".json"):  # a child: one hand, to a file
+        write_json(argv[1], run_hand(argv[0]))
         return
-    # one process per hand, two at a time (one core each)
-    env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
-    results = {}
+    hands = argv or list(HANDS)
+    # the objects' convex decompositions once (two processes), shared with every hand's process
+    import pickle
+    import tempfile
+    from concurrent.futures import ProcessPoolExecutor
+
+    pieces: dict = {}
+    secs: dict[str, float] = {}
+    with ProcessPoolExecutor(2) as ex:
+        for label, p, dt in ex.map(_decompose, objects()):
+            pieces.update(p)
+            secs[label] = dt
+    tmp = tempfile.mkdtemp(prefix="polydactyl-bench-")
+    cache = os.path.join(tmp, "pieces.pkl")
+    with open(cache, "wb") as fh:
+        pickle.dump((pieces, secs), fh)
+    print(f"decomposed {len(secs)} objects in {sum(secs.values()):.0f} s (CPU)", file=sys.stderr, flush=True)
+    # one process per hand, two at a time (one core each); each writes its own results file
+    env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
+           "POLYDACTYL_BENCH_PIECES": cache}
     pending = list(hands)
     running: list[tuple[str, subprocess.Popen]] = []
     while pending or running:
         while pending and len(running) < 2:
             hname = pending.pop(0)
-            running.append((hname, subprocess.Popen([sys.executable, __file__, hname], env=env,
-                                                    stdout=subprocess.PIPE, text=True)))
+            out = RESULTS / f"hand_grasps_{hname}.json"
+            running.append((hname, subprocess.Popen([sys.executable, __file__, hname, str(out)], env=env)))
         time.sleep(1.0)
-        for item in list(running):
-            hname, p = item
-            if p.poll() is not None:
-                stdout = p.stdout.read() if p.stdout else ""
-                results[hname] = json.loads(stdout.strip().splitlines()[-1]) if p.returncode == 0 else {
-                    "hand": hname, "error": f"exit {p.returncode}"}
-                running.remove(item)
+        running = [(hname, p) for hname, p in running if p.poll() is None]
+    # the summary of every hand measured so far (a hand's file is replaced when it is run again)
+    results = {}
+    for hname in HANDS:
+        f = RESULTS / f"hand_grasps_{hname}.json"
+        if f.exists():
+            results[hname] = json.loads(f.read_text())
     write_json(RESULTS / "hand_grasps.json", {
         "benchmark": "hand_grasps", "machine": platform.processor() or platform.machine(),
         "python": platform.python_version(), "mu": 0.5, "fingers": 3,
-        "hands": {h: results[h] for h in hands if h in results},
-        "summary": {h: results[h].get("summary") for h in hands if h in results}})
-    for h in hands:
-        print(h, json.dumps(results.get(h, {}).get("summary"), indent=None)[:600])
+        "per_hand_files": [f"hand_grasps_{h}.json" for h in results],
+        "summary": {h: r.get("summary") for h, r in results.items()}})
+    for h, r in results.items():
+        print(h, json.dumps(r.get("summary"))[:600])
 
 
 if __name__ == "__main__":

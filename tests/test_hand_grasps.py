@@ -95,3 +95,39 @@ def test_refusals():
         hand_grasps(BOX, "inspire", mu=0.0)
     with pytest.raises(InvalidInputError, match="contacts must be"):
         hand_grasps(BOX, "inspire", contacts="nope")
+
+
+def test_pushing_angles_match_the_pad_motions_measured_by_finite_differences():
+    """A finger's pushing directions are its pad's motions under its own joints (couplings kept): measured by
+    moving each reduced coordinate a little and watching the pad, independently of the Jacobians."""
+    from polydactyl.hands.grasps import _push_angles
+
+    h = load_hand("inspire")
+    rng = np.random.default_rng(3)
+    q = h.project(h.lower + rng.uniform(0.2, 0.8, h.n_joints) * (h.upper - h.lower))
+    pose = np.eye(4)
+    P0, _ = h.fingertip_frames(q, pose)
+    B = h._basis
+    for i in range(h.n_fingertips):
+        own = h._joint_tip == i
+        moves = []
+        for c in range(B.shape[1]):
+            dq = np.where(own, B[:, c], 0.0)
+            if np.abs(dq).max() < 1e-12:
+                continue
+            P1, _ = h.fingertip_frames(q + 1e-6 * dq, pose)
+            moves.append((P1[i] - P0[i]) / 1e-6)
+        M = np.array(moves).T
+        U, sv, _ = np.linalg.svd(M, full_matrices=False)
+        span = U[:, sv > 1e-6 * sv.max()]
+        n = rng.normal(size=3)
+        n /= np.linalg.norm(n)
+        expect = np.arccos(min(1.0, np.linalg.norm(span.T @ n)))
+        got = _push_angles(h, q, pose, [i], n[None])[0]
+        assert got == pytest.approx(expect, abs=1e-4)
+    # along a finger's own motion the angle is 0, either way (it can push or pull), across it 90 degrees
+    jp, _ = h.jacobians(q, pose)
+    v = jp[1][:, 6:] @ np.where(h._joint_tip == 1, B @ np.ones(B.shape[1]), 0.0)
+    v /= np.linalg.norm(v)
+    assert _push_angles(h, q, pose, [1], v[None])[0] == pytest.approx(0.0, abs=1e-6)
+    assert _push_angles(h, q, pose, [1], -v[None])[0] == pytest.approx(0.0, abs=1e-6)

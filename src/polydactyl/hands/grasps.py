@@ -15,9 +15,11 @@ the hand to make them:
 3. the fingers not in the grasp are set open, half closed or closed, whichever keeps them out of the object;
 4. the configuration is accepted only when every pad point is on the surface (within ``tip_tolerance``), no
    hand geometry is inside the object by more than ``penetration_tolerance`` (both ways: the hand's surface
-   points against the object's signed distance, the object's vertices against the hand's convex geoms) nor
-   inside another link, and the contacts actually made, projected onto the surface with their faces'
-   normals, are force closure with the fingertips' friction. Their epsilon is reported.
+   points against the object's signed distance, the object's vertices against the hand's convex geoms; and
+   MuJoCo's own collision of the hand's geoms with the object's convex pieces, what the simulation sees) nor
+   inside another link, every finger can press along its contact's normal (``pressing``), and the contacts
+   actually made, projected onto the surface with their faces' normals, are force closure with the
+   fingertips' friction. Their epsilon is reported.
 
 Pregrasp and squeeze joint targets follow DexGraspBench's convention (joint targets, the palm stays). The
 pregrasp opens the grasping joints by ``pregrasp_open`` of their range. The squeeze makes the position
@@ -173,9 +175,42 @@ class _Geometry:
         extra, _ = _surface_samples(self.tm, 2000)
         self.object_points = np.concatenate([V, extra])
         self.mujoco = mujoco
+        self._mesh = mesh
+        self._scene: Any = None
+
+    def _scene_model(self) -> tuple[Any, Any, set[int]]:
+        """The hand (free root) with the object's convex pieces as fixed geoms: MuJoCo's own collision."""
+        if self._scene is None:
+            from ..physics._model import _collision_meshes
+
+            mujoco = self.mujoco
+            spec = self.hand._spec.copy()
+            spec.body(self.hand._root).add_freejoint(name="polydactyl:hand_frame")
+            pieces, _ = _collision_meshes(self._mesh, True)
+            for j, (v, f) in enumerate(pieces):
+                spec.add_mesh(name=f"polydactyl:piece{j}", uservert=np.asarray(v).ravel().tolist(),
+                              userface=np.asarray(f).ravel().tolist())
+                spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_MESH, meshname=f"polydactyl:piece{j}",
+                                        contype=2, conaffinity=1)
+            m = spec.compile()
+            obj = {g for g in range(m.ngeom) if int(m.geom_bodyid[g]) == 0}
+            self._scene = (m, mujoco.MjData(m), obj)
+        return self._scene
+
+    def mujoco_penetration(self, q: FloatArray, pose: FloatArray) -> float:
+        """The deepest hand-object contact by MuJoCo's collision (the geometry the simulation uses)."""
+        mujoco = self.mujoco
+        m, d, obj = self._scene_model()
+        d.qpos[:] = self.hand.qpos(q, pose)
+        mujoco.mj_fwdPosition(m, d)
+        worst = 0.0
+        for c in d.contact[: d.ncon]:
+            if int(c.geom1) in obj or int(c.geom2) in obj:
+                worst = max(worst, -float(c.dist))
+        return worst
 
     def penetration(self, q: FloatArray, pose: FloatArray, skip_tips: bool = False) -> float:
-        """The deepest overlap of hand and object (>= 0)."""
+        """The deepest overlap of hand and object (>= 0): points both ways, and MuJoCo's collision."""
         d = self.hand._forward(q, pose)
         R = d.xmat[self.body].reshape(-1, 3, 3)
         X = d.xpos[self.body]
@@ -195,7 +230,7 @@ class _Geometry:
             worst = inside.max(axis=1)
             if worst.min() < 0:
                 depth = max(depth, float(-worst.min()))
-        return max(depth, 0.0)
+        return max(depth, self.mujoco_penetration(q, pose), 0.0)
 
     def self_penetration(self, q: FloatArray, pose: FloatArray) -> float:
         mujoco = self.mujoco
