@@ -29,7 +29,7 @@ BENCHMARKS = [
     "enclosing_triangle", "groping", "passive_dynamics", "gait_acceptance", "regions", "projection",
     "physics_agreement", "physics_speed", "gripper_poses", "linf_epsilon", "startup", "icr", "budgets",
     "corpus_synthesis", "memory_audit", "cold_start", "robust_epsilon",
-    "relabel",
+    "relabel", "hand_grasps",
 ]
 RESULTS = HERE / "results"
 DOC = HERE.parent / "docs" / "performance.md"
@@ -161,6 +161,15 @@ def _rows() -> list[dict[str, str]]:
         return (f"{g['median']:,.0f} grasps/s (median; {g['min']:,.0f}-{g['max']:,.0f})", "-", "reported")
 
     row("relabel 2,000 ACRONYM-style Franka poses per object", "relabel", relabel)
+
+    def hands(d: Any) -> tuple[str, str, str]:
+        parts = [f"{h} {s['success_rate'] * 100:.0f}% ({s['held']}/{s['simulated']}), "
+                 f"{s['grasps_per_second_per_core']:.2f}/s" for h, s in d["summary"].items() if s]
+        return ("; ".join(parts) + " (MuJoCo success, certified grasps per second per core)",
+                "BODex 49.8 grasps/s per RTX 3090, > 75% success",
+                ">= 80% success, >= 10 grasps per object in 10 s")
+
+    row("dexterous hand grasps on 24 objects, replayed with the hand in MuJoCo", "hand_grasps", hands)
     row("first polydactyl demo without compiled kernels", "cold_start", cold)
     row("start-up", "startup", startup)
     row("pybullet_data loaded by default / with repair=True", "mesh_intake", intake)

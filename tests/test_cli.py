@@ -103,14 +103,14 @@ def test_demo(tmp_path, capsys):
     assert report["all_as_expected"] is True
     names = [t["name"] for t in report["tour"]]
     assert names == ["decisions", "grip", "physics", "minimal-grip", "plan", "regions", "icr", "antipodal",
-                     "concurrent", "gait", "groping", "passive"]
+                     "concurrent", "gait", "groping", "passive", "hand"]
     index = (out_dir / "index.html").read_text(encoding="utf-8")
     for t in report["tour"]:
         assert t["as_expected"], t
-        if t["name"] != "physics" or not t.get("skipped"):
+        if t["name"] not in ("physics", "hand") or not t.get("skipped"):
             assert t["figure"] and (out_dir / t["figure"]).stat().st_size > 1000, t["name"]
             assert f'src="{t["figure"]}"' in index
-        if t["name"] != "physics":
+        if t["name"] != "physics" and not t.get("skipped"):
             assert t["page"] and (out_dir / t["page"]).stat().st_size > 1e6, t["name"]
             assert f'href="{t["page"]}"' in index
     assert (out_dir / "report.md").exists()
