@@ -161,24 +161,16 @@ class HandVerification:
                 "seconds": self.seconds, "settings": asdict(self.settings)}
 
 
-def _targets(hand: Any, doc: Any, key: str, fallback: str | None = None) -> FloatArray:
+def _targets(hand: Any, doc: Any, key: str) -> FloatArray:
     """Joint values of one stage from a grasp document (a dict keyed by joint name) or an array."""
-    v = doc.get(key, doc.get(fallback) if fallback else None) if isinstance(doc, dict) else None
+    v = doc.get(key) if isinstance(doc, dict) else None
     if v is None:
         raise InvalidInputError(f"the hand grasp has no {key!r} joint targets")
-    if isinstance(v, dict):
-        missing = [n for n in hand.joint_names if n not in v]
-        extra = [n for n in v if n not in hand.joint_names]
-        if missing or extra:
-            raise InvalidInputError(
-                f"the grasp's {key!r} joints do not match the hand {hand.name!r}: missing {missing[:4]}, "
-                f"unknown {extra[:4]} (was it made for another hand?)")
-        v = [v[n] for n in hand.joint_names]
-    q = np.asarray(v, dtype=np.float64)
-    if q.shape != (hand.n_joints,) or not np.all(np.isfinite(q)):
-        raise InvalidInputError(f"the grasp's {key!r} needs {hand.n_joints} finite joint values, got "
-                                f"shape {q.shape}")
-    return q
+    try:
+        return np.asarray(hand._check_q(v), dtype=np.float64)
+    except InvalidInputError as exc:
+        raise InvalidInputError(f"the grasp's {key!r} joints do not match the hand {hand.name!r} (was it "
+                                f"made for another hand?): {exc}") from None
 
 
 def _grasp_doc(grasp: Any, index: int) -> tuple[dict[str, Any], Any, float | None]:
