@@ -526,9 +526,12 @@ _HOSTILE_VALUES = ["nan", "-1", "1e300", "abc", "", "99999999999999999999"]
 
 
 @pytest.mark.slow
-def test_every_option_of_every_command_survives_hostile_values(hostile_files, capsys, tmp_path, monkeypatch):
+@pytest.mark.parametrize("name", sorted(_BASE_ARGS))
+def test_every_option_of_every_command_survives_hostile_values(name, hostile_files, capsys, tmp_path,
+                                                               monkeypatch):
     """Each option of each command (from the click definitions, so new options are covered) with NaN,
-    negative, huge, empty, non-numeric values: exit 0 or 2 and one line, never a traceback."""
+    negative, huge, empty, non-numeric values: exit 0 or 2 and one line, never a traceback. One test per
+    command, so that the runs spread over the test workers."""
     pytest.importorskip("fcl")
     import click
 
@@ -536,24 +539,25 @@ def test_every_option_of_every_command_survives_hostile_values(hostile_files, ca
 
     from polydactyl.cli import cli
 
+    if name == "demo":  # the folder's name is the question: one cheap step, not the whole tour each time
+        import polydactyl.demo as demo
+
+        monkeypatch.setattr(demo, "_STEPS", demo._STEPS[:1])
     subs = {k: str(v) for k, v in hostile_files.items()}
     bad, runs = [], 0
+    cmd = cli.commands[name]
+    options = [p for p in cmd.params if isinstance(p, click.Option) and not p.is_flag]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        for name, cmd in cli.commands.items():
-            if name not in _BASE_ARGS:
-                continue
-            base = [a.format(**subs) for a in _BASE_ARGS[name]]
-            for p in cmd.params:
-                if not isinstance(p, click.Option) or p.is_flag:
-                    continue
-                for v in _HOSTILE_VALUES:
-                    rc = main([name, *base, p.opts[0], v])
-                    runs += 1
-                    err = capsys.readouterr().err
-                    if rc not in (0, 2) or "Traceback" in err or "internal error" in err:
-                        bad.append(f"{name} {p.opts[0]} {v!r}: rc {rc}: {err.strip()[:120]}")
-    assert runs > 300
+        base = [a.format(**subs) for a in _BASE_ARGS[name]]
+        for p in options:
+            for v in _HOSTILE_VALUES:
+                rc = main([name, *base, p.opts[0], v])
+                runs += 1
+                err = capsys.readouterr().err
+                if rc not in (0, 2) or "Traceback" in err or "internal error" in err:
+                    bad.append(f"{name} {p.opts[0]} {v!r}: rc {rc}: {err.strip()[:120]}")
+    assert options and runs == len(options) * len(_HOSTILE_VALUES)
     assert not bad, "\n".join(bad[:20])
 
 

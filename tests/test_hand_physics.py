@@ -136,3 +136,77 @@ def test_hand_grasp_figure_and_page(result, tmp_path):
     parts = result.hand.triangles(result[0].q, result[0].palm_pose)
     assert len(meshes[0].x) == sum(len(v) for _, v, _ in parts)
     assert np.allclose(np.c_[meshes[0].x, meshes[0].y, meshes[0].z][: len(parts[0][1])], parts[0][1])
+
+
+def _rest(hand_name, q, settings, steps=1500):
+    """Where the servoed joints of a hand far from the object come to rest with targets ``q``."""
+    import mujoco
+
+    from polydactyl.hands import load_hand
+    from polydactyl.physics._model import _as_object
+    from polydactyl.physics.hand import _build_sim, _servo_targets
+
+    h = load_hand(hand_name)
+    far = np.eye(4)
+    far[:3, 3] = [1.0, 0.0, 0.0]  # a metre away: nothing touches
+    m, qadr = _build_sim(_as_object(BOX), h, far, 0.5, settings, True)
+    d = mujoco.MjData(m)
+    adr = [qadr[n] for n in h.joint_names]
+    dofs = [int(m.jnt_dofadr[m.joint(n).id]) for n in h.joint_names]
+    gains = m.actuator_gainprm[:, 0].copy()
+    d.qpos[adr] = q
+    d.ctrl[:] = _servo_targets(m, adr, dofs, gains, q, settings.compensate_springs)
+    for _ in range(steps):
+        mujoco.mj_step(m, d)
+    return h, m, d.qpos[adr].copy()
+
+
+def test_servos_compensate_the_hands_springs():
+    """robosuite's Jaco couples each finger's joints with a tendon spring (stiffness 3 N/m, rest length 0.2,
+    coefficients 0.4 and -0.4); uncompensated, a servo of stiffness kp rests where kp (target - q) equals
+    the spring's torque. Compensated, every joint rests at its target."""
+    pytest.importorskip("robosuite")
+    from polydactyl.hands import load_hand
+
+    h = load_hand("jaco3")
+    q = h.project(0.5 * (h.lower + h.upper))
+    _, _, rest = _rest("jaco3", q, HandSimSettings())
+    assert np.abs(rest - q).max() < 0.02  # within the tendons' dry friction (0.4 x 0.4 / kp = 0.03)
+    s = HandSimSettings(compensate_springs=False)
+    _, m, off = _rest("jaco3", q, s)
+    # the closed form: each finger's tendon length L = 0.4 (q_proximal - q_distal), torque -k L' (L - 0.2)
+    for a, b in ((0, 1), (2, 3), (4, 5)):
+        L = 0.4 * off[a] - 0.4 * off[b]
+        tau = -3.0 * 0.4 * (L - 0.2)
+        assert off[a] - q[a] == pytest.approx(tau / s.kp, abs=0.035)  # 0.035: the tendon's dry friction
+        assert abs(off[a] - q[a]) > 0.03  # a real offset, which compensation removes
+
+
+def test_every_hand_joint_gets_the_smallest_armature():
+    pytest.importorskip("robosuite")
+    _, m, _ = _rest("jaco3", load_hand_mid("jaco3"), HandSimSettings(armature=2e-3), steps=1)
+    hinge = [j for j in range(m.njnt) if int(m.jnt_type[j]) == 3]
+    assert hinge and all(m.dof_armature[m.jnt_dofadr[j]] == pytest.approx(2e-3) for j in hinge)
+    _, m0, _ = _rest("jaco3", load_hand_mid("jaco3"), HandSimSettings(armature=0.0), steps=1)
+    assert all(m0.dof_armature[m0.jnt_dofadr[j]] == 0.0 for j in hinge)  # robosuite's file gives none
+
+
+def load_hand_mid(name):
+    from polydactyl.hands import load_hand
+
+    h = load_hand(name)
+    return h.project(0.5 * (h.lower + h.upper))
+
+
+@pytest.mark.slow
+def test_jaco_grasps_hold_with_inertia_under_its_fingertips():
+    """The Jaco's 10 g fingertips: with the armature floor and spring compensation its certified grasps of
+    the ellipsoid hold; with the file's weightless joints and springs the same grasps are squeezed out."""
+    pytest.importorskip("robosuite")
+    obj = "ellipsoid:0.03,0.025,0.02"
+    res = hand_grasps(obj, "jaco3", top=3)
+    assert len(res) >= 2
+    held = [verify_hand(obj, res, index=i).holds for i in range(len(res))]
+    assert all(held)
+    bare = HandSimSettings(armature=0.0, compensate_springs=False)
+    assert not any(verify_hand(obj, res, index=i, settings=bare).holds for i in range(len(res)))

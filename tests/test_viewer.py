@@ -165,6 +165,20 @@ def test_page_is_self_contained(tmp_path):
     assert len(text) > 1_000_000  # plotly.js is inlined
 
 
+def test_pages_can_share_one_plotly_js(tmp_path):
+    from polydactyl.viz.web import write_html
+
+    for name in ("a", "b"):
+        write_html(view("cube", None), tmp_path / f"{name}.html", plotly_js="beside")
+    lib = tmp_path / "plotly.min.js"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.html", "b.html", "plotly.min.js"]
+    for name in ("a", "b"):
+        text = (tmp_path / f"{name}.html").read_text(encoding="utf-8")
+        assert 'src="plotly.min.js"' in text and len(text) < lib.stat().st_size / 10
+    with pytest.raises(InvalidInputError, match="plotly_js"):
+        write_html(view("cube", None), tmp_path / "c.html", plotly_js="cdn")
+
+
 def test_cli_view_and_html_options(docs, tmp_path, capsys):
     d = docs["_dir"]
     code, out, err = _run(["view", "box:2,1,0.5", str(d / "grip.json"), "--html", str(tmp_path / "v.html")],
@@ -312,8 +326,17 @@ def test_demo_pages_open_in_chromium(browser, tmp_path):
         assert page.locator("img").count() == sum(1 for t in report["tour"] if t["figure"])
     finally:
         page.close()
-    for t in report["tour"]:
-        if t["page"]:
+    pages = [t for t in report["tour"] if t["page"]]
+    assert len(pages) >= 10
+    lib = tmp_path / "demo" / "plotly.min.js"  # the pages share one plotly.js, so each weighs little
+    assert lib.stat().st_size > 1_000_000
+    for t in pages:
+        text = (tmp_path / "demo" / t["page"]).read_text(encoding="utf-8")
+        assert 'src="plotly.min.js"' in text and len(text) < 0.5 * lib.stat().st_size + 4e6, t["name"]
+    # in the browser: the pages whose kinds no render test above draws, and one that one does (a few
+    # seconds each in software WebGL)
+    for t in pages:
+        if t["name"] in ("decisions", "passive", "hand", "grip"):
             pg, errs = _load_page(browser, tmp_path / "demo" / t["page"], wait_ms=300)
             pg.close()
             assert errs == [], t["name"]

@@ -204,10 +204,11 @@ class _Tour:
         """Write the interactive page of ``result`` on ``obj``; return its file name."""
         if not self.pages or self.out is None:
             return None
-        from .viz.web import view
+        from .viz.web import view, write_html
 
         path = self.out / f"{name}.html"
-        view(obj, result, html=path, title=title)
+        # the pages share one plotly.min.js in the folder (a page inlining it weighs 4.8 MB)
+        write_html(view(obj, result, title=title), path, plotly_js="beside")
         self.files.append(str(path))
         return path.name
 

@@ -61,6 +61,17 @@ class HandSimSettings:
         Position-servo stiffness per hinge joint (N m/rad) and per slide joint (N/m).
     damping_time : float
         Servo damping as ``kv = damping_time * kp`` (seconds).
+    armature : float
+        The smallest armature (reflected rotor inertia) of every hand joint, kg m^2 (kg for slides): a joint
+        whose file gives less gets this. The wheels' grippers give none, and robosuite's Jaco fingertips
+        weigh 10 g with 8e-7 kg m^2 of inertia; MuJoCo's soft contacts are scaled by the effective mass at
+        the contact, so under such weightless links they give way millimetres and the object squirts out.
+        1e-3 is the Shadow hand file's own smallest value (Gymnasium-Robotics).
+    compensate_springs : bool
+        The servo targets feed forward the hand's passive spring torques at the target (joint and tendon
+        stiffness: robosuite's Jaco has return springs of 3 N/m on its coupling tendons, which pull a
+        position servo of ``kp`` 5 about 0.06 rad off its target), so an unloaded joint rests at its
+        target, as a hand controller with spring compensation does.
     timestep : float
         Seconds (2 ms).
     impratio : float
@@ -88,6 +99,8 @@ class HandSimSettings:
     kp: float = 5.0
     kp_slide: float = 500.0
     damping_time: float = 0.02
+    armature: float = 1e-3
+    compensate_springs: bool = True
     timestep: float = 2e-3
     impratio: float = 10.0
     noslip_iterations: int = 10
@@ -107,6 +120,11 @@ class HandSimSettings:
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0):
                 raise InvalidInputError(f"HandSimSettings.{name} must be a positive number, got {v!r}")
+        if isinstance(self.armature, bool) or not isinstance(self.armature, (int, float)) or not (
+                math.isfinite(self.armature) and self.armature >= 0):
+            raise InvalidInputError(f"HandSimSettings.armature must be >= 0 (kg m^2), got {self.armature!r}")
+        if not isinstance(self.compensate_springs, bool):
+            raise InvalidInputError("HandSimSettings.compensate_springs must be True or False")
         if not isinstance(self.noslip_iterations, int) or self.noslip_iterations < 0:
             raise InvalidInputError("HandSimSettings.noslip_iterations must be an integer >= 0")
         if not (isinstance(self.torsion, (int, float)) and math.isfinite(self.torsion) and self.torsion >= 0):
@@ -229,6 +247,7 @@ def _build_sim(o: Any, hand: Any, palm_pose: FloatArray, mu: float, s: HandSimSe
         j = spec.joint(name)
         slide = int(j.type) == int(mujoco.mjtJoint.mjJNT_SLIDE)
         kp = s.kp_slide if slide else s.kp
+        j.armature = max(float(j.armature), s.armature)
         a = spec.add_actuator(name=f"servo:{name}", target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         a.gaintype = mujoco.mjtGain.mjGAIN_FIXED
         a.biastype = mujoco.mjtBias.mjBIAS_AFFINE
@@ -242,6 +261,22 @@ def _build_sim(o: Any, hand: Any, palm_pose: FloatArray, mu: float, s: HandSimSe
         g.priority = 2  # the object's friction and contact parameters win over the hand file's
     m = spec.compile()
     return m, {n: int(m.joint(n).qposadr[0]) for n in hand.joint_names}
+
+
+def _servo_targets(m: Any, adr: Any, dofs: list[int], gains: FloatArray, q: FloatArray,
+                   compensate: bool) -> FloatArray:
+    """The servos' controls that hold joints ``q`` at rest: ``q`` less the passive torques there over ``kp``.
+
+    The hand's springs (joint and tendon stiffness) are linear in the joints, so compensating the stages'
+    end targets compensates every target interpolated between them.
+    """
+    if not compensate:
+        return q.copy()
+    mujoco = _mujoco()
+    d = mujoco.MjData(m)
+    d.qpos[adr] = q
+    mujoco.mj_forward(m, d)
+    return np.asarray(q - d.qfrc_passive[dofs] / gains, dtype=np.float64)
 
 
 def verify_hand(obj: Any, grasp: Any, hand: Any = None, *, index: int = 0, mu: float | None = None,
@@ -318,6 +353,12 @@ def verify_hand(obj: Any, grasp: Any, hand: Any = None, *, index: int = 0, mu: f
     com0 = d.xipos[obj_id].copy()
     quat0 = d.qpos[free_adr + 3: free_adr + 7].copy()
 
+    gains = np.array([float(m.actuator_gainprm[a, 0]) for a in range(m.nu)])
+    dofs = [int(m.jnt_dofadr[m.joint(n).id]) for n in h.joint_names]
+    ctrl_pre, ctrl_grasp, ctrl_sq = (_servo_targets(m, adr, dofs, gains, q, s.compensate_springs)
+                                     for q in (q_pre, q_grasp, q_sq))
+    d.ctrl[:] = ctrl_pre
+
     def run(seconds: float, a: FloatArray | None = None, b: FloatArray | None = None) -> None:
         n = max(1, int(round(seconds / s.timestep)))
         for i in range(n):
@@ -329,11 +370,9 @@ def verify_hand(obj: Any, grasp: Any, hand: Any = None, *, index: int = 0, mu: f
         return (float(np.linalg.norm(d.xipos[obj_id] - com0)),
                 _angle(quat0, d.qpos[free_adr + 3: free_adr + 7]))
 
-    run(s.close, q_pre, q_grasp)
-    run(s.squeeze, q_grasp, q_sq)
+    run(s.close, ctrl_pre, ctrl_grasp)
+    run(s.squeeze, ctrl_grasp, ctrl_sq)
     # the joints' own damping (the file's) slows the servos: settle for five of their slowest time constants
-    dofs = [int(m.jnt_dofadr[m.joint(n).id]) for n in h.joint_names]
-    gains = np.array([float(m.actuator_gainprm[a, 0]) for a in range(m.nu)])
     lag = float(np.max((m.dof_damping[dofs] + s.damping_time * gains) / gains)) if len(dofs) else 0.0
     run(max(s.settle, 5.0 * lag))
     gdisp, grot = moved()

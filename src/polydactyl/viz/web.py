@@ -730,12 +730,36 @@ def _hand(page: _Page, doc: dict[str, Any]) -> str:
             + ("" if hand is not None else f"; the hand {name!r} could not be loaded to draw it"))
 
 
-def write_html(fig: Any, path: str | os.PathLike[str]) -> None:
-    """Write ``fig`` as one self-contained HTML page (atomically; plotly's JavaScript inlined)."""
+def write_html(fig: Any, path: str | os.PathLike[str], *, plotly_js: str = "inline") -> None:
+    """Write ``fig`` as an HTML page, atomically.
+
+    Parameters
+    ----------
+    fig : plotly.graph_objects.Figure
+    path : str or path
+    plotly_js : {"inline", "beside"}
+        ``inline`` (default): one self-contained page with plotly's JavaScript in it (about 4.8 MB), to
+        share or mail. ``beside``: the page loads ``plotly.min.js`` from its own folder, written there
+        once; pages that share a folder (the demo's) then weigh kilobytes, not megabytes each.
+    """
+    from pathlib import Path
+
     from .._output import HTML_FORMATS, atomic_output, check_output
+    from ..io import atomic_write_text
 
     check_output(path, HTML_FORMATS, "html")
-    text = fig.to_html(include_plotlyjs=True, full_html=True,
+    if plotly_js not in ("inline", "beside"):
+        raise InvalidInputError(f"plotly_js must be 'inline' or 'beside', got {plotly_js!r}")
+    include: Any = True
+    if plotly_js == "beside":
+        from plotly.offline import get_plotlyjs
+
+        js = get_plotlyjs()
+        lib = Path(path).parent / "plotly.min.js"
+        if not lib.is_file() or lib.stat().st_size != len(js.encode("utf-8")):
+            atomic_write_text(lib, js)
+        include = "plotly.min.js"
+    text = fig.to_html(include_plotlyjs=include, full_html=True,
                        config={"displaylogo": False, "responsive": True})
     with atomic_output(path) as tmp:
         with open(tmp, "w", encoding="utf-8") as fh:
