@@ -1620,14 +1620,17 @@ def grasp_cmd(obj: str, hand: str, mu: float, fingers: int, top: int, contact_se
 @click.option("--top", type=_COUNT, default=10, show_default=True, help="How many poses to report.")
 @click.option("--angles", type=click.IntRange(1, 360), default=24, show_default=True,
               help="Approach directions per chord.")
+@click.option("--geometry", type=click.Choice(["boxes", "model"]), default="boxes", show_default=True,
+              help="What collides: the spec's boxes, or the gripper's own MJCF geometry (franka: robosuite's "
+                   "Panda; the hands extra).")
 @click.option("--shake", is_flag=True, help="Shake-test the reported poses in MuJoCo (the physics extra).")
 @click.option("--table", "table", default=None, metavar="SPEC", help=_TABLE_HELP)
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
 @click.option("--plot", "plot_path", default=None, metavar="FILE", type=_FIGURE,
               help="Draw the best poses (PNG, SVG, PDF).")
 @_html_option
-def poses_cmd(obj: str, gripper: str, mu: float, top: int, angles: int, shake: bool, table: str | None,
-              as_json: bool, plot_path: str | None, html_path: str | None) -> None:
+def poses_cmd(obj: str, gripper: str, mu: float, top: int, angles: int, geometry: str, shake: bool,
+              table: str | None, as_json: bool, plot_path: str | None, html_path: str | None) -> None:
     """Collision-free gripper poses on OBJECT (a mesh or URDF at its real size, in metres).
 
     Parallel jaws: poses from the exact antipodal face pairs, the approach swept about each chord, checked
@@ -1642,7 +1645,8 @@ def poses_cmd(obj: str, gripper: str, mu: float, top: int, angles: int, shake: b
     warned = _warn(size_warnings(o, g))
     if not isinstance(g, GripperSpec):
         ctx = click.get_current_context()
-        given = [opt for opt, name in (("--shake", "shake"), ("--plot", "plot_path"), ("--angles", "angles"))
+        given = [opt for opt, name in (("--shake", "shake"), ("--plot", "plot_path"), ("--angles", "angles"),
+                                       ("--geometry", "geometry"))
                  if ctx.get_parameter_source(name) not in (None, click.core.ParameterSource.DEFAULT)]
         if given:
             raise click.UsageError(
@@ -1669,7 +1673,7 @@ def poses_cmd(obj: str, gripper: str, mu: float, top: int, angles: int, shake: b
                        f"{_short(hpose.pose[:3, 2].tolist())}  palm x {_short(hpose.pose[:3, 0].tolist())}  "
                        f"epsilon {hpose.epsilon:.4g}")
         return
-    res = gripper_poses(o, g, mu=mu, top=top, angles=angles, table=table)
+    res = gripper_poses(o, g, mu=mu, top=top, angles=angles, table=table, geometry=geometry)
     shaken: list[Any] = []
     if shake:
         from .physics import shake_test

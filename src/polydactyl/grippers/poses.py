@@ -77,6 +77,9 @@ class GripperPose:
     epsilon, robustness, quality : float
     angle : float
         The approach direction's angle about the closing axis (radians).
+    joints, model_pose : ndarray or None
+        With ``geometry="model"``: the model's joint values at ``opening`` (in its ``joint_names`` order) and
+        its root frame's pose (4x4, object frame), where the model is checked free of collision.
     """
 
     pose: FloatArray
@@ -89,13 +92,19 @@ class GripperPose:
     robustness: float
     quality: float
     angle: float
+    joints: FloatArray | None = None
+    model_pose: FloatArray | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready fields."""
-        return {"pose": self.pose.tolist(), "width": self.width, "opening": self.opening,
-                "contacts": self.contacts.tolist(), "normals": self.normals.tolist(),
-                "faces": [int(x) for x in self.faces], "epsilon": self.epsilon, "robustness": self.robustness,
-                "quality": self.quality, "angle": self.angle}
+        d = {"pose": self.pose.tolist(), "width": self.width, "opening": self.opening,
+             "contacts": self.contacts.tolist(), "normals": self.normals.tolist(),
+             "faces": [int(x) for x in self.faces], "epsilon": self.epsilon, "robustness": self.robustness,
+             "quality": self.quality, "angle": self.angle}
+        if self.joints is not None and self.model_pose is not None:
+            d["joints"] = self.joints.tolist()
+            d["model_pose"] = self.model_pose.tolist()
+        return d
 
 
 @dataclass(frozen=True)
@@ -178,6 +187,20 @@ class _Collider:
             o = self.fcl.CollisionObject(self.fcl.Box(*key), self.fcl.Transform())
             self._boxes[key] = o
         o.setTransform(self.fcl.Transform(R, t))
+        self.queries += 1
+        return bool(self.fcl.collide(self.obj, o, self.request, self.fcl.CollisionResult()))
+
+    def convex_hits(self, key: int, hull: tuple[FloatArray, Any], R: FloatArray, t: FloatArray) -> bool:
+        """Whether a convex hull (vertices, simplices; cached as ``key``) at ``R, t`` meets the mesh."""
+        cache = self.__dict__.setdefault("_convex", {})
+        o = cache.get(key)
+        if o is None:
+            pts, simplices = hull
+            faces = np.c_[np.full(len(simplices), 3), simplices].ravel().astype(np.int32)
+            o = self.fcl.CollisionObject(self.fcl.Convex(np.asarray(pts, dtype=np.float64), len(simplices),
+                                                         faces), self.fcl.Transform())
+            cache[key] = o
+        o.setTransform(self.fcl.Transform(np.ascontiguousarray(R), np.ascontiguousarray(t)))
         self.queries += 1
         return bool(self.fcl.collide(self.obj, o, self.request, self.fcl.CollisionResult()))
 
@@ -411,7 +434,7 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
                   pose_error: tuple[float, float] = (0.005, math.radians(5.0)), robust_top: int = 300,
                   chords_per_pair: int | None = None, target_chords: int = 2000,
                   pad_clearance: float | None = None, rejected: int = 0, table: Any = None,
-                  seed: int = 0) -> GripperPoses:
+                  geometry: str = "boxes", seed: int = 0) -> GripperPoses:
     """Collision-free parallel-jaw poses on a mesh, ranked by quality (see the module docstring).
 
     Parameters
@@ -452,6 +475,13 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
     table : Table, str or sequence, optional
         A support plane under the object (:func:`polydactyl.table.table_for`): a pose with a palm or finger
         box below it collides (with the table).
+    geometry : {"boxes", "model"}
+        What collides: ``boxes`` (default), the spec's palm and finger boxes (a conservative envelope);
+        ``model``, the collision geoms of the gripper's own kinematic model (the spec's ``model``: the Panda
+        gripper's MJCF for ``franka``; :mod:`polydactyl.grippers.geometry`), each as its convex hull, posed by
+        MuJoCo's kinematics at the opening checked. The model then also sets the stroke and the gripper
+        frame (its pads' inner faces), and every pose gives the model's joint values and its root frame's
+        pose (``model_pose``) to replay it with that model.
     seed : int
 
     Returns
@@ -469,6 +499,24 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
 
     t0 = time.perf_counter()
     g, m = _spec_and_mesh(obj, gripper, GripperSpec, "gripper poses")
+    model = None
+    if geometry == "model":
+        if not g.model:
+            raise InvalidInputError(f"the {g.name} spec names no kinematic model: add \"model\": a hand name "
+                                    "or an MJCF/URDF path to it, or use geometry='boxes'")
+        import dataclasses
+
+        from .geometry import model_geometry
+
+        model = model_geometry(g.model)
+        # the model's stroke (within the spec's)
+        lo_, hi_ = max(g.min_opening, model.min_opening), min(g.max_opening, model.max_opening)
+        if lo_ >= hi_:
+            raise InvalidInputError(f"the {g.name} spec's stroke [{g.min_opening:g}, {g.max_opening:g}] and "
+                                    f"its model's [{model.min_opening:g}, {model.max_opening:g}] are apart")
+        g = dataclasses.replace(g, min_opening=lo_, max_opening=hi_)
+    elif geometry != "boxes":
+        raise InvalidInputError(f"geometry must be 'boxes' or 'model', got {geometry!r}")
     if not (isinstance(mu, (int, float)) and math.isfinite(mu) and mu > 0):
         raise InvalidInputError(f"mu must be > 0, got {mu!r}")
     for name, val, lo_, hi_ in (("pairs", pairs, 1, 100_000), ("angles", angles, 1, 360),
@@ -544,7 +592,12 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
                 "chords_per_pair": chords_per_pair, "target_chords": target_chords,
                 "pad_clearance": size.clearance, "torsion": torsion,
                 "cone": "pyramid:8", "quality": "epsilon (L1, soft fingers) x robustness",
-                "warnings": size_warnings(m, g)}
+                "geometry": geometry, "warnings": size_warnings(m, g)}
+    if model is not None:
+        settings["model"] = {"hand": model.hand.name, "source": model.hand.source,
+                             "joint_names": list(model.hand.joint_names), "geoms": list(model.names),
+                             "stroke": [model.min_opening, model.max_opening],
+                             "tcp_offset": model.tcp_offset()}
     if not chords:
         raise InvalidInputError(f"{m.name}: no witness chord fits the {g.name} stroke "
                                 f"[{g.min_opening:g}, {g.max_opening:g}]")
@@ -577,13 +630,27 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
     hits: list[tuple[int, int, float]] = []
     for k in range(len(P)):
         opening = min(g.max_opening, float(W[k]) + 2 * margin)
-        boxes = g.boxes(opening)
+        if model is not None:
+            _, placed = model.at(opening)
+            hull_pts = model.points(opening) if tab is not None else []
+            # the geoms nearest the TCP first: the fingers and pads collide most often
+            near_first = np.argsort([float(np.linalg.norm(T_[:3, 3])) for T_ in placed])
+        else:
+            boxes = g.boxes(opening)
         order = [1, 2, 0]  # fingers first: they collide most often
         for a in range(angles):
             R = Rs[k, a]
-            clear = tab is None or tab.boxes_clear([C[k] + R @ b[1] for b in boxes], [R] * len(boxes),
-                                                   [b[2] for b in boxes])
-            if clear and not any(col.box_hits(R, C[k] + R @ boxes[b][1], boxes[b][2]) for b in order):
+            if model is not None:
+                clear = tab is None or all(
+                    float(tab.above(C[k] + pts @ R.T).min()) >= 0.0 for pts in hull_pts)
+                hit = clear and any(
+                    col.convex_hits(j, model.hulls[j], R @ placed[j][:3, :3], C[k] + R @ placed[j][:3, 3])
+                    for j in near_first)
+            else:
+                clear = tab is None or tab.boxes_clear([C[k] + R @ b[1] for b in boxes], [R] * len(boxes),
+                                                       [b[2] for b in boxes])
+                hit = clear and any(col.box_hits(R, C[k] + R @ boxes[b][1], boxes[b][2]) for b in order)
+            if clear and not hit:
                 free.append((k, a, opening))
             elif rejected:
                 hits.append((k, a, opening))
@@ -608,8 +675,12 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
         pose = np.eye(4)
         pose[:3, :3] = Rs[k, a]
         pose[:3, 3] = C[k]
+        extra: dict[str, Any] = {}
+        if model is not None:
+            q, _ = model.at(opening)
+            extra = {"joints": q.copy(), "model_pose": pose @ model.root(opening)}
         out.append(GripperPose(pose, float(W[k]), opening, P[k].copy(), N[k].copy(), F[k].copy(),
-                               float(eps[k]), float(rob[t]), float(eps[k] * rob[t]), float(ang[a])))
+                               float(eps[k]), float(rob[t]), float(eps[k] * rob[t]), float(ang[a]), **extra))
     out.sort(key=lambda p: (-p.quality, -p.epsilon))
     n_free = len(out)
     settings["timings"] = {"pairs": t_pairs, "collision": t_collision,

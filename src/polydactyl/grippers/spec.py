@@ -91,6 +91,10 @@ class GripperSpec:
     palm_extents : (3,) float
     finger_thickness, finger_width, finger_length, tip_beyond_tcp : float
     pad_width, pad_height : float
+    model : str or None
+        The gripper's kinematic model for its true geometry (``gripper_poses(..., geometry="model")``): a
+        built-in hand name (:func:`polydactyl.hands.load_hand`; ``franka`` names ``panda``, the Panda
+        gripper's MJCF in robosuite) or an MJCF/URDF path.
     """
 
     name: str
@@ -107,6 +111,7 @@ class GripperSpec:
     pad_width: float
     pad_height: float
     kind: str = "parallel_jaw"
+    model: str | None = None
 
     @property
     def pad_clearance(self) -> float:
@@ -136,7 +141,8 @@ class GripperSpec:
                 "grip_force": self.grip_force, "palm": {"extents": self.palm_extents.tolist()},
                 "finger": {"thickness": self.finger_thickness, "width": self.finger_width,
                            "length": self.finger_length, "tip_beyond_tcp": self.tip_beyond_tcp},
-                "pad": {"width": self.pad_width, "height": self.pad_height}}
+                "pad": {"width": self.pad_width, "height": self.pad_height},
+                **({"model": self.model} if self.model else {})}
 
 
 @dataclass(frozen=True, eq=False)
@@ -169,6 +175,15 @@ class HandSpec:
                 "palm": {"extents": self.palm_extents.tolist()}}
 
 
+def _model(d: dict[str, Any], where: str) -> str | None:
+    v = d.get("model")
+    if v is None:
+        return None
+    if not isinstance(v, str) or not v.strip():
+        raise InvalidInputError(f"{where}: model must be a hand name or an MJCF/URDF path, got {v!r}")
+    return v
+
+
 def parse_gripper(d: Any, where: str = "gripper spec") -> GripperSpec | HandSpec:
     """Validate a spec dictionary (the JSON file's content)."""
     if not isinstance(d, dict):
@@ -192,7 +207,7 @@ def parse_gripper(d: Any, where: str = "gripper spec") -> GripperSpec | HandSpec
         _extents(_section(d, "palm", where), f"{where}: palm"),
         _num(f, "thickness", f"{where}: finger"), _num(f, "width", f"{where}: finger"),
         _num(f, "length", f"{where}: finger"), _num(f, "tip_beyond_tcp", f"{where}: finger", allow_zero=True),
-        _num(p, "width", f"{where}: pad"), _num(p, "height", f"{where}: pad"))
+        _num(p, "width", f"{where}: pad"), _num(p, "height", f"{where}: pad"), model=_model(d, where))
     if spec.min_opening >= spec.max_opening:
         raise InvalidInputError(f"{where}: min_opening {spec.min_opening} must be below max_opening "
                                 f"{spec.max_opening}")

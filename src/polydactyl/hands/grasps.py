@@ -438,7 +438,8 @@ def hand_grasps(obj: Any, hand: Any = "shadow", *, mu: float = 0.5, fingers: int
     if h.n_fingertips < 3:
         raise InvalidInputError(
             f"{h.name} has {h.n_fingertips} fingertips; hand grasps certify 3 to 5 point contacts in 3D. "
-            "For a parallel-jaw gripper use gripper_poses (polydactyl poses --gripper)")
+            "For a parallel-jaw gripper use gripper_poses (polydactyl poses --gripper SPEC; with "
+            "--geometry model a spec naming this model collides its true geometry: franka names panda)")
     k = 3 if fingers is None else fingers
     if isinstance(k, bool) or not isinstance(k, int) or not 3 <= k <= min(5, h.n_fingertips):
         raise InvalidInputError(f"fingers must be an integer from 3 to {min(5, h.n_fingertips)} ({h.name}'s "
