@@ -171,6 +171,10 @@ class _Geometry:
             except Exception:  # flat or degenerate geometry: checked by its points only
                 self.planes.append(np.zeros((0, 4)))
         self.body = np.array([m.geom_bodyid[g] for g in self.geoms], dtype=np.int64)
+        # each geom's bounding sphere (body frame): object points outside it cannot be inside the geom
+        self.centre = [0.5 * (p.min(axis=0) + p.max(axis=0)) for p in self.local]
+        self.radius = [float(np.linalg.norm(p - c, axis=1).max()) for p, c in zip(self.local, self.centre,
+                                                                                  strict=True)]
         V = np.asarray(mesh.vertices, dtype=np.float64)
         extra, _ = _surface_samples(self.tm, 2000)
         self.object_points = np.concatenate([V, extra])
@@ -225,7 +229,11 @@ class _Geometry:
         for i, planes in enumerate(self.planes):
             if not len(planes):
                 continue
-            local = (self.object_points - X[i]) @ R[i]  # object points in the geom's body frame
+            c = R[i] @ self.centre[i] + X[i]
+            near = np.flatnonzero(np.sum((self.object_points - c) ** 2, axis=1) <= self.radius[i] ** 2)
+            if not len(near):
+                continue
+            local = (self.object_points[near] - X[i]) @ R[i]  # object points in the geom's body frame
             inside = local @ planes[:, :3].T + planes[:, 3]  # <= 0 inside every facet
             worst = inside.max(axis=1)
             if worst.min() < 0:
@@ -270,18 +278,18 @@ class _Avoid:
         self.pts = [self.local[i] for i in self.idx]
         self.body = np.concatenate([np.full(len(self.local[i]), geo.body[i]) for i in self.idx]) \
             if len(self.idx) else np.zeros(0, dtype=np.int64)
+        self.all_local = np.concatenate(self.pts) if len(self.idx) else np.zeros((0, 3))  # stacked
         self.margin = margin
 
     def __call__(self, q: FloatArray, pose: FloatArray) -> tuple[Any, FloatArray, FloatArray, FloatArray]:
-        geo = self.geo
+        return self.from_data(self.geo.hand._forward(q, pose, trusted=True))
+
+    def from_data(self, d: Any) -> tuple[Any, FloatArray, FloatArray, FloatArray]:
+        """:meth:`__call__` at the configuration the hand's MuJoCo data ``d`` holds (kinematics done)."""
         if not len(self.idx):
             return np.zeros(0, dtype=np.int64), np.zeros((0, 3)), np.zeros(0), np.zeros((0, 3))
-        d = geo.hand._forward(q, pose, trusted=True)
-        b = geo.body[self.idx]
-        R = d.xmat[b].reshape(-1, 3, 3)
-        X = d.xpos[b]
-        world = np.concatenate([pts @ R[i].T + X[i] for i, pts in enumerate(self.pts)])
         body = self.body
+        world = np.einsum("pij,pj->pi", d.xmat[body].reshape(-1, 3, 3), self.all_local) + d.xpos[body]
         near = np.flatnonzero(np.all((world > self.lo) & (world < self.hi), axis=1))  # inside the bounds
         depth = np.zeros(len(world))
         normal = np.zeros((len(world), 3))

@@ -328,9 +328,14 @@ class Hand:
         return self._jacobians_at(self._check_q(q), None if pose is None else _check_pose(pose))
 
     def _jacobians_at(self, q: FloatArray, pose: FloatArray | None) -> tuple[FloatArray, FloatArray]:
+        self._forward(q, np.eye(4) if pose is None else pose, trusted=True)
+        return self._jacobians_here()
+
+    def _jacobians_here(self) -> tuple[FloatArray, FloatArray]:
+        """The pads' Jacobians at the configuration the hand's data holds (kinematics and comPos done)."""
         mujoco = _mujoco()
         m = self.model
-        d = self._forward(q, np.eye(4) if pose is None else pose, trusted=True)
+        d = self._data
         k = self.n_fingertips
         jp = np.zeros((k, 3, m.nv))
         jr = np.zeros((k, 3, m.nv))
@@ -417,7 +422,9 @@ class Hand:
                 parts.append(normal_weight * (D[idx] - Nrm).ravel())
                 ea = np.arccos(np.clip(np.einsum("ij,ij->i", D[idx], Nrm), -1.0, 1.0))
             if avoid is not None:  # rows in the order of the Jacobian's (after the frames: it moves the data)
-                hits[0] = avoid(qq, _pose_of(qp))
+                # an avoid that reads the hand's data directly skips a second forward pass
+                here = getattr(avoid, "from_data", None)
+                hits[0] = here(self._data) if here is not None else avoid(qq, _pose_of(qp))
                 parts.append(avoid_weight * np.asarray(hits[0][2], dtype=np.float64))
             parts.append(posture_weight * (qq - qref))
             r = np.concatenate(parts)
@@ -428,15 +435,19 @@ class Hand:
         for it in range(1, max_iter + 1):  # noqa: B007
             if perr.max() <= tol and (Nrm is None or aerr.max() <= angle_tol) and cost < best[0]:
                 best = (cost, qpos.copy())
-            jp, jr = self._jacobians_at(qpos[self._qadr], _pose_of(qpos))
+            d = self._data  # one forward pass per step for the Jacobians, the directions and the depths
+            d.qpos[:] = qpos
+            mujoco.mj_kinematics(m, d)
+            mujoco.mj_comPos(m, d)
+            jp, jr = self._jacobians_here()
             rows = [jp[idx].reshape(-1, jp.shape[2])]
             if Nrm is not None:
-                _, D = self._frames_qpos(qpos)
+                D = np.einsum("kij,kj->ki", d.xmat[self._tip_ids].reshape(-1, 3, 3), self.press)
                 # d(press)/dt = omega x press = -[press]_x omega
                 jd = -np.einsum("kij,kjc->kic", _skew(D[idx]), jr[idx])
                 rows.append(normal_weight * jd.reshape(-1, jr.shape[2]))
             if avoid is not None:
-                rows.append(avoid_weight * self._depth_rows(qpos, hits[0]))
+                rows.append(avoid_weight * self._depth_rows(qpos, hits[0], here=True))
             post = np.zeros((self.n_joints, 6 + self.n_joints))
             post[:, 6:] = posture_weight * np.eye(self.n_joints)
             rows.append(post)
@@ -480,17 +491,21 @@ class Hand:
                           f"from its normal (tolerance {math.degrees(angle_tol):.3g} deg)")
         return IKResult(ok, final[self._qadr].copy(), _pose_of(final), perr, aerr, it, reason)
 
-    def _depth_rows(self, qpos: FloatArray, hits: Any) -> FloatArray:
-        """Jacobian rows of penetration depths: d(depth) = -n . d(point), columns as in :meth:`jacobians`."""
+    def _depth_rows(self, qpos: FloatArray, hits: Any, here: bool = False) -> FloatArray:
+        """Jacobian rows of penetration depths: d(depth) = -n . d(point), columns as in :meth:`jacobians`.
+
+        ``here``: the hand's data already holds ``qpos`` with its kinematics and comPos.
+        """
         mujoco = _mujoco()
         bodies, points, _depths, normals = hits
         out = np.zeros((len(bodies), 6 + self.n_joints))
         if not len(bodies):
             return out
         m, d = self.model, self._data
-        d.qpos[:] = qpos
-        mujoco.mj_kinematics(m, d)
-        mujoco.mj_comPos(m, d)
+        if not here:
+            d.qpos[:] = qpos
+            mujoco.mj_kinematics(m, d)
+            mujoco.mj_comPos(m, d)
         jacp = np.zeros((3, m.nv))
         for i, (b, p, n) in enumerate(zip(bodies, points, normals, strict=True)):
             # points and normals are in the object's frame, the model's world (the pose columns follow
