@@ -198,7 +198,6 @@ def load_hand_mid(name):
     return h.project(0.5 * (h.lower + h.upper))
 
 
-@pytest.mark.slow
 def test_jaco_grasps_hold_with_inertia_under_its_fingertips():
     """The Jaco's 10 g fingertips: with the armature floor and spring compensation its certified grasps of
     the ellipsoid hold; with the file's weightless joints and springs the same grasps are squeezed out."""
