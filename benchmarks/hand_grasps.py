@@ -134,7 +134,12 @@ def run_hand(hand: str) -> dict:
         rows.append(row)
         print(f"{hand} {label}: {len(res)} grasps in {row['seconds']:.1f} s, {row['held']}/{len(sims)} hold",
               file=sys.stderr, flush=True)
-    return {"hand": hand, "objects": rows, "summary": summarise(rows)}
+    from dataclasses import asdict
+
+    from polydactyl.physics import HandSimSettings
+
+    return {"hand": hand, "sim_settings": asdict(HandSimSettings()), "objects": rows,
+            "summary": summarise(rows)}
 
 
 def summarise(rows: list[dict]) -> dict:
