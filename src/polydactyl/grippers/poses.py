@@ -476,7 +476,7 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
         A support plane under the object (:func:`polydactyl.table.table_for`): a pose with a palm or finger
         box below it collides (with the table).
     geometry : {"boxes", "model"}
-        What collides: ``boxes`` (default), the spec's palm and finger boxes (a conservative envelope);
+        What collides: ``boxes`` (default), the spec's palm and finger boxes (datasheet dimensions);
         ``model``, the collision geoms of the gripper's own kinematic model (the spec's ``model``: the Panda
         gripper's MJCF for ``franka``; :mod:`polydactyl.grippers.geometry`), each as its convex hull, posed by
         MuJoCo's kinematics at the opening checked. The model then also sets the stroke and the gripper
