@@ -111,8 +111,10 @@ def test_demo(tmp_path, capsys):
             assert t["figure"] and (out_dir / t["figure"]).stat().st_size > 1000, t["name"]
             assert f'src="{t["figure"]}"' in index
         if t["name"] != "physics" and not t.get("skipped"):
-            assert t["page"] and (out_dir / t["page"]).stat().st_size > 1e6, t["name"]
+            page = (out_dir / t["page"]).read_text(encoding="utf-8") if t["page"] else ""
+            assert len(page) > 5_000 and 'src="plotly.min.js"' in page, t["name"]  # the shared plotly.js
             assert f'href="{t["page"]}"' in index
+    assert (out_dir / "plotly.min.js").stat().st_size > 1e6
     assert (out_dir / "report.md").exists()
     assert main(["demo", "--out", str(out_dir), "--json", "--no-figure"]) == 0
     doc = json.loads(capsys.readouterr().out)
