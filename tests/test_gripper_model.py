@@ -120,3 +120,23 @@ def test_model_geometry_refusals():
     d = {**load_gripper("franka").to_dict(), "model": 3}
     with pytest.raises(InvalidInputError, match="model must be"):
         load_gripper(d)
+
+
+def test_the_shake_test_closes_the_model_itself(model_poses):
+    """The Panda MJCF, posed by the model pose and closed by the spec's 70 N per finger, holds the box through
+    the lift, shakes and twists. Made of something 20 times denser than water (1.2 kg, 11.8 N), it is still
+    held at 70 N (friction up to 2 mu F = 70 N) and drops at 5 N per finger (at most 5 N of friction; the
+    file's finger joints also have 1 N of dry friction)."""
+    from polydactyl.physics import ShakeSettings, shake_test
+
+    p = model_poses[0]
+    r = shake_test(BOX, p, "franka", geometry="model")
+    assert r.held and r.slip < 0.01, r
+    assert r.mass == pytest.approx(500 * 0.05 * 0.04 * 0.03)
+    heavy = ShakeSettings(density=20_000.0)
+    assert shake_test(BOX, p, "franka", geometry="model", settings=heavy).held
+    weak = shake_test(BOX, p, "franka", geometry="model",
+                      settings=ShakeSettings(density=20_000.0, grip_force=5.0))
+    assert not weak.held and weak.stage in ("hold", "lift"), weak
+    with pytest.raises(InvalidInputError, match="geometry must be"):
+        shake_test(BOX, p, "franka", geometry="cad")

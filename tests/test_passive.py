@@ -50,7 +50,9 @@ def _fd_grad(f, x, h=1e-6):
     return g
 
 
-def _fd_hess(f, x, h=1e-4):
+def _fd_hess(f, x, h=1e-3):
+    # h = 1e-3: the roundoff of a second difference, eps |f| / h^2, is 2e-10 |f| (at 1e-4 it reached the
+    # tolerance on a potential of 0.09 with a Hessian entry of 8e-5); the truncation, h^2 f'''' / 12, less
     n = len(x)
     H = np.zeros((n, n))
     for a in range(n):

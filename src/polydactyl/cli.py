@@ -1678,7 +1678,7 @@ def poses_cmd(obj: str, gripper: str, mu: float, top: int, angles: int, geometry
     if shake:
         from .physics import shake_test
 
-        shaken = [shake_test(o, p, g, mu=mu) for p in res.poses]
+        shaken = [shake_test(o, p, g, mu=mu, geometry=geometry) for p in res.poses]
     if plot_path:
         from .viz.grippers import plot_gripper_poses
 

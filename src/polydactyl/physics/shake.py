@@ -119,7 +119,8 @@ class ShakeResult:
 
 
 def shake_test(obj: Any, pose: Any, gripper: Any = "franka", *, mu: float = 0.5,
-               settings: ShakeSettings | None = None, decompose: bool = True) -> ShakeResult:
+               settings: ShakeSettings | None = None, decompose: bool = True,
+               geometry: str = "boxes") -> ShakeResult:
     """Close a parallel-jaw gripper on an object, lift it against gravity and shake it, in MuJoCo.
 
     The object (a free body of uniform ``density``; non-convex meshes as their CoACD convex pieces, as in
@@ -141,6 +142,12 @@ def shake_test(obj: Any, pose: Any, gripper: Any = "franka", *, mu: float = 0.5,
     settings : ShakeSettings
     decompose : bool
         Decompose non-convex meshes (CoACD), or refuse them.
+    geometry : {"boxes", "model"}
+        ``boxes`` (default): the spec's palm and finger boxes. ``model``: the gripper's own kinematic model
+        (the spec's ``model``, robosuite's Panda MJCF for ``franka``): its bodies, masses and collision
+        geoms, a free hand dragged by the same weld, its finger joints coupled and each pushed closed by
+        ``grip_force``; the pose is then a pose of ``gripper_poses(..., geometry="model")``, whose
+        ``model_pose`` and ``joints`` place it.
     """
     import time as _time
 
@@ -168,7 +175,12 @@ def shake_test(obj: Any, pose: Any, gripper: Any = "franka", *, mu: float = 0.5,
     pieces, _ = _collision_meshes(o, decompose)
     spec = new_spec(timestep=s.timestep, impratio=s.impratio, noslip_iterations=s.noslip_iterations)
     mass = s.density * float(o.volume)
-    add_object(spec, pieces, mass=mass, friction=[float(mu), 0.005, 0.0001], condim=3, timestep=s.timestep)
+    body = add_object(spec, pieces, mass=mass, friction=[float(mu), 0.005, 0.0001], condim=3,
+                      timestep=s.timestep)
+    if geometry == "model":
+        return _shake_model(spec, body, o, pose, g, float(mu), force, s, mass, t0)
+    if geometry != "boxes":
+        raise InvalidInputError(f"geometry must be 'boxes' or 'model', got {geometry!r}")
     # a kinematic (mocap) target drags the hand by a stiff weld: the hand then has a real velocity, which
     # friction at the pads needs (a mocap body itself is teleported with zero velocity)
     spec.worldbody.add_body(name="target", mocap=True, pos=c0.tolist(), quat=_quat_of(R0).tolist())
@@ -230,6 +242,16 @@ def shake_test(obj: Any, pose: Any, gripper: Any = "franka", *, mu: float = 0.5,
                         hit[k] = True
         return hit[0] and hit[1]
 
+    return _stages(m, d, s, c0, R0, rel, touching, mass, t0)
+
+
+def _stages(m: Any, d: Any, s: ShakeSettings, c0: FloatArray, R0: FloatArray, rel: Any, touching: Any,
+            mass: float, t0: float) -> ShakeResult:
+    """Close, then hold, lift, shake and twist (mocap body 0 drags the gripper by its weld); the verdict."""
+    import time as _time
+
+    mujoco = _mujoco()
+
     def run(seconds: float, motion: Any = None) -> None:
         n = max(1, int(round(seconds / s.timestep)))
         for i in range(n):
@@ -279,3 +301,92 @@ def shake_test(obj: Any, pose: Any, gripper: Any = "franka", *, mu: float = 0.5,
         if not touching() or slip > s.slip:
             return ShakeResult(False, name, slip, mass, _time.perf_counter() - t0)
     return ShakeResult(True, "held", slip, mass, _time.perf_counter() - t0)
+
+def _shake_model(spec: Any, body: Any, o: Any, pose: Any, g: Any, mu: float, force: float, s: ShakeSettings,
+                 mass: float, t0: float) -> ShakeResult:
+    """:func:`shake_test` with the gripper's own model (``geometry="model"``)."""
+    from ..grippers.geometry import model_geometry
+
+    mujoco = _mujoco()
+    if not g.model:
+        raise InvalidInputError(f"the {g.name} spec names no kinematic model: the shake test with "
+                                "geometry='model' needs one")
+    geo = model_geometry(g.model)
+    hand = geo.hand
+    T = np.asarray(getattr(pose, "pose", pose), dtype=np.float64)
+    opening = min(float(getattr(pose, "opening", geo.max_opening)), geo.max_opening)
+    q0, _ = geo.at(opening)
+    M = T @ geo.root(opening)  # the model's root frame in the object frame
+    for gm in body.geoms:
+        gm.contype = 3  # robosuite's finger meshes collide by conaffinity 1 only
+        gm.priority = 2  # the object's friction and contact parameters win over the file's
+    hs = hand._spec.copy()
+    for a in list(hs.actuators):
+        hs.delete(a)
+    for e in list(hs.equalities):
+        hs.delete(e)
+    frame = spec.worldbody.add_frame()
+    root = frame.attach_body(hs.body(hand._root), "gripper:", "")
+    root.pos = M[:3, 3].tolist()
+    root.quat = _quat_of(M[:3, :3]).tolist()
+    root.alt.type = mujoco.mjtOrientation.mjORIENTATION_QUAT
+    root.add_freejoint(name="gripper:free")
+    spec.worldbody.add_body(name="target", mocap=True, pos=M[:3, 3].tolist(),
+                            quat=_quat_of(M[:3, :3]).tolist())
+    weld = spec.add_equality(type=mujoco.mjtEq.mjEQ_WELD, name1="target", name2=root.name,
+                             objtype=mujoco.mjtObj.mjOBJ_BODY)
+    weld.solref = [0.01, 1.0]
+    names = [f"gripper:{n}" for n in hand.joint_names]
+    for k, n in enumerate(names):  # a constant closing force on each finger joint
+        act = spec.add_actuator(name=f"close{k}", target=n, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        act.gainprm[0] = float(hand.closing[k])
+        act.ctrlrange = [0.0, force]
+        act.ctrllimited = True
+    if len(names) == 2:  # the fingers coupled, as in the Franka Hand (the pair does not drift sideways)
+        c = spec.add_equality(type=mujoco.mjtEq.mjEQ_JOINT, name1=names[0], name2=names[1],
+                              objtype=mujoco.mjtObj.mjOBJ_JOINT)
+        ratio = float(hand.closing[0] * hand.closing[1])  # both close together: dq0 / dq1 = c0 / c1
+        c.data[:5] = [float(q0[0] - ratio * q0[1]), ratio, 0.0, 0.0, 0.0]
+        c.solref = [0.005, 1.0]
+    m = spec.compile()
+    rid = m.body(root.name).id
+    for b in range(m.nbody):  # the hand floats (gravity compensated): only the weld holds it
+        a = b
+        while a not in (rid, 0):
+            a = int(m.body_parentid[a])
+        if a == rid:
+            m.body_gravcomp[b] = 1.0
+    d = mujoco.MjData(m)
+    for n, v in zip(names, q0, strict=True):
+        d.qpos[m.joint(n).qposadr[0]] = v
+    mujoco.mj_forward(m, d)
+    d.ctrl[:] = force
+    oid = m.body(body.name).id
+    obj_geoms = {i for i in range(m.ngeom) if m.geom_bodyid[i] == oid}
+    tips = [m.body(f"gripper:{t}").id for t in hand.fingertips]
+
+    finger_bodies = []  # each fingertip and its links below the root (the finger that presses)
+    for t in tips:
+        chain, b = set(), t
+        while b not in (rid, 0):
+            chain.add(b)
+            b = int(m.body_parentid[b])
+        finger_bodies.append(chain)
+
+    def rel() -> FloatArray:
+        Rh = d.xmat[rid].reshape(3, 3)
+        return Rh.T @ (d.xpos[oid] - d.xpos[rid])
+
+    def touching() -> bool:
+        hit = [False, False]
+        for c in d.contact[: d.ncon]:
+            a, b = int(c.geom1), int(c.geom2)
+            if a in obj_geoms or b in obj_geoms:
+                other = int(m.geom_bodyid[b if a in obj_geoms else a])
+                for k in (0, 1):
+                    if other in finger_bodies[k]:
+                        hit[k] = True
+        return hit[0] and hit[1]
+
+    c0, R0 = M[:3, 3].copy(), M[:3, :3].copy()
+    return _stages(m, d, s, c0, R0, rel, touching, mass, t0)
