@@ -1,4 +1,5 @@
 import os
+import tempfile
 
 import numpy as np
 import pytest
@@ -11,6 +12,10 @@ settings.register_profile(
     "thorough", max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow]
 )
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+# convex decompositions are kept on disk between runs (polydactyl.physics._model.cache_dir): the tests use a
+# fresh folder, not the user's cache
+os.environ.setdefault("POLYDACTYL_CACHE_DIR", tempfile.mkdtemp(prefix="polydactyl-test-cache-"))
 
 
 @pytest.fixture

@@ -126,6 +126,45 @@ def test_non_convex_objects_are_decomposed_or_refused():
     assert v.decomposed >= 2 and v.holds
 
 
+def test_convex_decompositions_are_kept_on_disk(tmp_path, monkeypatch):
+    """A decomposition computed once is read back by a later process (the memory cache empty, CoACD not
+    called) with identical pieces; a corrupt file is computed again; an empty directory name turns it off."""
+    coacd = pytest.importorskip("coacd")
+    from polydactyl.physics import _model
+
+    monkeypatch.setenv("POLYDACTYL_CACHE_DIR", str(tmp_path))
+    m = _l_prism()
+    monkeypatch.setattr(_model, "_PIECES", {})
+    first, convex = _model._collision_meshes(m, True)
+    files = list((tmp_path / "coacd").glob("*.npz"))
+    assert not convex and len(first) >= 2 and len(files) == 1
+    real = coacd.run_coacd
+
+    def refuse(*a, **k):
+        raise AssertionError("CoACD ran again")
+
+    monkeypatch.setattr(_model, "_PIECES", {})
+    monkeypatch.setattr(coacd, "run_coacd", refuse)
+    again, _ = _model._collision_meshes(m, True)
+    assert len(again) == len(first)
+    assert all(np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
+               for a, b in zip(first, again, strict=True))
+    files[0].write_bytes(b"not an npz")
+    monkeypatch.setattr(_model, "_PIECES", {})
+    with pytest.raises(AssertionError, match="ran again"):
+        _model._collision_meshes(m, True)
+    monkeypatch.setattr(coacd, "run_coacd", real)
+    monkeypatch.setattr(_model, "_PIECES", {})
+    fresh, _ = _model._collision_meshes(m, True)  # the corrupt file replaced by a good one
+    assert len(fresh) == len(first) and _model._read_pieces(str(files[0])) is not None
+    off = tmp_path / "off"
+    monkeypatch.setenv("POLYDACTYL_CACHE_DIR", "")
+    assert _model.cache_dir() is None
+    monkeypatch.setattr(_model, "_PIECES", {})
+    _model._collision_meshes(m, True)
+    assert not off.exists() and len(list((tmp_path / "coacd").glob("*.npz"))) == 1
+
+
 def test_missing_mujoco_names_the_extra(monkeypatch):
     monkeypatch.setitem(sys.modules, "mujoco", None)
     with pytest.raises(MissingDependencyError, match=r"polydactyl\[physics\]"):

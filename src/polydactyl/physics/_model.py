@@ -9,7 +9,9 @@ integrator, the elliptic friction cone, the contact stiffness) means the same in
 
 from __future__ import annotations
 
+import hashlib
 import math
+import os
 from typing import Any
 
 import numpy as np
@@ -34,10 +36,9 @@ _PIECES: dict[tuple[str, int, bytes], list[tuple[FloatArray, Any]]] = {}
 def _collision_meshes(obj: Any, decompose: bool) -> tuple[list[tuple[FloatArray, Any]], bool]:
     """Convex pieces (vertices, faces) of the object for MuJoCo, and whether it is convex itself.
 
-    Decompositions are cached per process (by the mesh's name, size and a digest of its vertices).
+    Decompositions are cached per process (by the mesh's name, size and a digest of its vertices) and on
+    disk between processes (:func:`cache_dir`, keyed by the vertices, faces, CoACD's version and settings).
     """
-    import hashlib
-
     V = np.asarray(obj.vertices, dtype=np.float64)
     F = np.asarray(obj.faces, dtype=np.int64)
     tm = obj.trimesh
@@ -60,10 +61,76 @@ def _collision_meshes(obj: Any, decompose: bool) -> tuple[list[tuple[FloatArray,
         ) from exc
     key = (str(obj.name), len(V), hashlib.sha1(V.tobytes()).digest())
     if key not in _PIECES:
-        coacd.set_log_level("error")
-        parts = coacd.run_coacd(coacd.Mesh(V, F), threshold=COACD_THRESHOLD, seed=0)
-        _PIECES[key] = [(np.asarray(v, dtype=np.float64), np.asarray(f, dtype=np.int64)) for v, f in parts]
+        path = _cache_path(V, F, getattr(coacd, "__version__", "?"))
+        pieces = _read_pieces(path) if path is not None else None
+        if pieces is None:
+            coacd.set_log_level("error")
+            parts = coacd.run_coacd(coacd.Mesh(V, F), threshold=COACD_THRESHOLD, seed=0)
+            pieces = [(np.asarray(v, dtype=np.float64), np.asarray(f, dtype=np.int64)) for v, f in parts]
+            if path is not None:
+                _write_pieces(path, pieces)
+        _PIECES[key] = pieces
     return _PIECES[key], False
+
+
+def cache_dir() -> str | None:
+    """Where convex decompositions are kept between runs, or None when the disk cache is off.
+
+    ``POLYDACTYL_CACHE_DIR`` if set (an empty value turns the cache off), else ``$XDG_CACHE_HOME/polydactyl``
+    (``~/.cache/polydactyl``). CoACD takes seconds to minutes per object; every process used to redo it.
+    """
+    d = os.environ.get("POLYDACTYL_CACHE_DIR")
+    if d is not None:
+        return d or None
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return os.path.join(base, "polydactyl")
+
+
+def _cache_path(V: FloatArray, F: Any, version: str) -> str | None:
+    d = cache_dir()
+    if d is None:
+        return None
+    h = hashlib.sha256()
+    for part in (np.ascontiguousarray(V, dtype=np.float64).tobytes(),
+                 np.ascontiguousarray(F, dtype=np.int64).tobytes(),
+                 f"coacd {version} threshold {COACD_THRESHOLD!r} seed 0".encode()):
+        h.update(part)
+    return os.path.join(d, "coacd", h.hexdigest() + ".npz")
+
+
+def _read_pieces(path: str) -> list[tuple[FloatArray, Any]] | None:
+    """A cached decomposition, or None when absent or unreadable (then it is computed again)."""
+    if not os.path.isfile(path):
+        return None
+    try:
+        with np.load(path) as z:
+            n = int(z["n"])
+            return [(np.asarray(z[f"v{i}"], dtype=np.float64), np.asarray(z[f"f{i}"], dtype=np.int64))
+                    for i in range(n)]
+    except (OSError, ValueError, KeyError, EOFError):
+        return None
+
+
+def _write_pieces(path: str, pieces: list[tuple[FloatArray, Any]]) -> None:
+    """Save a decomposition atomically (a reader sees the whole file or none); a full disk is no error."""
+    import tempfile
+
+    arrays: dict[str, Any] = {"n": np.array(len(pieces))}
+    for i, (v, f) in enumerate(pieces):
+        arrays[f"v{i}"] = v
+        arrays[f"f{i}"] = f
+    try:
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path), suffix=".tmp")
+        try:
+            with os.fdopen(fd, "wb") as fh:
+                np.savez(fh, **arrays)
+            os.replace(tmp, path)
+        finally:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+    except OSError:
+        pass  # the cache is an optimisation: an unwritable cache directory only costs the next run time
 
 
 COACD_THRESHOLD = 0.03
