@@ -50,6 +50,8 @@ class ModelGeometry:
                                     "gripper's model has two (load_hand(..., fingertips=[left, right]))")
         m = hand.model
         self.hand = hand
+        self._x_open: FloatArray | None = None  # the closing axis fully open (set below)
+        self._cache: dict[float, tuple[FloatArray, FloatArray, FloatArray]] = {}
         closed = hand.project(np.where(hand.closing > 0, hand.upper, np.where(hand.closing < 0, hand.lower,
                                                                                hand.open_q)))
         self._closed = closed
@@ -112,7 +114,7 @@ class ModelGeometry:
             F = self._face[i] @ R.T + d.xpos[b]
             c.append(0.5 * (F.min(axis=0) + F.max(axis=0)))
         x = c[1] - c[0]
-        ref = getattr(self, "_x_open", None)
+        ref = self._x_open
         w = float(np.linalg.norm(x))
         if ref is not None:
             w = float(x @ ref)
@@ -131,7 +133,7 @@ class ModelGeometry:
 
     def at(self, opening: float) -> tuple[FloatArray, FloatArray]:
         """Joints and every collision geom's pose (4x4, gripper frame) with the pads ``opening`` apart."""
-        q, poses, _ = _placed(self, round(float(opening), 9))
+        q, poses, _ = self._placed(round(float(opening), 9))
         return q, poses
 
     def _solve(self, opening: float) -> float:
@@ -144,9 +146,33 @@ class ModelGeometry:
                 hi = mid
         return 0.5 * (lo + hi)
 
+    def _placed(self, opening: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Joints, geom poses and the root frame in the gripper frame at ``opening`` (cached per opening)."""
+        cache = self._cache
+        hit = cache.get(opening)
+        if hit is not None:
+            return hit
+        if not self.min_opening - 1e-9 <= opening <= self.max_opening + 1e-9:
+            raise InvalidInputError(f"{self.hand.name}: an opening of {opening:g} m is outside the model's "
+                                    f"stroke [{self.min_opening:g}, {self.max_opening:g}]")
+        s = 1.0 if opening >= self.max_opening else self._solve(max(opening, self.min_opening))
+        G, _, q = self._frame(s)
+        d = self.hand._forward(q)
+        Gi: FloatArray = np.asarray(np.linalg.inv(G), dtype=np.float64)
+        poses = np.zeros((len(self.geoms), 4, 4))
+        for k, b in enumerate(self._body):
+            B = np.eye(4)
+            B[:3, :3] = d.xmat[b].reshape(3, 3)
+            B[:3, 3] = d.xpos[b]
+            poses[k] = Gi @ B
+        if len(cache) > 4096:
+            cache.clear()
+        cache[opening] = (q, poses, Gi)
+        return q, poses, Gi
+
     def root(self, opening: float) -> FloatArray:
         """The model's root frame (the flange) in the gripper frame at ``opening`` (4x4)."""
-        return _placed(self, round(float(opening), 9))[2].copy()
+        return self._placed(round(float(opening), 9))[2].copy()
 
     def tcp_offset(self) -> float:
         """The TCP's distance from the model's root frame (the flange) along the approach, fully open."""
@@ -157,32 +183,6 @@ class ModelGeometry:
         """Every collision geom's hull vertices in the gripper frame at ``opening``."""
         _, poses = self.at(opening)
         return [pts @ T[:3, :3].T + T[:3, 3] for (pts, _), T in zip(self.hulls, poses, strict=True)]
-
-
-def _placed(geo: ModelGeometry, opening: float) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """Joints, geom poses and the root frame in the gripper frame at ``opening`` (cached per opening)."""
-    cache = geo.__dict__.setdefault("_cache", {})
-    hit = cache.get(opening)
-    if hit is not None:
-        return hit
-    if not geo.min_opening - 1e-9 <= opening <= geo.max_opening + 1e-9:
-        raise InvalidInputError(f"{geo.hand.name}: an opening of {opening:g} m is outside the model's stroke "
-                                f"[{geo.min_opening:g}, {geo.max_opening:g}]")
-    s = geo._solve(min(max(opening, geo.min_opening), geo.max_opening)) if opening < geo.max_opening else 1.0
-    G, _, q = geo._frame(s)
-    d = geo.hand._forward(q)
-    Gi: FloatArray = np.asarray(np.linalg.inv(G), dtype=np.float64)
-    mujoco_xmat = d.xmat
-    poses = np.zeros((len(geo.geoms), 4, 4))
-    for k, b in enumerate(geo._body):
-        B = np.eye(4)
-        B[:3, :3] = mujoco_xmat[b].reshape(3, 3)
-        B[:3, 3] = d.xpos[b]
-        poses[k] = Gi @ B
-    if len(cache) > 4096:
-        cache.clear()
-    cache[opening] = (q, poses, Gi)
-    return q, poses, Gi
 
 
 def model_geometry(model: Any) -> ModelGeometry:

@@ -177,6 +177,7 @@ class _Collider:
         bvh.endModel()
         self.obj = fcl.CollisionObject(bvh, fcl.Transform())
         self._boxes: dict[tuple[float, float, float], Any] = {}
+        self._convex: dict[int, Any] = {}
         self.request = fcl.CollisionRequest()
         self.queries = 0
 
@@ -192,14 +193,13 @@ class _Collider:
 
     def convex_hits(self, key: int, hull: tuple[FloatArray, Any], R: FloatArray, t: FloatArray) -> bool:
         """Whether a convex hull (vertices, simplices; cached as ``key``) at ``R, t`` meets the mesh."""
-        cache = self.__dict__.setdefault("_convex", {})
-        o = cache.get(key)
+        o = self._convex.get(key)
         if o is None:
             pts, simplices = hull
             faces = np.c_[np.full(len(simplices), 3), simplices].ravel().astype(np.int32)
             o = self.fcl.CollisionObject(self.fcl.Convex(np.asarray(pts, dtype=np.float64), len(simplices),
                                                          faces), self.fcl.Transform())
-            cache[key] = o
+            self._convex[key] = o
         o.setTransform(self.fcl.Transform(np.ascontiguousarray(R), np.ascontiguousarray(t)))
         self.queries += 1
         return bool(self.fcl.collide(self.obj, o, self.request, self.fcl.CollisionResult()))

@@ -113,7 +113,7 @@ def _read_pieces(path: str) -> list[tuple[FloatArray, Any]] | None:
 
 def _write_pieces(path: str, pieces: list[tuple[FloatArray, Any]]) -> None:
     """Save a decomposition atomically (a reader sees the whole file or none); a full disk is no error."""
-    import tempfile
+    from .._output import atomic_output
 
     arrays: dict[str, Any] = {"n": np.array(len(pieces))}
     for i, (v, f) in enumerate(pieces):
@@ -121,14 +121,8 @@ def _write_pieces(path: str, pieces: list[tuple[FloatArray, Any]]) -> None:
         arrays[f"f{i}"] = f
     try:
         os.makedirs(os.path.dirname(path), exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path), suffix=".tmp")
-        try:
-            with os.fdopen(fd, "wb") as fh:
-                np.savez(fh, **arrays)
-            os.replace(tmp, path)
-        finally:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
+        with atomic_output(path) as tmp, open(tmp, "wb") as fh:
+            np.savez(fh, **arrays)
     except OSError:
         pass  # the cache is an optimisation: an unwritable cache directory only costs the next run time
 

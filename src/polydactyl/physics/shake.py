@@ -178,20 +178,15 @@ def shake_test(obj: Any, pose: Any, gripper: Any = "franka", *, mu: float = 0.5,
     body = add_object(spec, pieces, mass=mass, friction=[float(mu), 0.005, 0.0001], condim=3,
                       timestep=s.timestep)
     if geometry == "model":
-        return _shake_model(spec, body, o, pose, g, float(mu), force, s, mass, t0)
+        return _shake_model(spec, body, pose, g, force, s, mass, t0)
     if geometry != "boxes":
         raise InvalidInputError(f"geometry must be 'boxes' or 'model', got {geometry!r}")
-    # a kinematic (mocap) target drags the hand by a stiff weld: the hand then has a real velocity, which
-    # friction at the pads needs (a mocap body itself is teleported with zero velocity)
-    spec.worldbody.add_body(name="target", mocap=True, pos=c0.tolist(), quat=_quat_of(R0).tolist())
     hand = spec.worldbody.add_body(name="hand", pos=c0.tolist(), quat=_quat_of(R0).tolist(), gravcomp=1.0)
     hand.add_freejoint(name="hand_free")
     hand.mass = 1.0
     hand.inertia = [0.01, 0.01, 0.01]
     hand.explicitinertial = True
-    weld = spec.add_equality(type=mujoco.mjtEq.mjEQ_WELD, name1="target", name2="hand",
-                             objtype=mujoco.mjtObj.mjOBJ_BODY)
-    weld.solref = [0.01, 1.0]
+    _drag(spec, "hand", c0, R0)
     boxes = g.boxes(opening)
     pc, pe = boxes[0][1], boxes[0][2]
     palm = hand.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=(0.5 * pe).tolist(), pos=pc.tolist(), contype=1,
@@ -243,6 +238,20 @@ def shake_test(obj: Any, pose: Any, gripper: Any = "franka", *, mu: float = 0.5,
         return hit[0] and hit[1]
 
     return _stages(m, d, s, c0, R0, rel, touching, mass, t0)
+
+
+def _drag(spec: Any, body: str, pos: FloatArray, R: FloatArray) -> None:
+    """A kinematic (mocap) target, the first mocap body, that drags ``body`` by a stiff weld.
+
+    The dragged body then has a real velocity, which friction at the pads needs (a mocap body itself is
+    teleported with zero velocity).
+    """
+    mujoco = _mujoco()
+    spec.worldbody.add_body(name="target", mocap=True, pos=np.asarray(pos).tolist(),
+                            quat=_quat_of(R).tolist())
+    weld = spec.add_equality(type=mujoco.mjtEq.mjEQ_WELD, name1="target", name2=body,
+                             objtype=mujoco.mjtObj.mjOBJ_BODY)
+    weld.solref = [0.01, 1.0]
 
 
 def _stages(m: Any, d: Any, s: ShakeSettings, c0: FloatArray, R0: FloatArray, rel: Any, touching: Any,
@@ -302,8 +311,8 @@ def _stages(m: Any, d: Any, s: ShakeSettings, c0: FloatArray, R0: FloatArray, re
             return ShakeResult(False, name, slip, mass, _time.perf_counter() - t0)
     return ShakeResult(True, "held", slip, mass, _time.perf_counter() - t0)
 
-def _shake_model(spec: Any, body: Any, o: Any, pose: Any, g: Any, mu: float, force: float, s: ShakeSettings,
-                 mass: float, t0: float) -> ShakeResult:
+def _shake_model(spec: Any, body: Any, pose: Any, g: Any, force: float, s: ShakeSettings, mass: float,
+                 t0: float) -> ShakeResult:
     """:func:`shake_test` with the gripper's own model (``geometry="model"``)."""
     from ..grippers.geometry import model_geometry
 
@@ -331,11 +340,7 @@ def _shake_model(spec: Any, body: Any, o: Any, pose: Any, g: Any, mu: float, for
     root.quat = _quat_of(M[:3, :3]).tolist()
     root.alt.type = mujoco.mjtOrientation.mjORIENTATION_QUAT
     root.add_freejoint(name="gripper:free")
-    spec.worldbody.add_body(name="target", mocap=True, pos=M[:3, 3].tolist(),
-                            quat=_quat_of(M[:3, :3]).tolist())
-    weld = spec.add_equality(type=mujoco.mjtEq.mjEQ_WELD, name1="target", name2=root.name,
-                             objtype=mujoco.mjtObj.mjOBJ_BODY)
-    weld.solref = [0.01, 1.0]
+    _drag(spec, root.name, M[:3, 3], M[:3, :3])
     names = [f"gripper:{n}" for n in hand.joint_names]
     for k, n in enumerate(names):  # a constant closing force on each finger joint
         act = spec.add_actuator(name=f"close{k}", target=n, trntype=mujoco.mjtTrn.mjTRN_JOINT)
