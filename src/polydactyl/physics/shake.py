@@ -255,8 +255,12 @@ def _drag(spec: Any, body: str, pos: FloatArray, R: FloatArray) -> None:
 
 
 def _stages(m: Any, d: Any, s: ShakeSettings, c0: FloatArray, R0: FloatArray, rel: Any, touching: Any,
-            mass: float, t0: float) -> ShakeResult:
-    """Close, then hold, lift, shake and twist (mocap body 0 drags the gripper by its weld); the verdict."""
+            mass: float, t0: float, tcp: FloatArray | None = None) -> ShakeResult:
+    """Close, then hold, lift, shake and twist (mocap body 0 drags the gripper by its weld); the verdict.
+
+    ``c0, R0`` is the dragged frame's pose; ``tcp`` the TCP in that frame (its origin by default), the point
+    the twists turn about.
+    """
     import time as _time
 
     mujoco = _mujoco()
@@ -296,11 +300,13 @@ def _stages(m: Any, d: Any, s: ShakeSettings, c0: FloatArray, R0: FloatArray, re
             return lifted + s.shake_amplitude * math.sin(2 * math.pi * s.cycles * u) * e, R0
 
         stages.append((f"shake {name}", s.cycles / s.shake_frequency, shake))
+    pivot = lifted + (R0 @ tcp if tcp is not None else 0.0)
     for ax, name in enumerate("xyz"):
         e = np.eye(3)[ax]
 
         def twist(u: float, e: FloatArray = e) -> tuple[FloatArray, FloatArray]:
-            return lifted, _axis_angle(e, s.twist_amplitude * math.sin(2 * math.pi * s.cycles * u)) @ R0
+            A = _axis_angle(e, s.twist_amplitude * math.sin(2 * math.pi * s.cycles * u))
+            return pivot + A @ (lifted - pivot), A @ R0
 
         stages.append((f"twist {name}", s.cycles / s.twist_frequency, twist))
     slip = 0.0
@@ -394,4 +400,5 @@ def _shake_model(spec: Any, body: Any, pose: Any, g: Any, force: float, s: Shake
         return hit[0] and hit[1]
 
     c0, R0 = M[:3, 3].copy(), M[:3, :3].copy()
-    return _stages(m, d, s, c0, R0, rel, touching, mass, t0)
+    tcp = np.asarray(np.linalg.inv(geo.root(opening))[:3, 3], dtype=np.float64)  # the twists turn about it
+    return _stages(m, d, s, c0, R0, rel, touching, mass, t0, tcp=tcp)
