@@ -28,16 +28,23 @@ are unaffected. If the gluing ever meets an inconsistent horizon (a numerical ac
 from __future__ import annotations
 
 import numpy as np
-from numba import literally
 
 from ._jit import njit
-from ._typing import FloatArray, IntArray
+from ._typing import BoolArray, FloatArray, IntArray
 
 __all__ = ["HULL_DEGENERATE", "HULL_FAILED", "HULL_OK", "hull_offsets", "hull_offsets_batch"]
 
 HULL_OK = 0
 HULL_DEGENERATE = 1  # the points span an affine subspace of dimension < D: no interior
 HULL_FAILED = 2  # numerical inconsistency: use Qhull
+_HULL_FULL = 3  # the workspace is too small: the Python wrappers call again with a larger one
+
+
+# The kernels are written in scalar loops on purpose: numba compiles every array expression, slice
+# assignment and NumPy call it meets into a loop of its own, with its error paths, and a fresh install pays
+# for that on the first call (the convex hull took 25 s to compile for each of D = 3 and D = 6; now 6 s once
+# for every D). The workspace is allocated by the callers and never grown here: a hull that outgrows it
+# returns ``_HULL_FULL`` and is computed again with a larger one.
 
 
 @njit()
@@ -53,34 +60,37 @@ def _project_out(v: FloatArray, Q: FloatArray, k: int) -> None:  # pragma: no co
 
 
 @njit()
-def _plane(P: FloatArray, verts: IntArray, inner: FloatArray) -> tuple[FloatArray, float]:  # pragma: no cover
-    """Outward unit normal and offset of the plane through ``P[verts]`` (modified Gram–Schmidt, twice)."""
+def _plane(P: FloatArray, verts: IntArray, inner: FloatArray, n: FloatArray) -> float:  # pragma: no cover
+    """Outward unit normal (written to ``n``) and offset of the plane through ``P[verts]`` (G–S, twice)."""
     D = P.shape[1]
     Q = np.empty((D, D))
-    k = 0
+    v = np.empty(D)
     for r in range(1, D + 1):
-        v = np.empty(D)
         for j in range(D):
             v[j] = (P[verts[r], j] if r < D else inner[j]) - P[verts[0], j]
         for _ in range(2):
-            _project_out(v, Q, k)
-        nv = np.sqrt(np.sum(v * v))
+            _project_out(v, Q, r - 1)
+        nv = 0.0
         for j in range(D):
-            Q[k, j] = v[j] / nv
-        k += 1
+            nv += v[j] * v[j]
+        nv = np.sqrt(nv)
+        for j in range(D):
+            Q[r - 1, j] = v[j] / nv
     # the last vector is the part of (inner - v0) orthogonal to the facet: it points inward
-    n = -Q[D - 1].copy()
     d = 0.0
     for j in range(D):
+        n[j] = -Q[D - 1, j]
         d += n[j] * P[verts[0], j]
-    return n, d
+    return d
 
 
 @njit()
 def _initial_simplex(P: FloatArray, tol: float) -> IntArray:  # pragma: no cover - numba
     """Greedy D+1 affinely independent points (largest distance from the span so far); -1 if degenerate."""
     N, D = P.shape
-    out = -np.ones(D + 1, dtype=np.int64)
+    out = np.empty(D + 1, dtype=np.int64)
+    for k in range(D + 1):
+        out[k] = -1
     # first point: extreme in the first coordinate
     i0 = 0
     for i in range(N):
@@ -108,7 +118,10 @@ def _initial_simplex(P: FloatArray, tol: float) -> IntArray:  # pragma: no cover
             r[j] = P[bi, j] - P[i0, j]
         for _ in range(2):
             _project_out(r, Q, k)
-        nr = np.sqrt(np.sum(r * r))
+        nr = 0.0
+        for j in range(D):
+            nr += r[j] * r[j]
+        nr = np.sqrt(nr)
         for j in range(D):
             Q[k, j] = r[j] / nr
         out[k + 1] = bi
@@ -140,23 +153,53 @@ def _det(M: FloatArray) -> float:  # pragma: no cover - numba
 
 
 @njit()
-def _grow(a, cap):  # type: ignore[no-untyped-def]  # pragma: no cover - numba
-    shape = (cap,) + a.shape[1:]
-    b = np.empty(shape, dtype=a.dtype)
-    b[: a.shape[0]] = a
-    return b
+def _sift(key: FloatArray, idx: IntArray, root: int, end: int) -> None:  # pragma: no cover - numba
+    """Restore the max-heap of ``idx[:end]`` below ``root``, ordered by ``(key[i], i)``."""
+    while True:
+        child = 2 * root + 1
+        if child >= end:
+            return
+        a, b = idx[child], idx[child + 1] if child + 1 < end else -1
+        if b >= 0 and (key[a] < key[b] or (key[a] == key[b] and a < b)):
+            child += 1
+        a, b = idx[root], idx[child]
+        if key[a] < key[b] or (key[a] == key[b] and a < b):
+            idx[root], idx[child] = b, a
+            root = child
+        else:
+            return
 
 
 @njit()
-def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pragma: no cover - numba
-    """Hull of the rows of ``P``.
+def _argsort(key: FloatArray, idx: IntArray) -> None:  # pragma: no cover - numba
+    """``idx`` = the indices that sort ``key`` ascending, ties by index (a heap sort: O(N log N))."""
+    n = key.shape[0]
+    for i in range(n):
+        idx[i] = i
+    for root in range(n // 2 - 1, -1, -1):
+        _sift(key, idx, root, n)
+    for end in range(n - 1, 0, -1):
+        idx[0], idx[end] = idx[end], idx[0]
+        _sift(key, idx, 0, end)
 
-    ``ws`` is a workspace tuple (see :func:`_workspace`), reused across calls and returned grown.
-    Returns ``(status, min_offset, weakest_normal, volume, vertex_mask, n_facets, ws)``; ``min_offset`` is
+
+@njit()
+def _hull(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
+    P, tol_rel, want_volume, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, normal, vmask
+):
+    """Hull of the rows of ``P`` (N, D), any D.
+
+    ``fv`` .. ``apos`` are the workspace (see :func:`_workspace`; its length is the facet capacity).
+    Returns ``(status, min_offset, volume, n_facets)`` and writes the weakest facet's outward normal to
+    ``normal`` (NaN unless the status is ``HULL_OK``) and the hull's vertices to ``vmask``; ``min_offset`` is
     the smallest ``d`` of the facets ``n . x <= d`` (negative when the origin is outside).
     """
-    literally(D)  # compile one specialisation per dimension: fixed-length inner loops
-    N = P.shape[0]
+    N, D = P.shape
+    cap = fd.shape[0]
+    for j in range(D):
+        normal[j] = np.nan
+    for i in range(N):
+        vmask[i] = False
     scale = 0.0
     for i in range(N):
         for j in range(D):
@@ -165,34 +208,19 @@ def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pr
         scale = 1.0
     tol = tol_rel * scale
     convex_tol = 100.0 * tol
-    vmask = np.zeros(N, dtype=np.bool_)
-    nan_n = np.full(D, np.nan)
     if N < D + 1:
-        return HULL_DEGENERATE, 0.0, nan_n, 0.0, vmask, 0, ws
+        return HULL_DEGENERATE, 0.0, 0.0, 0
     simp = _initial_simplex(P, 1e3 * tol)
     if simp[D] < 0:
-        return HULL_DEGENERATE, 0.0, nan_n, 0.0, vmask, 0, ws
+        return HULL_DEGENERATE, 0.0, 0.0, 0
+    if cap < D + 1:
+        return _HULL_FULL, 0.0, 0.0, 0
     inner = np.zeros(D)
     for v in simp:
-        inner += P[v]
-    inner /= D + 1
-    fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos = ws
-    cap = fd.shape[0]
-    if cap < 4 * (D + 1) or fv.shape[1] != D:
-        cap = 64 * (D + 1)
-        fv = np.empty((cap, D), dtype=np.int64)
-        fn = np.empty((cap, D))
-        fd = np.empty(cap)
-        nb = np.empty((cap, D), dtype=np.int64)
-        vis = np.zeros(cap, dtype=np.bool_)
-        act = np.empty(cap, dtype=np.int64)
-        newid = np.empty((cap, D), dtype=np.int64)
-        srcf = np.empty(cap, dtype=np.int64)
-        srca = np.empty(cap, dtype=np.int64)
-        dist = np.zeros(cap)
-        vlist = np.empty(cap, dtype=np.int64)
-        apos = np.empty(cap, dtype=np.int64)
-    nf = 0
+        for j in range(D):
+            inner[j] += P[v, j]
+    for j in range(D):
+        inner[j] /= D + 1
     for f in range(D + 1):  # facet f omits simplex vertex f
         c = 0
         for v in range(D + 1):
@@ -201,9 +229,7 @@ def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pr
                 # neighbour across the ridge omitting vertex simp[v] is the facet omitting v
                 nb[f, c] = v
                 c += 1
-        n, d = _plane(P, fv[f], inner)
-        fn[f] = n
-        fd[f] = d
+        fd[f] = _plane(P, fv[f], inner, fn[f])
     nf = D + 1
     done = np.zeros(N, dtype=np.bool_)
     for v in simp:
@@ -215,13 +241,14 @@ def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pr
         for j in range(D):
             s += (P[i, j] - inner[j]) ** 2
         dist0[i] = -s
-    order = np.argsort(dist0)
+    order = np.empty(N, dtype=np.int64)
+    _argsort(dist0, order)
     nact = 0
     for f in range(nf):
         act[nact] = f
         apos[f] = nact
+        vis[f] = False
         nact += 1
-    vis[:nf] = False
     for oi in range(N):
         p = order[oi]
         if done[p]:
@@ -242,7 +269,7 @@ def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pr
                 vis[f] = False
         if nvis == 0:
             continue
-        # horizon: count first to size the arrays
+        # horizon: count first to check the capacity
         nnew = 0
         for t in range(nvis):
             f = vlist[t]
@@ -250,21 +277,7 @@ def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pr
                 if not vis[nb[f, a]]:
                     nnew += 1
         if nf + nnew > cap:
-            newcap = max(2 * cap, nf + nnew + 16)
-            fv = _grow(fv, newcap)
-            fn = _grow(fn, newcap)
-            fd = _grow(fd, newcap)
-            nb = _grow(nb, newcap)
-            dist = _grow(dist, newcap)
-            vis = _grow(vis, newcap)
-            vis[cap:] = False
-            act = _grow(act, newcap)
-            newid = _grow(newid, newcap)
-            srcf = _grow(srcf, newcap)
-            srca = _grow(srca, newcap)
-            vlist = _grow(vlist, newcap)
-            apos = _grow(apos, newcap)
-            cap = newcap
+            return _HULL_FULL, 0.0, 0.0, 0
         for t in range(nvis):
             f = vlist[t]
             for a in range(D):
@@ -300,9 +313,7 @@ def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pr
                             ok = False
                             break
                 if not ok:
-                    n2, d2 = _plane(P, fv[h], inner)
-                    fn[h] = n2
-                    fd[h] = d2
+                    fd[h] = _plane(P, fv[h], inner, fn[h])
                 vis[h] = False
                 nb[h, a] = g
                 for b in range(D):
@@ -313,7 +324,7 @@ def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pr
                         for j in range(D):
                             s += fn[h, j] * P[fv[g, b], j]
                         if s > convex_tol:
-                            return HULL_FAILED, 0.0, nan_n, 0.0, vmask, 0, ws
+                            return HULL_FAILED, 0.0, 0.0, 0
                 newid[f, a] = h
                 srcf[h] = f
                 srca[h] = a
@@ -343,19 +354,19 @@ def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pr
                     while nb[nxt, t2] != cur:
                         t2 += 1
                         if t2 == D:
-                            return HULL_FAILED, 0.0, nan_n, 0.0, vmask, 0, ws
+                            return HULL_FAILED, 0.0, 0.0, 0
                     omit = keep
                     keep = fv[nxt, t2]
                     cur = nxt
                     steps += 1
                     if steps > nact:
-                        return HULL_FAILED, 0.0, nan_n, 0.0, vmask, 0, ws
+                        return HULL_FAILED, 0.0, 0.0, 0
                 h2 = newid[cur, sl]
                 c2 = 0
                 while fv[h2, c2] != keep:
                     c2 += 1
                     if c2 == D:
-                        return HULL_FAILED, 0.0, nan_n, 0.0, vmask, 0, ws
+                        return HULL_FAILED, 0.0, 0.0, 0
                 nb[h, c] = h2
                 nb[h2, c2] = h
                 # local convexity across the new ridge: each facet's far vertex is not above the other
@@ -365,7 +376,7 @@ def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pr
                     s += fn[h, j] * P[keep, j]
                     s2 += fn[h2, j] * P[fv[h, c], j]
                 if s > convex_tol or s2 > convex_tol:
-                    return HULL_FAILED, 0.0, nan_n, 0.0, vmask, 0, ws
+                    return HULL_FAILED, 0.0, 0.0, 0
         # retire the visible facets (swap-remove from the active list), then add the new ones
         for t in range(nvis):
             f = vlist[t]
@@ -399,60 +410,40 @@ def _hull(P, tol_rel, want_volume, ws, D):  # type: ignore[no-untyped-def]  # pr
                     M[r, j] = P[fv[f, r], j] - inner[j]
             vol += abs(_det(M)) / fact
     # polish the weakest facet's plane by an SVD through its vertices
-    n2, d2 = _plane(P, fv[bf], inner)
-    ws = (fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos)
-    return HULL_OK, d2, n2, vol, vmask, nact, ws
+    d2 = _plane(P, fv[bf], inner, normal)
+    return HULL_OK, d2, vol, nact
+
+
+def _workspace(cap: int, D: int) -> tuple[IntArray, FloatArray, FloatArray, IntArray, IntArray, IntArray,
+                                          IntArray, IntArray, IntArray, FloatArray, IntArray, IntArray]:
+    """The hull's workspace for up to ``cap`` facets created (see :func:`_hull`'s arguments)."""
+    def ints(*shape: int) -> IntArray:
+        return np.empty(shape, dtype=np.int64)
+
+    return (ints(cap, D), np.empty((cap, D)), np.empty(cap), ints(cap, D), np.zeros(cap, dtype=np.bool_),
+            ints(cap), ints(cap, D), ints(cap), ints(cap), np.zeros(cap), ints(cap), ints(cap))
+
+
+def _cap(N: int, D: int) -> int:
+    """A first facet capacity: beneath-beyond creates a few times ``N * D`` facets on grasp wrench sets."""
+    return max(64 * (D + 1), 16 * N * D)
 
 
 @njit()
-def _workspace(D, cap):  # type: ignore[no-untyped-def]  # pragma: no cover - numba
-    return (
-        np.empty((cap, D), dtype=np.int64),
-        np.empty((cap, D)),
-        np.empty(cap),
-        np.empty((cap, D), dtype=np.int64),
-        np.zeros(cap, dtype=np.bool_),
-        np.empty(cap, dtype=np.int64),
-        np.empty((cap, D), dtype=np.int64),
-        np.empty(cap, dtype=np.int64),
-        np.empty(cap, dtype=np.int64),
-        np.zeros(cap),
-        np.empty(cap, dtype=np.int64),
-        np.empty(cap, dtype=np.int64),
-    )
-
-
-@njit()
-def _hull_batch(W, tol_rel, want_volume, D):  # type: ignore[no-untyped-def]  # pragma: no cover - numba
-    literally(D)
-    B = W.shape[0]
-    status = np.empty(B, dtype=np.int64)
-    off = np.empty(B)
-    nrm = np.empty((B, D))
-    vol = np.empty(B)
-    nfac = np.empty(B, dtype=np.int64)
-    ws = _workspace(D, 64 * (D + 1))
+def _hull_batch(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
+    W, tol_rel, want_volume, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, status, off, nrm,
+    vol, nfac
+):
+    """Hulls of the batch ``W`` (B, N, D) in one workspace; the outputs are written to the last five."""
+    B, N, _ = W.shape
+    vmask = np.empty(N, dtype=np.bool_)
     for b in range(B):
-        s, d, n, v, _, k, ws = _hull(np.ascontiguousarray(W[b]), tol_rel, want_volume, ws, D)
+        s, d, v, k = _hull(W[b], tol_rel, want_volume, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist,
+                           vlist, apos, nrm[b], vmask)
         status[b] = s
         off[b] = d
-        nrm[b] = n
         vol[b] = v
         nfac[b] = k
-    return status, off, nrm, vol, nfac
-
-
-# One entry point per wrench-space dimension, each passing D as a constant: called from Python, a kernel
-# that asks ``literally(D)`` goes through numba's compile path on every call (about 16 ms, reloading it from
-# the disk cache), while these compile once and dispatch like any kernel. Other dimensions keep that path.
-@njit()
-def _hull_batch3(W, tol_rel, want_volume):  # type: ignore[no-untyped-def]  # pragma: no cover - numba
-    return _hull_batch(W, tol_rel, want_volume, 3)
-
-
-@njit()
-def _hull_batch6(W, tol_rel, want_volume):  # type: ignore[no-untyped-def]  # pragma: no cover - numba
-    return _hull_batch(W, tol_rel, want_volume, 6)
 
 
 def hull_offsets_batch(
@@ -460,39 +451,42 @@ def hull_offsets_batch(
 ) -> tuple[IntArray, FloatArray, FloatArray, FloatArray, IntArray]:
     """Hulls of a batch ``(B, N, D)``: status, min offset, weakest normal, volume, facet count."""
     A = np.ascontiguousarray(W, dtype=np.float64)
-    D = int(A.shape[2])
-    if D == 3:
-        return _hull_batch3(A, float(tol_rel), bool(want_volume))
-    if D == 6:
-        return _hull_batch6(A, float(tol_rel), bool(want_volume))
-    return _hull_batch(A, float(tol_rel), bool(want_volume), D)
+    B, N, D = A.shape
+    status = np.full(B, _HULL_FULL, dtype=np.int64)
+    off = np.empty(B)
+    nrm = np.empty((B, D))
+    vol = np.empty(B)
+    nfac = np.empty(B, dtype=np.int64)
+    cap = _cap(N, D)
+    todo = np.arange(B)
+    while len(todo):  # the hulls that outgrew the workspace, again with a larger one
+        sub = [np.empty(len(todo), dtype=np.int64), np.empty(len(todo)), np.empty((len(todo), D)),
+               np.empty(len(todo)), np.empty(len(todo), dtype=np.int64)]
+        _hull_batch(A if len(todo) == B else A[todo], float(tol_rel), bool(want_volume), *_workspace(cap, D),
+                    *sub)
+        for out, part in zip((status, off, nrm, vol, nfac), sub, strict=True):
+            out[todo] = part
+        todo = todo[sub[0] == _HULL_FULL]
+        cap *= 4
+    return status, off, nrm, vol, nfac
 
 
-@njit()
-def _hull_one(P, tol_rel, want_volume, D):  # type: ignore[no-untyped-def]  # pragma: no cover - numba
-    literally(D)
-    return _hull(P, tol_rel, want_volume, _workspace(D, 64 * (D + 1)), D)
-
-
-@njit()
-def _hull_one3(P, tol_rel, want_volume):  # type: ignore[no-untyped-def]  # pragma: no cover - numba
-    return _hull_one(P, tol_rel, want_volume, 3)
-
-
-@njit()
-def _hull_one6(P, tol_rel, want_volume):  # type: ignore[no-untyped-def]  # pragma: no cover - numba
-    return _hull_one(P, tol_rel, want_volume, 6)
+def _hull_grown(
+    P: FloatArray, tol_rel: float, want_volume: bool
+) -> tuple[int, float, FloatArray, float, BoolArray, int]:
+    N, D = P.shape
+    normal = np.empty(D)
+    vmask = np.empty(N, dtype=np.bool_)
+    cap = _cap(N, D)
+    while True:
+        s, d, v, k = _hull(P, tol_rel, want_volume, *_workspace(cap, D), normal, vmask)
+        if s != _HULL_FULL:
+            return int(s), float(d), normal, float(v), vmask, int(k)
+        cap *= 4
 
 
 def hull_offsets(
     P: FloatArray, tol_rel: float = 1e-12, want_volume: bool = False
-) -> tuple[int, float, FloatArray, float, IntArray, int]:
+) -> tuple[int, float, FloatArray, float, BoolArray, int]:
     """Hull of one point set ``(N, D)``: see the module docstring. Returns a vertex mask too."""
-    A = np.ascontiguousarray(P, dtype=np.float64)
-    D = int(A.shape[1])
-    one = {3: _hull_one3, 6: _hull_one6}.get(D)
-    if one is not None:
-        s, d, n, v, mask, k, _ = one(A, float(tol_rel), bool(want_volume))
-    else:
-        s, d, n, v, mask, k, _ = _hull_one(A, float(tol_rel), bool(want_volume), D)
-    return int(s), float(d), n, float(v), mask, int(k)
+    return _hull_grown(np.ascontiguousarray(P, dtype=np.float64), float(tol_rel), bool(want_volume))
