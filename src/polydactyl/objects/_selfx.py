@@ -60,8 +60,14 @@ def _inside2d(px: float, py: float, t: FloatArray, eps: float) -> bool:  # pragm
 
 
 @njit()
-def _coplanar(V: FloatArray, U: FloatArray, n: FloatArray, eps: float) -> bool:  # pragma: no cover
-    ax = np.argmax(np.abs(n))
+def _coplanar(V: FloatArray, U: FloatArray, nx: float, ny: float, nz: float,
+              eps: float) -> bool:  # pragma: no cover - numba
+    """Overlap of coplanar triangles V and U, in the coordinate plane most nearly parallel to theirs."""
+    ax, best = 0, abs(nx)
+    if abs(ny) > best:
+        ax, best = 1, abs(ny)
+    if abs(nz) > best:
+        ax = 2
     i0, i1 = (1, 2) if ax == 0 else ((0, 2) if ax == 1 else (0, 1))
     a = np.empty((3, 2))
     b = np.empty((3, 2))
@@ -73,9 +79,9 @@ def _coplanar(V: FloatArray, U: FloatArray, n: FloatArray, eps: float) -> bool: 
             if _seg2d(a[p, 0], a[p, 1], a[(p + 1) % 3, 0], a[(p + 1) % 3, 1],
                       b[q, 0], b[q, 1], b[(q + 1) % 3, 0], b[(q + 1) % 3, 1], eps):
                 return True
-    ca = (a[0] + a[1] + a[2]) / 3.0
-    cb = (b[0] + b[1] + b[2]) / 3.0
-    return _inside2d(ca[0], ca[1], b, eps) or _inside2d(cb[0], cb[1], a, eps)
+    ca0, ca1 = (a[0, 0] + a[1, 0] + a[2, 0]) / 3.0, (a[0, 1] + a[1, 1] + a[2, 1]) / 3.0
+    cb0, cb1 = (b[0, 0] + b[1, 0] + b[2, 0]) / 3.0, (b[0, 1] + b[1, 1] + b[2, 1]) / 3.0
+    return _inside2d(ca0, ca1, b, eps) or _inside2d(cb0, cb1, a, eps)
 
 
 @njit()
@@ -114,7 +120,7 @@ def tri_tri(V: FloatArray, U: FloatArray, eps: float) -> bool:  # pragma: no cov
         # coplanar faces facing opposite ways are solids touching face to face, not a crossing
         if n1x * n2x + n1y * n2y + n1z * n2z < 0:
             return False
-        return _coplanar(V, U, np.array([n1x, n1y, n1z]), eps * eps)
+        return _coplanar(V, U, n1x, n1y, n1z, eps * eps)
     # a crossing needs each triangle strictly on both sides of the other's plane; touching (a vertex or
     # an edge lying on the other face) is contact, not a crossing
     if not (min(dv0, dv1, dv2) < 0 < max(dv0, dv1, dv2)) or not (min(du0, du1, du2) < 0 < max(du0, du1, du2)):
@@ -135,23 +141,30 @@ def tri_tri(V: FloatArray, U: FloatArray, eps: float) -> bool:  # pragma: no cov
 
 
 @njit()
-def _inward_margins(T: FloatArray) -> tuple[FloatArray, FloatArray]:  # pragma: no cover - numba
-    """In-plane inward unit normals ``m[k]`` of T's edges ``k -> k+1``, and offsets ``c[k]``.
+def _normal(T: FloatArray, n: FloatArray) -> None:  # pragma: no cover - numba
+    """``n`` = (T[1] - T[0]) x (T[2] - T[0])."""
+    ux, uy, uz = T[1, 0] - T[0, 0], T[1, 1] - T[0, 1], T[1, 2] - T[0, 2]
+    wx, wy, wz = T[2, 0] - T[0, 0], T[2, 1] - T[0, 1], T[2, 2] - T[0, 2]
+    n[0], n[1], n[2] = uy * wz - uz * wy, uz * wx - ux * wz, ux * wy - uy * wx
+
+
+@njit()
+def _inward_margins(T: FloatArray, m: FloatArray, c: FloatArray) -> None:  # pragma: no cover - numba
+    """In-plane inward unit normals ``m[k]`` of T's edges ``k -> k+1``, and offsets ``c[k]`` (written).
 
     The margin of a point p of T's plane inside edge k is ``m[k] . p - c[k]``.
     """
-    n = np.cross(T[1] - T[0], T[2] - T[0])
-    m = np.empty((3, 3))
-    c = np.empty(3)
+    n = np.empty(3)
+    _normal(T, n)
     for k in range(3):
-        a, b = T[k], T[(k + 1) % 3]
-        w = np.cross(n, b - a)
-        lw = np.sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2])
+        j = (k + 1) % 3
+        ex, ey, ez = T[j, 0] - T[k, 0], T[j, 1] - T[k, 1], T[j, 2] - T[k, 2]
+        wx, wy, wz = n[1] * ez - n[2] * ey, n[2] * ex - n[0] * ez, n[0] * ey - n[1] * ex
+        lw = np.sqrt(wx * wx + wy * wy + wz * wz)
         if lw > 0:
-            w = w / lw
-        m[k] = w
-        c[k] = w[0] * a[0] + w[1] * a[1] + w[2] * a[2]
-    return m, c
+            wx, wy, wz = wx / lw, wy / lw, wz / lw
+        m[k, 0], m[k, 1], m[k, 2] = wx, wy, wz
+        c[k] = wx * T[k, 0] + wy * T[k, 1] + wz * T[k, 2]
 
 
 @njit()
@@ -161,11 +174,13 @@ def _depth(V: FloatArray, U: FloatArray) -> float:  # pragma: no cover - numba
     The largest, over the segment ``V ∩ plane(U)``, of the smallest margin of the point inside the edges
     of V and of U.
     """
-    n = np.cross(U[1] - U[0], U[2] - U[0])
+    n = np.empty(3)
+    _normal(U, n)
     ln = np.sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])
     if ln == 0:
         return 0.0
-    n = n / ln
+    for x in range(3):
+        n[x] /= ln
     d = np.empty(3)
     for k in range(3):
         d[k] = (V[k, 0] - U[0, 0]) * n[0] + (V[k, 1] - U[0, 1]) * n[1] + (V[k, 2] - U[0, 2]) * n[2]
@@ -174,10 +189,13 @@ def _depth(V: FloatArray, U: FloatArray) -> float:  # pragma: no cover - numba
     for k in range(3):
         j = (k + 1) % 3
         if d[k] == 0:
-            pts[npts] = V[k]
+            for x in range(3):
+                pts[npts, x] = V[k, x]
             npts += 1
         elif d[k] * d[j] < 0:
-            pts[npts] = V[k] + (V[j] - V[k]) * (d[k] / (d[k] - d[j]))
+            r = d[k] / (d[k] - d[j])
+            for x in range(3):
+                pts[npts, x] = V[k, x] + (V[j, x] - V[k, x]) * r
             npts += 1
     if npts < 2:
         return 0.0
@@ -185,13 +203,15 @@ def _depth(V: FloatArray, U: FloatArray) -> float:  # pragma: no cover - numba
     bi, bj, best = 0, 1, -1.0
     for i in range(npts):
         for j in range(i + 1, npts):
-            e = pts[i] - pts[j]
-            q = e[0] * e[0] + e[1] * e[1] + e[2] * e[2]
+            e0, e1, e2 = pts[i, 0] - pts[j, 0], pts[i, 1] - pts[j, 1], pts[i, 2] - pts[j, 2]
+            q = e0 * e0 + e1 * e1 + e2 * e2
             if q > best:
                 bi, bj, best = i, j, q
     P, Q = pts[bi], pts[bj]
-    mv, cv = _inward_margins(V)
-    mu, cu = _inward_margins(U)
+    mv, cv = np.empty((3, 3)), np.empty(3)
+    mu, cu = np.empty((3, 3)), np.empty(3)
+    _inward_margins(V, mv, cv)
+    _inward_margins(U, mu, cu)
     f0 = np.empty(6)
     f1 = np.empty(6)
     for k in range(3):
