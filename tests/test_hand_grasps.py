@@ -58,6 +58,15 @@ def test_every_returned_grasp_satisfies_its_constraints(result):
             T = body[m.body(m.geom_bodyid[gi]).name]
             depth = max(depth, _box_depth(_geom_points(m, gi) @ T[:3, :3].T + T[:3, 3]))
         assert depth <= 1e-3 + 1e-9 and g.penetration <= 1e-3
+        # the approach too: the straight joint path from the pregrasp stays out of the box (the same
+        # inequalities, at configurations between the eight the synthesis checks)
+        assert np.any(np.abs(g.pregrasp - g.q) > 1e-3)  # it does open
+        for s in (0.0, 0.3, 0.55, 0.8, 0.95):
+            qs = h.project(g.pregrasp + s * (g.q - g.pregrasp))
+            body_s = h.body_poses(qs, g.palm_pose)
+            depth = max(_box_depth(_geom_points(m, gi) @ body_s[m.body(m.geom_bodyid[gi]).name][:3, :3].T
+                                   + body_s[m.body(m.geom_bodyid[gi]).name][:3, 3]) for gi in geoms)
+            assert depth <= 1e-3 + 1e-9
         # the certificate, re-decided by an independent method (Qhull's hull of the pyramids' wrenches)
         assert g.force_closure
         e = pd.epsilon(g.points, g.normals, 0.5, method="qhull", torque_reference=[0, 0, 0],

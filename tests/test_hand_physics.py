@@ -209,3 +209,32 @@ def test_jaco_grasps_hold_with_inertia_under_its_fingertips():
     assert all(held)
     bare = HandSimSettings(armature=0.0, compensate_springs=False)
     assert not any(verify_hand(obj, res, index=i, settings=bare).holds for i in range(len(res)))
+
+
+@pytest.mark.slow
+def test_the_approach_from_the_pregrasp_keeps_out_of_a_mug():
+    """On pybullet's mug the Inspire hand's pregrasp at a quarter of the joint ranges opened its fingers
+    2.4 mm into the mug, and MuJoCo threw the free mug before the fingers closed (0 of 3 held). The
+    pregrasp is now the widest whose joint path stays out: checked here by MuJoCo's own collision of the
+    posed hand with the mug's convex pieces along the path, and in the replay."""
+    import mujoco
+    import pybullet_data
+
+    from polydactyl.objects import load
+    from polydactyl.physics.hand import _build_sim
+
+    mug = load(f"{pybullet_data.getDataPath()}/objects/mug.urdf")
+    res = hand_grasps(mug, "inspire", top=3)
+    assert len(res) >= 2
+    h = res.hand
+    for i, g in enumerate(res):
+        m, adr = _build_sim(mug, h, g.palm_pose, 0.5, HandSimSettings(), True)
+        d = mujoco.MjData(m)
+        obj = {k for k in range(m.ngeom) if m.body(int(m.geom_bodyid[k])).name == "polydactyl:object"}
+        for s in np.linspace(0.0, 1.0, 13):
+            d.qpos[[adr[n] for n in h.joint_names]] = h.project(g.pregrasp + s * (g.q - g.pregrasp))
+            mujoco.mj_forward(m, d)
+            depth = max((-float(c.dist) for c in d.contact[: d.ncon] if {int(c.geom1), int(c.geom2)} & obj),
+                        default=0.0)
+            assert depth <= 1.2e-3, (i, s, depth)
+        assert verify_hand(mug, res, index=i).holds, i

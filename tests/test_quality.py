@@ -56,6 +56,24 @@ def test_hull_cube_with_coplanar_points():
     assert np.all(np.abs(g[mask]).max(axis=1) == 1)
 
 
+def test_hull_outgrowing_its_workspace_is_computed_again(rng, monkeypatch):
+    """A hull that creates more facets than its workspace holds is computed again with a larger one: the
+    results equal those of an ample first workspace, one set and batched, in 3 and 6 dimensions."""
+    import polydactyl._hull as hull
+
+    sets = {D: rng.normal(size=(5, 40, D)) for D in (3, 6)}
+    ample = {D: hull.hull_offsets_batch(W, want_volume=True) for D, W in sets.items()}
+    one = {D: [hull.hull_offsets(P, want_volume=True) for P in W] for D, W in sets.items()}
+    monkeypatch.setattr(hull, "_cap", lambda N, D: D + 1)  # the first simplex only
+    for D, W in sets.items():
+        for a, b in zip(hull.hull_offsets_batch(W, want_volume=True), ample[D], strict=True):
+            np.testing.assert_array_equal(a, b)
+        for P, ref in zip(W, one[D], strict=True):
+            got = hull.hull_offsets(P, want_volume=True)
+            assert got[0] == HULL_OK and got[1] == ref[1] and got[3] == ref[3] and got[5] == ref[5]
+            np.testing.assert_array_equal(got[4], ref[4])
+
+
 def test_hull_flat_point_set_is_degenerate():
     P = np.c_[np.random.default_rng(0).normal(size=(20, 2)), np.zeros(20)]
     assert hull_offsets(P)[0] == HULL_DEGENERATE

@@ -22,7 +22,11 @@ the hand to make them:
    fingertips' friction. Their epsilon is reported.
 
 Pregrasp and squeeze joint targets follow DexGraspBench's convention (joint targets, the palm stays). The
-pregrasp opens the grasping joints by ``pregrasp_open`` of their range. The squeeze makes the position
+pregrasp opens the grasping joints by ``pregrasp_open`` of their range, or by half, a quarter or a tenth of
+that, the widest whose straight joint path to the grasp keeps out of the object (within
+``penetration_tolerance``, at eight configurations along it); a grasp with no such approach is rejected
+(``approach_blocked``): fingers that open into the object, or sweep through it on the way, throw the free
+object before they close. The squeeze makes the position
 servos press with the certificate's own balanced forces: with servo stiffness ``servo_kp`` (the simulation's,
 :class:`polydactyl.physics.HandSimSettings`), the targets ``q + J^T f / kp`` give joint torques ``J^T f``,
 where ``f`` are the contact forces of the force-closure certificate (an internal force: they sum to no
@@ -411,7 +415,8 @@ def hand_grasps(obj: Any, hand: Any = "shadow", *, mu: float = 0.5, fingers: int
         finger with abduction in a plane or everywhere), at the configuration found. ``pad``: the pad's
         press direction (where it moves when the finger closes), which the IK must turn to the normal.
     pregrasp_open : float
-        Share of each grasping joint's range that the pregrasp opens.
+        Share of each grasping joint's range that the pregrasp opens (less when that path to the grasp
+        meets the object; see the module's documentation).
     squeeze_force, servo_kp : float
         Mean pad force of the squeeze (N) and the position servos' stiffness it assumes (N m/rad; N/m for
         slides): the squeeze targets are ``q + J^T f / servo_kp``.
@@ -475,7 +480,7 @@ def hand_grasps(obj: Any, hand: Any = "shadow", *, mu: float = 0.5, fingers: int
     chain = {b for i in used for b in _ancestors(h.model, int(h._tip_ids[i]))[1:]}
     avoid = _Avoid(geo, m, 0.25 * penetration_tolerance, chain)
     rejected = {"unreachable": 0, "tip_off_surface": 0, "penetrates": 0, "self_collides": 0,
-                "cannot_press": 0, "not_closure": 0, "duplicate": 0}
+                "cannot_press": 0, "not_closure": 0, "duplicate": 0, "approach_blocked": 0}
     if pressing not in ("span", "pad"):
         raise InvalidInputError(f"pressing must be 'span' or 'pad', got {pressing!r}")
     # with "span" the IK reaches positions (the press directions a soft preference) and the pushing angle
@@ -581,9 +586,11 @@ def hand_grasps(obj: Any, hand: Any = "shadow", *, mu: float = 0.5, fingers: int
             if any(np.abs(g.palm_pose - pose).max() < 1e-6 and np.abs(g.q - q).max() < 1e-6 for g in out):
                 rejected["duplicate"] += 1
                 continue
-            span = h.upper - h.lower
             grasping = ~free_joint
-            pre = h.project(np.where(grasping, q - h.closing * pregrasp_open * span, q))
+            pre = _pregrasp(h, geo, q, pose, grasping, pregrasp_open, penetration_tolerance)
+            if pre is None:
+                rejected["approach_blocked"] += 1
+                continue
             sq = _squeeze(hk, q, pose, used, Pm, Nm, mu, c0, rho, squeeze_force, servo_kp, grasping)
             out.append(HandGrasp(pose, q, pre, sq, tuple(h.fingertips[i] for i in used), Pm, Nm, dist, angle,
                                  best_pen, selfpen, True, e, planned, cert))
@@ -597,6 +604,31 @@ def hand_grasps(obj: Any, hand: Any = "shadow", *, mu: float = 0.5, fingers: int
                 "torque_reference": c0.tolist(), "torque_scale": rho}
     return HandGrasps(out[:top], h, str(m.name), float(mu), tuple(h.fingertips[i] for i in used), len(sets),
                       attempts, rejected, time.perf_counter() - t0, settings)
+
+
+# the shares of ``pregrasp_open`` tried, widest first, and the configurations checked along each path
+_OPENINGS = (1.0, 0.5, 0.25, 0.1)
+_APPROACH_STEPS = 8
+
+
+def _pregrasp(h: Hand, geo: _Geometry, q: FloatArray, pose: FloatArray, grasping: Any, open_share: float,
+              tolerance: float) -> FloatArray | None:
+    """The widest pregrasp whose straight joint path to ``q`` stays out of the object, or None.
+
+    The replay (:func:`polydactyl.physics.verify_hand`) moves the servo targets linearly from the pregrasp
+    to the grasp, so the joints follow that segment: a pregrasp that opens a finger into the object, or a
+    path that sweeps through it, throws the free object before the fingers close. The grasping joints
+    open by ``open_share`` of their range, then half, a quarter and a tenth of it; ``_APPROACH_STEPS``
+    configurations of the segment (the pregrasp included, the grasp itself checked already) must each
+    penetrate by at most ``tolerance``.
+    """
+    span = h.upper - h.lower
+    for share in _OPENINGS:
+        pre = h.project(np.where(grasping, q - h.closing * (share * open_share) * span, q))
+        if all(geo.penetration(h.project(pre + s * (q - pre)), pose) <= tolerance
+               for s in np.arange(_APPROACH_STEPS) / _APPROACH_STEPS):
+            return pre
+    return None
 
 
 def _push_angles(h: Hand, q: FloatArray, pose: FloatArray, used: Any, N: FloatArray) -> FloatArray:
