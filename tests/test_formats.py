@@ -132,10 +132,61 @@ def test_hand_formats_round_trip_by_joint_name(tmp_path):
               joint_names=names)
     b = F.read_grasps(tmp_path / "back.npy", "dexgraspnet")
     assert np.allclose(b.palms, palms, atol=1e-12) and np.allclose(b.joints, J)
-    with pytest.raises(InvalidInputError, match="kinematics"):
+    with pytest.raises(InvalidInputError, match="hand they are for"):
         F.relabel(b, pd.load("box:0.05,0.04,0.03"))
     with pytest.raises(InvalidInputError, match="same kind"):
         F.convert(tmp_path / "dgn.npy", tmp_path / "x.h5", "dexgraspnet", "acronym")
+
+
+def test_hand_configurations_relabel_with_the_hand_itself(tmp_path):
+    """polydactyl's own Inspire grasps of a box, through a DexGraspBench and a DexGraspNet file, relabel as
+    what they are: the same links touching, the same penetration (MuJoCo's), contacts within a millimetre of
+    the pads, an epsilon Qhull agrees with; moved palms and joints outside the limits fail, with reasons."""
+    pytest.importorskip("mujoco")
+    from polydactyl.hands import hand_grasps
+
+    box = "box:0.06,0.05,0.04"
+    res = hand_grasps(box, "inspire", top=2, contact_sets=8)
+    h = res.hand
+    palms = np.array([g.palm_pose for g in res])
+    J = np.array([g.q for g in res])
+    stages = {"pregrasp": np.array([g.pregrasp for g in res]), "grasp": J,
+              "squeeze": np.array([g.squeeze for g in res])}
+    F.write_grasps(F.HandGrasps(palms, J, None, stages), tmp_path / "bench.npy", "dexgraspbench")
+    F.write_grasps(F.HandGrasps(palms, J, list(h.joint_names), {"grasp": J}), tmp_path / "dgn.npy",
+                   "dexgraspnet")
+    bench = F.read_grasps(tmp_path / "bench.npy", "dexgraspbench")
+    dgn = F.read_grasps(tmp_path / "dgn.npy", "dexgraspnet")
+    recs = F.relabel(bench, box, hand="inspire", physics=True)
+    again = F.relabel(dgn, box, hand=h)
+    assert len(recs) == len(res) >= 1
+    for g, r, r2 in zip(res, recs, again, strict=True):
+        assert r["label"] == "positive" and r["reason"] is None, r["reason"]
+        assert sorted(r["links"]) == sorted(g.fingers)
+        assert abs(r["penetration"] - g.penetration) <= 1e-6
+        d = np.linalg.norm(r["contacts"][:, None] - g.points[None], axis=2).min(axis=1)
+        assert d.max() <= 1.5e-3
+        q = pd.epsilon(r["contacts"], r["normals"], 0.5, method="qhull", torque_reference=[0, 0, 0],
+                       torque_scale=float(np.linalg.norm([0.03, 0.025, 0.02])))
+        assert abs(q.value - r["epsilon"]) <= 1e-9 and abs(r["epsilon"] - g.epsilon) <= 0.1 * g.epsilon
+        assert r2["label"] == "positive" and np.allclose(r2["contacts"], r["contacts"])
+    # the palm 10 cm back touches nothing (the fingers across the box hook it on the way: 1 cm back they cut
+    # in); 8 mm towards it penetrates; joints past their limits are unreachable
+    out = palms[:1].copy()
+    back = out[0, :3, 3] - res[0].points.mean(axis=0)  # from the contacts to the palm: backing off
+    back /= np.linalg.norm(back)
+    out[0, :3, 3] += 0.1 * back
+    pushed = palms[:1].copy()
+    pushed[0, :3, 3] -= 0.008 * back
+    bad = J[:1] + 10.0
+    recs = F.relabel(F.HandGrasps(np.concatenate([out, pushed, palms[:1]]),
+                                  np.concatenate([J[:1], J[:1], bad]), None), box, hand="inspire")
+    assert [r["reason"] for r in recs] == ["no_equilibrium", "penetrates", "unreachable"]
+    assert not recs[0]["touches"] and recs[1]["penetration"] > 1e-3
+    with pytest.raises(InvalidInputError, match="no pregrasp or squeeze"):
+        F.relabel(dgn, box, hand="inspire", physics=True)
+    with pytest.raises(InvalidInputError, match="joints"):
+        F.relabel(F.HandGrasps(palms, J[:, :3], None), box, hand="inspire")
 
 
 @settings(max_examples=40, deadline=None)

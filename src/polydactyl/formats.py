@@ -13,8 +13,14 @@ mesh, checked for collision (FCL), and closed along its line of action, the clos
 Dex-Net closes its jaws (Mahler et al. 2017): each pad's contact is the first face the line meets coming
 from that pad, with that face's normal. The two contacts are then decided (force closure as
 two soft fingers, epsilon) exactly like :func:`polydactyl.gripper_poses`' own, optionally shaken in MuJoCo.
-Hands need their kinematics to find the contacts a joint configuration makes; relabelling them is refused
-until hands are models (:mod:`polydactyl.grippers` knows no hand kinematics).
+Hand configurations are relabelled with the hand's own model (:func:`polydactyl.hands.load_hand`): the hand
+is posed at the file's palm frame and joint values, and every link whose collision geometry comes within
+``contact_distance`` of the object (MuJoCo's distance between the link's geoms and the object's convex
+pieces) makes a contact at the nearest surface point, with that face's inward normal, as
+:func:`polydactyl.hands.hand_grasps` reports its own contacts. Those contacts are decided (force closure,
+epsilon); a configuration outside the joint limits or deeper in the object than ``penetration_tolerance`` is
+a negative, and with ``physics=True`` the file's pregrasp, grasp and squeeze targets are replayed with the
+hand in MuJoCo (:func:`polydactyl.physics.verify_hand`).
 """
 
 from __future__ import annotations
@@ -612,15 +618,25 @@ def close_gripper(mesh: Any, poses: FloatArray, gripper: Any, openings: FloatArr
 
 
 def relabel(grasps: JawGrasps | HandGrasps, obj: Any, *, mu: float = 0.5, physics: bool = False,
-            margin: float = 0.01) -> list[dict[str, Any]]:
-    """Certify foreign parallel-jaw grasps on their object (see the module): one record per grasp.
+            margin: float = 0.01, hand: Any = None, contact_distance: float = 2e-3,
+            penetration_tolerance: float = 1e-3) -> list[dict[str, Any]]:
+    """Certify foreign grasps on their object (see the module): one record per grasp.
 
-    Each record: ``pose`` (polydactyl's frame), ``contacts``, ``normals``, ``opening`` (the open width the
-    pose is checked at: the file's width plus ``margin`` on each side, else the gripper's stroke),
+    Parallel-jaw records: ``pose`` (polydactyl's frame), ``contacts``, ``normals``, ``opening`` (the open
+    width the pose is checked at: the file's width plus ``margin`` on each side, else the gripper's stroke),
     ``width`` (the contacts' distance), ``collides``, ``force_closure``, ``equilibrium``, ``epsilon``,
     ``label`` and ``reason`` (``collides``, ``no_equilibrium`` when a pad meets nothing, ``not_closure``,
     ``fails_physics`` with ``physics=True``), ``source_label``, ``index`` and ``certificate`` (the
     :class:`~polydactyl.ClosureResult` of the two contacts; None when a pad meets nothing).
+
+    Hand configurations (:class:`HandGrasps`) need ``hand`` (a built-in name, an MJCF/URDF file or a
+    :class:`~polydactyl.hands.Hand`). Their records: ``pose`` (the palm frame), ``q`` (joint values in the
+    hand's order), ``contacts``, ``normals`` and ``links`` (one contact per link within
+    ``contact_distance``), ``penetration`` (the deepest link, MuJoCo's distance), ``within_limits``,
+    ``touches``, ``equilibrium``, ``force_closure``, ``epsilon`` (L1, pyramids of 8 edges, torques over the
+    object's largest radius about its centroid, as :func:`~polydactyl.hands.hand_grasps`), ``reason``
+    (``unreachable`` outside the joint limits, ``penetrates``, ``no_equilibrium``, ``not_closure``,
+    ``fails_physics``), ``label``, ``index``, ``source_label`` (None) and ``certificate``.
     """
     from .closure import force_closure
     from .grippers import GripperSpec, load_gripper
@@ -628,9 +644,8 @@ def relabel(grasps: JawGrasps | HandGrasps, obj: Any, *, mu: float = 0.5, physic
     from .objects import Mesh, load
 
     if isinstance(grasps, HandGrasps):
-        raise InvalidInputError("relabelling hand configurations needs the hand's kinematics (which "
-                                "contacts a joint configuration makes); polydactyl's hands have none yet. "
-                                "Convert them (polydactyl convert) or relabel parallel-jaw grasps")
+        return _relabel_hand(grasps, obj, hand, mu=mu, physics=physics, contact_distance=contact_distance,
+                             penetration_tolerance=penetration_tolerance)
     m = load(obj)
     if not isinstance(m, Mesh):
         raise InvalidInputError(f"relabelling needs a 3D mesh, got {type(m).__name__}")
@@ -690,3 +705,128 @@ def relabel(grasps: JawGrasps | HandGrasps, obj: Any, *, mu: float = 0.5, physic
     for rec in out:
         rec["label"] = "positive" if rec["reason"] is None else "negative"
     return out
+
+
+def _hand_joint_values(grasps: HandGrasps, h: Any, stage: str | None = None) -> FloatArray:
+    """Each configuration's joint values in the hand's own order (by name when the file names them)."""
+    J = grasps.joints if stage is None else grasps.stages[stage]
+    if grasps.joint_names is None:
+        if J.shape[1] != h.n_joints:
+            raise InvalidInputError(
+                f"the grasps have {J.shape[1]} joint values but {h.name} has {h.n_joints} joints "
+                f"({', '.join(h.joint_names)}): is the file for another hand? (give joint_names when "
+                "reading)")
+        return np.array([h._check_q(q) for q in J])
+    return np.array([h._check_q(dict(zip(grasps.joint_names, q.tolist(), strict=True))) for q in J])
+
+
+def _relabel_hand(grasps: HandGrasps, obj: Any, hand: Any, *, mu: float, physics: bool,
+                  contact_distance: float, penetration_tolerance: float) -> list[dict[str, Any]]:
+    """Certify foreign hand configurations (see :func:`relabel` and the module)."""
+    from .closure import force_closure
+    from .hands import load_hand
+    from .hands.grasps import _Geometry
+    from .objects import Mesh, load
+    from .quality import epsilon as eps_of
+
+    if hand is None:
+        raise InvalidInputError("relabelling hand configurations needs the hand they are for: hand='shadow' "
+                                "(a built-in name), an MJCF/URDF file or a Hand (CLI: --hand)")
+    for name, val in (("contact_distance", contact_distance),
+                      ("penetration_tolerance", penetration_tolerance)):
+        if isinstance(val, bool) or not (isinstance(val, int | float) and math.isfinite(val) and val >= 0):
+            raise InvalidInputError(f"{name} must be a distance >= 0 (object units), got {val!r}")
+    h = load_hand(hand)
+    m = load(obj)
+    if not isinstance(m, Mesh):
+        raise InvalidInputError(f"relabelling needs a 3D mesh, got {type(m).__name__}")
+    Q = _hand_joint_values(grasps, h)
+    stages = {}
+    if physics:
+        missing = [s for s in ("pregrasp", "squeeze") if s not in grasps.stages]
+        if missing:
+            raise InvalidInputError(
+                f"physics=True replays the pregrasp, grasp and squeeze targets; these grasps have no "
+                f"{' or '.join(missing)} targets (DexGraspBench files carry them, DexGraspNet's do not)")
+        stages = {s: _hand_joint_values(grasps, h, s) for s in ("pregrasp", "squeeze")}
+    geo = _Geometry(h, m)
+    rho = float(m.largest_radius)
+    c0 = np.asarray(m.centroid, dtype=np.float64)
+    out = []
+    for i in range(len(grasps)):
+        q, pose = Q[i], np.asarray(grasps.palms[i], dtype=np.float64)
+        links, near, pen = _hand_touches(geo, q, pose, contact_distance)
+        P = np.zeros((0, 3))
+        N = np.zeros((0, 3))
+        if len(near):
+            closest, _, tri = geo.tm.nearest.on_surface(near)
+            P = np.asarray(closest, dtype=np.float64)
+            N = -np.asarray(geo.tm.face_normals[np.asarray(tri)], dtype=np.float64)
+            # two links on one spot are one contact
+            keep = [j for j in range(len(P)) if all(np.linalg.norm(P[j] - P[k]) > 1e-9 * rho or
+                                                     np.abs(N[j] - N[k]).max() > 1e-9 for k in range(j))]
+            P, N, links = P[keep], N[keep], [links[j] for j in keep]
+        within = h.within_limits(q, tol=1e-6)
+        cert = None
+        closure = equilibrium = False
+        eps = 0.0
+        if len(P) >= 2:
+            cert = force_closure(P, N, mu, torque_reference=c0, torque_scale=rho)
+            closure, equilibrium = bool(cert.closure), bool(cert.equilibrium)
+            if closure:
+                eps = float(eps_of(P, N, mu, torque_reference=c0, torque_scale=rho).value)
+        reason = None
+        if not within:
+            reason = "unreachable"
+        elif pen > penetration_tolerance:
+            reason = "penetrates"
+        elif not equilibrium:
+            reason = "no_equilibrium"
+        elif not closure:
+            reason = "not_closure"
+        if reason is None and physics:
+            from .physics import verify_hand
+
+            doc = {"palm_pose": pose, "joints": q, "pregrasp": stages["pregrasp"][i],
+                   "squeeze": stages["squeeze"][i]}
+            if not verify_hand(m, doc, h, mu=mu).holds:
+                reason = "fails_physics"
+        out.append({"index": i, "pose": pose, "q": q, "contacts": P, "normals": N, "links": links,
+                    "penetration": pen, "within_limits": within, "touches": len(P) > 0,
+                    "equilibrium": equilibrium, "force_closure": closure, "epsilon": eps, "reason": reason,
+                    "label": "positive" if reason is None else "negative", "source_label": None,
+                    "certificate": cert})
+    return out
+
+
+def _hand_touches(geo: Any, q: FloatArray, pose: FloatArray, distance: float
+                  ) -> tuple[list[str], FloatArray, float]:
+    """The links within ``distance`` of the object, each one's nearest object point, and the penetration.
+
+    MuJoCo's distance (``mj_geomDistance``) between each link's collision geoms and the object's convex
+    pieces, the geometry the simulation collides; pairs whose bounding spheres are farther apart are skipped.
+    """
+    mujoco = geo.mujoco
+    m, d, obj = geo._scene_model()
+    d.qpos[:] = geo.hand.qpos(q, pose)
+    mujoco.mj_fwdPosition(m, d)
+    hand_geoms = [g for g in range(m.ngeom) if g not in obj and (m.geom_contype[g] or m.geom_conaffinity[g])]
+    best: dict[int, tuple[float, FloatArray]] = {}
+    fromto = np.zeros(6)
+    pen = 0.0
+    for g in hand_geoms:
+        for o in obj:
+            gap = np.linalg.norm(d.geom_xpos[g] - d.geom_xpos[o]) - m.geom_rbound[g] - m.geom_rbound[o]
+            if m.geom_rbound[g] > 0 and m.geom_rbound[o] > 0 and gap > distance:
+                continue
+            dist = float(mujoco.mj_geomDistance(m, d, g, o, distance, fromto))
+            if dist >= distance:
+                continue
+            pen = max(pen, -dist)
+            b = int(m.geom_bodyid[g])
+            if b not in best or dist < best[b][0]:
+                best[b] = (dist, fromto[3:].copy())
+    bodies = sorted(best)
+    names = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, b) or str(b) for b in bodies]
+    near = np.array([best[b][1] for b in bodies]) if bodies else np.zeros((0, 3))
+    return names, near, pen
