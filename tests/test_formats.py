@@ -185,6 +185,37 @@ def test_hand_configurations_relabel_with_the_hand_itself(tmp_path):
     assert not recs[0]["touches"] and recs[1]["penetration"] > 1e-3
     with pytest.raises(InvalidInputError, match="no pregrasp or squeeze"):
         F.relabel(dgn, box, hand="inspire", physics=True)
+    # the relabel command and the dataset task: rows with the palm pose, the joints and the links touching
+    pytest.importorskip("pyarrow")
+    import trimesh
+
+    from polydactyl.cli import main
+    from polydactyl.dataset import DatasetOptions, read_dataset
+
+    mesh = pd.load(box)
+    trimesh.Trimesh(mesh.vertices, mesh.faces).export(tmp_path / "box.stl")
+    assert main(["relabel", str(tmp_path / "bench.npy"), "--format", "dexgraspbench", "--object",
+                 str(tmp_path / "box.stl"), "--out", str(tmp_path / "ds"), "--hand", "inspire",
+                 "--json"]) == 0
+    _, rows = read_dataset(tmp_path / "ds")
+    assert list(rows.label) == ["positive"] * len(res) and set(rows.task) == {"relabel:dexgraspbench"}
+    for (_, row), r in zip(rows.iterrows(), recs_ok := F.relabel(bench, box, hand="inspire"), strict=True):
+        j = json.loads(row.joints)
+        assert j["hand"] == "inspire" and j["links"] == r["links"] and np.allclose(j["grasp"], r["q"])
+        # the STL holds float32 coordinates: equal to that precision
+        assert np.allclose(np.array(row.points.tolist()), r["contacts"], atol=1e-7)
+        assert row.epsilon == pytest.approx(r["epsilon"], rel=1e-5)
+        assert np.allclose(np.array(row.pose.tolist()), r["pose"]) and "squeeze" in j
+    assert len(recs_ok) == len(res)
+    from polydactyl.dataset import build_dataset
+
+    opts = DatasetOptions(tasks=("relabel", "verify"), relabel=f"dexgraspbench:{tmp_path / 'bench.npy'}",
+                          hand="inspire")
+    assert build_dataset([tmp_path / "box.stl"], tmp_path / "ds2", opts, workers=1).failed_tasks == 0
+    _, rows = read_dataset(tmp_path / "ds2")
+    assert list(rows.verify_holds) == [True] * len(res)  # replayed with the hand, as verify_hand does
+    with pytest.raises(InvalidInputError, match="name their hand"):
+        DatasetOptions(tasks=("relabel",), relabel=f"dexgraspbench:{tmp_path / 'bench.npy'}")
     with pytest.raises(InvalidInputError, match="joints"):
         F.relabel(F.HandGrasps(palms, J[:, :3], None), box, hand="inspire")
 

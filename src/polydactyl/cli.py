@@ -1244,6 +1244,9 @@ def _regions_icr(obj: str, from_path: str | None, keep: float, fingers: int, mu:
 @click.option("--relabel", "relabel_src", default=None, metavar="FORMAT:PATH",
               help="For the relabel task: another dataset's grasp file, or a folder of them named like the "
               "objects (formats: polydactyl formats).")
+@click.option("--hand", default=None, metavar="HAND",
+              help="For the relabel task on hand configurations: their hand (a built-in name or an "
+              "MJCF/URDF).")
 @click.option("--robust", type=click.IntRange(0, 10_000), default=0, show_default=True, metavar="N",
               help="Robustness labels from N perturbations per positive (robust epsilon, certified "
               "tolerances); 0: none.")
@@ -1256,7 +1259,7 @@ def _regions_icr(obj: str, from_path: str | None, keep: float, fingers: int, mu:
 def dataset_cmd(inputs: tuple[str, ...], out_dir: str, tasks: str, gripper: str, units: str | None,
                 scale: float, mu: float, top: int,
                 evaluations: int, budget: float | None, time_limit: float, negatives: int,
-                table: str | None, relabel_src: str | None, robust: int,
+                table: str | None, relabel_src: str | None, hand: str | None, robust: int,
                 workers: int | None,
                 scheduler: str | None, resume: bool,
                 as_json: bool) -> None:
@@ -1271,7 +1274,7 @@ def dataset_cmd(inputs: tuple[str, ...], out_dir: str, tasks: str, gripper: str,
     opts = DatasetOptions(tasks=tuple(t.strip() for t in tasks.split(",") if t.strip()), mu=mu, top=top,
                           evaluations=evaluations, budget=budget, time_limit=time_limit, gripper=gripper,
                           units=units, scale=scale, negatives=negatives, robust=robust, table=table,
-                          relabel=relabel_src)
+                          relabel=relabel_src, hand=hand)
     summary = build_dataset(inputs, out_dir, opts, workers=workers, scheduler=scheduler, resume=resume)
     if as_json:
         _echo_json(summary.to_dict())
@@ -1339,6 +1342,9 @@ def convert_cmd(src: str, dst: str, from_fmt: str, to_fmt: str, gripper: str, ob
 @click.option("--object", "obj", required=True, metavar="OBJECT", help="The object the grasps are of.")
 @click.option("--out", "out_dir", required=True, metavar="DIR", type=_FOLDER, help="The dataset folder.")
 @click.option("--gripper", default="franka", show_default=True, help="The parallel-jaw gripper of the poses.")
+@click.option("--hand", default=None, metavar="HAND",
+              help="The hand of hand configurations (DexGraspNet, DexGraspBench): a built-in name or an "
+              "MJCF/URDF.")
 @click.option("--mu", type=_MU, default=0.5, show_default=True, help="Friction of the certification.")
 @click.option("--units", type=click.Choice(["m", "cm", "mm", "in"]), default=None, help=_UNITS_HELP)
 @click.option("--scale", type=_Real(0.0, 1e12, lo_open=True), default=None, metavar="S",
@@ -1346,25 +1352,23 @@ def convert_cmd(src: str, dst: str, from_fmt: str, to_fmt: str, gripper: str, ob
 @click.option("--robust", type=click.IntRange(0, 10_000), default=0, show_default=True, metavar="N",
               help="Robustness labels from N perturbations per certified grasp.")
 @click.option("--json", "as_json", is_flag=True, help="Print the run's summary as JSON.")
-def relabel_cmd(grasps: str, fmt: str, obj: str, out_dir: str, gripper: str, mu: float, units: str | None,
-                scale: float | None, robust: int, as_json: bool) -> None:
+def relabel_cmd(grasps: str, fmt: str, obj: str, out_dir: str, gripper: str, hand: str | None, mu: float,
+                units: str | None, scale: float | None, robust: int, as_json: bool) -> None:
     """Certify another dataset's grasps of OBJECT into a polydactyl dataset (Parquet).
 
     Each pose is placed open on the mesh, checked for collision and closed along its line of action until
     both pads touch; the two contacts are then decided (force closure, epsilon), like polydactyl's own poses.
+    Hand configurations (with --hand) are posed with the hand itself: the links within 2 mm of the object
+    make the contacts, decided the same way, with the penetration and the joint limits checked.
     """
     from .dataset import DatasetOptions, build_dataset
-    from .formats import REGISTRY, read_grasps
+    from .formats import read_grasps
 
-    if fmt in REGISTRY and REGISTRY[fmt].kind == "hand":
-        raise PolydactylError(f"{fmt} holds hand configurations: relabelling them needs the hand's "
-                              "kinematics, which polydactyl does not model yet; convert them with polydactyl "
-                              "convert")
     if scale is None:
         g = read_grasps(grasps, fmt, gripper=gripper)
         scale = float(g.object_scale)
     opts = DatasetOptions(tasks=("relabel",), relabel=f"{fmt}:{grasps}", gripper=gripper, mu=mu, units=units,
-                          scale=scale, robust=robust)
+                          scale=scale, robust=robust, hand=hand)
     summary = build_dataset([obj], out_dir, opts, workers=1)
     if as_json:
         _echo_json(summary.to_dict())

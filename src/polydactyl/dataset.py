@@ -116,7 +116,11 @@ class DatasetOptions:
     relabel : str, optional
         ``FORMAT:PATH`` for the ``relabel`` task: certify the grasps another dataset made for each object
         (:mod:`polydactyl.formats`; FORMAT a key of its registry, PATH a grasp file, or a folder where the
-        file with the object's file name stem is taken), with ``gripper``.
+        file with the object's file name stem is taken), with ``gripper``, or with ``hand`` for the hand
+        formats (DexGraspNet, DexGraspBench).
+    hand : str, optional
+        The hand of a hand-format ``relabel`` task (a built-in name or an MJCF/URDF file): its palm pose goes
+        in ``pose``, its joints and the links touching in ``joints``.
     table : str, optional
         Every object stands on a table (:func:`polydactyl.table.table_for`: ``stable``, ``stable:K``, an up
         direction ``"ux,uy,uz"`` or ``"ux,uy,uz,h"``): planned contacts and gripper poses stay above it, and
@@ -145,6 +149,7 @@ class DatasetOptions:
     robust: int = 0
     table: str | None = None
     relabel: str | None = None
+    hand: str | None = None
 
     def __post_init__(self) -> None:
         bad = [t for t in self.tasks if t not in TASKS and not (t.startswith("plan:") and t[5:].isdigit())
@@ -203,10 +208,13 @@ class DatasetOptions:
             from .formats import REGISTRY
 
             fmt, _, where = str(self.relabel).partition(":")
-            if fmt not in REGISTRY or REGISTRY[fmt].kind != "parallel_jaw":
-                jaws = [k for k, c in REGISTRY.items() if c.kind == "parallel_jaw"]
-                raise InvalidInputError(f"relabel format {fmt!r}: choose from {', '.join(jaws)} (hand "
-                                        "configurations cannot be relabelled yet: no hand kinematics)")
+            if fmt not in REGISTRY:
+                raise InvalidInputError(f"relabel format {fmt!r}: choose from {', '.join(REGISTRY)}")
+            if (REGISTRY[fmt].kind == "hand") != (self.hand is not None):
+                raise InvalidInputError(
+                    f"relabel format {fmt!r} holds hand configurations: name their hand (hand='shadow', CLI "
+                    "--hand)" if self.hand is None else
+                    f"hand={self.hand!r} is for hand formats; {fmt} holds parallel-jaw poses (gripper=)")
             if not where or not Path(where).exists():
                 raise InvalidInputError(f"relabel {self.relabel!r}: {where or 'PATH'} is no grasp file or "
                                         "folder")
@@ -566,20 +574,57 @@ def _relabel_rows(o: Any, key: str, opt: DatasetOptions, ref: Any, scale: float,
     from .formats import read_grasps, relabel
 
     fmt, src = _relabel_source(opt, path)
+    if opt.hand is not None:
+        return _relabel_hand_rows(o, key, opt, ref, scale, fmt, src)
     ts = time.perf_counter()
     g = read_grasps(src, fmt, gripper=opt.gripper)
     recs = relabel(g, o, mu=opt.mu)
     dt = (time.perf_counter() - ts) / max(1, len(recs))
     rows = []
     for r in recs:
-        c = r["certificate"]  # decided by relabel in the object's frame, the dataset's too
+        # decided by relabel in the object's frame, the dataset's too (a ClosureResult is falsy unless closed)
+        c = _NoContact() if r["certificate"] is None else r["certificate"]
         row = _grasp_row(key, f"relabel:{fmt}", r["index"], r["contacts"], r["normals"], mu=opt.mu,
-                         model="soft", cone="pyramid:8", torsion=r["torsion"], closure=c or _NoContact(),
+                         model="soft", cone="pyramid:8", torsion=r["torsion"], closure=c,
                          epsilon=r["epsilon"], ref=ref, scale=scale, size=FingerSize(0.0, 0.0), seconds=dt,
                          edge_distance=edge_distance(o, r["contacts"]) if r["touches"] else None)
         row.update(gripper=opt.gripper, pose=np.asarray(r["pose"]).tolist(), width=r["width"],
                    opening=r["opening"], label=r["label"], reason=r["reason"], sampling="foreign",
                    source_label=r["source_label"])
+        if row["label"] == "negative":
+            row["forces"] = None
+        rows.append(row)
+    return rows
+
+
+def _relabel_hand_rows(o: Any, key: str, opt: DatasetOptions, ref: Any, scale: float, fmt: str, src: Path
+                       ) -> list[dict[str, Any]]:
+    """The ``relabel`` task on hand configurations, certified with the hand itself (polydactyl.formats)."""
+    from .fingers import FingerSize, edge_distance
+    from .formats import HandGrasps, _hand_joint_values, read_grasps, relabel
+    from .hands import load_hand
+
+    h = load_hand(str(opt.hand))
+    ts = time.perf_counter()
+    g = read_grasps(src, fmt)
+    if not isinstance(g, HandGrasps):
+        raise InvalidInputError(f"{src}: {fmt} holds parallel-jaw poses, not hand configurations")
+    recs = relabel(g, o, mu=opt.mu, hand=h)
+    stages = {s: _hand_joint_values(g, h, s) for s in ("pregrasp", "squeeze") if s in g.stages}
+    dt = (time.perf_counter() - ts) / max(1, len(recs))
+    rows = []
+    for r in recs:
+        i = r["index"]
+        c = _NoContact() if r["certificate"] is None else r["certificate"]
+        row = _grasp_row(key, f"relabel:{fmt}", i, r["contacts"], r["normals"], mu=opt.mu, model="hard",
+                         cone="exact", torsion=0.0, closure=c,
+                         epsilon=r["epsilon"], ref=ref, scale=scale, size=FingerSize(0.0, 0.0), seconds=dt,
+                         edge_distance=edge_distance(o, r["contacts"]) if r["touches"] else None)
+        joints: dict[str, Any] = {"hand": str(opt.hand), "names": list(h.joint_names),
+                                  "grasp": r["q"].tolist(), "links": r["links"]}
+        joints.update({s: v[i].tolist() for s, v in stages.items()})
+        row.update(gripper=h.name, pose=np.asarray(r["pose"]).tolist(), penetration=r["penetration"],
+                   joints=json.dumps(joints), label=r["label"], reason=r["reason"], sampling="foreign")
         if row["label"] == "negative":
             row["forces"] = None
         rows.append(row)
@@ -757,11 +802,12 @@ def _verify_rows(o: Any, rows: list[dict[str, Any]]) -> None:
     for r in rows:
         if r["dimension"] != 3 or r["label"] != "positive":
             continue
-        if str(r["task"]).startswith("hand:"):  # replayed with the hand itself
-            j = json.loads(r["joints"])
+        j = json.loads(r["joints"]) if r["joints"] else {}
+        if "pregrasp" in j and "squeeze" in j:  # a hand's configuration, replayed with the hand itself
             hdoc = {"palm_pose": r["pose"], "joints": j["grasp"], "pregrasp": j["pregrasp"],
                     "squeeze": j["squeeze"]}
-            hv = verify_hand(o, hdoc, r["task"][5:], mu=r["mu"])
+            hand = r["task"][5:] if str(r["task"]).startswith("hand:") else j["hand"]
+            hv = verify_hand(o, hdoc, hand, mu=r["mu"])
             held = sum(d["held"] for d in hv.directions)
             r.update(verify_holds=bool(hv.holds), verify_held=held, verify_escaped=len(hv.directions) - held)
             if not hv.holds:
