@@ -138,7 +138,7 @@ def test_hand_formats_round_trip_by_joint_name(tmp_path):
         F.convert(tmp_path / "dgn.npy", tmp_path / "x.h5", "dexgraspnet", "acronym")
 
 
-def test_hand_configurations_relabel_with_the_hand_itself(tmp_path):
+def test_hand_configurations_relabel_with_the_hand_itself(tmp_path, capsys):
     """polydactyl's own Inspire grasps of a box, through a DexGraspBench and a DexGraspNet file, relabel as
     what they are: the same links touching, the same penetration (MuJoCo's), contacts within a millimetre of
     the pads, an epsilon Qhull agrees with; moved palms and joints outside the limits fail, with reasons."""
@@ -155,6 +155,19 @@ def test_hand_configurations_relabel_with_the_hand_itself(tmp_path):
     F.write_grasps(F.HandGrasps(palms, J, None, stages), tmp_path / "bench.npy", "dexgraspbench")
     F.write_grasps(F.HandGrasps(palms, J, list(h.joint_names), {"grasp": J}), tmp_path / "dgn.npy",
                    "dexgraspnet")
+    # polydactyl's own hand-grasp JSON (polydactyl grasp --hand --json) reads as the same configurations
+    from polydactyl.cli import main
+
+    assert main(["grasp", box, "--hand", "inspire", "--top", "2", "--contact-sets", "8", "--json"]) == 0
+    (tmp_path / "ours.json").write_text(capsys.readouterr().out)
+    ours = F.read_grasps(tmp_path / "ours.json", "polydactyl-hand")
+    assert np.allclose(ours.palms, palms) and np.allclose(ours.joints, J)
+    assert ours.joint_names == list(h.joint_names)
+    assert np.allclose(ours.stages["squeeze"], stages["squeeze"])
+    F.write_grasps(ours, tmp_path / "again.json", "polydactyl-hand")
+    back = F.read_grasps(tmp_path / "again.json", "polydactyl-hand")
+    assert np.array_equal(back.palms, ours.palms) and all(np.array_equal(back.stages[k], v)
+                                                          for k, v in ours.stages.items())
     bench = F.read_grasps(tmp_path / "bench.npy", "dexgraspbench")
     dgn = F.read_grasps(tmp_path / "dgn.npy", "dexgraspnet")
     recs = F.relabel(bench, box, hand="inspire", physics=True)
@@ -189,7 +202,6 @@ def test_hand_configurations_relabel_with_the_hand_itself(tmp_path):
     pytest.importorskip("pyarrow")
     import trimesh
 
-    from polydactyl.cli import main
     from polydactyl.dataset import DatasetOptions, read_dataset
 
     mesh = pd.load(box)

@@ -10,7 +10,7 @@ from scipy.spatial import ConvexHull
 import polydactyl as pd
 import polydactyl.quality as quality
 from conftest import random_grasps, random_rotation
-from polydactyl._hull import HULL_DEGENERATE, HULL_OK, hull_offsets
+from polydactyl._hull import HULL_DEGENERATE, HULL_FAILED, HULL_OK, hull_offsets
 from polydactyl.contact import as_contact_arrays
 from polydactyl.errors import InvalidInputError
 from polydactyl.wrench import primitive_wrenches
@@ -72,6 +72,41 @@ def test_hull_outgrowing_its_workspace_is_computed_again(rng, monkeypatch):
             got = hull.hull_offsets(P, want_volume=True)
             assert got[0] == HULL_OK and got[1] == ref[1] and got[3] == ref[3] and got[5] == ref[5]
             np.testing.assert_array_equal(got[4], ref[4])
+
+
+@pytest.mark.parametrize("D", [3, 6])
+def test_incremental_hull_equals_the_hull_of_all_points(D, rng, monkeypatch):
+    """Points added a few at a time give the hull of them all (Qhull's offsets and vertices), also when the
+    workspace must grow between and inside the additions."""
+    import polydactyl._hull as hull
+
+    P = rng.normal(size=(150, D))
+    q = ConvexHull(P)
+    for cap in (None, D + 1):
+        if cap is not None:
+            monkeypatch.setattr(hull, "_cap", lambda N, D: D + 1)
+        h = hull.IncrementalHull(P[:D + 5])
+        for k in range(D + 5, len(P), 13):
+            assert h.add(P[k:k + 13]) == HULL_OK
+        nrm, off, verts = h.facets()
+        assert off.min() == pytest.approx(-q.equations[:, -1].max(), abs=1e-12)
+        assert set(np.unique(verts)) == set(q.vertices)
+        assert np.all(P @ nrm.T <= off + 1e-9)  # every facet supports every point
+        n0, d0 = h.plane(verts[np.argmin(off)])
+        assert d0 == pytest.approx(off.min(), abs=1e-12) and np.allclose(n0, nrm[np.argmin(off)], atol=1e-9)
+
+
+def test_linf_support_is_the_same_with_qhulls_incremental_hull(rng, monkeypatch):
+    """Where our incremental hull gives up, Qhull's goes on: forcing that path gives the same epsilon."""
+    import polydactyl._hull as hull
+    from polydactyl.quality import linf_epsilon_support
+
+    p, n = random_grasps(rng, 6, 5, 3)
+    pw = primitive_wrenches(as_contact_arrays(p, n, 0.5), "pyramid:8")
+    ours = [linf_epsilon_support(W, pw.contact_index)[0] for W in pw.wrenches]
+    monkeypatch.setattr(hull.IncrementalHull, "add", lambda self, Q: HULL_FAILED)
+    theirs = [linf_epsilon_support(W, pw.contact_index)[0] for W in pw.wrenches]
+    np.testing.assert_allclose(ours, theirs, rtol=1e-12, atol=1e-13)
 
 
 def test_hull_flat_point_set_is_degenerate():

@@ -32,7 +32,9 @@ import numpy as np
 from ._jit import njit
 from ._typing import BoolArray, FloatArray, IntArray
 
-__all__ = ["HULL_DEGENERATE", "HULL_FAILED", "HULL_OK", "hull_offsets", "hull_offsets_batch"]
+__all__ = [
+    "HULL_DEGENERATE", "HULL_FAILED", "HULL_OK", "IncrementalHull", "hull_offsets", "hull_offsets_batch",
+]
 
 HULL_OK = 0
 HULL_DEGENERATE = 1  # the points span an affine subspace of dimension < D: no interior
@@ -184,38 +186,177 @@ def _argsort(key: FloatArray, idx: IntArray) -> None:  # pragma: no cover - numb
 
 
 @njit()
-def _hull(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
-    P, tol_rel, want_volume, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, normal, vmask
+def _insert(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
+    P, p, tol, convex_tol, inner, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, nf, nact
 ):
-    """Hull of the rows of ``P`` (N, D), any D.
+    """Beneath-beyond: add point ``p`` of ``P`` to the hull held in the workspace.
 
-    ``fv`` .. ``apos`` are the workspace (see :func:`_workspace`; its length is the facet capacity).
-    Returns ``(status, min_offset, volume, n_facets)`` and writes the weakest facet's outward normal to
-    ``normal`` (NaN unless the status is ``HULL_OK``) and the hull's vertices to ``vmask``; ``min_offset`` is
-    the smallest ``d`` of the facets ``n . x <= d`` (negative when the origin is outside).
+    ``nf`` facets were made so far, and the ``nact`` active ones are listed in ``act``. Returns
+    ``(status, nf, nact)``; the hull is unchanged when ``p`` is inside (within ``tol``) and after
+    ``_HULL_FULL`` (the capacity is checked before anything changes: grow the workspace and add ``p`` again),
+    and unusable after ``HULL_FAILED``.
+    """
+    D = P.shape[1]
+    cap = fd.shape[0]
+    nvis = 0
+    for t in range(nact):
+        f = act[t]
+        s = -fd[f]
+        for j in range(D):
+            s += fn[f, j] * P[p, j]
+        dist[f] = s
+        if s > tol:
+            vis[f] = True
+            vlist[nvis] = f
+            nvis += 1
+        else:
+            vis[f] = False
+    if nvis == 0:
+        return HULL_OK, nf, nact
+    # horizon: count first to check the capacity
+    nnew = 0
+    for t in range(nvis):
+        f = vlist[t]
+        for a in range(D):
+            if not vis[nb[f, a]]:
+                nnew += 1
+    if nf + nnew > cap:
+        return _HULL_FULL, nf, nact
+    for t in range(nvis):
+        f = vlist[t]
+        for a in range(D):
+            g = nb[f, a]
+            if vis[g]:
+                continue
+            h = nf
+            nf += 1
+            for j in range(D):
+                fv[h, j] = fv[f, j]
+            fv[h, a] = p
+            # normal through the horizon ridge and p, no solve
+            al = -dist[g]
+            be = dist[f]
+            nrm = 0.0
+            for j in range(D):
+                x = al * fn[f, j] + be * fn[g, j]
+                fn[h, j] = x
+                nrm += x * x
+            nrm = np.sqrt(nrm)
+            ok = nrm > 0.0
+            if ok:
+                d = 0.0
+                for j in range(D):
+                    fn[h, j] /= nrm
+                    d += fn[h, j] * P[p, j]
+                fd[h] = d
+                for c in range(D):
+                    s = -d
+                    for j in range(D):
+                        s += fn[h, j] * P[fv[h, c], j]
+                    if abs(s) > 10.0 * tol:
+                        ok = False
+                        break
+            if not ok:
+                fd[h] = _plane(P, fv[h], inner, fn[h])
+            vis[h] = False
+            nb[h, a] = g
+            for b in range(D):
+                if nb[g, b] == f:
+                    nb[g, b] = h
+                    # local convexity across the horizon ridge: g's far vertex is not above h
+                    s = -fd[h]
+                    for j in range(D):
+                        s += fn[h, j] * P[fv[g, b], j]
+                    if s > convex_tol:
+                        return HULL_FAILED, nf, nact
+            newid[f, a] = h
+            srcf[h] = f
+            srca[h] = a
+            for c in range(D):
+                if c != a:
+                    nb[h, c] = -1
+    # glue the new facets to each other: rotate about each subridge S (the ridge through p minus one
+    # vertex) inside the visible region until the next horizon ridge containing S
+    for h in range(nf - nnew, nf):
+        f = srcf[h]
+        a = srca[h]
+        for c in range(D):
+            if c == a or nb[h, c] >= 0:
+                continue
+            cur = f
+            omit = fv[f, c]
+            keep = fv[f, a]
+            steps = 0
+            while True:
+                sl = 0
+                while fv[cur, sl] != omit:
+                    sl += 1
+                nxt = nb[cur, sl]
+                if not vis[nxt]:
+                    break
+                t2 = 0
+                while nb[nxt, t2] != cur:
+                    t2 += 1
+                    if t2 == D:
+                        return HULL_FAILED, nf, nact
+                omit = keep
+                keep = fv[nxt, t2]
+                cur = nxt
+                steps += 1
+                if steps > nact:
+                    return HULL_FAILED, nf, nact
+            h2 = newid[cur, sl]
+            c2 = 0
+            while fv[h2, c2] != keep:
+                c2 += 1
+                if c2 == D:
+                    return HULL_FAILED, nf, nact
+            nb[h, c] = h2
+            nb[h2, c2] = h
+            # local convexity across the new ridge: each facet's far vertex is not above the other
+            s = -fd[h]
+            s2 = -fd[h2]
+            for j in range(D):
+                s += fn[h, j] * P[keep, j]
+                s2 += fn[h2, j] * P[fv[h, c], j]
+            if s > convex_tol or s2 > convex_tol:
+                return HULL_FAILED, nf, nact
+    # retire the visible facets (swap-remove from the active list), then add the new ones
+    for t in range(nvis):
+        f = vlist[t]
+        vis[f] = False
+        i = apos[f]
+        last = act[nact - 1]
+        act[i] = last
+        apos[last] = i
+        nact -= 1
+    for h in range(nf - nnew, nf):
+        act[nact] = h
+        apos[h] = nact
+        nact += 1
+    return HULL_OK, nf, nact
+
+
+@njit()
+def _build(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
+    P, tol, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, inner
+):
+    """The hull of the rows of ``P`` in the workspace: ``(status, nf, nact)`` (see :func:`_insert`).
+
+    ``tol`` is absolute; the interior point (the first simplex's centroid) is written to ``inner``.
     """
     N, D = P.shape
     cap = fd.shape[0]
-    for j in range(D):
-        normal[j] = np.nan
-    for i in range(N):
-        vmask[i] = False
-    scale = 0.0
-    for i in range(N):
-        for j in range(D):
-            scale = max(scale, abs(P[i, j]))
-    if scale == 0.0:
-        scale = 1.0
-    tol = tol_rel * scale
     convex_tol = 100.0 * tol
     if N < D + 1:
-        return HULL_DEGENERATE, 0.0, 0.0, 0
+        return HULL_DEGENERATE, 0, 0
     simp = _initial_simplex(P, 1e3 * tol)
     if simp[D] < 0:
-        return HULL_DEGENERATE, 0.0, 0.0, 0
+        return HULL_DEGENERATE, 0, 0
     if cap < D + 1:
-        return _HULL_FULL, 0.0, 0.0, 0
-    inner = np.zeros(D)
+        return _HULL_FULL, 0, 0
+    for j in range(D):
+        inner[j] = 0.0
     for v in simp:
         for j in range(D):
             inner[j] += P[v, j]
@@ -254,142 +395,40 @@ def _hull(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
         if done[p]:
             continue
         done[p] = True
-        nvis = 0
-        for t in range(nact):
-            f = act[t]
-            s = -fd[f]
-            for j in range(D):
-                s += fn[f, j] * P[p, j]
-            dist[f] = s
-            if s > tol:
-                vis[f] = True
-                vlist[nvis] = f
-                nvis += 1
-            else:
-                vis[f] = False
-        if nvis == 0:
-            continue
-        # horizon: count first to check the capacity
-        nnew = 0
-        for t in range(nvis):
-            f = vlist[t]
-            for a in range(D):
-                if not vis[nb[f, a]]:
-                    nnew += 1
-        if nf + nnew > cap:
-            return _HULL_FULL, 0.0, 0.0, 0
-        for t in range(nvis):
-            f = vlist[t]
-            for a in range(D):
-                g = nb[f, a]
-                if vis[g]:
-                    continue
-                h = nf
-                nf += 1
-                for j in range(D):
-                    fv[h, j] = fv[f, j]
-                fv[h, a] = p
-                # normal through the horizon ridge and p, no solve
-                al = -dist[g]
-                be = dist[f]
-                nrm = 0.0
-                for j in range(D):
-                    x = al * fn[f, j] + be * fn[g, j]
-                    fn[h, j] = x
-                    nrm += x * x
-                nrm = np.sqrt(nrm)
-                ok = nrm > 0.0
-                if ok:
-                    d = 0.0
-                    for j in range(D):
-                        fn[h, j] /= nrm
-                        d += fn[h, j] * P[p, j]
-                    fd[h] = d
-                    for c in range(D):
-                        s = -d
-                        for j in range(D):
-                            s += fn[h, j] * P[fv[h, c], j]
-                        if abs(s) > 10.0 * tol:
-                            ok = False
-                            break
-                if not ok:
-                    fd[h] = _plane(P, fv[h], inner, fn[h])
-                vis[h] = False
-                nb[h, a] = g
-                for b in range(D):
-                    if nb[g, b] == f:
-                        nb[g, b] = h
-                        # local convexity across the horizon ridge: g's far vertex is not above h
-                        s = -fd[h]
-                        for j in range(D):
-                            s += fn[h, j] * P[fv[g, b], j]
-                        if s > convex_tol:
-                            return HULL_FAILED, 0.0, 0.0, 0
-                newid[f, a] = h
-                srcf[h] = f
-                srca[h] = a
-                for c in range(D):
-                    if c != a:
-                        nb[h, c] = -1
-        # glue the new facets to each other: rotate about each subridge S (the ridge through p minus one
-        # vertex) inside the visible region until the next horizon ridge containing S
-        for h in range(nf - nnew, nf):
-            f = srcf[h]
-            a = srca[h]
-            for c in range(D):
-                if c == a or nb[h, c] >= 0:
-                    continue
-                cur = f
-                omit = fv[f, c]
-                keep = fv[f, a]
-                steps = 0
-                while True:
-                    sl = 0
-                    while fv[cur, sl] != omit:
-                        sl += 1
-                    nxt = nb[cur, sl]
-                    if not vis[nxt]:
-                        break
-                    t2 = 0
-                    while nb[nxt, t2] != cur:
-                        t2 += 1
-                        if t2 == D:
-                            return HULL_FAILED, 0.0, 0.0, 0
-                    omit = keep
-                    keep = fv[nxt, t2]
-                    cur = nxt
-                    steps += 1
-                    if steps > nact:
-                        return HULL_FAILED, 0.0, 0.0, 0
-                h2 = newid[cur, sl]
-                c2 = 0
-                while fv[h2, c2] != keep:
-                    c2 += 1
-                    if c2 == D:
-                        return HULL_FAILED, 0.0, 0.0, 0
-                nb[h, c] = h2
-                nb[h2, c2] = h
-                # local convexity across the new ridge: each facet's far vertex is not above the other
-                s = -fd[h]
-                s2 = -fd[h2]
-                for j in range(D):
-                    s += fn[h, j] * P[keep, j]
-                    s2 += fn[h2, j] * P[fv[h, c], j]
-                if s > convex_tol or s2 > convex_tol:
-                    return HULL_FAILED, 0.0, 0.0, 0
-        # retire the visible facets (swap-remove from the active list), then add the new ones
-        for t in range(nvis):
-            f = vlist[t]
-            vis[f] = False
-            i = apos[f]
-            last = act[nact - 1]
-            act[i] = last
-            apos[last] = i
-            nact -= 1
-        for h in range(nf - nnew, nf):
-            act[nact] = h
-            apos[h] = nact
-            nact += 1
+        st, nf, nact = _insert(P, p, tol, convex_tol, inner, fv, fn, fd, nb, vis, act, newid, srcf, srca,
+                               dist, vlist, apos, nf, nact)
+        if st != HULL_OK:
+            return st, nf, nact
+    return HULL_OK, nf, nact
+
+
+@njit()
+def _hull(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
+    P, tol_rel, want_volume, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, normal, vmask
+):
+    """Hull of the rows of ``P`` (N, D), any D.
+
+    ``fv`` .. ``apos`` are the workspace (see :func:`_workspace`; its length is the facet capacity).
+    Returns ``(status, min_offset, volume, n_facets)`` and writes the weakest facet's outward normal to
+    ``normal`` (NaN unless the status is ``HULL_OK``) and the hull's vertices to ``vmask``; ``min_offset`` is
+    the smallest ``d`` of the facets ``n . x <= d`` (negative when the origin is outside).
+    """
+    N, D = P.shape
+    for j in range(D):
+        normal[j] = np.nan
+    for i in range(N):
+        vmask[i] = False
+    scale = 0.0
+    for i in range(N):
+        for j in range(D):
+            scale = max(scale, abs(P[i, j]))
+    if scale == 0.0:
+        scale = 1.0
+    inner = np.empty(D)
+    st, nf, nact = _build(P, tol_rel * scale, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos,
+                          inner)
+    if st != HULL_OK:
+        return st, 0.0, 0.0, 0
     best = np.inf
     bf = -1
     vol = 0.0
@@ -490,3 +529,74 @@ def hull_offsets(
 ) -> tuple[int, float, FloatArray, float, BoolArray, int]:
     """Hull of one point set ``(N, D)``: see the module docstring. Returns a vertex mask too."""
     return _hull_grown(np.ascontiguousarray(P, dtype=np.float64), float(tol_rel), bool(want_volume))
+
+
+@njit()
+def _add(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
+    P, start, tol, inner, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, nf, nact
+):
+    """Insert ``P[start:]`` in order: ``(status, next, nf, nact)``, ``next`` the first point not inserted."""
+    for p in range(start, P.shape[0]):
+        st, nf, nact = _insert(P, p, tol, 100.0 * tol, inner, fv, fn, fd, nb, vis, act, newid, srcf, srca,
+                               dist, vlist, apos, nf, nact)
+        if st != HULL_OK:
+            return st, p, nf, nact
+    return HULL_OK, P.shape[0], nf, nact
+
+
+class IncrementalHull:
+    """A convex hull that grows by points (the kernel's beneath-beyond, its state kept between calls).
+
+    For searches that add a few points at a time and ask for the facets nearest the origin, as the
+    L-infinity epsilon's support method does (:func:`polydactyl.quality.linf_epsilon_support`): each call
+    inserts only the new points, where rebuilding (or Qhull's incremental mode) redoes far more. The
+    tolerance is absolute, ``tol_rel`` times the first points' largest coordinate, for every later point.
+    ``status`` is ``HULL_OK``, ``HULL_DEGENERATE`` (the first points span less than their dimension; add
+    more and build again) or ``HULL_FAILED`` (a numerical inconsistency: use Qhull).
+    """
+
+    def __init__(self, P: FloatArray, tol_rel: float = 1e-12) -> None:
+        self.points = np.ascontiguousarray(P, dtype=np.float64)
+        N, D = self.points.shape
+        scale = float(np.abs(self.points).max(initial=0.0)) or 1.0
+        self.tol = float(tol_rel) * scale
+        self.inner = np.zeros(D)
+        cap = _cap(N, D)
+        while True:
+            self._ws = _workspace(cap, D)
+            st, self._nf, self._nact = _build(self.points, self.tol, *self._ws, self.inner)
+            if st != _HULL_FULL:
+                break
+            cap *= 4
+        self.status = int(st)
+
+    def add(self, Q: FloatArray) -> int:
+        """Insert the rows of ``Q``; returns the new status (a failed hull stays failed)."""
+        if self.status != HULL_OK:
+            return self.status
+        start = len(self.points)
+        self.points = np.ascontiguousarray(np.concatenate([self.points, np.asarray(Q, dtype=np.float64)]))
+        while True:
+            st, start, self._nf, self._nact = _add(self.points, start, self.tol, self.inner, *self._ws,
+                                                   self._nf, self._nact)
+            if st != _HULL_FULL:
+                break
+            # the capacity is checked before a point changes anything: copy into a larger workspace, go on
+            cap = 4 * len(self._ws[2])
+            grown = _workspace(cap, self.points.shape[1])
+            for old, new in zip(self._ws, grown, strict=True):
+                new[: len(old)] = old
+            self._ws = grown
+        self.status = int(st)
+        return self.status
+
+    def facets(self) -> tuple[FloatArray, FloatArray, IntArray]:
+        """The active facets' outward unit normals, offsets (``n . x <= d``) and vertex indices."""
+        act = self._ws[5][: self._nact]
+        return self._ws[1][act].copy(), self._ws[2][act].copy(), self._ws[0][act].copy()
+
+    def plane(self, vertices: IntArray) -> tuple[FloatArray, float]:
+        """The plane through the points ``vertices`` (a facet's), by Gram-Schmidt: normal and offset."""
+        n = np.empty(self.points.shape[1])
+        d = _plane(self.points, np.ascontiguousarray(vertices, dtype=np.int64), self.inner, n)
+        return n, float(d)

@@ -136,6 +136,13 @@ REGISTRY: dict[str, Convention] = {c.name: c for c in (
         "the object model as distributed", "identity: poses are in the object frame", _Z_APPROACH,
         "flange"),
     Convention(
+        "polydactyl-hand", "hand",
+        "polydactyl's own hand grasps (docs/hands.md): polydactyl grasp OBJECT --hand NAME --json",
+        "JSON: {'hand': name, 'grasps': [{'palm_pose': 4x4, 'joints', 'pregrasp', 'squeeze': {joint name: "
+        "value}, ...}]}",
+        "the hand's root (palm) frame in the object frame, joints by name",
+        "the object at its loaded size", "identity: palms are in the object frame"),
+    Convention(
         "dexgraspnet", "hand",
         "Wang et al. 2023, DexGraspNet (PKU-EPIC/DexGraspNet: visualize_result.py, the qpos dictionary)",
         "NumPy object array per object of dicts {'scale', 'qpos': {'WRJTx', 'WRJTy', 'WRJTz', 'WRJRx', "
@@ -419,6 +426,22 @@ _DGN_R = ("WRJRx", "WRJRy", "WRJRz")
 
 
 def _read_hand(p: Path, fmt: str, where: str, joint_names: list[str] | None) -> HandGrasps:
+    if fmt == "polydactyl-hand":
+        gs = _json(p, where).get("grasps")
+        if not isinstance(gs, list) or not gs:
+            raise InvalidInputError(f"{where}: no grasps (write one with polydactyl grasp OBJECT --hand NAME "
+                                    "--json)")
+        try:
+            names = list(gs[0]["joints"])
+            palms = np.array([g["palm_pose"] for g in gs], dtype=np.float64)
+            stages = {s: np.array([[g[key][n] for n in names] for g in gs], dtype=np.float64)
+                      for s, key in (("pregrasp", "pregrasp"), ("grasp", "joints"), ("squeeze", "squeeze"))
+                      if all(key in g for g in gs)}
+        except (KeyError, TypeError, ValueError) as exc:
+            raise InvalidInputError(f"{where}: not a polydactyl hand-grasp document ({exc!r})") from None
+        if palms.shape != (len(gs), 4, 4):
+            raise InvalidInputError(f"{where}: every palm_pose must be 4 x 4")
+        return HandGrasps(palms, stages["grasp"], names, stages)
     data = np.load(p, allow_pickle=True)
     if fmt == "dexgraspnet":
         items = list(data) if data.ndim else [data.item()]
@@ -526,6 +549,18 @@ def write_grasps(grasps: JawGrasps | HandGrasps, path: str | Path, fmt: str) -> 
 
 
 def _write_hand(g: HandGrasps, p: Path, fmt: str) -> None:
+    if fmt == "polydactyl-hand":
+        from .io import write_json
+
+        if g.joint_names is None:
+            raise InvalidInputError("polydactyl's hand grasps name every joint: give joint_names (the source "
+                                    "file has none)")
+        stages = {"grasp": g.joints, **(g.stages or {})}
+        docs = [{"palm_pose": g.palms[i].tolist(),
+                 **{("joints" if s == "grasp" else s): dict(zip(g.joint_names, v[i].tolist(), strict=True))
+                    for s, v in stages.items()}} for i in range(len(g))]
+        write_json(p, {"grasps": docs})
+        return
     tmp = p.with_name(f".{p.stem}.tmp.npy")
     if fmt == "dexgraspnet":
         if g.joint_names is None:

@@ -43,7 +43,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from ._hull import HULL_DEGENERATE, HULL_FAILED, HULL_OK, hull_offsets, hull_offsets_batch
+from ._hull import HULL_DEGENERATE, HULL_FAILED, HULL_OK, IncrementalHull, hull_offsets, hull_offsets_batch
 from ._tol import DEFAULT_TOLERANCES, Tolerances
 from ._typing import ArrayLike, FloatArray, IntArray
 from .closure import _closure_of_arrays
@@ -341,9 +341,10 @@ def linf_epsilon_support(
     ``b``, and at least ``b`` since ``Q`` is inside it: epsilon is ``b``, exactly. Otherwise the support
     point in ``u`` (a vertex of ``GWS_inf`` beyond the facet) joins ``S``, with those of the next seven
     nearest facets. Each step adds a new vertex, so it ends; typically after 2-15 steps, instead of the
-    ``(m + 1)^k`` points of the sum. The hull is Qhull's incremental one: each step adds its points to it
-    instead of rebuilding (2-3x faster at 4-7 contacts; where the degenerate sums trip Qhull's incremental
-    precision checks, the hull is rebuilt from its vertices and the new points, and goes on).
+    ``(m + 1)^k`` points of the sum. The hull is incremental: each step inserts its new points into the same
+    hull (:class:`polydactyl._hull.IncrementalHull`, our beneath-beyond kernel) instead of rebuilding it;
+    where that kernel meets a numerical inconsistency the search goes on with Qhull, rebuilt at each step.
+    The returned facet's plane is recomputed through its vertices.
 
     The cost grows with the number of contacts (the sum has ever more facets near the origin): a few 3D
     contacts take milliseconds, forty take seconds. Past ``time_limit`` seconds it stops with a
@@ -378,53 +379,56 @@ def linf_epsilon_support(
     S = np.unique(support(dirs / np.linalg.norm(dirs, axis=1, keepdims=True)), axis=0)
     import time
 
-    from scipy.spatial import ConvexHull, QhullError
+    from scipy.spatial import ConvexHull
 
     t0 = time.perf_counter()
     lower, upper = -np.inf, np.inf
-    h: Any = None  # Qhull in incremental mode: each step adds its support points to the same hull
-    try:
-        for it in range(1, max_iterations + 1):
-            if time.perf_counter() - t0 > time_limit:
-                raise SolverError(
-                    f"the L-infinity epsilon of {len(groups)} contacts did not converge in {time_limit:g} s "
-                    f"({it - 1} support steps, {len(S)} points): it lies in [{lower:.6g}, {upper:.6g}]; the "
-                    "L1 epsilon is fast at any size")
-            if h is None:
-                try:
-                    h = ConvexHull(S, incremental=True)
-                except QhullError:
-                    status, *_ = hull_offsets(S, _HULL_TOL)
-                    if status == HULL_DEGENERATE:  # not yet full-dimensional: more directions
-                        more = rng.normal(size=(4 * D, D))
-                        S = np.unique(np.concatenate([S, support(more / np.linalg.norm(
-                            more, axis=1, keepdims=True))]), axis=0)
-                        continue
-                    raise
-            eq = h.equations
-            off = -eq[:, -1]
-            order = np.argsort(off)[:8]  # the nearest facets; the first decides, the others speed it up
-            U = eq[order, :-1]
-            P = support(U)
-            hu = np.einsum("ij,ij->i", U, P)
-            gain = hu - off[order]
-            lower, upper = float(off[order[0]]), min(upper, float(hu.min()))
-            if gain[0] <= tol * scale:
-                return float(off[order[0]]), U[0].copy(), it
-            new = P[gain > tol * scale]
-            try:
-                h.add_points(new)
-            except QhullError:
-                # the incremental hull met a precision problem (Minkowski sums are highly degenerate): rebuild
-                # from scratch on the hull's vertices and the new points, then go on incrementally
-                pts = np.concatenate([h.points[h.vertices], new])
-                h.close()
-                h, S = None, pts
-            else:
-                S = h.points
-    finally:
-        if h is not None:
-            h.close()
+    # our incremental hull (each step inserts only its new support points); Qhull, rebuilt at every step, if
+    # ours meets a numerical inconsistency (Minkowski sums are highly degenerate; Qhull's own incremental
+    # mode ended the whole process on one in a test, exit code 7, where a rebuild raises QhullError)
+    ours: IncrementalHull | None = None
+    use_qhull = False
+    for it in range(1, max_iterations + 1):
+        if time.perf_counter() - t0 > time_limit:
+            raise SolverError(
+                f"the L-infinity epsilon of {len(groups)} contacts did not converge in {time_limit:g} s "
+                f"({it - 1} support steps, {len(S)} points): it lies in [{lower:.6g}, {upper:.6g}]; the "
+                "L1 epsilon is fast at any size")
+        if not use_qhull:
+            if ours is None:
+                ours = IncrementalHull(S, _HULL_TOL)
+                if ours.status == HULL_DEGENERATE:  # not yet full-dimensional: more directions
+                    more = rng.normal(size=(4 * D, D))
+                    S = np.unique(np.concatenate([S, support(more / np.linalg.norm(
+                        more, axis=1, keepdims=True))]), axis=0)
+                    ours = None
+                    continue
+            use_qhull = ours.status != HULL_OK
+        verts = None
+        if use_qhull:
+            eq = ConvexHull(S).equations
+            normals, off = eq[:, :-1], -eq[:, -1]
+        else:
+            assert ours is not None
+            normals, off, verts = ours.facets()
+        order = np.argsort(off, kind="stable")[:8]  # the nearest facets: the first decides
+        U = normals[order]
+        P = support(U)
+        hu = np.einsum("ij,ij->i", U, P)
+        gain = hu - off[order]
+        lower, upper = float(off[order[0]]), min(upper, float(hu.min()))
+        if gain[0] <= tol * scale:
+            if verts is not None and ours is not None:  # the facet's plane through its vertices
+                n0, d0 = ours.plane(verts[order[0]])
+                return d0, n0, it
+            return float(off[order[0]]), U[0].copy(), it
+        new = P[gain > tol * scale]
+        if use_qhull:
+            S = np.unique(np.concatenate([S, new]), axis=0)
+        else:
+            assert ours is not None
+            if ours.add(new) != HULL_OK:  # Qhull from here on, on the points so far (once each)
+                S, use_qhull = np.unique(ours.points, axis=0), True
     raise SolverError(f"the L-infinity epsilon did not converge in {max_iterations} support steps")
 
 
