@@ -109,6 +109,30 @@ def test_linf_support_is_the_same_with_qhulls_incremental_hull(rng, monkeypatch)
     np.testing.assert_allclose(ours, theirs, rtol=1e-12, atol=1e-13)
 
 
+def test_the_expanding_polytope_finds_the_hulls_nearest_facet(rng, monkeypatch):
+    """The nearest facet by support queries (what epsilon uses) is the whole hull's: offsets to 1e-15 and
+    the same normals on friction-pyramid wrench sets of closure grasps; sets whose hull misses the origin,
+    or flat ones, get the whole hull's answer; a workspace that is too small is grown."""
+    import polydactyl._hull as hull
+
+    p, n = random_grasps(rng, 400, 4, 3, spread=0.3)
+    ok = pd.force_closure(p, n, 0.5, cone="pyramid:8").closure
+    W = _wrenches(p[ok], n[ok], 0.5).wrenches
+    mixed = np.concatenate([W, W[:3] + 5.0, np.c_[W[:2, :, :5], np.zeros((2, W.shape[1], 1))]])
+    ref = hull.hull_offsets_batch(mixed)
+    for cap in (None, 8):
+        if cap is not None:
+            monkeypatch.setattr(hull, "_cap", lambda N, D: 8)
+        got = hull.nearest_facets_batch(mixed)
+        np.testing.assert_array_equal(got[0], ref[0])
+        np.testing.assert_allclose(got[1], ref[1], rtol=0, atol=1e-14)
+        ok2 = ref[0] == HULL_OK
+        np.testing.assert_allclose(got[2][ok2], ref[2][ok2], atol=1e-9)
+        one = hull.nearest_facets_batch(mixed[:1])
+        assert one[0][0] == ref[0][0] and abs(one[1][0] - ref[1][0]) <= 1e-14
+    assert len(W) > 100 and np.all(ref[1][: len(W)] > 0) and np.all(ref[1][len(W): len(W) + 3] < 0)
+
+
 def test_hull_flat_point_set_is_degenerate():
     P = np.c_[np.random.default_rng(0).normal(size=(20, 2)), np.zeros(20)]
     assert hull_offsets(P)[0] == HULL_DEGENERATE

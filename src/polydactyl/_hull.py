@@ -27,6 +27,8 @@ are unaffected. If the gluing ever meets an inconsistent horizon (a numerical ac
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from ._jit import njit
@@ -346,15 +348,52 @@ def _build(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
     ``tol`` is absolute; the interior point (the first simplex's centroid) is written to ``inner``.
     """
     N, D = P.shape
-    cap = fd.shape[0]
     convex_tol = 100.0 * tol
+    st, simp = _start(P, tol, fv, fn, fd, nb, vis, act, apos, inner)
+    if st != HULL_OK:
+        return st, 0, 0
+    nf = nact = D + 1
+    done = np.zeros(N, dtype=np.bool_)
+    for v in simp:
+        done[v] = True
+    # insertion order: decreasing distance from the interior point
+    dist0 = np.empty(N)
+    for i in range(N):
+        s = 0.0
+        for j in range(D):
+            s += (P[i, j] - inner[j]) ** 2
+        dist0[i] = -s
+    order = np.empty(N, dtype=np.int64)
+    _argsort(dist0, order)
+    for oi in range(N):
+        p = order[oi]
+        if done[p]:
+            continue
+        done[p] = True
+        st, nf, nact = _insert(P, p, tol, convex_tol, inner, fv, fn, fd, nb, vis, act, newid, srcf, srca,
+                               dist, vlist, apos, nf, nact)
+        if st != HULL_OK:
+            return st, nf, nact
+    return HULL_OK, nf, nact
+
+
+@njit()
+def _start(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
+    P, tol, fv, fn, fd, nb, vis, act, apos, inner
+):
+    """The first simplex of ``P`` as the hull in the workspace: ``(status, its vertices)``.
+
+    ``inner`` is set to its centroid; its ``D + 1`` facets are the active ones.
+    """
+    N, D = P.shape
+    cap = fd.shape[0]
     if N < D + 1:
-        return HULL_DEGENERATE, 0, 0
+        return HULL_DEGENERATE, np.empty(0, dtype=np.int64)
     simp = _initial_simplex(P, 1e3 * tol)
     if simp[D] < 0:
-        return HULL_DEGENERATE, 0, 0
+        return HULL_DEGENERATE, simp
     if cap < D + 1:
-        return _HULL_FULL, 0, 0
+        return _HULL_FULL, simp
     for j in range(D):
         inner[j] = 0.0
     for v in simp:
@@ -371,35 +410,11 @@ def _build(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
                 nb[f, c] = v
                 c += 1
         fd[f] = _plane(P, fv[f], inner, fn[f])
-    nf = D + 1
-    done = np.zeros(N, dtype=np.bool_)
-    for v in simp:
-        done[v] = True
-    # insertion order: decreasing distance from the interior point
-    dist0 = np.empty(N)
-    for i in range(N):
-        s = 0.0
-        for j in range(D):
-            s += (P[i, j] - inner[j]) ** 2
-        dist0[i] = -s
-    order = np.empty(N, dtype=np.int64)
-    _argsort(dist0, order)
-    nact = 0
-    for f in range(nf):
-        act[nact] = f
-        apos[f] = nact
+    for f in range(D + 1):
+        act[f] = f
+        apos[f] = f
         vis[f] = False
-        nact += 1
-    for oi in range(N):
-        p = order[oi]
-        if done[p]:
-            continue
-        done[p] = True
-        st, nf, nact = _insert(P, p, tol, convex_tol, inner, fv, fn, fd, nb, vis, act, newid, srcf, srca,
-                               dist, vlist, apos, nf, nact)
-        if st != HULL_OK:
-            return st, nf, nact
-    return HULL_OK, nf, nact
+    return HULL_OK, simp
 
 
 @njit()
@@ -463,6 +478,23 @@ def _workspace(cap: int, D: int) -> tuple[IntArray, FloatArray, FloatArray, IntA
             ints(cap), ints(cap, D), ints(cap), ints(cap), np.zeros(cap), ints(cap), ints(cap))
 
 
+@functools.lru_cache(maxsize=16)
+def _shared_workspace(cap: int, D: int) -> tuple[IntArray, FloatArray, FloatArray, IntArray, IntArray,
+                                                 IntArray, IntArray, IntArray, IntArray, FloatArray, IntArray,
+                                                 IntArray]:
+    """A workspace reused by the one-shot kernels, for small capacities (the cache keeps them).
+
+    No state survives a call: every entry a kernel reads it has written first, and the kernels hold the GIL.
+    """
+    return _workspace(cap, D)
+
+
+def _scratch(cap: int, D: int) -> tuple[IntArray, FloatArray, FloatArray, IntArray, IntArray, IntArray,
+                                        IntArray, IntArray, IntArray, FloatArray, IntArray, IntArray]:
+    """The workspace of one kernel call: shared when small (allocating it was a tenth of one epsilon)."""
+    return _shared_workspace(cap, D) if cap * D <= 1 << 16 else _workspace(cap, D)
+
+
 def _cap(N: int, D: int) -> int:
     """A first facet capacity: beneath-beyond creates a few times ``N * D`` facets on grasp wrench sets."""
     return max(64 * (D + 1), 16 * N * D)
@@ -501,7 +533,7 @@ def hull_offsets_batch(
     while len(todo):  # the hulls that outgrew the workspace, again with a larger one
         sub = [np.empty(len(todo), dtype=np.int64), np.empty(len(todo)), np.empty((len(todo), D)),
                np.empty(len(todo)), np.empty(len(todo), dtype=np.int64)]
-        _hull_batch(A if len(todo) == B else A[todo], float(tol_rel), bool(want_volume), *_workspace(cap, D),
+        _hull_batch(A if len(todo) == B else A[todo], float(tol_rel), bool(want_volume), *_scratch(cap, D),
                     *sub)
         for out, part in zip((status, off, nrm, vol, nfac), sub, strict=True):
             out[todo] = part
@@ -518,7 +550,7 @@ def _hull_grown(
     vmask = np.empty(N, dtype=np.bool_)
     cap = _cap(N, D)
     while True:
-        s, d, v, k = _hull(P, tol_rel, want_volume, *_workspace(cap, D), normal, vmask)
+        s, d, v, k = _hull(P, tol_rel, want_volume, *_scratch(cap, D), normal, vmask)
         if s != _HULL_FULL:
             return int(s), float(d), normal, float(v), vmask, int(k)
         cap *= 4
@@ -600,3 +632,112 @@ class IncrementalHull:
         n = np.empty(self.points.shape[1])
         d = _plane(self.points, np.ascontiguousarray(vertices, dtype=np.int64), self.inner, n)
         return n, float(d)
+
+
+@njit()
+def _nearest(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
+    W, tol_rel, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, normal
+):
+    """The facet of ``conv W`` nearest the origin (inside), by the expanding polytope: ``(status, d, n)``.
+
+    From the first simplex, the hull of the points inserted so far (``Q``, inside ``conv W``) takes its
+    nearest facet (normal ``u``, offset ``b``) and asks for ``W``'s support point in ``u``: when it is not
+    beyond ``b`` (by ``tol``), that facet's plane supports ``conv W`` too, so ``conv W``'s inradius is at most
+    ``b``, and at least ``b`` as ``Q`` is inside it: ``b`` is the smallest facet offset of ``conv W``.
+    Otherwise the support point is inserted and the search goes on. It inserts only the points that shape
+    the facets near the origin, where :func:`_hull` inserts them all. A ``b`` that is not positive (the
+    origin not inside) is returned as found: the callers compute the whole hull then.
+    """
+    N, D = W.shape
+    for j in range(D):
+        normal[j] = np.nan
+    scale = 0.0
+    for i in range(N):
+        for j in range(D):
+            scale = max(scale, abs(W[i, j]))
+    if scale == 0.0:
+        scale = 1.0
+    tol = tol_rel * scale
+    inner = np.empty(D)
+    st, simp = _start(W, tol, fv, fn, fd, nb, vis, act, apos, inner)
+    if st != HULL_OK:
+        return st, 0.0, 0
+    nf = nact = D + 1
+    inserted = np.zeros(N, dtype=np.bool_)
+    for v in simp:
+        inserted[v] = True
+    bf = 0
+    for _ in range(N + 1):
+        best = np.inf
+        for t in range(nact):
+            f = act[t]
+            if fd[f] < best:
+                best = fd[f]
+                bf = f
+        hs = -np.inf
+        hi = -1
+        for i in range(N):
+            s = 0.0
+            for j in range(D):
+                s += fn[bf, j] * W[i, j]
+            if s > hs:
+                hs = s
+                hi = i
+        if hs <= best + tol or inserted[hi]:
+            break
+        inserted[hi] = True
+        st, nf, nact = _insert(W, hi, tol, 100.0 * tol, inner, fv, fn, fd, nb, vis, act, newid, srcf, srca,
+                               dist, vlist, apos, nf, nact)
+        if st != HULL_OK:
+            return st, 0.0, nact
+    d = _plane(W, fv[bf], inner, normal)
+    return HULL_OK, d, nact
+
+
+@njit()
+def _nearest_batch(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
+    W, tol_rel, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, status, off, nrm
+):
+    """:func:`_nearest` for each set of the batch ``W`` (B, N, D), in one workspace."""
+    for b in range(W.shape[0]):
+        s, d, _ = _nearest(W[b], tol_rel, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos,
+                           nrm[b])
+        status[b] = s
+        off[b] = d
+
+
+def nearest_facets_batch(W: FloatArray, tol_rel: float = 1e-12) -> tuple[IntArray, FloatArray, FloatArray]:
+    """Smallest facet offset and its normal for each set of a batch ``(B, N, D)``: status, offset, normal.
+
+    For sets whose hull holds the origin inside (see :func:`_nearest`); where the offset found is not
+    positive, or the search fails, the whole hull (:func:`hull_offsets_batch`) answers instead.
+    """
+    A = np.ascontiguousarray(W, dtype=np.float64)
+    B, N, D = A.shape
+    cap = _cap(N, D)
+    if B == 1:  # one set (an epsilon of one grasp): the kernel itself, without the batch's bookkeeping
+        n = np.empty(D)
+        while True:
+            s, d, _ = _nearest(A[0], float(tol_rel), *_scratch(cap, D), n)
+            if s != _HULL_FULL:
+                break
+            cap *= 4
+        if s != HULL_OK or not d > 0.0:
+            s, d, n, _, _, _ = hull_offsets(A[0], tol_rel)
+        return np.array([s], dtype=np.int64), np.array([d]), n[None]
+    status = np.full(B, _HULL_FULL, dtype=np.int64)
+    off = np.empty(B)
+    nrm = np.empty((B, D))
+    todo = np.arange(B)
+    while len(todo):  # the searches that outgrew the workspace, again with a larger one
+        sub = [np.empty(len(todo), dtype=np.int64), np.empty(len(todo)), np.empty((len(todo), D))]
+        _nearest_batch(A if len(todo) == B else A[todo], float(tol_rel), *_scratch(cap, D), *sub)
+        for out, part in zip((status, off, nrm), sub, strict=True):
+            out[todo] = part
+        todo = todo[sub[0] == _HULL_FULL]
+        cap *= 4
+    redo = np.flatnonzero((status != HULL_OK) | ~(off > 0.0))
+    if len(redo):
+        st, o, n, _, _ = hull_offsets_batch(A[redo], tol_rel)
+        status[redo], off[redo], nrm[redo] = st, o, n
+    return status, off, nrm

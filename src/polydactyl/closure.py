@@ -48,7 +48,7 @@ from ._typing import ArrayLike, BoolArray, FloatArray, IntArray
 from .contact import ConeModel, ContactArrays, ContactModel, as_contact_arrays, parse_cone
 from .contact import tangent_basis as _tangent_basis
 from .errors import InvalidInputError, SolverError
-from .wrench import contact_wrench_bases, default_torque_frame, primitive_wrenches
+from .wrench import PrimitiveWrenches, contact_wrench_bases, default_torque_frame, primitive_wrenches
 
 __all__ = ["ClosureResult", "EquilibriumResult", "equilibrium", "force_closure"]
 
@@ -165,10 +165,10 @@ def _solve_lp(
     torque_scale: ArrayLike | None,
     method: str,
     tol: Tolerances,
+    pw: PrimitiveWrenches | None = None,
 ) -> _Solution:
-    pw = primitive_wrenches(
-        arr, cone_m, torque_reference=torque_reference, torque_scale=torque_scale
-    )
+    if pw is None:
+        pw = primitive_wrenches(arr, cone_m, torque_reference=torque_reference, torque_scale=torque_scale)
     W = np.ascontiguousarray(pw.wrenches)
     B, N, D = W.shape
     if method == "simplex":
@@ -716,13 +716,16 @@ def _verdicts(sol: _Solution) -> tuple[Any, Any]:
 
 def _closure_of_arrays(
     arr: ContactArrays, cone: str | ConeModel, torque_reference: ArrayLike | None,
-    torque_scale: ArrayLike | None, tolerances: Tolerances,
+    torque_scale: ArrayLike | None, tolerances: Tolerances, pw: PrimitiveWrenches | None = None,
 ) -> tuple[BoolArray, IntArray, BoolArray]:
-    """``(closure, rank, boundary)`` of contacts validated already (linear cones; no second validation)."""
+    """``(closure, rank, boundary)`` of contacts validated already (linear cones; no second validation).
+
+    ``pw``: their primitive wrenches when the caller has them already (for that cone and torque frame).
+    """
     cone_m = parse_cone(cone)
     if arr.dimension == 3 and arr.model != "frictionless" and cone_m.kind == "exact":
         raise InvalidInputError("exact 3D cones need the SOCP: call force_closure")
-    sol = _solve_lp(arr, cone_m, torque_reference, torque_scale, "simplex", tolerances)
+    sol = _solve_lp(arr, cone_m, torque_reference, torque_scale, "simplex", tolerances, pw)
     margin = _closure_margin(sol)
     D = 3 if sol.dimension == 2 else 6
     return (margin > tolerances.boundary) & (sol.rank == D), sol.rank, np.abs(margin) <= tolerances.boundary

@@ -43,13 +43,21 @@ from typing import Any, Literal
 
 import numpy as np
 
-from ._hull import HULL_DEGENERATE, HULL_FAILED, HULL_OK, IncrementalHull, hull_offsets, hull_offsets_batch
+from ._hull import (
+    HULL_DEGENERATE,
+    HULL_FAILED,
+    HULL_OK,
+    IncrementalHull,
+    hull_offsets,
+    hull_offsets_batch,
+    nearest_facets_batch,
+)
 from ._tol import DEFAULT_TOLERANCES, Tolerances
 from ._typing import ArrayLike, FloatArray, IntArray
 from .closure import _closure_of_arrays
 from .contact import ConeModel, ContactArrays, ContactModel, as_contact_arrays, parse_cone, tangent_basis
 from .errors import InvalidInputError, SolverError
-from .wrench import default_torque_frame, primitive_wrenches
+from .wrench import PrimitiveWrenches, default_torque_frame, primitive_wrenches
 
 EXECUTABLE_EPSILON = 0.02
 """Ferrari–Canny epsilon (L1, torques about the centroid over the largest radius) from which certified
@@ -225,7 +233,8 @@ def _prepare(
     model: ContactModel | None, torsion: ArrayLike, torque_reference: ArrayLike | None,
     torque_scale: ArrayLike | None, include_zero: bool, method: Any, normalize: bool, tolerances: Tolerances,
     support_ok: bool = False,
-) -> tuple[Norm, ContactArrays, ConeModel, list[FloatArray], FloatArray, FloatArray, FloatArray, IntArray]:
+) -> tuple[Norm, ContactArrays, ConeModel, list[FloatArray], FloatArray, FloatArray, FloatArray, IntArray,
+           PrimitiveWrenches]:
     """Validate the arguments shared by the wrench-space metrics and build their point sets."""
     nrm = _norm_arg(norm)
     allowed = ("auto", "hull", "qhull", "support") if support_ok else ("auto", "hull", "qhull")
@@ -235,14 +244,15 @@ def _prepare(
     arr = _contacts(points, normals, mu, model, torsion, normalize, tolerances)
     c = _linear_cone(arr, cone)
     minkowski = nrm == "linf" and not (support_ok and method in ("auto", "support"))
-    sets, W, ref, rho, ci = _wrench_sets(arr, c, nrm, include_zero, torque_reference, torque_scale, minkowski)
+    sets, W, ref, rho, ci, pw = _wrench_sets(arr, c, nrm, include_zero, torque_reference, torque_scale,
+                                             minkowski)
     limit = MAX_HULL_WRENCHES[W.shape[2]] if W.ndim == 3 else None
     if limit is not None and W.shape[1] > limit and not (nrm == "linf" and not minkowski):
         raise InvalidInputError(
             f"{W.shape[1]} primitive wrenches in R^{W.shape[2]} exceed the {limit} the exact hull takes in "
             f"reasonable time (its cost grows faster than N^2; at the limit up to a minute); use fewer "
             "contacts or a coarser pyramid, or decide closure alone (force_closure is fast at any size)")
-    return nrm, arr, c, sets, W, ref, rho, ci
+    return nrm, arr, c, sets, W, ref, rho, ci, pw
 
 
 def _pack(
@@ -460,7 +470,12 @@ def _hull_values(
         todo = list(range(B))
     else:
         sizes = {len(s) for s in sets}
-        if len(sizes) == 1:
+        if not want_volume:  # the nearest facet only: the expanding polytope (the whole hull as a fallback)
+            parts = ([nearest_facets_batch(np.stack(sets), _HULL_TOL)] if len(sizes) == 1 else
+                     [nearest_facets_batch(s[None], _HULL_TOL) for s in sets])
+            st, o, n = (np.concatenate([q[j] for q in parts]) for j in range(3))
+            v = np.zeros(B)
+        elif len(sizes) == 1:
             st, o, n, v, _ = hull_offsets_batch(np.stack(sets), _HULL_TOL, want_volume)
         else:
             res = [hull_offsets(s, _HULL_TOL, want_volume) for s in sets]
@@ -492,7 +507,7 @@ MAX_MINKOWSKI_POINTS = 2_000_000
 def _wrench_sets(
     arr: ContactArrays, c: ConeModel, norm: Norm, include_zero: bool,
     torque_reference: ArrayLike | None, torque_scale: ArrayLike | None, minkowski: bool = True,
-) -> tuple[list[FloatArray], FloatArray, FloatArray, FloatArray, IntArray]:
+) -> tuple[list[FloatArray], FloatArray, FloatArray, FloatArray, IntArray, PrimitiveWrenches]:
     pw = primitive_wrenches(arr, c, torque_reference=torque_reference, torque_scale=torque_scale)
     W = pw.wrenches
     if norm == "l1" or not minkowski:
@@ -506,7 +521,7 @@ def _wrench_sets(
                 f"{total:.3g} points (limit {MAX_MINKOWSKI_POINTS:.0e}); its volume cannot be built here. "
                 "The L-infinity epsilon needs no sum: epsilon(..., norm='linf') (method 'auto' or 'support')")
         sets = [minkowski_vertices(w, pw.contact_index, include_zero=include_zero) for w in W]
-    return sets, W, pw.torque_reference, pw.torque_scale, pw.contact_index
+    return sets, W, pw.torque_reference, pw.torque_scale, pw.contact_index, pw
 
 
 def epsilon(
@@ -581,14 +596,14 @@ def epsilon(
     >>> round(float(pd.epsilon(p, -p, mu=0.5)), 6)
     0.5
     """
-    norm, arr, c, sets, W, ref, rho, ci = _prepare(
+    norm, arr, c, sets, W, ref, rho, ci, pw = _prepare(
         points, normals, mu, norm, cone, model, torsion, torque_reference, torque_scale, include_zero, method,
         normalize, tolerances, support_ok=True,
     )
     B, _, D = W.shape
     # the contacts are validated already: decide closure on them as they are (force_closure would validate
     # them again, a third of the time of one small epsilon)
-    closure, rank, bnd = _closure_of_arrays(arr, c, ref, rho, tolerances)
+    closure, rank, bnd = _closure_of_arrays(arr, c, ref, rho, tolerances, pw)
     value = np.zeros(B)
     direction = np.full((B, D), np.nan)
     reasons = [""] * B
@@ -662,7 +677,7 @@ def volume(
     QualityResult
         ``metric == "volume"``; units of wrench^D (torques divided by the torque scale).
     """
-    norm, arr, c, sets, W, ref, rho, _ = _prepare(
+    norm, arr, c, sets, W, ref, rho, _, _ = _prepare(
         points, normals, mu, norm, cone, model, torsion, torque_reference, torque_scale, include_zero, method,
         normalize, tolerances,
     )
