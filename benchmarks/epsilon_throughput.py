@@ -105,6 +105,18 @@ def main():
         qhull_eps(W[b])
     t_qhull_closure = (time.perf_counter() - t) / min(1000, len(idx_c))
 
+    # one grasp per call, as a user calls pd.epsilon (validation, the closure LP, the nearest facet)
+    one = idx_c[:300]
+    pd.epsilon(p[one[0]], n[one[0]], 0.5)
+    t = time.perf_counter()
+    for b in one:
+        pd.epsilon(p[b], n[b], 0.5)
+    t_one = (time.perf_counter() - t) / len(one)
+    t = time.perf_counter()
+    for b in one:
+        qhull_eps(W[b])
+    t_one_qhull = (time.perf_counter() - t) / len(one)
+
     nd = args.dexnet_grasps
     t = time.perf_counter()
     dex = np.array([dexnet_eps(W[b]) for b in idx_c[:nd]])
@@ -143,6 +155,9 @@ def main():
             "hull_closure_grasps": t_qhull_closure / t_hull_closure,
         },
         "speedup_vs_dexnet_closure_grasps": t_dex / t_hull_closure,
+        "one_grasp_per_call": {"polydactyl_epsilon_ms": t_one * 1e3, "qhull_ms": t_one_qhull * 1e3,
+                               "speedup": t_one_qhull / t_one, "grasps": len(one),
+                               "target_ms": 0.4},
         "agreement": {
             "max_relative_difference_epsilon_api": float(rel.max()) if len(rel) else 0.0,
             "max_relative_difference_hull": float(rel_hull.max()) if len(rel_hull) else 0.0,

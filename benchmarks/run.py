@@ -89,9 +89,12 @@ def _rows() -> list[dict[str, str]]:
     def eps(d: Any) -> tuple[str, str, str]:
         sp = d["seconds_per_grasp"]
         x = d["speedup_vs_qhull"]["epsilon_api_mixed"]
-        return (f"{sp['polydactyl_epsilon_mixed'] * 1e3:.2f} ms/grasp (batched)",
-                f"qhull {sp['qhull_every_grasp'] * 1e3:.2f} ms (x{x:.0f})",
-                ">= 10x qhull")
+        one = d.get("one_grasp_per_call")
+        single = (f"; one grasp per call {one['polydactyl_epsilon_ms']:.2f} ms" if one else "")
+        peer = (f"; per call {one['qhull_ms']:.2f} ms (x{one['speedup']:.0f})" if one else "")
+        return (f"{sp['polydactyl_epsilon_mixed'] * 1e3:.2f} ms/grasp (batched){single}",
+                f"qhull {sp['qhull_every_grasp'] * 1e3:.2f} ms (x{x:.0f}){peer}",
+                ">= 10x qhull; one epsilon <= 0.4 ms")
 
     def linf(d: Any) -> tuple[str, str, str]:
         med = "/".join(f"{r['support_ms']['median']:.0f}" for r in d["rows"])
