@@ -340,6 +340,16 @@ def _insert(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
 
 
 @njit()
+def _scale(P: FloatArray) -> float:  # pragma: no cover - numba
+    """The largest absolute coordinate (1 when every one is 0): what the relative tolerances multiply."""
+    scale = 0.0
+    for i in range(P.shape[0]):
+        for j in range(P.shape[1]):
+            scale = max(scale, abs(P[i, j]))
+    return scale if scale > 0.0 else 1.0
+
+
+@njit()
 def _build(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
     P, tol, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, inner
 ):
@@ -349,13 +359,10 @@ def _build(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
     """
     N, D = P.shape
     convex_tol = 100.0 * tol
-    st, simp = _start(P, tol, fv, fn, fd, nb, vis, act, apos, inner)
+    st, done = _start(P, tol, fv, fn, fd, nb, vis, act, apos, inner)
     if st != HULL_OK:
         return st, 0, 0
     nf = nact = D + 1
-    done = np.zeros(N, dtype=np.bool_)
-    for v in simp:
-        done[v] = True
     # insertion order: decreasing distance from the interior point
     dist0 = np.empty(N)
     for i in range(N):
@@ -381,19 +388,22 @@ def _build(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
 def _start(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
     P, tol, fv, fn, fd, nb, vis, act, apos, inner
 ):
-    """The first simplex of ``P`` as the hull in the workspace: ``(status, its vertices)``.
+    """The first simplex of ``P`` as the hull in the workspace: ``(status, which points are its vertices)``.
 
     ``inner`` is set to its centroid; its ``D + 1`` facets are the active ones.
     """
     N, D = P.shape
     cap = fd.shape[0]
+    mask = np.zeros(N, dtype=np.bool_)
     if N < D + 1:
-        return HULL_DEGENERATE, np.empty(0, dtype=np.int64)
+        return HULL_DEGENERATE, mask
     simp = _initial_simplex(P, 1e3 * tol)
     if simp[D] < 0:
-        return HULL_DEGENERATE, simp
+        return HULL_DEGENERATE, mask
     if cap < D + 1:
-        return _HULL_FULL, simp
+        return _HULL_FULL, mask
+    for v in simp:
+        mask[v] = True
     for j in range(D):
         inner[j] = 0.0
     for v in simp:
@@ -414,7 +424,7 @@ def _start(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
         act[f] = f
         apos[f] = f
         vis[f] = False
-    return HULL_OK, simp
+    return HULL_OK, mask
 
 
 @njit()
@@ -433,12 +443,7 @@ def _hull(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
         normal[j] = np.nan
     for i in range(N):
         vmask[i] = False
-    scale = 0.0
-    for i in range(N):
-        for j in range(D):
-            scale = max(scale, abs(P[i, j]))
-    if scale == 0.0:
-        scale = 1.0
+    scale = _scale(P)
     inner = np.empty(D)
     st, nf, nact = _build(P, tol_rel * scale, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos,
                           inner)
@@ -651,21 +656,13 @@ def _nearest(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
     N, D = W.shape
     for j in range(D):
         normal[j] = np.nan
-    scale = 0.0
-    for i in range(N):
-        for j in range(D):
-            scale = max(scale, abs(W[i, j]))
-    if scale == 0.0:
-        scale = 1.0
+    scale = _scale(W)
     tol = tol_rel * scale
     inner = np.empty(D)
-    st, simp = _start(W, tol, fv, fn, fd, nb, vis, act, apos, inner)
+    st, inserted = _start(W, tol, fv, fn, fd, nb, vis, act, apos, inner)
     if st != HULL_OK:
         return st, 0.0, 0
     nf = nact = D + 1
-    inserted = np.zeros(N, dtype=np.bool_)
-    for v in simp:
-        inserted[v] = True
     bf = 0
     for _ in range(N + 1):
         best = np.inf
