@@ -71,6 +71,42 @@ CASES: dict[str, tuple[str, list[int], str]] = {
             obj = pd.Mesh(m.vertices, m.faces)
             pd.grip(obj, kind="closure")
     """),
+    "plan (3 fingers, 2,000 evaluations) on an ellipsoid mesh": ("faces", [1_280, 5_120, 20_480, 81_920], """
+        import trimesh
+        def run(n):
+            sub = {1280: 3, 5120: 4, 20480: 5, 81920: 6, 80: 1}[n]
+            m = trimesh.creation.icosphere(subdivisions=sub)
+            m.apply_scale([0.1, 0.07, 0.05])
+            pd.plan(pd.Mesh(m.vertices, m.faces), fingers=3, mu=0.5, evaluations=2000)
+    """),
+    "antipodal face pairs (top 100) on an ellipsoid mesh": ("faces", [1_280, 5_120, 20_480, 81_920], """
+        import trimesh
+        from polydactyl.synthesis.antipodal import antipodal_face_pairs
+        def run(n):
+            sub = {1280: 3, 5120: 4, 20480: 5, 81920: 6, 80: 1}[n]
+            m = trimesh.creation.icosphere(subdivisions=sub)
+            m.apply_scale([0.1, 0.07, 0.05])
+            antipodal_face_pairs(pd.Mesh(m.vertices, m.faces), 0.5, top=100)
+    """),
+    "gripper_poses (franka, top 100) on an ellipsoid mesh": ("faces", [1_280, 5_120, 20_480, 81_920], """
+        import trimesh
+        def run(n):
+            sub = {1280: 3, 5120: 4, 20480: 5, 81920: 6, 80: 1}[n]
+            m = trimesh.creation.icosphere(subdivisions=sub)
+            m.apply_scale([0.04, 0.03, 0.025])
+            pd.gripper_poses(pd.Mesh(m.vertices, m.faces), "franka", top=100)
+    """),
+    "icr (around the planner's best 4-finger grasp) on an ellipsoid mesh": (
+        "faces", [1_280, 5_120, 20_480, 81_920], """
+        import trimesh
+        def run(n):
+            sub = {1280: 3, 5120: 4, 20480: 5, 81920: 6, 80: 1}[n]
+            m = trimesh.creation.icosphere(subdivisions=sub)
+            m.apply_scale([0.1, 0.07, 0.05])
+            obj = pd.Mesh(m.vertices, m.faces)
+            best = pd.plan(obj, fingers=4, mu=0.5, evaluations=500, top=1).grasps[0]
+            pd.icr(obj, best, 0.5)
+    """),
 }
 _TINY = {"grasps": 10, "contacts": 50, "faces": 80}
 
