@@ -121,7 +121,8 @@ def test_a_local_dask_cluster_gives_the_same_dataset(tmp_path):
 def test_time_limit_and_bad_options(tmp_path):
     folder = _objects(tmp_path, n=1)
     # each planning task gets at most what is left of the object's time; the next one then does not start
-    opts = DatasetOptions(tasks=("plan:3", "plan:4"), budget=5.0, time_limit=0.5)
+    # (a million evaluations: far more than 0.5 s on any machine, however fast the planner gets)
+    opts = DatasetOptions(tasks=("plan:3", "plan:4"), budget=5.0, time_limit=0.5, evaluations=1_000_000)
     t = time.perf_counter()
     r = label_object(folder / "box0.stl", opts)
     assert time.perf_counter() - t < 3.0
