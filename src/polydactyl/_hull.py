@@ -28,6 +28,7 @@ are unaffected. If the gluing ever meets an inconsistent horizon (a numerical ac
 from __future__ import annotations
 
 import functools
+from typing import Any
 
 import numpy as np
 
@@ -528,23 +529,30 @@ def hull_offsets_batch(
     """Hulls of a batch ``(B, N, D)``: status, min offset, weakest normal, volume, facet count."""
     A = np.ascontiguousarray(W, dtype=np.float64)
     B, N, D = A.shape
-    status = np.full(B, _HULL_FULL, dtype=np.int64)
+    status = np.empty(B, dtype=np.int64)
     off = np.empty(B)
     nrm = np.empty((B, D))
     vol = np.empty(B)
     nfac = np.empty(B, dtype=np.int64)
+    _growing(_hull_batch, A, (float(tol_rel), bool(want_volume)), (status, off, nrm, vol, nfac))
+    return status, off, nrm, vol, nfac
+
+
+def _growing(kernel: Any, A: FloatArray, args: tuple[Any, ...], outs: tuple[Any, ...]) -> None:
+    """Run a batch kernel ``kernel(A, *args, *workspace, *outs)`` (the status first among ``outs``).
+
+    The sets that outgrew the workspace (``_HULL_FULL``) run again with one four times larger.
+    """
+    B, N, D = A.shape
     cap = _cap(N, D)
     todo = np.arange(B)
-    while len(todo):  # the hulls that outgrew the workspace, again with a larger one
-        sub = [np.empty(len(todo), dtype=np.int64), np.empty(len(todo)), np.empty((len(todo), D)),
-               np.empty(len(todo)), np.empty(len(todo), dtype=np.int64)]
-        _hull_batch(A if len(todo) == B else A[todo], float(tol_rel), bool(want_volume), *_scratch(cap, D),
-                    *sub)
-        for out, part in zip((status, off, nrm, vol, nfac), sub, strict=True):
+    while len(todo):
+        sub = [np.empty((len(todo),) + o.shape[1:], dtype=o.dtype) for o in outs]
+        kernel(A if len(todo) == B else A[todo], *args, *_scratch(cap, D), *sub)
+        for out, part in zip(outs, sub, strict=True):
             out[todo] = part
         todo = todo[sub[0] == _HULL_FULL]
         cap *= 4
-    return status, off, nrm, vol, nfac
 
 
 def _hull_grown(
@@ -722,17 +730,10 @@ def nearest_facets_batch(W: FloatArray, tol_rel: float = 1e-12) -> tuple[IntArra
         if s != HULL_OK or not d > 0.0:
             s, d, n, _, _, _ = hull_offsets(A[0], tol_rel)
         return np.array([s], dtype=np.int64), np.array([d]), n[None]
-    status = np.full(B, _HULL_FULL, dtype=np.int64)
+    status = np.empty(B, dtype=np.int64)
     off = np.empty(B)
     nrm = np.empty((B, D))
-    todo = np.arange(B)
-    while len(todo):  # the searches that outgrew the workspace, again with a larger one
-        sub = [np.empty(len(todo), dtype=np.int64), np.empty(len(todo)), np.empty((len(todo), D))]
-        _nearest_batch(A if len(todo) == B else A[todo], float(tol_rel), *_scratch(cap, D), *sub)
-        for out, part in zip((status, off, nrm), sub, strict=True):
-            out[todo] = part
-        todo = todo[sub[0] == _HULL_FULL]
-        cap *= 4
+    _growing(_nearest_batch, A, (float(tol_rel),), (status, off, nrm))
     redo = np.flatnonzero((status != HULL_OK) | ~(off > 0.0))
     if len(redo):
         st, o, n, _, _ = hull_offsets_batch(A[redo], tol_rel)
