@@ -90,6 +90,23 @@ def _plane(P: FloatArray, verts: IntArray, inner: FloatArray, n: FloatArray) -> 
 
 
 @njit()
+def _residual(  # pragma: no cover - numba
+    P: FloatArray, verts: IntArray, n: FloatArray, d: float, skip: int
+) -> float:
+    """The largest ``|n . x - d|`` over the points ``P[verts]`` but the ``skip``-th."""
+    D = P.shape[1]
+    r = 0.0
+    for c in range(D):
+        if c == skip:
+            continue
+        s = -d
+        for j in range(D):
+            s += n[j] * P[verts[c], j]
+        r = max(r, abs(s))
+    return r
+
+
+@njit()
 def _initial_simplex(P: FloatArray, tol: float) -> IntArray:  # pragma: no cover - numba
     """Greedy D+1 affinely independent points (largest distance from the span so far); -1 if degenerate."""
     N, D = P.shape
@@ -190,7 +207,8 @@ def _argsort(key: FloatArray, idx: IntArray) -> None:  # pragma: no cover - numb
 
 @njit()
 def _insert(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
-    P, p, tol, convex_tol, inner, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, nf, nact
+    P, p, tol, convex_tol, inner, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, err, nf,
+    nact
 ):
     """Beneath-beyond: add point ``p`` of ``P`` to the hull held in the workspace.
 
@@ -252,15 +270,16 @@ def _insert(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
                     fn[h, j] /= nrm
                     d += fn[h, j] * P[p, j]
                 fd[h] = d
-                for c in range(D):
-                    s = -d
-                    for j in range(D):
-                        s += fn[h, j] * P[fv[h, c], j]
-                    if abs(s) > 10.0 * tol:
-                        ok = False
-                        break
+                # the ridge's vertices are off h's plane by at most (|al| err_f + |be| err_g) / nrm (p is on
+                # it by construction): test them only when that bound exceeds the tolerance
+                e = (abs(al) * err[f] + abs(be) * err[g]) / nrm + 1e-2 * tol
+                if e > 10.0 * tol:
+                    e = _residual(P, fv[h], fn[h], d, a) + 1e-2 * tol
+                    ok = e <= 10.0 * tol
+                err[h] = e
             if not ok:
                 fd[h] = _plane(P, fv[h], inner, fn[h])
+                err[h] = _residual(P, fv[h], fn[h], fd[h], -1) + 1e-2 * tol
             vis[h] = False
             nb[h, a] = g
             for b in range(D):
@@ -352,7 +371,7 @@ def _scale(P: FloatArray) -> float:  # pragma: no cover - numba
 
 @njit()
 def _build(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
-    P, tol, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, inner
+    P, tol, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, err, inner
 ):
     """The hull of the rows of ``P`` in the workspace: ``(status, nf, nact)`` (see :func:`_insert`).
 
@@ -360,7 +379,7 @@ def _build(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
     """
     N, D = P.shape
     convex_tol = 100.0 * tol
-    st, done = _start(P, tol, fv, fn, fd, nb, vis, act, apos, inner)
+    st, done = _start(P, tol, fv, fn, fd, nb, vis, act, apos, err, inner)
     if st != HULL_OK:
         return st, 0, 0
     nf = nact = D + 1
@@ -379,7 +398,7 @@ def _build(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
             continue
         done[p] = True
         st, nf, nact = _insert(P, p, tol, convex_tol, inner, fv, fn, fd, nb, vis, act, newid, srcf, srca,
-                               dist, vlist, apos, nf, nact)
+                               dist, vlist, apos, err, nf, nact)
         if st != HULL_OK:
             return st, nf, nact
     return HULL_OK, nf, nact
@@ -387,7 +406,7 @@ def _build(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
 
 @njit()
 def _start(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
-    P, tol, fv, fn, fd, nb, vis, act, apos, inner
+    P, tol, fv, fn, fd, nb, vis, act, apos, err, inner
 ):
     """The first simplex of ``P`` as the hull in the workspace: ``(status, which points are its vertices)``.
 
@@ -421,6 +440,7 @@ def _start(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
                 nb[f, c] = v
                 c += 1
         fd[f] = _plane(P, fv[f], inner, fn[f])
+        err[f] = _residual(P, fv[f], fn[f], fd[f], -1) + 1e-2 * tol
     for f in range(D + 1):
         act[f] = f
         apos[f] = f
@@ -430,7 +450,8 @@ def _start(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
 
 @njit()
 def _hull(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
-    P, tol_rel, want_volume, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, normal, vmask
+    P, tol_rel, want_volume, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, err, normal,
+    vmask
 ):
     """Hull of the rows of ``P`` (N, D), any D.
 
@@ -447,7 +468,7 @@ def _hull(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
     scale = _scale(P)
     inner = np.empty(D)
     st, nf, nact = _build(P, tol_rel * scale, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos,
-                          inner)
+                          err, inner)
     if st != HULL_OK:
         return st, 0.0, 0.0, 0
     best = np.inf
@@ -474,20 +495,28 @@ def _hull(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
     return HULL_OK, d2, vol, nact
 
 
-def _workspace(cap: int, D: int) -> tuple[IntArray, FloatArray, FloatArray, IntArray, IntArray, IntArray,
-                                          IntArray, IntArray, IntArray, FloatArray, IntArray, IntArray]:
-    """The hull's workspace for up to ``cap`` facets created (see :func:`_hull`'s arguments)."""
+# fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, err
+Workspace = tuple[IntArray, FloatArray, FloatArray, IntArray, BoolArray, IntArray, IntArray, IntArray,
+                  IntArray, FloatArray, IntArray, IntArray, FloatArray]
+
+
+def _workspace(cap: int, D: int) -> Workspace:
+    """The hull's workspace for up to ``cap`` facets created (see :func:`_hull`'s arguments).
+
+    Per facet: vertices ``fv``, outward normal ``fn`` and offset ``fd``, neighbours ``nb`` (across the ridge
+    omitting vertex ``j``), then the insertion's scratch (``vis`` .. ``srca``, ``dist``, ``vlist``), the
+    active list and positions (``act``, ``apos``), and ``err``, a bound on the distance of the facet's
+    vertices from its plane (so a new facet's vertices are tested only when the bound exceeds the tolerance).
+    """
     def ints(*shape: int) -> IntArray:
         return np.empty(shape, dtype=np.int64)
 
     return (ints(cap, D), np.empty((cap, D)), np.empty(cap), ints(cap, D), np.zeros(cap, dtype=np.bool_),
-            ints(cap), ints(cap, D), ints(cap), ints(cap), np.zeros(cap), ints(cap), ints(cap))
+            ints(cap), ints(cap, D), ints(cap), ints(cap), np.zeros(cap), ints(cap), ints(cap), np.zeros(cap))
 
 
 @functools.lru_cache(maxsize=16)
-def _shared_workspace(cap: int, D: int) -> tuple[IntArray, FloatArray, FloatArray, IntArray, IntArray,
-                                                 IntArray, IntArray, IntArray, IntArray, FloatArray, IntArray,
-                                                 IntArray]:
+def _shared_workspace(cap: int, D: int) -> Workspace:
     """A workspace reused by the one-shot kernels, for small capacities (the cache keeps them).
 
     No state survives a call: every entry a kernel reads it has written first, and the kernels hold the GIL.
@@ -495,8 +524,7 @@ def _shared_workspace(cap: int, D: int) -> tuple[IntArray, FloatArray, FloatArra
     return _workspace(cap, D)
 
 
-def _scratch(cap: int, D: int) -> tuple[IntArray, FloatArray, FloatArray, IntArray, IntArray, IntArray,
-                                        IntArray, IntArray, IntArray, FloatArray, IntArray, IntArray]:
+def _scratch(cap: int, D: int) -> Workspace:
     """The workspace of one kernel call: shared when small (allocating it was a tenth of one epsilon)."""
     return _shared_workspace(cap, D) if cap * D <= 1 << 16 else _workspace(cap, D)
 
@@ -508,15 +536,15 @@ def _cap(N: int, D: int) -> int:
 
 @njit()
 def _hull_batch(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
-    W, tol_rel, want_volume, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, status, off, nrm,
-    vol, nfac
+    W, tol_rel, want_volume, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, err, status, off,
+    nrm, vol, nfac
 ):
     """Hulls of the batch ``W`` (B, N, D) in one workspace; the outputs are written to the last five."""
     B, N, _ = W.shape
     vmask = np.empty(N, dtype=np.bool_)
     for b in range(B):
         s, d, v, k = _hull(W[b], tol_rel, want_volume, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist,
-                           vlist, apos, nrm[b], vmask)
+                           vlist, apos, err, nrm[b], vmask)
         status[b] = s
         off[b] = d
         vol[b] = v
@@ -578,12 +606,12 @@ def hull_offsets(
 
 @njit()
 def _add(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
-    P, start, tol, inner, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, nf, nact
+    P, start, tol, inner, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, err, nf, nact
 ):
     """Insert ``P[start:]`` in order: ``(status, next, nf, nact)``, ``next`` the first point not inserted."""
     for p in range(start, P.shape[0]):
         st, nf, nact = _insert(P, p, tol, 100.0 * tol, inner, fv, fn, fd, nb, vis, act, newid, srcf, srca,
-                               dist, vlist, apos, nf, nact)
+                               dist, vlist, apos, err, nf, nact)
         if st != HULL_OK:
             return st, p, nf, nact
     return HULL_OK, P.shape[0], nf, nact
@@ -649,7 +677,7 @@ class IncrementalHull:
 
 @njit()
 def _nearest(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
-    W, tol_rel, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, normal
+    W, tol_rel, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, err, normal
 ):
     """The facet of ``conv W`` nearest the origin (inside), by the expanding polytope: ``(status, d, n)``.
 
@@ -667,7 +695,7 @@ def _nearest(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
     scale = _scale(W)
     tol = tol_rel * scale
     inner = np.empty(D)
-    st, inserted = _start(W, tol, fv, fn, fd, nb, vis, act, apos, inner)
+    st, inserted = _start(W, tol, fv, fn, fd, nb, vis, act, apos, err, inner)
     if st != HULL_OK:
         return st, 0.0, 0
     nf = nact = D + 1
@@ -692,7 +720,7 @@ def _nearest(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
             break
         inserted[hi] = True
         st, nf, nact = _insert(W, hi, tol, 100.0 * tol, inner, fv, fn, fd, nb, vis, act, newid, srcf, srca,
-                               dist, vlist, apos, nf, nact)
+                               dist, vlist, apos, err, nf, nact)
         if st != HULL_OK:
             return st, 0.0, nact
     d = _plane(W, fv[bf], inner, normal)
@@ -701,11 +729,11 @@ def _nearest(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
 
 @njit()
 def _nearest_batch(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
-    W, tol_rel, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, status, off, nrm
+    W, tol_rel, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, err, status, off, nrm
 ):
     """:func:`_nearest` for each set of the batch ``W`` (B, N, D), in one workspace."""
     for b in range(W.shape[0]):
-        s, d, _ = _nearest(W[b], tol_rel, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos,
+        s, d, _ = _nearest(W[b], tol_rel, fv, fn, fd, nb, vis, act, newid, srcf, srca, dist, vlist, apos, err,
                            nrm[b])
         status[b] = s
         off[b] = d
