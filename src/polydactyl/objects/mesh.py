@@ -429,7 +429,45 @@ class Mesh:
                 return cls._create(*args, repair=False)
             except (DegenerateGeometryError, MultiBodyError):
                 pass  # repair it
-        return cls._create(*args, repair=repair)
+            return cls._repaired(*args)
+        return cls._create(*args, repair=False)
+
+    @classmethod
+    def _repaired(cls, vertices: ArrayLike, faces: ArrayLike, name: str, body: int | str | None,
+                  tolerances: Tolerances, analytic_exceptional: bool | None,
+                  check_self_intersection: bool | None, merge: bool, exact_union: bool) -> Mesh:
+        """:meth:`create` with ``repair=True`` past the as-given attempt: the local repairs, then a remesh."""
+        args = (vertices, faces, name, body, tolerances, analytic_exceptional, check_self_intersection, merge,
+                exact_union)
+        try:
+            return cls._create(*args, repair=True)
+        except (DegenerateGeometryError, MultiBodyError) as exc:
+            if body not in (None, "union"):
+                raise
+            first = exc
+        # the last resort: the solid the surface bounds by its generalized winding number, remeshed
+        v = np.asarray(vertices, dtype=np.float64)
+        f = np.asarray(faces).astype(np.int64)
+        V, F, note = _remesh_winding(v, f)
+        if V is None:
+            first.args = (f"{first}; {note}",)
+            raise first
+        try:
+            with np.errstate(all="ignore"), warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                m = cls._create(V, F, name, body, tolerances, analytic_exceptional, check_self_intersection,
+                                True, exact_union, repair=False)
+        except PolydactylError as exc2:
+            reason = str(exc2)[len(name) + 2:] if str(exc2).startswith(f"{name}: ") else str(exc2)
+            first.args = (f"{first}; remeshed as the solid of winding number >= 1/2 it is no valid solid "
+                          f"either: {reason}",)
+            raise first from None
+        model = "solid of winding number >= 1/2, remeshed"
+        if m.model != "as given":
+            model += f" ({m.model})"
+        object.__setattr__(m, "repairs", (note,) + m.repairs)
+        object.__setattr__(m, "model", model)
+        return m
 
     @classmethod
     def _create(cls, vertices: ArrayLike, faces: ArrayLike, name: str, body: int | str | None,
@@ -976,6 +1014,86 @@ def _exact_union(v: FloatArray, f: IntArray) -> tuple[FloatArray | None, IntArra
     return V, F, ""
 
 
+REMESH_CELLS = 64
+REMESH_MAX_DISTANCE = 0.05  # of the size: how far the remeshed surface may lie from the input's
+
+
+def _remesh_winding(v: FloatArray, f: IntArray, cells: int = REMESH_CELLS
+                    ) -> tuple[FloatArray | None, IntArray, str]:
+    """The solid of generalized winding number ``|w| >= 1/2`` of a surface, remeshed: ``(V, F, note)``.
+
+    ``w`` is Jacobson et al.'s (2013) generalized winding number of the faces (libigl's fast version, the
+    ``meshes`` extra), robust to holes, crossings, duplicated and non-manifold faces: 1 inside a closed
+    surface, 0 outside, in between near a hole. It is sampled on a grid of ``cells`` cells along the largest
+    extent, the surface ``|w| = 1/2`` is extracted by marching cubes and simplified by manifold3d within a
+    quarter cell. ``note`` records the grid and how far the new surface lies from the old (largest distance
+    of its vertices). Returns ``(None, f, reason)`` when the extra is missing, or when the surface bounds no
+    solid: the result is empty, a shell thinner than a cell, or strays more than ``REMESH_MAX_DISTANCE`` of
+    the size from the input (near an open sheet ``|w|`` passes 1/2 in its pockets).
+    """
+    try:
+        import igl
+    except ImportError:
+        return None, f, ("remeshing it as the solid of winding number >= 1/2 would resolve this: pip install "
+                         "'polydactyl[meshes]' (libigl)")
+    import manifold3d
+
+    lo, hi = v.min(axis=0), v.max(axis=0)
+    size = float((hi - lo).max())
+    if not size > 0.0:
+        return None, f, "the surface has no extent to remesh"
+    h = size / cells
+    lo = lo - 2.0 * h
+    n = np.maximum(np.ceil((hi + 2.0 * h - lo) / h).astype(np.int64) + 1, 4)
+    axes = [lo[i] + h * np.arange(n[i]) for i in range(3)]
+    Z, Y, X = np.meshgrid(axes[2], axes[1], axes[0], indexing="ij")  # x fastest, as marching_cubes wants
+    grid = np.ascontiguousarray(np.c_[X.ravel(), Y.ravel(), Z.ravel()])
+    w = igl.fast_winding_number(np.ascontiguousarray(v), np.ascontiguousarray(f), grid)
+    V, F, _ = igl.marching_cubes(np.ascontiguousarray(0.5 - np.abs(w)), grid, int(n[0]), int(n[1]), int(n[2]),
+                                 0.0)
+    if len(F) < 4:
+        return None, f, ("remeshed as the solid of winding number >= 1/2, it is empty (an open sheet bounds "
+                         "none)")
+    V = np.asarray(V, dtype=np.float64)
+    F = np.asarray(F, dtype=np.int64)
+    tri = V[F]
+    if np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])).sum() < 0:
+        F = F[:, ::-1].copy()
+    simplified = ""
+    try:
+        m = manifold3d.Manifold(manifold3d.Mesh64(vert_properties=np.ascontiguousarray(V),
+                                                  tri_verts=np.ascontiguousarray(F, dtype=np.uint32)))
+    except manifold3d.ManifoldError:
+        m = None  # marching cubes' ambiguous cells left solids touching: the validation decides
+    if m is not None and m.status() == manifold3d.Error.NoError and not m.is_empty():
+        out = m.simplify(0.25 * h).to_mesh64()
+        V = np.asarray(out.vert_properties, dtype=np.float64)[:, :3]
+        F = np.asarray(out.tri_verts, dtype=np.int64)
+        simplified = f", simplified within {0.25 * h:.3g} (manifold3d)"
+    tri = V[F]
+    cross = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    volume = float(np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])).sum()) / 6.0
+    area = 0.5 * float(np.linalg.norm(cross, axis=1).sum())
+    if volume < 0.5 * area * h:
+        # near an open sheet |w| reaches 1/2 on either side: what comes out is a shell thinner than a cell
+        return None, f, (f"remeshed as the solid of winding number >= 1/2, it is a shell thinner than a cell "
+                         f"({2 * volume / area:.3g} against {h:.3g}): the surface bounds no solid (an open "
+                         "sheet?)")
+    far = float(np.sqrt(igl.point_mesh_squared_distance(np.ascontiguousarray(V), np.ascontiguousarray(v),
+                                                        np.ascontiguousarray(f))[0].max()))
+    if far > REMESH_MAX_DISTANCE * size:
+        # its surface leaves the input's: it spans the pockets of an open sheet (or a hole wider than a
+        # tenth of the size), which the input does not bound
+        return None, f, (f"remeshed as the solid of winding number >= 1/2, its surface strays {far:.3g} "
+                         f"({far / size:.1%} of the size, more than {REMESH_MAX_DISTANCE:.0%}) from the "
+                         "input's: the surface bounds no solid (an open sheet?)")
+    note = (f"remeshed as the solid of generalized winding number >= 1/2 (Jacobson et al. 2013): marching "
+            f"cubes on a {n[0]}x{n[1]}x{n[2]} grid of cell {h:.3g}{simplified}, {len(F)} faces; the new "
+            f"surface lies within {far:.3g} ({far / size:.1%} of the size) of the old, and features thinner "
+            "than a cell are lost")
+    return np.ascontiguousarray(V), np.ascontiguousarray(F), note
+
+
 def _crosses_itself(v: FloatArray, f: IntArray, tol: Tolerances) -> bool:
     return len(f) <= SELF_INTERSECTION_AUTO_FACES and first_self_intersection(v, f, tol.geometry) is not None
 
@@ -1255,8 +1373,12 @@ def _fan_fill(v: FloatArray, f: IntArray) -> tuple[FloatArray, IntArray, int, in
             n_edges)
 
 
-def read_mesh_arrays(path: str | os.PathLike[str]) -> tuple[FloatArray, IntArray]:
+def read_mesh_arrays(path: str | os.PathLike[str], *, lenient: bool = False,
+                     notes: list[str] | None = None) -> tuple[FloatArray, IntArray]:
     """Read vertices and faces of a mesh file through trimesh (no validation).
+
+    ``lenient`` (URDF only): read a file the strict parser refuses with the slips pybullet tolerates fixed,
+    listing each in ``notes`` (:func:`polydactyl.objects.urdf.lenient_urdf`).
 
     Raises
     ------
@@ -1268,7 +1390,7 @@ def read_mesh_arrays(path: str | os.PathLike[str]) -> tuple[FloatArray, IntArray
     if ext == ".urdf":
         from .urdf import read_urdf_arrays
 
-        return read_urdf_arrays(p)
+        return read_urdf_arrays(p, lenient=lenient, notes=notes)
     if ext not in MESH_EXTENSIONS:
         raise InvalidInputError(
             f"{p}: unknown mesh extension {ext!r}; use one of {', '.join(MESH_EXTENSIONS)}"
@@ -1359,24 +1481,44 @@ def load_mesh(
         An invalid surface (see :meth:`Mesh.create`). Without ``repair``, the message says whether
         ``repair=True`` loads the file (and what it would change) or why it does not, having tried it.
     """
-    v, f = read_mesh_arrays(path)
+    notes: list[str] = []
     try:
-        return Mesh.create(v, f, name=str(path), repair=repair, body=body, tolerances=tolerances,
-                           check_self_intersection=check_self_intersection)
-    except DegenerateGeometryError as exc:
-        if repair:
+        v, f = read_mesh_arrays(path, lenient=repair, notes=notes)
+    except InvalidInputError as exc:
+        if repair or "could not read the URDF" not in str(exc):
+            raise
+        # a URDF the strict parser refuses: say whether the lenient reading of repair=True loads it
+        try:
+            with np.errstate(all="ignore"), warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                v, f = read_mesh_arrays(path, lenient=True, notes=notes)
+                fixed = Mesh.create(v, f, name=str(path), repair=True, body=body, tolerances=tolerances,
+                                    check_self_intersection=check_self_intersection)
+        except PolydactylError:
+            raise exc from None
+        done = "; ".join(notes + list(fixed.repairs))
+        raise InvalidInputError(f"{exc}; repair=True (CLI: --repair) loads it, changing: {done}") from None
+    try:
+        m = Mesh.create(v, f, name=str(path), repair=repair, body=body, tolerances=tolerances,
+                        check_self_intersection=check_self_intersection)
+        if notes:
+            object.__setattr__(m, "repairs", tuple(notes) + m.repairs)
+        return m
+    except (DegenerateGeometryError, MultiBodyError) as exc:
+        if repair or (isinstance(exc, MultiBodyError) and body is not None):
             raise
         # say whether repair would load it, having tried (a refusal that only suggests it is a guess)
         msg = str(exc).replace(_REPAIR_HINT, "")
         try:
             with np.errstate(all="ignore"), warnings.catch_warnings():
                 warnings.simplefilter("ignore")  # trimesh's mass properties of a failed attempt
-                fixed = Mesh._create(v, f, str(path), body, tolerances, None, check_self_intersection, True,
-                                     True, repair=True)
+                fixed = Mesh._repaired(v, f, str(path), body, tolerances, None, check_self_intersection, True,
+                                       True)
         except (DegenerateGeometryError, InvalidInputError) as again:
             why = str(again).replace(f"{path}: ", "", 1)
-            raise DegenerateGeometryError(
-                f"{msg}; repair=True (CLI: --repair) does not fix it: {why}") from None
+            exc.args = (f"{msg}; repair=True (CLI: --repair) does not fix it: {why}",)
+            raise exc from None
         done = "; ".join(fixed.repairs) or "no change recorded"
-        raise DegenerateGeometryError(
-            f"{msg}; repair=True (CLI: --repair) loads it, changing: {done}") from None
+        whole = " the whole file" if isinstance(exc, MultiBodyError) else ""
+        exc.args = (f"{msg}; repair=True (CLI: --repair) loads{whole or ' it'}, changing: {done}",)
+        raise exc from None
