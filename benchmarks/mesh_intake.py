@@ -93,8 +93,10 @@ def main() -> None:
     default_ok = sum(r["default"] == "ok" for r in rows)
     repair_ok = sum(r["repair"] == "ok" for r in rows)
     refused = [r for r in rows if r["default"] != "ok"]
+    # a verdict, when given, must be right; and every refusal that repair fixes must say so
     wrong = [r["path"] for r in refused
-             if (r["says"] == "loads") != (r["repair"] == "ok") and r["default"] == "DegenerateGeometryError"]
+             if r["says"] != "neither" and (r["says"] == "loads") != (r["repair"] == "ok")]
+    silent = [r["path"] for r in refused if r["repair"] == "ok" and r["says"] != "loads"]
     neither = Counter(r["default"] for r in refused if r["says"] == "neither")
     repaired = [r for r in rows if r["repair"] == "ok" and r["default"] != "ok"]
     kinds = Counter(x.split(" (")[0].split(":")[0] for r in repaired for x in r["repairs"])
@@ -113,6 +115,7 @@ def main() -> None:
         "repairs_by_kind": dict(kinds.most_common()),
         "default_refusals_by_type": dict(Counter(r["default"] for r in refused)),
         "refusals_with_a_wrong_repair_verdict": wrong,
+        "rescued_by_repair_without_saying_so": silent,
         "refusals_with_no_repair_verdict_by_type": dict(neither),
         "slowest_repair_loads_s": sorted(([round(r["repair_s"], 1), r["path"]] for r in rows),
                                          reverse=True)[:10],

@@ -250,6 +250,43 @@ def test_face_pairs_equal_brute_force(spec, mu):
     assert np.all(fp.closure)
 
 
+@pytest.mark.parametrize("keep", [1, 7, 50])
+def test_best_pairs_kept_in_bounded_memory_are_the_ranking_head(keep):
+    """With ``top``, the kernel keeps only the best pairs (a heap): exactly the head of the full ranking."""
+    from polydactyl.synthesis.antipodal import _face_pairs
+
+    m = pd.load("ellipsoid:3,2,1").to_mesh(2)
+    T = np.ascontiguousarray(m._tri)
+    N = np.ascontiguousarray(m.inward_normals)
+    F = np.ascontiguousarray(m.faces)
+    th = float(np.arctan(0.4))
+    ai, aj, am, aseq, total, _ = _face_pairs(T, N, F, th, 10**6, False)
+    assert total == len(ai) > 10 * keep and np.array_equal(aseq, np.arange(total))
+    full = np.argsort(-am, kind="stable")[:keep]
+    bi, bj, bm, bseq, total2, _ = _face_pairs(T, N, F, th, keep, True)
+    assert total2 == total and len(bi) == keep
+    head = np.lexsort((bseq, -bm))
+    assert np.array_equal(bseq[head], full)
+    assert np.array_equal(bi[head], ai[full]) and np.array_equal(bj[head], aj[full])
+    assert np.array_equal(bm[head], am[full])
+    # the public call with ``top`` returns what the unbounded ranking gives
+    fp_top = antipodal_face_pairs(m, 0.4, top=5, finger_radius=0)
+    fp_all = antipodal_face_pairs(m, 0.4, finger_radius=0)
+    assert np.array_equal(fp_top.faces, fp_all.faces[:5]) and np.array_equal(fp_top.points, fp_all.points[:5])
+
+
+def test_thin_plates_are_pinched():
+    """Fingertip balls across an antipodal chord sit on opposite sides: a plate thinner than two radii has
+    pairs, every one with the balls (a radius outside each contact along its normal) at least 2r apart."""
+    plate = pd.load("box:2,2,0.02")
+    r = 0.1  # ten times the half thickness
+    fp = antipodal_face_pairs(plate, 0.5, top=4, finger_radius=r, clearance=0.0)
+    assert len(fp.points) == 4
+    for (a, b), (n1, n2) in zip(fp.points, fp.normals, strict=True):
+        assert np.linalg.norm(b - a) < 2 * r
+        assert np.linalg.norm((b - r * n2) - (a - r * n1)) >= 2 * r
+
+
 def test_box_face_pairs_closed_form():
     # opposite faces only: 3 face pairs x 2 x 2 triangles, for any mu > 0
     for mu in (0.05, 0.3):

@@ -60,8 +60,8 @@ def test_refusals_say_the_remesh_loads_them(tmp_path):
     f2 = np.vstack([f, np.asarray(tm2.faces) + len(v)])
     two = tmp_path / "two.obj"
     trimesh.Trimesh(v2, f2, process=False).export(two)
-    with pytest.raises(MultiBodyError, match=r"pick one .*repair=True \(CLI: --repair\) loads the whole "
-                                             r"file, changing: remeshed"):
+    with pytest.raises(MultiBodyError, match=r"pick one .*repair=True \(CLI: --repair\) loads it as one "
+                                             r"object, changing: remeshed"):
         pd.load(str(two))
     both = pd.load(str(two), repair=True)
     h = float(both.repairs[0].split("grid of cell ")[1].split(",")[0])

@@ -403,6 +403,9 @@ def _segment_gap(P0: FloatArray, P1: FloatArray, Q0: FloatArray, Q1: FloatArray)
     return np.asarray(np.linalg.norm(P0 + s[:, None] * d1 - (Q0 + t[:, None] * d2), axis=1))
 
 
+_GAP_CHUNK = 65_536
+
+
 def _triangle_gap(T1: FloatArray, T2: FloatArray) -> FloatArray:
     """Distance between triangles ``T1[i]`` and ``T2[i]`` (``(n, 3, 3)``) that do not cross.
 
@@ -548,7 +551,9 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
     T, _ = shrink_triangles(m, size.clearance, size.sharp_angle)
     # the narrowest chord between the two faces' admissible (clearance-shrunk) regions: a pair whose
     # centroids are farther apart than the stroke may still fit (opposite halves of a cube's faces)
-    cw = _triangle_gap(T[fp.faces[:, 0]], T[fp.faces[:, 1]])
+    # in chunks: the pairs can number millions, and each gap takes a few (n, 3) temporaries
+    cw = np.concatenate([_triangle_gap(T[fp.faces[s:s + _GAP_CHUNK, 0]], T[fp.faces[s:s + _GAP_CHUNK, 1]])
+                         for s in range(0, len(fp.faces), _GAP_CHUNK)])
     fits = np.flatnonzero((cw <= g.max_opening) & (cw >= g.min_opening))
     if not len(fits):
         raise InvalidInputError(

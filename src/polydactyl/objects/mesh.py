@@ -1016,6 +1016,7 @@ def _exact_union(v: FloatArray, f: IntArray) -> tuple[FloatArray | None, IntArra
 
 REMESH_CELLS = 64
 REMESH_MAX_DISTANCE = 0.05  # of the size: how far the remeshed surface may lie from the input's
+REMESH_FINE_WORK = 2e9  # grid points x faces up to which thin walls are remeshed on the finer grid
 
 
 def _remesh_winding(v: FloatArray, f: IntArray, cells: int = REMESH_CELLS
@@ -1028,8 +1029,10 @@ def _remesh_winding(v: FloatArray, f: IntArray, cells: int = REMESH_CELLS
     extent, the surface ``|w| = 1/2`` is extracted by marching cubes and simplified by manifold3d within a
     quarter cell. ``note`` records the grid and how far the new surface lies from the old (largest distance
     of its vertices). Returns ``(None, f, reason)`` when the extra is missing, or when the surface bounds no
-    solid: the result is empty, a shell thinner than a cell, or strays more than ``REMESH_MAX_DISTANCE`` of
-    the size from the input (near an open sheet ``|w|`` passes 1/2 in its pockets).
+    solid: the result is empty, a shell thinner than a quarter cell, or strays more than
+    ``REMESH_MAX_DISTANCE`` of the size from the input (near an open sheet ``|w|`` passes 1/2 in its
+    pockets). Walls thinner than two cells (twice the volume over the area) are remeshed once more on a grid
+    twice as fine, when its points times the faces are at most ``REMESH_FINE_WORK``.
     """
     try:
         import igl
@@ -1074,11 +1077,15 @@ def _remesh_winding(v: FloatArray, f: IntArray, cells: int = REMESH_CELLS
     cross = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
     volume = float(np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])).sum()) / 6.0
     area = 0.5 * float(np.linalg.norm(cross, axis=1).sum())
-    if volume < 0.5 * area * h:
+    if volume < area * h and cells < 2 * REMESH_CELLS and 8 * len(grid) * len(f) <= REMESH_FINE_WORK:
+        # thin walls (thinner than two cells, 2 volume / area): a grid twice as fine keeps them, where its
+        # winding numbers are affordable (the work bound is on sizes, so the result does not depend on time)
+        return _remesh_winding(v, f, 2 * cells)
+    if volume < 0.125 * area * h:
         # near an open sheet |w| reaches 1/2 on either side: what comes out is a shell thinner than a cell
-        return None, f, (f"remeshed as the solid of winding number >= 1/2, it is a shell thinner than a cell "
-                         f"({2 * volume / area:.3g} against {h:.3g}): the surface bounds no solid (an open "
-                         "sheet?)")
+        return None, f, (f"remeshed as the solid of winding number >= 1/2, it is a shell thinner than a "
+                         f"quarter cell ({2 * volume / area:.3g} against {h:.3g}): the surface bounds no "
+                         "solid (an open sheet?)")
     far = float(np.sqrt(igl.point_mesh_squared_distance(np.ascontiguousarray(V), np.ascontiguousarray(v),
                                                         np.ascontiguousarray(f))[0].max()))
     if far > REMESH_MAX_DISTANCE * size:
@@ -1519,6 +1526,6 @@ def load_mesh(
             exc.args = (f"{msg}; repair=True (CLI: --repair) does not fix it: {why}",)
             raise exc from None
         done = "; ".join(fixed.repairs) or "no change recorded"
-        whole = " the whole file" if isinstance(exc, MultiBodyError) else ""
-        exc.args = (f"{msg}; repair=True (CLI: --repair) loads{whole or ' it'}, changing: {done}",)
+        whole = " as one object" if isinstance(exc, MultiBodyError) else ""
+        exc.args = (f"{msg}; repair=True (CLI: --repair) loads it{whole}, changing: {done}",)
         raise exc from None

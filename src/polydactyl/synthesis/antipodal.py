@@ -1056,29 +1056,70 @@ def _face_pair_exact(A: FloatArray, B: FloatArray, na: FloatArray, nb: FloatArra
 
 
 @njit()
-def _record(oi: Any, oj: Any, om: Any, k: int, cap: int, i: int, j: int,
-            margin: float) -> int:  # pragma: no cover - numba
+def _record(oi: Any, oj: Any, om: Any, oseq: Any, k: int, cap: int, i: int, j: int, margin: float,
+            seq: int, best: bool) -> int:  # pragma: no cover - numba
+    """Store pair ``seq`` (found ``seq``-th): the first ``cap`` found, or with ``best`` the ``cap`` best.
+
+    ``best`` keeps a min-heap on (margin, later found first out): a full heap gives its worst pair's place
+    to a pair with a larger margin, so the ``cap`` kept are the first ``cap`` of the stable ranking by
+    decreasing margin of all the pairs found, whatever their number.
+    """
+    m32 = np.float32(margin)
     if k < cap:
         oi[k] = i
         oj[k] = j
-        om[k] = margin
+        om[k] = m32
+        oseq[k] = seq
+        if best:  # sift up
+            c = k
+            while c > 0:
+                p = (c - 1) // 2
+                if om[p] < om[c] or (om[p] == om[c] and oseq[p] > oseq[c]):
+                    break
+                oi[p], oi[c] = oi[c], oi[p]
+                oj[p], oj[c] = oj[c], oj[p]
+                om[p], om[c] = om[c], om[p]
+                oseq[p], oseq[c] = oseq[c], oseq[p]
+                c = p
         return k + 1
+    if not best or not m32 > om[0]:
+        return k
+    oi[0], oj[0], om[0], oseq[0] = i, j, m32, seq
+    c = 0
+    while True:  # sift down
+        a = 2 * c + 1
+        if a >= k:
+            break
+        b = a + 1
+        w = a
+        if b < k and (om[b] < om[a] or (om[b] == om[a] and oseq[b] > oseq[a])):
+            w = b
+        if om[c] < om[w] or (om[c] == om[w] and oseq[c] > oseq[w]):
+            break
+        oi[w], oi[c] = oi[c], oi[w]
+        oj[w], oj[c] = oj[c], oj[w]
+        om[w], om[c] = om[c], om[w]
+        oseq[w], oseq[c] = oseq[c], oseq[w]
+        c = w
     return k
 
 
 @njit()
-def _face_pairs(T: FloatArray, N: FloatArray, F: IntArray, theta: float,
-                cap: int) -> tuple[Any, Any, Any, int, int]:  # pragma: no cover - numba
+def _face_pairs(T: FloatArray, N: FloatArray, F: IntArray, theta: float, cap: int,
+                best: bool) -> tuple[Any, Any, Any, Any, int, int]:  # pragma: no cover - numba
     """All face pairs (i < j, no shared vertex) with a chord inside both friction cones.
 
     Candidates: faces whose reversed normal is within ``2 theta`` of ``n_i``, from a uniform 3D grid of the
     reversed normals (cells of the chord length ``2 sin(theta)``, the 27 around ``n_i``). Returns pair
-    indices, margins (theta minus the witness chord's larger angle), the count, and the exact tests run.
+    indices, margins (theta minus the witness chord's larger angle) and the order each was found in (at
+    most ``cap`` of them: the first found, or with ``best`` the best, see :func:`_record`), the count, and
+    the exact tests run.
     """
     nf = T.shape[0]
     oi = np.empty(cap, dtype=np.int32)
     oj = np.empty(cap, dtype=np.int32)
     om = np.empty(cap, dtype=np.float32)
+    oseq = np.empty(cap, dtype=np.int64)
     cos_t = np.cos(theta)
     sin_t = np.sin(theta)
     cos_2t = np.cos(2 * theta)
@@ -1151,8 +1192,9 @@ def _face_pairs(T: FloatArray, N: FloatArray, F: IntArray, theta: float,
                         cb = -(dx * nb[0] + dy * nb[1] + dz * nb[2]) / L
                         h = min(ca, cb)
                         if h >= cos_t:  # the centroid chord is a witness
+                            k = _record(oi, oj, om, oseq, k, cap, i, j, theta - np.arccos(min(h, 1.0)),
+                                        total, best)
                             total += 1
-                            k = _record(oi, oj, om, k, cap, i, j, theta - np.arccos(min(h, 1.0)))
                             continue
                         if L > rr:
                             # every chord is within asin(rr / L) of the centroid chord: reject if even the
@@ -1164,9 +1206,10 @@ def _face_pairs(T: FloatArray, N: FloatArray, F: IntArray, theta: float,
                         exact += 1
                         h, _, _ = _face_pair_exact(T[i], T[j], na, N[j])
                         if h >= cos_t:
+                            k = _record(oi, oj, om, oseq, k, cap, i, j, theta - np.arccos(min(h, 1.0)),
+                                        total, best)
                             total += 1
-                            k = _record(oi, oj, om, k, cap, i, j, theta - np.arccos(min(h, 1.0)))
-    return oi[:k], oj[:k], om[:k], total, exact
+    return oi[:k], oj[:k], om[:k], oseq[:k], total, exact
 
 
 @dataclass(frozen=True)
@@ -1235,7 +1278,7 @@ def face_pair_witness(mesh: Any, i: int, j: int, mu: float, triangles: FloatArra
 
 
 _WITNESS_SCAN = 20_000
-"""Most witness chords computed while looking for ones at least two finger radii long."""
+"""Most witness chords computed while looking for ones whose fingertip balls do not overlap."""
 
 
 def antipodal_face_pairs(mesh: Any, mu: float, *, top: int | None = None, cap: int = 5_000_000,
@@ -1261,9 +1304,11 @@ def antipodal_face_pairs(mesh: Any, mu: float, *, top: int | None = None, cap: i
     cap : int
         Most pairs stored (all are counted in ``total``).
     finger_radius : float, optional
-        Fingertip radius: witness chords shorter than two radii are dropped (the ranking is scanned until
-        ``top`` long ones are found). Default (``None``): 4% of the mesh's largest radius, as on the command
-        line (:mod:`polydactyl.fingers`); ``0``: point fingers.
+        Fingertip radius: pairs whose fingertip balls (centred a radius outside the witness chord's ends,
+        along the normals) would overlap are dropped (the ranking is scanned until ``top`` pass). Across an
+        antipodal chord the balls are about the chord plus two radii apart, so thin parts can be pinched.
+        Default (``None``): 4% of the mesh's largest radius, as on the command line
+        (:mod:`polydactyl.fingers`); ``0``: point fingers.
     clearance : float, optional
         Keep contacts this far from the sharp edges (default: the finger radius): each triangle is first
         drawn toward its centroid (:func:`polydactyl.fingers.shrink_triangles`, conservative near corners),
@@ -1296,22 +1341,28 @@ def antipodal_face_pairs(mesh: Any, mu: float, *, top: int | None = None, cap: i
         T, fac = shrink_triangles(m, size.clearance, size.sharp_angle)
         live = np.flatnonzero(fac > 1e-9)
         T = np.ascontiguousarray(T)
-    oi, oj, om, total, exact = _face_pairs(np.ascontiguousarray(T[live]), np.ascontiguousarray(N[live]),
-                                           np.ascontiguousarray(F[live]), theta, int(cap))
+    # with ``top``, only the best pairs are looked at (the witness scan reads at most _WITNESS_SCAN of the
+    # ranking): keep that many best, in memory independent of how many pairs there are
+    keep = int(cap) if top is None else min(int(cap), max(top, _WITNESS_SCAN))
+    oi, oj, om, oseq, total, exact = _face_pairs(np.ascontiguousarray(T[live]), np.ascontiguousarray(N[live]),
+                                                 np.ascontiguousarray(F[live]), theta, keep, top is not None)
     oi, oj = live[oi], live[oj]
-    rank = np.argsort(-om, kind="stable")
+    rank = np.lexsort((oseq, -om))  # by decreasing margin, then in the order found (a stable sort)
     want = top if top is not None else 100
     if size.radius > 0:
-        # witness chords shorter than two radii are dropped, so the scan goes down the ranking until it has
-        # ``want`` long ones (a thin part's best pairs can all be too short while thicker parts have pairs)
+        # the two fingertip balls, centred a radius outside the surface along the normals, must not overlap
+        # (the spacing rule, exactly): pairs whose witness chord fails are dropped, so the scan goes down the
+        # ranking until it has ``want`` that pass. Across an antipodal chord the balls sit on opposite sides
+        # and are the chord plus about two radii apart, so a thin plate can be pinched
         oi, oj, om = oi[rank].astype(np.int64), oj[rank].astype(np.int64), om[rank].astype(np.float64)
         got: list[int] = []
         wit: list[FloatArray] = []
         scan = min(len(oi), _WITNESS_SCAN)
         t = 0
+        r = size.radius
         while t < scan and len(got) < want:
             _, w, _ = face_pair_witness(m, int(oi[t]), int(oj[t]), mu, T)
-            if np.linalg.norm(w[1] - w[0]) >= 2 * size.radius:
+            if np.linalg.norm((w[1] - r * N[oj[t]]) - (w[0] - r * N[oi[t]])) >= 2 * r:
                 got.append(t)
                 wit.append(w)
             t += 1
