@@ -132,13 +132,22 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="the two smallest sizes of each case only")
     ap.add_argument("--out", default=str(RESULTS / "memory_audit.json"))
+    ap.add_argument("--only", default=None,
+                    help="measure only the cases whose name contains this text, keeping the others' rows")
     args = ap.parse_args()
     results: dict[str, object] = {
         "benchmark": "memory audit: peak RSS growth against input size, one fresh interpreter per point",
         "machine": {"python": platform.python_version(), "processor": platform.machine()},
         "cases": [],
     }
+    old = {}
+    if args.only is not None and Path(args.out).is_file():
+        old = {c["function"]: c for c in json.loads(Path(args.out).read_text(encoding="utf-8"))["cases"]}
     for name, (unit, sizes, code) in CASES.items():
+        if args.only is not None and args.only not in name:
+            if name in old:
+                results["cases"].append(old[name])  # type: ignore[union-attr]
+            continue
         sizes = sizes[:2] if args.quick else sizes
         points = []
         for n in sizes:
