@@ -380,8 +380,10 @@ class Mesh:
             Used in messages.
         repair : bool
             Merge nearby vertices, drop degenerate faces, fill small holes, fix winding and inversion;
-            ``repairs`` lists what changed. Without it any defect raises. A mesh that loads as given is
-            returned as given: repair never refuses what the default loads.
+            when that still leaves it refused (and ``body`` is None or "union"), remesh the solid of
+            generalized winding number >= 1/2 (:func:`_remesh_winding`, the ``meshes`` extra). ``repairs``
+            lists what changed. Without it any defect raises. A mesh that loads as given is returned as
+            given: repair never refuses what the default loads.
         body : int, "largest", "union" or None
             For multi-body input: which body (indices are largest-volume first), or ``"union"``: the
             bodies' union as one solid (manifold3d's mesh booleans; inward-facing bodies are turned outward
@@ -459,7 +461,7 @@ class Mesh:
                                 True, exact_union, repair=False)
         except PolydactylError as exc2:
             reason = str(exc2)[len(name) + 2:] if str(exc2).startswith(f"{name}: ") else str(exc2)
-            first.args = (f"{first}; remeshed as the solid of winding number >= 1/2 it is no valid solid "
+            first.args = (f"{first}; remeshed as the solid of winding number >= 1/2, it is no valid solid "
                           f"either: {reason}",)
             raise first from None
         model = "solid of winding number >= 1/2, remeshed"
