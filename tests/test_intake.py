@@ -134,3 +134,38 @@ def test_capsules_are_their_cylinder_and_spheres(tmp_path):
     lo, hi = o.vertices.min(axis=0), o.vertices.max(axis=0)
     assert lo[0] == pytest.approx(0.1 - L / 2 - r) and hi[0] == pytest.approx(0.1 + L / 2 + r)
     assert np.all(hi[1:] <= r + 1e-12) and np.all(hi[1:] >= 0.95 * r)
+
+
+def test_fix_winding_matches_trimesh():
+    """Our compiled winding fix against trimesh's networkx traversal: the same faces on a connected surface;
+    per component the same or all reversed (each keeps its own first face's winding) on several."""
+    from polydactyl.objects.mesh import _face_labels, _fix_winding
+
+    rng = np.random.default_rng(3)
+    parts = [trimesh.creation.icosphere(2), trimesh.creation.torus(1.0, 0.3),
+             trimesh.creation.box(extents=(1, 2, 3))]
+    for tm in parts:
+        f = np.asarray(tm.faces).copy()
+        flip = rng.random(len(f)) < 0.4
+        f[flip] = f[flip][:, ::-1]
+        bad = trimesh.Trimesh(tm.vertices, f, process=False)
+        ref = bad.copy()
+        trimesh.repair.fix_winding(ref)
+        ours = _fix_winding(f, np.asarray(bad.face_adjacency))
+        assert np.array_equal(ours, np.asarray(ref.faces))
+        assert trimesh.Trimesh(tm.vertices, ours, process=False).is_winding_consistent
+    # three components at once
+    v = np.vstack([np.asarray(p.vertices) + [4.0 * k, 0, 0] for k, p in enumerate(parts)])
+    offs = np.cumsum([0] + [len(p.vertices) for p in parts])
+    f = np.vstack([np.asarray(p.faces) + offs[k] for k, p in enumerate(parts)])
+    flip = rng.random(len(f)) < 0.4
+    f[flip] = f[flip][:, ::-1]
+    bad = trimesh.Trimesh(v, f, process=False)
+    ref = bad.copy()
+    trimesh.repair.fix_winding(ref)
+    ours = _fix_winding(f, np.asarray(bad.face_adjacency))
+    lab, n = _face_labels(f, len(v))
+    assert n == 3
+    for c in range(n):
+        a, b = ours[lab == c], np.asarray(ref.faces)[lab == c]
+        assert np.array_equal(a, b) or np.array_equal(a, b[:, ::-1])

@@ -460,9 +460,8 @@ class Mesh:
                 m = cls._create(V, F, name, body, tolerances, analytic_exceptional, check_self_intersection,
                                 True, exact_union, repair=False)
         except PolydactylError as exc2:
-            reason = str(exc2)[len(name) + 2:] if str(exc2).startswith(f"{name}: ") else str(exc2)
             first.args = (f"{first}; remeshed as the solid of winding number >= 1/2, it is no valid solid "
-                          f"either: {reason}",)
+                          f"either: {_reason(exc2, name)}",)
             raise first from None
         model = "solid of winding number >= 1/2, remeshed"
         if m.model != "as given":
@@ -523,9 +522,8 @@ class Mesh:
                 m = cls._validated(V, F, name, repair, body, tolerances, analytic_exceptional,
                                    check_self_intersection, inner, parts_ok=True)
             except PolydactylError as exc2:
-                reason = str(exc2)[len(name) + 2:] if str(exc2).startswith(f"{name}: ") else str(exc2)
                 exc.args = (f"{exc}; the exact union of the solid it bounds is no valid solid either: "
-                            f"{reason}",)
+                            f"{_reason(exc2, name)}",)
                 raise exc from None
         extra = [f"took the exact union of the solid the surface bounds (points of winding number >= 1; "
                  f"libigl's CGAL booleans): crossings and degenerate faces resolved, {len(f)} -> "
@@ -1016,6 +1014,12 @@ def _exact_union(v: FloatArray, f: IntArray) -> tuple[FloatArray | None, IntArra
     return V, F, ""
 
 
+def _reason(exc: Exception, name: str) -> str:
+    """An error's message without the ``name: `` it starts with (to quote it after another one's)."""
+    msg = str(exc)
+    return msg[len(name) + 2:] if msg.startswith(f"{name}: ") else msg
+
+
 REMESH_CELLS = 64
 REMESH_MAX_DISTANCE = 0.05  # of the size: how far the remeshed surface may lie from the input's
 REMESH_FINE_WORK = 2e9  # grid points x faces up to which thin walls are remeshed on the finer grid
@@ -1344,7 +1348,9 @@ def _repair(v: FloatArray, f: IntArray, tol: Tolerances, repairs: list[str]) -> 
             repairs.append(f"closed {n_loops} holes ({n_edges} boundary edges) with triangle fans about "
                            "their centroids")
     if not tm.is_winding_consistent:
-        trimesh.repair.fix_winding(tm)
+        adjacency = np.asarray(tm.face_adjacency, dtype=np.int64)
+        wound = _fix_winding(np.asarray(tm.faces, dtype=np.int64), adjacency)
+        tm = trimesh.Trimesh(np.asarray(tm.vertices), wound, process=False, validate=False)
         repairs.append("made the face winding consistent")
     if tm.is_watertight and tm.volume < 0:
         tm.invert()
@@ -1352,6 +1358,78 @@ def _repair(v: FloatArray, f: IntArray, tol: Tolerances, repairs: list[str]) -> 
     if len(tm.faces) != nf0 and not repairs:
         repairs.append(f"face count changed from {nf0} to {len(tm.faces)}")
     return np.asarray(tm.vertices, dtype=np.float64), np.asarray(tm.faces, dtype=np.int64)
+
+
+@njit()
+def _orient(F: IntArray, nbr: IntArray, ptr: IntArray, order: IntArray) -> int:  # pragma: no cover - numba
+    """Wind faces consistently, breadth-first from each component's first face in ``order``.
+
+    A face whose edge shared with the face it is reached from runs the same way is reversed. Returns the
+    number reversed.
+    """
+    n = F.shape[0]
+    seen = np.zeros(n, dtype=np.bool_)
+    queue = np.empty(n, dtype=np.int64)
+    flipped = 0
+    for s in order:
+        if seen[s]:
+            continue
+        seen[s] = True
+        head = 0
+        tail = 1
+        queue[0] = s
+        while head < tail:
+            p = queue[head]
+            head += 1
+            for t in range(ptr[p], ptr[p + 1]):
+                c = nbr[t]
+                if seen[c]:
+                    continue
+                seen[c] = True
+                queue[tail] = c
+                tail += 1
+                done = False
+                for a in range(3):
+                    u0 = F[p, a]
+                    u1 = F[p, (a + 1) % 3]
+                    for b in range(3):
+                        w0 = F[c, b]
+                        w1 = F[c, (b + 1) % 3]
+                        if (u0 == w0 and u1 == w1) or (u0 == w1 and u1 == w0):
+                            if u0 == w0:
+                                x = F[c, 0]
+                                F[c, 0] = F[c, 2]
+                                F[c, 2] = x
+                                flipped += 1
+                            done = True
+                            break
+                    if done:
+                        break
+    return flipped
+
+
+def _fix_winding(faces: IntArray, adjacency: IntArray) -> IntArray:
+    """Faces wound consistently across the edges two faces share, as ``trimesh.repair.fix_winding`` does.
+
+    The same breadth-first traversal over the face adjacency, each face reversed when its shared edge runs as
+    in the face it is reached from, each component keeping its first face's winding, in compiled code (the
+    networkx traversal took 20-40 s on 10^5-face robot meshes). On a component that can be wound
+    consistently the result is trimesh's, up to a flip of the whole component (its first face may differ);
+    on one that cannot, both leave some edge unmatched and the validation refuses it.
+    """
+    F = np.array(faces, dtype=np.int64)
+    if len(adjacency) == 0:
+        return F
+    src = np.empty(2 * len(adjacency), dtype=np.int64)
+    dst = np.empty_like(src)
+    src[0::2], src[1::2] = adjacency[:, 0], adjacency[:, 1]
+    dst[0::2], dst[1::2] = adjacency[:, 1], adjacency[:, 0]
+    nbr = np.ascontiguousarray(dst[np.argsort(src, kind="stable")])
+    ptr = np.zeros(len(F) + 1, dtype=np.int64)
+    np.add.at(ptr, src + 1, 1)
+    nodes, first = np.unique(src, return_index=True)
+    _orient(F, nbr, np.cumsum(ptr), np.ascontiguousarray(nodes[np.argsort(first, kind="stable")]))
+    return F
 
 
 def _fan_fill(v: FloatArray, f: IntArray) -> tuple[FloatArray, IntArray, int, int]:

@@ -1056,6 +1056,15 @@ def _face_pair_exact(A: FloatArray, B: FloatArray, na: FloatArray, nb: FloatArra
 
 
 @njit()
+def _swap(oi: Any, oj: Any, om: Any, oseq: Any, a: int, b: int) -> None:  # pragma: no cover - numba
+    """Exchange stored pairs ``a`` and ``b``."""
+    oi[a], oi[b] = oi[b], oi[a]
+    oj[a], oj[b] = oj[b], oj[a]
+    om[a], om[b] = om[b], om[a]
+    oseq[a], oseq[b] = oseq[b], oseq[a]
+
+
+@njit()
 def _record(oi: Any, oj: Any, om: Any, oseq: Any, k: int, cap: int, i: int, j: int, margin: float,
             seq: int, best: bool) -> int:  # pragma: no cover - numba
     """Store pair ``seq`` (found ``seq``-th): the first ``cap`` found, or with ``best`` the ``cap`` best.
@@ -1076,10 +1085,7 @@ def _record(oi: Any, oj: Any, om: Any, oseq: Any, k: int, cap: int, i: int, j: i
                 p = (c - 1) // 2
                 if om[p] < om[c] or (om[p] == om[c] and oseq[p] > oseq[c]):
                     break
-                oi[p], oi[c] = oi[c], oi[p]
-                oj[p], oj[c] = oj[c], oj[p]
-                om[p], om[c] = om[c], om[p]
-                oseq[p], oseq[c] = oseq[c], oseq[p]
+                _swap(oi, oj, om, oseq, p, c)
                 c = p
         return k + 1
     if not best or not m32 > om[0]:
@@ -1096,10 +1102,7 @@ def _record(oi: Any, oj: Any, om: Any, oseq: Any, k: int, cap: int, i: int, j: i
             w = b
         if om[c] < om[w] or (om[c] == om[w] and oseq[c] > oseq[w]):
             break
-        oi[w], oi[c] = oi[c], oi[w]
-        oj[w], oj[c] = oj[c], oj[w]
-        om[w], om[c] = om[c], om[w]
-        oseq[w], oseq[c] = oseq[c], oseq[w]
+        _swap(oi, oj, om, oseq, w, c)
         c = w
     return k
 
