@@ -463,12 +463,7 @@ class Mesh:
             first.args = (f"{first}; remeshed as the solid of winding number >= 1/2, it is no valid solid "
                           f"either: {_reason(exc2, name)}",)
             raise first from None
-        model = "solid of winding number >= 1/2, remeshed"
-        if m.model != "as given":
-            model += f" ({m.model})"
-        object.__setattr__(m, "repairs", (note,) + m.repairs)
-        object.__setattr__(m, "model", model)
-        return m
+        return _as_model(m, "solid of winding number >= 1/2, remeshed", [note])
 
     @classmethod
     def _create(cls, vertices: ArrayLike, faces: ArrayLike, name: str, body: int | str | None,
@@ -528,12 +523,7 @@ class Mesh:
         extra = [f"took the exact union of the solid the surface bounds (points of winding number >= 1; "
                  f"libigl's CGAL booleans): crossings and degenerate faces resolved, {len(f)} -> "
                  f"{len(m.faces)} faces" + (f"; {note}" if note else "")]
-        model = "exact union of the solid it bounds"
-        if m.model != "as given":
-            model += f" ({m.model})"
-        object.__setattr__(m, "repairs", tuple(repairs + extra) + m.repairs)
-        object.__setattr__(m, "model", model)
-        return m
+        return _as_model(m, "exact union of the solid it bounds", repairs + extra)
 
     @classmethod
     def _validated(cls, v: FloatArray, f: IntArray, name: str, repair: bool, body: int | str | None,
@@ -1012,6 +1002,15 @@ def _exact_union(v: FloatArray, f: IntArray) -> tuple[FloatArray | None, IntArra
             return V, F, (f"filled {int(cav.sum())} cavities inside it (volume "
                           f"{-float(vols[cav].sum()):.3g}): no finger reaches them")
     return V, F, ""
+
+
+def _as_model(m: Mesh, model: str, repairs: list[str]) -> Mesh:
+    """``m`` labelled as built by a last-resort ``model`` (its own model in brackets), ``repairs`` first."""
+    if m.model != "as given":
+        model += f" ({m.model})"
+    object.__setattr__(m, "repairs", tuple(repairs) + m.repairs)
+    object.__setattr__(m, "model", model)
+    return m
 
 
 def _reason(exc: Exception, name: str) -> str:
