@@ -169,3 +169,71 @@ def test_fix_winding_matches_trimesh():
     for c in range(n):
         a, b = ours[lab == c], np.asarray(ref.faces)[lab == c]
         assert np.array_equal(a, b) or np.array_equal(a, b[:, ::-1])
+
+
+def _thin_walled_cup():
+    """An open cup (an annulus of wall 0.02 thick, open at the top) with a hole in its bottom face."""
+    outer = trimesh.creation.cylinder(radius=1.0, height=2.0, sections=48)
+    inner = trimesh.creation.cylinder(radius=0.98, height=2.0, sections=48)
+    inner.apply_translation([0, 0, 0.02])
+    cup = outer.difference(inner, engine="manifold")
+    v, f = np.asarray(cup.vertices), np.asarray(cup.faces)
+    top = v[f].max(axis=1)[:, 2] < v[:, 2].max() - 1e-9  # drop the faces of the rim: open at the top
+    return v, f[top][5:]  # and a few bottom faces: a hole
+
+
+@pytest.mark.parametrize("shape", ["fin", "cup"])
+def test_coarse_to_fine_winding_numbers_give_the_full_grid_surface(monkeypatch, shape):
+    """The winding numbers evaluated near the surface only give marching cubes the full grid's input: the
+    same signs everywhere and the same values at both ends of every sign-changing edge, so the same remesh."""
+    import igl
+
+    from polydactyl.objects import mesh as M
+
+    v, f = _box_with_fin() if shape == "fin" else _thin_walled_cup()
+    v, f = np.ascontiguousarray(v, dtype=float), np.ascontiguousarray(f, dtype=np.int64)
+    lo, hi = v.min(axis=0), v.max(axis=0)
+    h = float((hi - lo).max()) / 128
+    o = lo - 2 * h
+    n = np.ceil((hi + 2 * h - o) / h).astype(np.int64) + 1
+    g = M._winding_field(igl, v, f, o, h, n, 1)
+    monkeypatch.setattr(M, "WINDING_DIRECT_POINTS", 10 ** 12)
+    full = M._winding_field(igl, v, f, o, h, n, 1)
+    assert np.array_equal(g > 0, full > 0)
+    for ax in range(3):
+        a, b = [slice(None)] * 3, [slice(None)] * 3
+        a[ax], b[ax] = slice(0, -1), slice(1, None)
+        change = (full[tuple(a)] > 0) != (full[tuple(b)] > 0)
+        assert change.any()
+        assert np.array_equal(g[tuple(a)][change], full[tuple(a)][change])
+        assert np.array_equal(g[tuple(b)][change], full[tuple(b)][change])
+    # far from the surface only a share of the points was evaluated (interpolated values differ there)
+    assert (g != full).mean() > 0.3
+    monkeypatch.setattr(M, "WINDING_DIRECT_POINTS", 32 ** 3)
+    M._SOLID_MEMO.clear()
+    a1 = M._remesh_of(igl, v, f, 64)
+    monkeypatch.setattr(M, "WINDING_DIRECT_POINTS", 10 ** 12)
+    a2 = M._remesh_of(igl, v, f, 64)
+    assert a1[2] == a2[2] and np.array_equal(a1[0], a2[0]) and np.array_equal(a1[1], a2[1])
+
+
+def test_a_refused_load_computes_the_exact_union_and_the_remesh_once(monkeypatch):
+    """The refusal's verdict on repair meets the same surface as the default load: remembered, not redone;
+    what is remembered cannot be changed through the arrays handed out."""
+    from polydactyl.objects import mesh as M
+
+    calls: list[str] = []
+    union, remesh = M._exact_union_of, M._remesh_of
+    monkeypatch.setattr(M, "_exact_union_of", lambda *a: (calls.append("union"), union(*a))[1])
+    monkeypatch.setattr(M, "_remesh_of", lambda *a: (calls.append("remesh"), remesh(*a))[1])
+    M._SOLID_MEMO.clear()
+    v, f = _box_with_fin()
+    m1 = Mesh.create(v, f, repair=True)
+    m2 = Mesh.create(v, f, repair=True)
+    assert calls.count("remesh") == 1
+    assert np.array_equal(m1.vertices, m2.vertices) and m1.repairs == m2.repairs
+    V, F, note = M._remesh_winding(v, f)
+    kept = V.copy()
+    V[:] = 0.0
+    assert np.array_equal(M._remesh_winding(v, f)[0], kept) and np.abs(kept).max() > 0
+    assert calls.count("remesh") == 1

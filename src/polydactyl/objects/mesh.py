@@ -13,8 +13,11 @@ counter-clockwise in ``(u, v)`` — the parametrisation of Ponce et al. (1993).
 
 from __future__ import annotations
 
+import hashlib
 import os
 import warnings
+from collections import OrderedDict
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -965,17 +968,50 @@ def _winding_closed(f: IntArray) -> bool:
     return bool(np.array_equal(a, b))
 
 
-def _exact_union(v: FloatArray, f: IntArray) -> tuple[FloatArray | None, IntArray, str]:
+_Solid = tuple[FloatArray | None, IntArray, str]
+_SOLID_MEMO: OrderedDict[tuple[str, bytes], _Solid] = OrderedDict()
+_SOLID_MEMO_SIZE = 4
+
+
+def _memo_solid(kind: str, v: FloatArray, f: IntArray, compute: Callable[[], _Solid], *key: object) -> _Solid:
+    """``compute()``, remembered for the last few surfaces by their bytes (``kind`` and ``key`` complete it).
+
+    A refused default load tries the repair to say whether it would help, and the repair meets the same
+    surface again when it changes nothing (or a URDF's links share a mesh): the exact union and the remesh,
+    seconds each, run once. The arrays handed out are copies, so no caller can change what is remembered.
+    """
+    h = hashlib.blake2b(digest_size=20)
+    for a in (np.ascontiguousarray(v, dtype=np.float64), np.ascontiguousarray(f, dtype=np.int64)):
+        h.update(repr(a.shape).encode())
+        h.update(a.tobytes())
+    h.update(repr(key).encode())
+    k = (kind, h.digest())
+    if k in _SOLID_MEMO:
+        _SOLID_MEMO.move_to_end(k)
+    else:
+        _SOLID_MEMO[k] = compute()
+        while len(_SOLID_MEMO) > _SOLID_MEMO_SIZE:
+            _SOLID_MEMO.popitem(last=False)
+    V, F, note = _SOLID_MEMO[k]
+    return (None if V is None else V.copy()), F.copy(), note
+
+
+def _exact_union(v: FloatArray, f: IntArray) -> _Solid:
     """The solid a winding-closed surface bounds (winding number >= 1), by libigl's exact CGAL booleans.
 
     Returns ``(V, F, note)`` (``note`` says what was filled, or is empty) or ``(None, f, reason)`` (the
-    ``meshes`` extra missing, or the boolean failed).
+    ``meshes`` extra missing, or the boolean failed). Remembered for the last few surfaces.
     """
     try:
         from igl.copyleft import cgal
     except ImportError:
         return None, f, ("the exact union of the solid it bounds would resolve this: pip install "
                          "'polydactyl[meshes]' (libigl, whose CGAL booleans are GPL-licensed)")
+    return _memo_solid("union", v, f, lambda: _exact_union_of(cgal, v, f))
+
+
+def _exact_union_of(cgal: Any, v: FloatArray, f: IntArray) -> _Solid:
+    """:func:`_exact_union`, computed with libigl's ``cgal`` module."""
     try:
         V, F, _ = cgal.mesh_boolean(np.ascontiguousarray(v, dtype=np.float64),
                                     np.ascontiguousarray(f, dtype=np.int64),
@@ -1024,8 +1060,17 @@ REMESH_MAX_DISTANCE = 0.05  # of the size: how far the remeshed surface may lie 
 REMESH_FINE_WORK = 2e9  # grid points x faces up to which thin walls are remeshed on the finer grid
 
 
-def _remesh_winding(v: FloatArray, f: IntArray, cells: int = REMESH_CELLS
-                    ) -> tuple[FloatArray | None, IntArray, str]:
+def _remesh_winding(v: FloatArray, f: IntArray, cells: int = REMESH_CELLS) -> _Solid:
+    """:func:`_remesh_of`, remembered for the last few surfaces."""
+    try:
+        import igl
+    except ImportError:
+        return None, f, ("remeshing it as the solid of winding number >= 1/2 would resolve this: pip install "
+                         "'polydactyl[meshes]' (libigl)")
+    return _memo_solid("remesh", v, f, lambda: _remesh_of(igl, v, f, cells), cells)
+
+
+def _remesh_of(igl: Any, v: FloatArray, f: IntArray, cells: int) -> _Solid:
     """The solid of generalized winding number ``|w| >= 1/2`` of a surface, remeshed: ``(V, F, note)``.
 
     ``w`` is Jacobson et al.'s (2013) generalized winding number of the faces (libigl's fast version, the
@@ -1036,14 +1081,10 @@ def _remesh_winding(v: FloatArray, f: IntArray, cells: int = REMESH_CELLS
     of its vertices). Returns ``(None, f, reason)`` when the extra is missing, or when the surface bounds no
     solid: the result is empty, a shell thinner than a quarter cell, or strays more than
     ``REMESH_MAX_DISTANCE`` of the size from the input (near an open sheet ``|w|`` passes 1/2 in its
-    pockets). Walls thinner than two cells (twice the volume over the area) are remeshed once more on a grid
-    twice as fine, when its points times the faces are at most ``REMESH_FINE_WORK``.
+    pockets). Walls thinner than two cells (twice the volume over the area), or an empty result, are
+    remeshed once more on a grid twice as fine, when its points times the faces are at most
+    ``REMESH_FINE_WORK``.
     """
-    try:
-        import igl
-    except ImportError:
-        return None, f, ("remeshing it as the solid of winding number >= 1/2 would resolve this: pip install "
-                         "'polydactyl[meshes]' (libigl)")
     import manifold3d
 
     lo, hi = v.min(axis=0), v.max(axis=0)
@@ -1053,13 +1094,17 @@ def _remesh_winding(v: FloatArray, f: IntArray, cells: int = REMESH_CELLS
     h = size / cells
     lo = lo - 2.0 * h
     n = np.maximum(np.ceil((hi + 2.0 * h - lo) / h).astype(np.int64) + 1, 4)
+    v = np.ascontiguousarray(v, dtype=np.float64)
+    f = np.ascontiguousarray(f, dtype=np.int64)
+    g = _winding_field(igl, v, f, lo, h, n, 1)
     axes = [lo[i] + h * np.arange(n[i]) for i in range(3)]
     Z, Y, X = np.meshgrid(axes[2], axes[1], axes[0], indexing="ij")  # x fastest, as marching_cubes wants
     grid = np.ascontiguousarray(np.c_[X.ravel(), Y.ravel(), Z.ravel()])
-    w = igl.fast_winding_number(np.ascontiguousarray(v), np.ascontiguousarray(f), grid)
-    V, F, _ = igl.marching_cubes(np.ascontiguousarray(0.5 - np.abs(w)), grid, int(n[0]), int(n[1]), int(n[2]),
-                                 0.0)
+    V, F, _ = igl.marching_cubes(np.ascontiguousarray(g.ravel()), grid, int(n[0]), int(n[1]), int(n[2]), 0.0)
+    fine = cells < 2 * REMESH_CELLS and 8 * g.size * len(f) <= REMESH_FINE_WORK
     if len(F) < 4:
+        if fine:
+            return _remesh_of(igl, v, f, 2 * cells)  # walls thinner than a cell, which the grid missed?
         return None, f, ("remeshed as the solid of winding number >= 1/2, it is empty (an open sheet bounds "
                          "none)")
     V = np.asarray(V, dtype=np.float64)
@@ -1082,10 +1127,10 @@ def _remesh_winding(v: FloatArray, f: IntArray, cells: int = REMESH_CELLS
     cross = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
     volume = float(np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])).sum()) / 6.0
     area = 0.5 * float(np.linalg.norm(cross, axis=1).sum())
-    if volume < area * h and cells < 2 * REMESH_CELLS and 8 * len(grid) * len(f) <= REMESH_FINE_WORK:
+    if volume < area * h and fine:
         # thin walls (thinner than two cells, 2 volume / area): a grid twice as fine keeps them, where its
         # winding numbers are affordable (the work bound is on sizes, so the result does not depend on time)
-        return _remesh_winding(v, f, 2 * cells)
+        return _remesh_of(igl, v, f, 2 * cells)
     if volume < 0.125 * area * h:
         # near an open sheet |w| reaches 1/2 on either side: what comes out is a shell thinner than a cell
         return None, f, (f"remeshed as the solid of winding number >= 1/2, it is a shell thinner than a "
@@ -1104,6 +1149,103 @@ def _remesh_winding(v: FloatArray, f: IntArray, cells: int = REMESH_CELLS
             f"surface lies within {far:.3g} ({far / size:.1%} of the size) of the old, and features thinner "
             "than a cell are lost")
     return np.ascontiguousarray(V), np.ascontiguousarray(F), note
+
+
+WINDING_DIRECT_POINTS = 32 ** 3  # grids up to this many points get every winding number directly
+
+
+def _winding_field(igl: Any, v: FloatArray, f: IntArray, o: FloatArray, h: float, n: IntArray,
+                   s: int) -> FloatArray:
+    """``0.5 - |w|`` at the grid points ``o + h * (s * i)``, ``i < n`` per axis, shaped ``n[::-1]``.
+
+    Coarse to fine, so that only the points near the surface ``|w| = 1/2`` are evaluated: the values of the
+    grid of twice the stride come first (recursively; directly up to ``WINDING_DIRECT_POINTS``), then this
+    grid's points are evaluated in the coarse cells whose corners disagree in sign and within one of this
+    grid's cells of the faces, and everywhere else interpolated from the coarse corners, which agree in sign.
+    Last, wherever the sign changes along a grid edge with an interpolated end, that end is evaluated too,
+    until every such edge has both ends evaluated. Marching cubes reads only the signs and the values at the
+    ends of sign-changing edges, so the surface it extracts is the one of the full grid, unless the surface
+    ``|w| = 1/2`` enters a coarse cell away from the faces without crossing one of its corners or an
+    evaluated point (``w`` is harmonic off the faces, so a component of ``|w| > 1/2`` reaches the faces;
+    checked against the full grid on every remesh of the pybullet_data corpus).
+    """
+    def at(mask: np.ndarray) -> FloatArray:
+        z, y, x = np.nonzero(mask)
+        q = np.ascontiguousarray(np.c_[o[0] + h * (s * x), o[1] + h * (s * y), o[2] + h * (s * z)])
+        return 0.5 - np.abs(np.asarray(igl.fast_winding_number(v, f, q), dtype=np.float64))
+
+    shape = tuple(int(k) for k in n[::-1])
+    if int(np.prod(n)) <= WINDING_DIRECT_POINTS:
+        return at(np.ones(shape, dtype=bool)).reshape(shape)
+    m = n // 2 + 1  # the coarse points 2 i cover this grid's 0 .. n - 1
+    G = _winding_field(igl, v, f, o, h, m, 2 * s)
+    # this grid's values interpolated from the coarse corners, axis by axis
+    g = G
+    for ax in range(3):
+        lo_, hi_ = [slice(None)] * 3, [slice(None)] * 3
+        lo_[ax], hi_[ax] = slice(0, -1), slice(1, None)
+        mid = 0.5 * (g[tuple(lo_)] + g[tuple(hi_)])
+        out_shape = list(g.shape)
+        out_shape[ax] = 2 * g.shape[ax] - 1
+        up = np.empty(out_shape)
+        ev, od = [slice(None)] * 3, [slice(None)] * 3
+        ev[ax], od[ax] = slice(0, None, 2), slice(1, None, 2)
+        up[tuple(ev)] = g
+        up[tuple(od)] = mid
+        g = up
+    g = np.ascontiguousarray(g[:shape[0], :shape[1], :shape[2]])
+    # coarse cells to evaluate: corners of both signs, or within a cell of the faces
+    pos = (G > 0).astype(np.int8)
+    corners = sum(pos[dz:pos.shape[0] - 1 + dz, dy:pos.shape[1] - 1 + dy, dx:pos.shape[2] - 1 + dx]
+                  for dz in (0, 1) for dy in (0, 1) for dx in (0, 1))
+    cells = (corners > 0) & (corners < 8)
+    # this grid's cells inside those coarse cells or within one of its cells of the faces
+    cz, cy, cx = (np.minimum(np.arange(k - 1) // 2, c - 1) for k, c in zip(shape, cells.shape, strict=True))
+    fine = cells[np.ix_(cz, cy, cx)] | _near_faces(v, f, o, h * s, tuple(k - 1 for k in shape))
+    known = np.zeros(shape, dtype=bool)
+    for dz in (0, 1):
+        for dy in (0, 1):
+            for dx in (0, 1):
+                known[dz:shape[0] - 1 + dz, dy:shape[1] - 1 + dy, dx:shape[2] - 1 + dx] |= fine
+    g[known] = at(known)
+    while True:
+        sign = g > 0
+        need = np.zeros(shape, dtype=bool)
+        for ax in range(3):
+            lo_, hi_ = [slice(None)] * 3, [slice(None)] * 3
+            lo_[ax], hi_[ax] = slice(0, -1), slice(1, None)
+            change = sign[tuple(lo_)] != sign[tuple(hi_)]
+            need[tuple(lo_)] |= change & ~known[tuple(lo_)]
+            need[tuple(hi_)] |= change & ~known[tuple(hi_)]
+        if not need.any():
+            return g
+        g[need] = at(need)
+        known |= need
+
+
+def _near_faces(v: FloatArray, f: IntArray, o: FloatArray, cell: float, shape: tuple[int, ...]) -> np.ndarray:
+    """The cells (of side ``cell`` from ``o``, shaped ``shape`` as z, y, x) within one cell of a face.
+
+    Each face is sampled at spacing at most half a cell (so every cell it passes through holds a sample or
+    neighbours one that does), and the cells holding samples are grown by one cell.
+    """
+    tri = v[f]
+    longest = np.max(np.linalg.norm(tri - np.roll(tri, 1, axis=1), axis=2), axis=1)
+    k = np.maximum(np.ceil(longest / (0.5 * cell)).astype(np.int64), 1)
+    hit = np.zeros(shape, dtype=bool)
+    top = np.array(shape[::-1], dtype=np.int64) - 1
+    for kk in np.unique(k):
+        i, j = np.meshgrid(np.arange(kk + 1), np.arange(kk + 1), indexing="ij")
+        keep = i + j <= kk
+        a, b = i[keep] / kk, j[keep] / kk
+        t = tri[k == kk]
+        pts = (t[:, None, 0] * (1.0 - a - b)[None, :, None] + t[:, None, 1] * a[None, :, None]
+               + t[:, None, 2] * b[None, :, None]).reshape(-1, 3)
+        idx = np.clip(np.floor((pts - o) / cell).astype(np.int64), 0, top)
+        hit[idx[:, 2], idx[:, 1], idx[:, 0]] = True
+    from scipy.ndimage import binary_dilation
+
+    return np.asarray(binary_dilation(hit, structure=np.ones((3, 3, 3), dtype=bool)), dtype=bool)
 
 
 def _crosses_itself(v: FloatArray, f: IntArray, tol: Tolerances) -> bool:
