@@ -1196,8 +1196,11 @@ def _winding_field(igl: Any, v: FloatArray, f: IntArray, o: FloatArray, h: float
     g = np.ascontiguousarray(g[:shape[0], :shape[1], :shape[2]])
     # coarse cells to evaluate: corners of both signs, or within a cell of the faces
     pos = (G > 0).astype(np.int8)
-    corners = sum(pos[dz:pos.shape[0] - 1 + dz, dy:pos.shape[1] - 1 + dy, dx:pos.shape[2] - 1 + dx]
-                  for dz in (0, 1) for dy in (0, 1) for dx in (0, 1))
+    corners = np.zeros(tuple(k - 1 for k in pos.shape), dtype=np.int8)
+    for dz in (0, 1):
+        for dy in (0, 1):
+            for dx in (0, 1):
+                corners += pos[dz:pos.shape[0] - 1 + dz, dy:pos.shape[1] - 1 + dy, dx:pos.shape[2] - 1 + dx]
     cells = (corners > 0) & (corners < 8)
     # this grid's cells inside those coarse cells or within one of its cells of the faces
     cz, cy, cx = (np.minimum(np.arange(k - 1) // 2, c - 1) for k, c in zip(shape, cells.shape, strict=True))
