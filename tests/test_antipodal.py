@@ -260,10 +260,10 @@ def test_best_pairs_kept_in_bounded_memory_are_the_ranking_head(keep):
     N = np.ascontiguousarray(m.inward_normals)
     F = np.ascontiguousarray(m.faces)
     th = float(np.arctan(0.4))
-    ai, aj, am, aseq, total, _ = _face_pairs(T, N, F, th, 10**6, False)
+    ai, aj, am, aseq, total, _, _ = _face_pairs(T, N, F, th, 10**6, False, 0, 0, False)
     assert total == len(ai) > 10 * keep and np.array_equal(aseq, np.arange(total))
     full = np.argsort(-am, kind="stable")[:keep]
-    bi, bj, bm, bseq, total2, _ = _face_pairs(T, N, F, th, keep, True)
+    bi, bj, bm, bseq, total2, _, _ = _face_pairs(T, N, F, th, keep, True, 0, 0, False)
     assert total2 == total and len(bi) == keep
     head = np.lexsort((bseq, -bm))
     assert np.array_equal(bseq[head], full)
@@ -273,6 +273,26 @@ def test_best_pairs_kept_in_bounded_memory_are_the_ranking_head(keep):
     fp_top = antipodal_face_pairs(m, 0.4, top=5, finger_radius=0)
     fp_all = antipodal_face_pairs(m, 0.4, finger_radius=0)
     assert np.array_equal(fp_top.faces, fp_all.faces[:5]) and np.array_equal(fp_top.points, fp_all.points[:5])
+
+
+@pytest.mark.parametrize("chunk", [1, 10**7])
+def test_pair_chunks_stream_every_pair_once_in_order(chunk):
+    """The resumable kernel's chunks (each at most the larger of ``chunk`` and twice the faces) hold every
+    pair of one whole call exactly once, in its order."""
+    from polydactyl.synthesis.antipodal import _face_pairs, face_pair_chunks
+
+    m = pd.load("ellipsoid:3,2,1").to_mesh(2)
+    T = np.ascontiguousarray(m._tri)
+    live = np.arange(len(m.faces))
+    ai, aj, am, aseq, total, _, _ = _face_pairs(T, np.ascontiguousarray(m.inward_normals),
+                                                np.ascontiguousarray(m.faces), float(np.arctan(0.4)), 10**6,
+                                                False, 0, 0, False)
+    parts = list(face_pair_chunks(m, 0.4, T, live, chunk=chunk))
+    assert (len(parts) > 1) == (chunk == 1)
+    assert all(len(p[0]) <= max(chunk, 2 * len(live)) for p in parts)
+    bi, bj, bm, bseq = (np.concatenate(x) for x in zip(*parts, strict=True))
+    assert np.array_equal(bseq, np.arange(total))
+    assert np.array_equal(bi, ai) and np.array_equal(bj, aj) and np.array_equal(bm, am)
 
 
 def test_thin_plates_are_pinched():

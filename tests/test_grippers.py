@@ -215,3 +215,73 @@ def test_poses_are_distinct_grasps_modulo_the_jaw_symmetry():
         b = tuple(np.round(np.r_[t, (R @ flip).ravel()] / 1e-9).astype(np.int64))
         keys.add(min(a, b))
     assert len(keys) == len(res.poses)
+
+
+def test_reservoir_draws_uniformly_a_chunk_at_a_time():
+    """Algorithm R by chunks: every row is kept with probability size / rows, whatever the chunking."""
+    from polydactyl.grippers.poses import _Reservoir
+
+    n, k, trials = 40, 5, 4000
+    counts = np.zeros(n)
+    for t in range(trials):
+        r = _Reservoir(k, np.random.default_rng(t))
+        rows = np.c_[np.zeros((n, 3)), np.arange(n)]
+        for a, b in ((0, 3), (3, 4), (4, 25), (25, 40)):
+            r.add(rows[a:b])
+        assert r.seen == n and len(r.rows) == k and len(set(r.rows[:, 3])) == k
+        counts[r.rows[:, 3].astype(int)] += 1
+    p = k / n
+    sd = np.sqrt(trials * p * (1 - p))
+    assert np.all(np.abs(counts - trials * p) < 5 * sd)
+    # fewer rows than its size: all of them, in order
+    r = _Reservoir(10, np.random.default_rng(0))
+    r.add(rows[:4])
+    r.add(rows[4:7])
+    assert np.array_equal(r.rows[:, 3], np.arange(7))
+
+
+def test_stroke_pairs_streamed_select_as_from_all_pairs():
+    """The streamed selection is the in-memory rule: all fitting pairs in ranking order when few; else the
+    best half by margin and the rest distinct fitting pairs; the narrowest chord and the count of all."""
+    from polydactyl.fingers import shrink_triangles
+    from polydactyl.grippers.poses import _stroke_pairs, _triangle_gap
+    from polydactyl.synthesis.antipodal import _face_pairs
+
+    m = pd.load("ellipsoid:0.05,0.03,0.02").to_mesh(2)
+    g = load_gripper("franka")
+    T, fac = shrink_triangles(m, 0.002, np.deg2rad(30))
+    live = np.flatnonzero(fac > 1e-9)
+    oi, oj, om, oseq, total, _, _ = _face_pairs(np.ascontiguousarray(T[live]),
+                                                np.ascontiguousarray(m.inward_normals[live]),
+                                                np.ascontiguousarray(m.faces[live]), float(np.arctan(0.5)),
+                                                10**7, False, 0, 0, False)
+    oi, oj = live[oi], live[oj]
+    rank = np.lexsort((oseq, -om))
+    cw = _triangle_gap(T[oi[rank]], T[oj[rank]])
+    fit = rank[(cw <= g.max_opening) & (cw >= g.min_opening)]
+    assert len(fit) > 200
+    all_fit = np.c_[oi[fit], oj[fit]]
+    sel, miss, found, _ = _stroke_pairs(m, 0.5, T, live, g, len(fit) + 5, 3, seed=1)
+    assert found == total and len(miss) == min(3, total - len(fit))
+    assert np.array_equal(sel, all_fit)
+    sel, _, _, _ = _stroke_pairs(m, 0.5, T, live, g, 100, 0, seed=1)
+    assert len(sel) == 100 and np.array_equal(sel[:50], all_fit[:50])
+    rest = {tuple(x) for x in all_fit[50:].tolist()}
+    assert len({tuple(x) for x in sel[50:].tolist()} & rest) == 50
+    assert not np.array_equal(sel, _stroke_pairs(m, 0.5, T, live, g, 100, 0, seed=2)[0])
+    assert np.array_equal(sel, _stroke_pairs(m, 0.5, T, live, g, 100, 0, seed=1)[0])
+
+
+def test_stroke_pairs_narrowest_chord_when_nothing_fits():
+    """With nothing in the stroke, the narrowest chord the refusal quotes is the least exact gap of all."""
+    from polydactyl.fingers import shrink_triangles
+    from polydactyl.grippers.poses import _stroke_pairs, _triangle_gap
+    from polydactyl.synthesis.antipodal import face_pair_chunks
+
+    m = pd.load("ellipsoid:0.3,0.2,0.15").to_mesh(1)
+    T, fac = shrink_triangles(m, 0.002, np.deg2rad(30))
+    live = np.flatnonzero(fac > 1e-9)
+    gaps = [_triangle_gap(T[i], T[j]) for i, j, _, _ in face_pair_chunks(m, 0.5, T, live)]
+    sel, _, found, narrow = _stroke_pairs(m, 0.5, T, live, load_gripper("franka"), 100, 0, seed=0)
+    assert len(sel) == 0 and found == sum(len(x) for x in gaps) > 0
+    assert narrow == np.concatenate(gaps).min() > load_gripper("franka").max_opening

@@ -8,7 +8,8 @@ Parallel jaws (:func:`gripper_poses`):
    chord fits the stroke are taken best margin first and given their witness chord (the chord deepest inside
    both cones) and more chords parallel to it (the same direction, so inside both cones too; about 2,000
    chords in all). Half the pairs are the best margins, half drawn at random from the rest, so poses
-   spread over the object. A chord wider than ``max_opening`` or narrower than ``min_opening`` is dropped.
+   spread over the object; the pairs stream through in chunks, so memory stays linear in the faces however
+   many pairs there are. A chord wider than ``max_opening`` or narrower than ``min_opening`` is dropped.
 2. **Poses.** The closing axis x is the chord, the TCP its midpoint; the approach direction z is swept about
    x in ``angles`` equal steps. The gripper is checked open to ``width + 2 margin`` (at most its stroke).
 3. **Collision.** The palm and finger boxes against the mesh, by FCL (python-fcl's bounding-volume
@@ -423,6 +424,96 @@ def _triangle_gap(T1: FloatArray, T2: FloatArray) -> FloatArray:
     return best
 
 
+def _stroke_pairs(m: Any, mu: float, T: FloatArray, live: IntArray, g: Any, pairs: int, rejected: int,
+                  seed: int) -> tuple[IntArray, IntArray, int, float]:
+    """The antipodal face pairs that get witness chords: ``(selected, missing, found, narrowest)``.
+
+    Of the pairs whose narrowest chord (between the shrunk triangles ``T``) fits the stroke, all when they
+    are at most ``pairs``; else the best ``pairs // 2`` by margin and the rest drawn uniformly from the
+    others (each in ranking order). ``missing``: up to ``rejected`` of the pairs that do not fit, drawn
+    uniformly. ``found`` counts every pair; ``narrowest`` is the narrowest chord of all the pairs when none
+    fits (else of those met before the first that fits, an upper bound). The pairs stream
+    through in chunks (:func:`polydactyl.synthesis.antipodal.face_pair_chunks`): the best half is merged
+    chunk by chunk and the draws are reservoirs (Vitter's algorithm R), so memory is one chunk, linear in
+    the faces, however many pairs there are.
+    """
+    from ..synthesis.antipodal import face_pair_chunks
+
+    rng = np.random.default_rng(seed)
+    half = pairs // 2
+    best = np.zeros((0, 4))  # i, j, margin, seq (float64 holds the int32 indices and float32 margins)
+    fit_res = _Reservoir(pairs, rng)
+    miss_res = _Reservoir(rejected, rng)
+    found, narrowest = 0, np.inf
+    # the gap between two triangles lies between their centroids' distance less both circumradii and that
+    # distance (the centroids are points of the triangles): most pairs are settled without the exact gap
+    cen = T.mean(axis=1)
+    rad = np.linalg.norm(T - cen[:, None], axis=2).max(axis=1)
+    lo_, hi_ = g.min_opening, g.max_opening
+    for oi, oj, om, oseq in face_pair_chunks(m, mu, T, live):
+        found += len(oi)
+        far = np.linalg.norm(cen[oi] - cen[oj], axis=1)
+        near = np.maximum(far - rad[oi] - rad[oj], 0.0)
+        fit = (far <= hi_) & (near >= lo_)
+        open_ = np.flatnonzero(~fit & (near <= hi_) & (far >= lo_))
+        cw = np.concatenate([np.zeros(0)] + [
+            _triangle_gap(T[oi[open_[s:s + _GAP_CHUNK]]], T[oj[open_[s:s + _GAP_CHUNK]]])
+            for s in range(0, len(open_), _GAP_CHUNK)])
+        fit[open_] = (cw <= hi_) & (cw >= lo_)
+        if not fit_res.seen and not fit.any():
+            # nothing fits yet: the narrowest chord (for the refusal), exactly where it can be the narrowest
+            if len(cw):
+                narrowest = min(narrowest, float(cw.min()))
+            low = np.setdiff1d(np.flatnonzero(near < narrowest), open_)
+            for s in range(0, len(low), _GAP_CHUNK):
+                narrowest = min(narrowest, float(_triangle_gap(T[oi[low[s:s + _GAP_CHUNK]]],
+                                                               T[oj[low[s:s + _GAP_CHUNK]]]).min()))
+        rows = np.c_[oi, oj, om.astype(np.float64), oseq]
+        fit_res.add(rows[fit])
+        miss_res.add(rows[~fit])
+        if half:
+            new = rows[fit]
+            if len(best) == half:  # only a margin at least the worst kept can enter (ties: found earlier)
+                new = new[new[:, 2] >= best[-1, 2]]
+            if len(new):
+                best = np.concatenate([best, new])
+                best = best[np.lexsort((best[:, 3], -best[:, 2]))[:half]]
+    fits = fit_res.rows
+    if fit_res.seen > pairs:
+        rest = fits[~np.isin(fits[:, 3], best[:, 3])]
+        rest = rest[rng.permutation(len(rest))[:pairs - half]]
+        fits = np.concatenate([best, rest[np.lexsort((rest[:, 3], -rest[:, 2]))]])
+    else:
+        fits = fits[np.lexsort((fits[:, 3], -fits[:, 2]))]
+    miss = miss_res.rows[np.lexsort((miss_res.rows[:, 3], -miss_res.rows[:, 2]))]
+    return (fits[:, :2].astype(np.int64), miss[:, :2].astype(np.int64), found, narrowest)
+
+
+class _Reservoir:
+    """A uniform sample of ``size`` of the rows added, in one pass (Vitter's algorithm R, by chunks)."""
+
+    def __init__(self, size: int, rng: np.random.Generator) -> None:
+        self.size, self.rng, self.seen = int(size), rng, 0
+        self.rows = np.zeros((0, 4))
+
+    def add(self, rows: FloatArray) -> None:
+        n, k = len(rows), self.size
+        if not n or not k:
+            self.seen += n
+            return
+        fill = min(max(k - len(self.rows), 0), n)
+        self.rows = np.concatenate([self.rows, rows[:fill]])
+        if fill < n:
+            # row t (counted from 0 over all rows) replaces slot j, uniform in 0..t, when j < k
+            t = self.seen + np.arange(fill, n)
+            j = self.rng.integers(0, t + 1)
+            hit = np.flatnonzero(j < k)
+            # a slot drawn twice keeps the later row, as one row at a time would
+            slots, last = np.unique(j[hit][::-1], return_index=True)
+            self.rows[slots] = rows[fill + hit[::-1][last]]
+        self.seen += n
+
+
 def _vertex_faces(faces: IntArray, nv: int) -> tuple[IntArray, IntArray]:
     """CSR incidence: the faces at vertex v are ``idx[ptr[v]:ptr[v + 1]]``."""
     v = faces.reshape(-1)
@@ -474,7 +565,8 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
         Keep up to this many refused poses in ``GripperPoses.rejected``, each with its reason: ``collides``
         (a pose whose palm or a finger meets the object, spread evenly over the refused ones) or
         ``unreachable`` (the witness chord of an antipodal pair too wide or too narrow for the stroke, at the
-        first approach angle). Their ``epsilon`` is the contacts' own; ``robustness`` is 0.
+        first approach angle; the pairs drawn at random from all that miss it). Their ``epsilon`` is the
+        contacts' own; ``robustness`` is 0.
     table : Table, str or sequence, optional
         A support plane under the object (:func:`polydactyl.table.table_for`): a pose with a palm or finger
         box below it collides (with the table).
@@ -498,7 +590,7 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
         gives the narrowest width found).
     """
     from ..fingers import FingerSize, shrink_triangles
-    from ..synthesis.antipodal import antipodal_face_pairs, face_pair_witness
+    from ..synthesis.antipodal import face_pair_witness
 
     t0 = time.perf_counter()
     g, m = _spec_and_mesh(obj, gripper, GripperSpec, "gripper poses")
@@ -543,46 +635,30 @@ def gripper_poses(obj: Any, gripper: Any = "franka", mu: float = 0.5, *, top: in
         if isinstance(val, bool) or not isinstance(val, int) or not 1 <= val <= 100_000:
             raise InvalidInputError(f"{name} must be an integer in [1, 100000], got {val!r}")
     size = FingerSize(0.0, float(pad_clearance))
-    fp = antipodal_face_pairs(m, mu, finger_radius=0.0, clearance=size.clearance)
-    if len(fp) == 0:
+    T, fac = shrink_triangles(m, size.clearance, size.sharp_angle)
+    live = np.flatnonzero(fac > 1e-9)
+    sel, miss, found, narrowest = _stroke_pairs(m, mu, T, live, g, pairs, rejected, seed)
+    if found == 0:
         raise InvalidInputError(f"{m.name}: no antipodal face pair within the friction angle atan({mu:g}) "
                                 f"with contacts {size.clearance:g} from the sharp edges (the {g.name} pads' "
                                 "half size)")
-    T, _ = shrink_triangles(m, size.clearance, size.sharp_angle)
-    # the narrowest chord between the two faces' admissible (clearance-shrunk) regions: a pair whose
-    # centroids are farther apart than the stroke may still fit (opposite halves of a cube's faces)
-    # in chunks: the pairs can number millions, and each gap takes a few (n, 3) temporaries
-    cw = np.concatenate([_triangle_gap(T[fp.faces[s:s + _GAP_CHUNK, 0]], T[fp.faces[s:s + _GAP_CHUNK, 1]])
-                         for s in range(0, len(fp.faces), _GAP_CHUNK)])
-    fits = np.flatnonzero((cw <= g.max_opening) & (cw >= g.min_opening))
-    if not len(fits):
+    if not len(sel):
         raise InvalidInputError(
             f"{m.name}: no antipodal pair narrower than {g.max_opening * 1000:g} mm (the {g.name} stroke); "
-            f"the narrowest is {cw.min() * 1000:.4g} mm: is the mesh in metres?")
-    if len(fits) > pairs:
-        # half the best margins, half drawn at random from the rest: poses all over the object
-        rng0 = np.random.default_rng(seed)
-        rest = rng0.choice(fits[pairs // 2:], size=pairs - pairs // 2, replace=False)
-        fits = np.concatenate([fits[: pairs // 2], np.sort(rest)])
+            f"the narrowest is {narrowest * 1000:.4g} mm: is the mesh in metres?")
     chords, faces = [], []
     wide: list[tuple[FloatArray, tuple[int, int]]] = []
-    for fk in fits:
-        i, j = (int(x) for x in fp.faces[fk])
-        ok, ch, _ = face_pair_witness(m, i, j, mu, T)
+    for i, j in sel:
+        ok, ch, _ = face_pair_witness(m, int(i), int(j), mu, T)
         w = float(np.linalg.norm(ch[1] - ch[0]))
         if ok and g.min_opening <= w <= g.max_opening and w > 0:
             chords.append(ch)
-            faces.append((i, j))
-    if rejected:
-        # pairs no pose can take: every chord of the pair misses the stroke (their witness chords, spread)
-        miss = np.flatnonzero((cw > g.max_opening) | (cw < g.min_opening))
-        spread = np.linspace(0, len(miss) - 1, min(len(miss), rejected)).astype(int) if len(miss) \
-            else np.zeros(0, dtype=np.int64)
-        for fk in miss[spread]:
-            i, j = (int(x) for x in fp.faces[fk])
-            ok, ch, _ = face_pair_witness(m, i, j, mu, T)
-            if ok and float(np.linalg.norm(ch[1] - ch[0])) > 0:
-                wide.append((ch, (i, j)))
+            faces.append((int(i), int(j)))
+    for i, j in miss:
+        # pairs no pose can take: every chord of the pair misses the stroke (their witness chords)
+        ok, ch, _ = face_pair_witness(m, int(i), int(j), mu, T)
+        if ok and float(np.linalg.norm(ch[1] - ch[0])) > 0:
+            wide.append((ch, (int(i), int(j))))
     per_pair = chords_per_pair if chords_per_pair is not None else int(
         np.clip(np.ceil(target_chords / max(len(chords), 1)), 1, 200))
     if chords and per_pair > 1:

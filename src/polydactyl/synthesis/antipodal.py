@@ -31,6 +31,7 @@ sum of the three products, strictly inside the triangle: a three-finger grasp in
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
 
@@ -1108,15 +1109,21 @@ def _record(oi: Any, oj: Any, om: Any, oseq: Any, k: int, cap: int, i: int, j: i
 
 
 @njit()
-def _face_pairs(T: FloatArray, N: FloatArray, F: IntArray, theta: float, cap: int,
-                best: bool) -> tuple[Any, Any, Any, Any, int, int]:  # pragma: no cover - numba
+def _face_pairs(T: FloatArray, N: FloatArray, F: IntArray, theta: float, cap: int, best: bool,
+                i0: int = 0, seq0: int = 0, resume: bool = False
+                ) -> tuple[Any, Any, Any, Any, int, int, int]:  # pragma: no cover - numba
     """All face pairs (i < j, no shared vertex) with a chord inside both friction cones.
 
     Candidates: faces whose reversed normal is within ``2 theta`` of ``n_i``, from a uniform 3D grid of the
     reversed normals (cells of the chord length ``2 sin(theta)``, the 27 around ``n_i``). Returns pair
     indices, margins (theta minus the witness chord's larger angle) and the order each was found in (at
-    most ``cap`` of them: the first found, or with ``best`` the best, see :func:`_record`), the count, and
-    the exact tests run.
+    most ``cap`` of them: the first found, or with ``best`` the best, see :func:`_record`), the count, the
+    exact tests run, and the first face not yet queried.
+
+    With ``resume`` (``cap`` at least the number of faces), the pairs of the faces ``i0, i0 + 1, ...`` are
+    stored until the next face's might not fit (a face has fewer partners than there are faces): the call
+    returns there, and the next call, from that face with ``seq0`` the count so far, goes on. The chunks
+    hold every pair once, in the order of one whole call.
     """
     nf = T.shape[0]
     oi = np.empty(cap, dtype=np.int32)
@@ -1158,10 +1165,12 @@ def _face_pairs(T: FloatArray, N: FloatArray, F: IntArray, theta: float, cap: in
     pos = np.empty(nf, dtype=np.int64)
     for q in range(nf):
         pos[order[q]] = q
-    total = 0
+    total = seq0
     exact = 0
     k = 0
-    for i in range(nf):
+    for i in range(i0, nf):
+        if resume and k + nf - 1 - i > cap:
+            return oi[:k], oj[:k], om[:k], oseq[:k], total, exact, i
         na = N[i]
         pi = pos[i]
         fi0, fi1, fi2 = F[i, 0], F[i, 1], F[i, 2]
@@ -1212,7 +1221,7 @@ def _face_pairs(T: FloatArray, N: FloatArray, F: IntArray, theta: float, cap: in
                             k = _record(oi, oj, om, oseq, k, cap, i, j, theta - np.arccos(min(h, 1.0)),
                                         total, best)
                             total += 1
-    return oi[:k], oj[:k], om[:k], oseq[:k], total, exact
+    return oi[:k], oj[:k], om[:k], oseq[:k], total, exact, nf
 
 
 @dataclass(frozen=True)
@@ -1257,6 +1266,33 @@ class FacePairs:
 
     def __len__(self) -> int:
         return int(len(self.margin))
+
+
+_STREAM_PAIRS = 1 << 18
+"""Pairs per chunk of :func:`face_pair_chunks` (at least the number of faces)."""
+
+
+def face_pair_chunks(mesh: Any, mu: float, triangles: FloatArray, live: IntArray,
+                     chunk: int = _STREAM_PAIRS) -> Iterator[tuple[IntArray, IntArray, FloatArray, IntArray]]:
+    """Every antipodal face pair of a mesh in chunks, in the order found: ``(i, j, margin, seq)`` each.
+
+    The pairs of :func:`antipodal_face_pairs` with point fingers on the (clearance-shrunk) ``triangles`` of
+    the faces ``live``, every one of them (no cap), in memory of one chunk (``max(chunk, 2 * faces)``
+    pairs): for callers that select from all the pairs by more than their margin (a gripper's stroke).
+    ``seq`` numbers the pairs in the order found, so ``np.lexsort((seq, -margin))`` over any of them ranks
+    them as :func:`antipodal_face_pairs` does (``margin`` is float32, as stored there).
+    """
+    m = mesh
+    theta = float(np.arctan(mu))
+    T = np.ascontiguousarray(triangles[live], dtype=np.float64)
+    N = np.ascontiguousarray(m.inward_normals[live], dtype=np.float64)
+    F = np.ascontiguousarray(m.faces[live], dtype=np.int64)
+    cap = max(int(chunk), 2 * len(live))
+    i0, seq = 0, 0
+    while i0 < len(live):
+        oi, oj, om, oseq, seq, _, i0 = _face_pairs(T, N, F, theta, cap, False, i0, seq, True)
+        if len(oi):
+            yield live[oi], live[oj], om, oseq
 
 
 def face_pair_witness(mesh: Any, i: int, j: int, mu: float, triangles: FloatArray | None = None
@@ -1347,8 +1383,9 @@ def antipodal_face_pairs(mesh: Any, mu: float, *, top: int | None = None, cap: i
     # with ``top``, only the best pairs are looked at (the witness scan reads at most _WITNESS_SCAN of the
     # ranking): keep that many best, in memory independent of how many pairs there are
     keep = int(cap) if top is None else min(int(cap), max(top, _WITNESS_SCAN))
-    oi, oj, om, oseq, total, exact = _face_pairs(np.ascontiguousarray(T[live]), np.ascontiguousarray(N[live]),
-                                                 np.ascontiguousarray(F[live]), theta, keep, top is not None)
+    oi, oj, om, oseq, total, exact, _ = _face_pairs(
+        np.ascontiguousarray(T[live]), np.ascontiguousarray(N[live]), np.ascontiguousarray(F[live]), theta,
+        keep, top is not None, 0, 0, False)
     oi, oj = live[oi], live[oj]
     rank = np.lexsort((oseq, -om))  # by decreasing margin, then in the order found (a stable sort)
     want = top if top is not None else 100
