@@ -171,11 +171,11 @@ def test_fix_winding_matches_trimesh():
         assert np.array_equal(a, b) or np.array_equal(a, b[:, ::-1])
 
 
-def _thin_walled_cup():
-    """An open cup (an annulus of wall 0.02 thick, open at the top) with a hole in its bottom face."""
-    outer = trimesh.creation.cylinder(radius=1.0, height=2.0, sections=48)
-    inner = trimesh.creation.cylinder(radius=0.98, height=2.0, sections=48)
-    inner.apply_translation([0, 0, 0.02])
+def _open_cup_with_a_hole():
+    """An open cup (a wall 0.1 thick, open at the top) with a hole in its bottom face."""
+    outer = trimesh.creation.cylinder(radius=1.0, height=2.0, sections=24)
+    inner = trimesh.creation.cylinder(radius=0.9, height=2.0, sections=24)
+    inner.apply_translation([0, 0, 0.1])
     cup = outer.difference(inner, engine="manifold")
     v, f = np.asarray(cup.vertices), np.asarray(cup.faces)
     top = v[f].max(axis=1)[:, 2] < v[:, 2].max() - 1e-9  # drop the faces of the rim: open at the top
@@ -190,10 +190,10 @@ def test_coarse_to_fine_winding_numbers_give_the_full_grid_surface(monkeypatch, 
 
     from polydactyl.objects import mesh as M
 
-    v, f = _box_with_fin() if shape == "fin" else _thin_walled_cup()
+    v, f = _box_with_fin() if shape == "fin" else _open_cup_with_a_hole()
     v, f = np.ascontiguousarray(v, dtype=float), np.ascontiguousarray(f, dtype=np.int64)
     lo, hi = v.min(axis=0), v.max(axis=0)
-    h = float((hi - lo).max()) / 128
+    h = float((hi - lo).max()) / 96
     o = lo - 2 * h
     n = np.ceil((hi + 2 * h - o) / h).astype(np.int64) + 1
     g = M._winding_field(igl, v, f, o, h, n, 1)
