@@ -5,8 +5,11 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, settings
 
+# the default profile draws the same examples on every run (derandomize: a test's examples follow from its
+# name), so CI passes or fails the same way each time; HYPOTHESIS_PROFILE=thorough explores ten times as
+# many, randomly
 settings.register_profile(
-    "ci", max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow]
+    "ci", max_examples=40, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
 )
 settings.register_profile(
     "thorough", max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow]

@@ -315,9 +315,7 @@ class _Avoid:
 def _surface_samples(tm: Any, n: int) -> tuple[FloatArray, Any]:
     import trimesh
 
-    pts, face = trimesh.sample.sample_surface_even(tm, n, seed=0) if hasattr(trimesh.sample,
-                                                                             "sample_surface_even") else \
-        trimesh.sample.sample_surface(tm, n, seed=0)
+    pts, face = trimesh.sample.sample_surface_even(tm, n, seed=0)
     return np.asarray(pts, dtype=np.float64), face
 
 
