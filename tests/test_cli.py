@@ -116,9 +116,18 @@ def test_demo(tmp_path, capsys):
             assert f'href="{t["page"]}"' in index
     assert (out_dir / "plotly.min.js").stat().st_size > 1e6
     assert (out_dir / "report.md").exists()
-    assert main(["demo", "--out", str(out_dir), "--json", "--no-figure"]) == 0
+
+
+def test_demo_json_without_figures(tmp_path, capsys, monkeypatch):
+    import polydactyl.demo as demo_mod
+
+    # two steps of the tour stand for all of it (test_demo runs the whole tour once)
+    monkeypatch.setattr(demo_mod, "_STEPS", [demo_mod._tour_minimal, demo_mod._tour_antipodal])
+    assert main(["demo", "--out", str(tmp_path / "demo"), "--json", "--no-figure"]) == 0
     doc = json.loads(capsys.readouterr().out)
-    assert doc["all_as_expected"] is True and all(t["figure"] is None for t in doc["tour"])
+    assert doc["all_as_expected"] is True
+    assert [t["name"] for t in doc["tour"]] == ["minimal-grip", "antipodal"]
+    assert all(t["figure"] is None and t["page"] is None for t in doc["tour"])
 
 
 def test_demo_without_plotly_says_how_to_get_the_pages(tmp_path, capsys, monkeypatch):
@@ -126,6 +135,8 @@ def test_demo_without_plotly_says_how_to_get_the_pages(tmp_path, capsys, monkeyp
 
     real = demo_mod._have
     monkeypatch.setattr(demo_mod, "_have", lambda m: False if m == "plotly" else real(m))
+    # two steps of the tour, each with a page when plotly is there (test_demo runs the whole tour)
+    monkeypatch.setattr(demo_mod, "_STEPS", [demo_mod._tour_minimal, demo_mod._tour_antipodal])
     out_dir = tmp_path / "demo"
     assert main(["demo", "--out", str(out_dir)]) == 0
     assert "pip install 'polydactyl[viz]'" in capsys.readouterr().out
