@@ -1182,9 +1182,8 @@ def _winding_field(igl: Any, v: FloatArray, f: IntArray, o: FloatArray, h: float
     # this grid's values interpolated from the coarse corners, axis by axis
     g = G
     for ax in range(3):
-        lo_, hi_ = [slice(None)] * 3, [slice(None)] * 3
-        lo_[ax], hi_[ax] = slice(0, -1), slice(1, None)
-        mid = 0.5 * (g[tuple(lo_)] + g[tuple(hi_)])
+        a, b = _edge_ends(ax)
+        mid = 0.5 * (g[a] + g[b])
         out_shape = list(g.shape)
         out_shape[ax] = 2 * g.shape[ax] - 1
         up = np.empty(out_shape)
@@ -1215,15 +1214,21 @@ def _winding_field(igl: Any, v: FloatArray, f: IntArray, o: FloatArray, h: float
         sign = g > 0
         need = np.zeros(shape, dtype=bool)
         for ax in range(3):
-            lo_, hi_ = [slice(None)] * 3, [slice(None)] * 3
-            lo_[ax], hi_[ax] = slice(0, -1), slice(1, None)
-            change = sign[tuple(lo_)] != sign[tuple(hi_)]
-            need[tuple(lo_)] |= change & ~known[tuple(lo_)]
-            need[tuple(hi_)] |= change & ~known[tuple(hi_)]
+            a, b = _edge_ends(ax)
+            change = sign[a] != sign[b]
+            need[a] |= change & ~known[a]
+            need[b] |= change & ~known[b]
         if not need.any():
             return g
         g[need] = at(need)
         known |= need
+
+
+def _edge_ends(ax: int) -> tuple[tuple[slice, ...], tuple[slice, ...]]:
+    """Index tuples of the first and the second end of every grid edge along axis ``ax`` of a 3D array."""
+    a, b = [slice(None)] * 3, [slice(None)] * 3
+    a[ax], b[ax] = slice(0, -1), slice(1, None)
+    return tuple(a), tuple(b)
 
 
 def _near_faces(v: FloatArray, f: IntArray, o: FloatArray, cell: float, shape: tuple[int, ...]) -> np.ndarray:
