@@ -37,6 +37,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from .._lp import LP_FAILED, small_lp
 from .._typing import ArrayLike, FloatArray, IntArray
 from .._validate import make_rng, real_scalar
 from ..closure import ClosureResult, force_closure
@@ -903,20 +904,14 @@ def _cross3(a: FloatArray, b: FloatArray) -> FloatArray:
     return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
-def _tuple_lp(
+_Bound = tuple[float | None, float | None]
+
+
+def _tuple_lp_data(
     regs: list[_Region], c0: FloatArray, rho: float, t_fixed: float | None = None,
     rng: np.random.Generator | None = None, centre: bool = False, slack: float = 0.0,
-) -> tuple[float, FloatArray, FloatArray] | None:
-    """Maximise min alpha over positions in the regions: (t, points, alphas) or None if infeasible.
-
-    With ``t_fixed``, ``t`` is held there and a random objective on the positions picks another vertex of
-    the feasible set (to leave a rank-deficient, symmetric optimum). With ``centre`` (and ``t_fixed``), the
-    objective instead pushes every contact as deep into its region as it can go (the smallest slack of the
-    region's sides, times ``t_fixed``, is maximised; the slack is returned in place of ``t``): away from
-    corners. ``slack`` keeps the random vertices that deep inside the regions.
-    """
-    from scipy.optimize import linprog
-
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, list[_Bound]]:
+    """The LP of :func:`_tuple_lp` in ``alpha_i, alpha_i u_i, t``: ``(c, A_ub, b_ub, A_eq, b_eq, bounds)``."""
     k = len(regs)
     planar = regs[0].b is None
     per = 2 if planar else 3
@@ -924,8 +919,14 @@ def _tuple_lp(
     centred = centre and t_fixed is not None
     nv = k * per + 1 + int(centred)
     A_eq = np.zeros((D + 1, nv))
-    rows_ub: list[FloatArray] = []
-    b_ub: list[float] = []
+    nside = [len(rg.h) for rg in regs]
+    A_ub = np.zeros((sum(nside) + k, nv))
+    bu = np.zeros(len(A_ub))
+    if t_fixed is not None:
+        bu[: sum(nside)] = -slack * float(t_fixed)
+    if centred:
+        A_ub[: sum(nside), -1] = float(t_fixed)  # type: ignore[arg-type]
+    r0 = 0
     for i, rg in enumerate(regs):
         base = i * per
         rel = (rg.o - c0) / rho
@@ -942,23 +943,17 @@ def _tuple_lp(
             A_eq[3:6, base + 2] = _cross3(rg.b, rg.n) / rho
         A_eq[D, base] = 1.0
         # region: A (beta, gamma) - h alpha <= 0
-        for r in range(len(rg.h)):
-            row = np.zeros(nv)
-            row[base + 1: base + per] = rg.A[r]
-            row[base] = -rg.h[r]
-            if centred:
-                row[-1] = float(t_fixed)  # type: ignore[arg-type]
-            rows_ub.append(row)
-            b_ub.append(-slack * float(t_fixed) if t_fixed is not None else 0.0)
-        row = np.zeros(nv)
-        row[k * per] = 1.0
-        row[base] = -1.0
-        rows_ub.append(row)
-        b_ub.append(0.0)
+        r1 = r0 + nside[i]
+        A_ub[r0:r1, base + 1: base + per] = rg.A
+        A_ub[r0:r1, base] = -rg.h
+        r0 = r1
+        # t <= alpha_i
+        A_ub[-k + i, k * per] = 1.0
+        A_ub[-k + i, base] = -1.0
     b_eq = np.zeros(D + 1)
     b_eq[D] = 1.0
     c = np.zeros(nv)
-    bounds: list[tuple[float | None, float | None]] = []
+    bounds: list[_Bound] = []
     for _ in regs:
         bounds += [(0, None)] + [(None, None)] * (per - 1)
     if centred:
@@ -970,11 +965,38 @@ def _tuple_lp(
     else:
         c[:-1] = rng.normal(size=nv - 1)
         bounds.append((t_fixed, t_fixed))
-    res = linprog(c, A_ub=np.array(rows_ub), b_ub=np.array(b_ub), A_eq=A_eq, b_eq=b_eq, bounds=bounds,
-                  method="highs")
-    if res.status != 0:
+    return c, A_ub, bu, A_eq, b_eq, bounds
+
+
+def _tuple_lp(
+    regs: list[_Region], c0: FloatArray, rho: float, t_fixed: float | None = None,
+    rng: np.random.Generator | None = None, centre: bool = False, slack: float = 0.0,
+) -> tuple[float, FloatArray, FloatArray] | None:
+    """Maximise min alpha over positions in the regions: (t, points, alphas) or None if infeasible.
+
+    With ``t_fixed``, ``t`` is held there and a random objective on the positions picks another vertex of
+    the feasible set (to leave a rank-deficient, symmetric optimum). With ``centre`` (and ``t_fixed``), the
+    objective instead pushes every contact as deep into its region as it can go (the smallest slack of the
+    region's sides, times ``t_fixed``, is maximised; the slack is returned in place of ``t``): away from
+    corners. ``slack`` keeps the random vertices that deep inside the regions. Solved by the dense simplex
+    of :mod:`polydactyl._lp` (HiGHS where it reports a failure).
+    """
+    k = len(regs)
+    planar = regs[0].b is None
+    per = 2 if planar else 3
+    centred = centre and t_fixed is not None
+    c, A_ub, bu, A_eq, b_eq, bounds = _tuple_lp_data(regs, c0, rho, t_fixed, rng, centre, slack)
+    st, xs = small_lp(c, A_ub, bu, A_eq, b_eq, bounds)
+    if st == LP_FAILED:  # the dense simplex could not vouch for its answer: HiGHS decides
+        from scipy.optimize import linprog
+
+        res = linprog(c, A_ub=A_ub, b_ub=bu, A_eq=A_eq, b_eq=b_eq, bounds=bounds, method="highs")
+        if res.status != 0:
+            return None
+        xs = np.asarray(res.x)
+    if xs is None:
         return None
-    x = np.asarray(res.x)
+    x = xs
     t = float(x[-1] if centred else x[k * per])
     if t <= 1e-9 and not centred:
         return None
@@ -995,6 +1017,69 @@ def _tuple_lp(
     return t, np.array(pts), np.array(al)
 
 
+def _blend(
+    a: tuple[float, FloatArray, FloatArray], b: tuple[float, FloatArray, FloatArray], lam: float
+) -> tuple[float, FloatArray, FloatArray]:
+    """``lam a + (1 - lam) b`` of two tuple-LP solutions in the homogeneous variables ``(alpha, alpha x)``."""
+    al = lam * a[2] + (1 - lam) * b[2]
+    pts = (lam * a[2][:, None] * a[1] + (1 - lam) * b[2][:, None] * b[1]) / al[:, None]
+    return float(al.min()), pts, al
+
+
+def _walk(
+    regs: list[_Region], c0: FloatArray, rho: float, start: tuple[float, FloatArray, FloatArray],
+    rng: np.random.Generator, steps: int = 4,
+) -> tuple[float, FloatArray, FloatArray]:
+    """A random feasible solution of a tuple's LP near ``start``: a few hit-and-run steps (Smith 1984).
+
+    The feasible set ``{equilibrium, positions in their regions, alpha_i >= t}`` (``t`` half of ``start``'s
+    smallest alpha) is convex in the homogeneous variables ``(alpha_i, alpha_i u_i)``. Every LP vertex of a
+    symmetric tuple can be rank-deficient (on a box, every vertex and the deepest point are), while almost
+    every point of the set is of full rank when one is: a random interior point is what the certificate
+    needs. Each step moves along a random direction of the equality constraints' null space, to a uniform
+    point of the chord that the inequalities leave. ``start`` should lie inside the set (a chord through a
+    vertex is mostly the vertex alone): the search starts from a blend with the deepest positions.
+    """
+    k = len(regs)
+    per = 2 if regs[0].b is None else 3
+    t_f = 0.5 * float(start[2].min())
+    _, A_ub, bu, A_eq, _, _ = _tuple_lp_data(regs, c0, rho, t_f)
+    G = A_ub[:, :-1]
+    h = bu - A_ub[:, -1] * t_f
+    z = np.empty(k * per)
+    for i, rg in enumerate(regs):
+        a = start[2][i]
+        d = start[1][i] - rg.o
+        z[i * per] = a
+        z[i * per + 1] = a * (d @ rg.a)
+        if rg.b is not None:
+            z[i * per + 2] = a * (d @ rg.b)
+    E = A_eq[:, :-1]
+    _, sv, Vt = np.linalg.svd(E)
+    rank = int(np.sum(sv > 1e-10 * max(sv[0], 1e-300)))
+    N = Vt[rank:].T
+    if N.shape[1] == 0:
+        return start
+    for _ in range(steps):
+        dz = N @ rng.normal(size=N.shape[1])
+        gd = G @ dz
+        room = np.maximum(h - G @ z, 0.0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            hi = np.min(np.where(gd > 1e-15, room / gd, np.inf))
+            lo = np.max(np.where(gd < -1e-15, room / gd, -np.inf))
+        if not (np.isfinite(hi) and np.isfinite(lo)) or hi - lo <= 0:
+            break
+        z = z + rng.uniform(lo, hi) * dz
+    al = z[0::per]
+    pts = []
+    for i, rg in enumerate(regs):
+        q = rg.o + (z[i * per + 1] / al[i]) * rg.a
+        if rg.b is not None:
+            q = q + (z[i * per + 2] / al[i]) * rg.b
+        pts.append(q)
+    return float(al.min()), np.array(pts), al
+
+
 def _cut(rg: _Region, d: FloatArray, c: float) -> _Region:
     """The region with the half-plane ``d . x >= c`` of its face added (linear in its parameters)."""
     row = np.array([-(d @ rg.a)]) if rg.b is None else np.array([-(d @ rg.a), -(d @ rg.b)])
@@ -1002,15 +1087,17 @@ def _cut(rg: _Region, d: FloatArray, c: float) -> _Region:
                    rg.centre)
 
 
-def _nearest_on(S: FloatArray, x: FloatArray) -> FloatArray:
-    """The nearest point to ``x`` of the sharp edges ``S``: ``(E, 2, 3)`` segments or ``(E, 2)`` corners."""
+def _nearest_on(S: FloatArray, X: FloatArray) -> FloatArray:
+    """The nearest points to ``X`` on the sharp edges ``S`` (``(E, 2, 3)`` segments, ``(E, 2)`` corners)."""
     if S.ndim == 2:
-        return np.asarray(S[int(np.argmin(np.linalg.norm(S - x, axis=1)))])
+        d = np.einsum("kej,kej->ke", X[:, None] - S[None], X[:, None] - S[None])
+        return np.asarray(S[np.argmin(d, axis=1)])
     a, e = S[:, 0], S[:, 1] - S[:, 0]
     ll = np.einsum("ij,ij->i", e, e)
-    t = np.clip(np.einsum("ij,ij->i", x - a, e) / np.where(ll > 0, ll, 1.0), 0.0, 1.0)
-    q = a + t[:, None] * e
-    return np.asarray(q[int(np.argmin(np.linalg.norm(q - x, axis=1)))])
+    t = np.clip(((X @ e.T) - np.einsum("ij,ij->i", a, e)) / np.where(ll > 0, ll, 1.0), 0.0, 1.0)
+    q = a[None] + t[..., None] * e[None]
+    r = q - X[:, None]
+    return np.asarray(q[np.arange(len(X)), np.argmin(np.einsum("kej,kej->ke", r, r), axis=1)])
 
 
 def _in_plane(v: FloatArray, n: FloatArray) -> FloatArray:
@@ -1036,8 +1123,9 @@ def _spacing_cuts(
         P = sol[1]
         cut = False
         if clearance > 0 and S is not None and len(S):
+            Q = _nearest_on(S, P)
             for i in range(len(P)):
-                q = _nearest_on(S, P[i])
+                q = Q[i]
                 if np.linalg.norm(P[i] - q) >= clearance * (1 - 1e-7):
                     continue
                 d = _in_plane(P[i] - q, rs[i].n)
@@ -1158,12 +1246,18 @@ def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: _Budget, s
                     break  # no deepest positions: nothing to shrink toward
                 continue
             if j == 0:
-                deep_pts = alt[1]
+                deep, deep_pts = alt, alt[1]
             sub = [_shrunk(rg, z, lam) for rg, z, lam in zip(rs, deep_pts, rng.uniform(0.2, 0.9, len(rs)),
                                                               strict=True)]
             if j == 0:
                 continue
             m2 = certified(tup, alt[1])
+            if m2 == -np.inf:
+                # a vertex can be rank-deficient as a whole face of vertices is (a box's symmetric optima):
+                # a point between it and the deepest positions is feasible too (the LP is linear in the
+                # homogeneous (alpha, alpha x)), and off the vertices' degenerate set
+                alt = _walk(sub, c0, rho, _blend(alt, deep, 0.5), rng)
+                m2 = certified(tup, alt[1])
             if m2 > margin:
                 margin, sol = m2, alt
                 break
