@@ -183,3 +183,23 @@ def test_indexed_edge_distance_is_exact():
     S = np.stack([a, a + rng.normal(size=(400, 3)) * rng.uniform(0.01, 3.0, (400, 1))], axis=1)
     P = rng.normal(size=(3000, 3)) * 1.5
     assert np.allclose(_indexed_segment_distance(P, S), _segment_distance(P, S), rtol=0, atol=1e-12)
+
+
+def test_a_rod_too_thin_for_the_clearance_says_how_deep_its_facets_are():
+    """A thin faceted rod (every facet within the default clearance of a sharp edge) is refused with the depth
+    of its deepest facet; below that clearance the facets hold fingers (the refusal, if any, is another)."""
+    import re
+
+    import trimesh
+
+    m = trimesh.creation.capsule(height=0.2, radius=0.005, count=[8, 8])
+    rod = Mesh(m.vertices, m.faces)
+    with pytest.raises(InfeasibleError, match="too thin or too coarsely faceted") as exc:
+        pd.grip(rod)
+    deep = float(re.search(r"clearance below ([0-9.e-]+)", str(exc.value)).group(1))
+    assert 0 < deep < 0.04 * rod.largest_radius
+    try:
+        pd.grip(rod, clearance=0.9 * deep)
+    except InfeasibleError as e:
+        assert "no facet can hold" not in str(e)
+    assert pd.grip(rod, finger_radius=0).closure

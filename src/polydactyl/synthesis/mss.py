@@ -583,9 +583,15 @@ def _clear_of_edges(
     else:
         dropped, merged = 0, False
     if len(pts) == 0:
+        # every cell's centroid is within the clearance of a sharp edge: say how deep the deepest one is, so
+        # the user sees whether the object is thin (a rod) or finely faceted (a coarse cylinder's sides)
+        deep = float(dc.max()) * unit if len(S) else 0.0
         raise InfeasibleError(
-            f"{name}: no facet can hold a finger {cl * unit:.3g} from the sharp edges (the object is smaller "
-            "than the clearance); lower clearance"
+            f"{name}: no facet can hold a finger {cl * unit:.3g} from the sharp edges (edges whose faces "
+            f"meet at more than {math.degrees(size.sharp_angle):.3g} degrees): the deepest facet centre is "
+            f"{deep:.3g} from one, so the object is too thin or too coarsely faceted for this clearance; a "
+            f"clearance below {deep:.3g} (--clearance) lets the deepest facets hold a finger, point fingers "
+            "(--point-fingers) need none, or use a finer mesh"
         )
     W = wrench(pts, nrm, torque_reference=c0, torque_scale=rho)
     if dropped or merged:
