@@ -18,7 +18,10 @@ the CLI's default finger size (radius = clearance = 4% of the largest radius) un
 Every grasp is decided by ``force_closure`` (its own contact model) and verified in MuJoCo with the default
 settings (docs/physics.md). Reported: the confusion table, agreement by source, by margin and by finger
 size, the issue's two targets, timings, and the disagreements.
-Run: ``python benchmarks/physics_agreement.py``; writes ``results/physics_agreement.json``.
+Run: ``python benchmarks/physics_agreement.py [--sources "minimal grip,plan 3"] [--out FILE]``; writes
+``results/physics_agreement.json``. ``--sources`` verifies only the grasps whose source starts with one of the
+given names (every grasp is still synthesised, so the random draws and the kept grasps are the same as in a
+full run): a synthesis change re-checks its own grasps in minutes.
 """
 
 from __future__ import annotations
@@ -200,7 +203,14 @@ def region_grasps(rng: np.random.Generator) -> list[tuple[pd.Mesh, str, dict]]:
     return out
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
+    import argparse
+
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--sources", default="", help="comma-separated source-name prefixes (default: all)")
+    ap.add_argument("--out", default=str(RESULTS / "physics_agreement.json"))
+    a = ap.parse_args(argv)
+    keep = tuple(x.strip() for x in a.sources.split(",") if x.strip())
     rng = np.random.default_rng(0)
     rows: list[dict[str, Any]] = []
     t_all = time.perf_counter()
@@ -219,6 +229,9 @@ def main() -> None:
     for m, tag, d in region_grasps(rng):
         by_obj.setdefault(m.name, (m, []))[1].append((tag, d))
     work += list(by_obj.values())
+    if keep:
+        work = [(obj, [(tag, d) for tag, d in gs if tag.startswith(keep)]) for obj, gs in work]
+        work = [(obj, gs) for obj, gs in work if gs]
     for obj, gs in work:
         t = time.perf_counter()
         res = verify_many(obj, [d for _, d in gs], workers=2)
@@ -300,8 +313,10 @@ def main() -> None:
         "seconds_total": time.perf_counter() - t_all,
         "rows": rows,
     }
-    RESULTS.mkdir(exist_ok=True)
-    write_json(RESULTS / "physics_agreement.json", result)
+    if keep:
+        result["sources"] = list(keep)
+    Path(a.out).parent.mkdir(parents=True, exist_ok=True)
+    write_json(Path(a.out), result)
     print({k: result[k] for k in ("grasps", "confusion", "agreement")})
     print("target 1:", {k: v for k, v in result["target_closure_margin_0.05_default_clearance_holds"].items()
                         if k != "failures"})
