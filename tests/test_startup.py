@@ -142,3 +142,38 @@ def test_no_kernel_compiles_per_call():
     finally:
         dispatcher.Dispatcher.compile = orig
     assert not calls, f"{len(calls)} compilations in repeated calls: {sorted(set(calls))}"
+
+
+@pytest.mark.slow
+def test_no_kernel_is_specialised_for_a_literal_argument(tmp_path):
+    """numba compiles a kernel called from another with an integer constant for that constant's literal type
+    (``row = -1`` before a loop assigns it: the type inference meets ``Literal[int](-1)`` first and compiles
+    for it), a second copy of the kernel in every cold start: 5 s of the demo's 38 s of compilation were
+    such copies. The constants are typed (``np.int64(-1)``). Cold kernels only show it (a cached caller
+    types nothing), so this compiles the hot paths afresh in a subprocess with an empty cache."""
+    code = """
+import gc
+import numpy as np
+from numba.core.registry import CPUDispatcher
+import polydactyl as pd
+from polydactyl.reactive import min_enclosing_triangle
+P3 = np.array([[1.0, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0]])
+pd.epsilon(P3[None].repeat(5, 0), -P3[None].repeat(5, 0), 0.5)
+pd.force_closure(P3[None].repeat(7, 0), -P3[None].repeat(7, 0), 0.5, cone="pyramid:8")
+pd.grip("rectangle:2,1", "minimal")
+min_enclosing_triangle(np.random.default_rng(0).normal(size=(40, 2)))
+n = 0
+for d in gc.get_objects():
+    if isinstance(d, CPUDispatcher) and d.py_func.__module__.startswith("polydactyl"):
+        for s in d.signatures:
+            n += 1
+            if "Literal" in str(s):
+                print("LITERAL", d.py_func.__module__, d.py_func.__name__, s)
+print("kernels", n)
+"""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=900)
+    assert out.returncode == 0, out.stderr
+    lines = out.stdout.strip().splitlines()
+    assert int(lines[-1].split()[1]) >= 20  # the paths above did compile their kernels
+    assert not [x for x in lines if x.startswith("LITERAL")], lines

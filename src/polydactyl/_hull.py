@@ -202,7 +202,7 @@ def _argsort(key: FloatArray, idx: IntArray) -> None:  # pragma: no cover - numb
         _sift(key, idx, root, n)
     for end in range(n - 1, 0, -1):
         idx[0], idx[end] = idx[end], idx[0]
-        _sift(key, idx, 0, end)
+        _sift(key, idx, np.int64(0), end)
 
 
 @njit()
@@ -279,7 +279,7 @@ def _insert(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
                 err[h] = e
             if not ok:
                 fd[h] = _plane(P, fv[h], inner, fn[h])
-                err[h] = _residual(P, fv[h], fn[h], fd[h], -1) + 1e-2 * tol
+                err[h] = _residual(P, fv[h], fn[h], fd[h], np.int64(-1)) + 1e-2 * tol
             vis[h] = False
             nb[h, a] = g
             for b in range(D):
@@ -440,7 +440,7 @@ def _start(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
                 nb[f, c] = v
                 c += 1
         fd[f] = _plane(P, fv[f], inner, fn[f])
-        err[f] = _residual(P, fv[f], fn[f], fd[f], -1) + 1e-2 * tol
+        err[f] = _residual(P, fv[f], fn[f], fd[f], np.int64(-1)) + 1e-2 * tol
     for f in range(D + 1):
         act[f] = f
         apos[f] = f
@@ -708,7 +708,7 @@ def _nearest(  # type: ignore[no-untyped-def]  # pragma: no cover - numba
                 best = fd[f]
                 bf = f
         hs = -np.inf
-        hi = -1
+        hi: Any = np.int64(-1)
         for i in range(N):
             s = 0.0
             for j in range(D):

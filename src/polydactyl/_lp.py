@@ -21,6 +21,8 @@ vertex HiGHS returns.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ._jit import njit
@@ -89,7 +91,7 @@ def _standard_simplex(
         # drive the artificials out of the basis; a row with no other entry is redundant and stays at zero
         for i in range(m):
             if basis[i] >= ns:
-                best = -1
+                best: Any = np.int64(-1)
                 bval = piv_tol
                 for j in range(ns):
                     if abs(T[i, j]) > bval:

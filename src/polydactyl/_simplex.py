@@ -27,6 +27,8 @@ When ``0`` is not even in the affine hull of ``W`` (phase one fails) the Farkas 
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ._jit import njit
@@ -43,7 +45,12 @@ STATUS_FAILED = 2  # iteration limit or numerical trouble: the caller falls back
 def _pivot(
     T: FloatArray, basis: IntArray, row: int, col: int, pr: FloatArray
 ) -> None:  # pragma: no cover - numba
-    """Pivot on ``T[row, col]``; ``pr`` (``>= T.shape[1]``) is workspace for the scaled pivot row."""
+    """Pivot on ``T[row, col]``; ``pr`` (``>= T.shape[1]``) is workspace for the scaled pivot row.
+
+    Callers start their index variables as ``np.int64(-1)``, not ``-1``: numba's type inference meets a plain
+    constant as ``Literal[int](-1)`` before the loop that reassigns it, and compiles a second copy of every
+    kernel called with it (seconds of every cold start; ``tests/test_startup.py`` checks there are none).
+    """
     nrow, ncol = T.shape
     inv = 1.0 / T[row, col]
     # the scaled pivot row in its own buffer: the row updates below then read memory they do not write,
@@ -77,7 +84,7 @@ def _run_simplex(
     blocked = np.zeros(nenter, dtype=np.bool_)
     pr = np.empty(T.shape[1])
     while True:
-        col = -1
+        col: Any = np.int64(-1)
         if it < switch:
             best = -opt_tol
             for j in range(nenter):
@@ -91,7 +98,7 @@ def _run_simplex(
                     break
         if col < 0:
             return 0
-        row = -1
+        row: Any = np.int64(-1)
         best_ratio = np.inf
         best_piv = 0.0
         for i in range(m):
@@ -156,7 +163,7 @@ def _solve_one(
             scale[j] = 1.0
     R[:, :] = 0.0
     indep = np.zeros(D, dtype=np.int64)
-    r = 0
+    r: Any = np.int64(0)
     for j in range(D):
         if zero[j]:
             continue
@@ -240,7 +247,7 @@ def _solve_one(
     # drive artificials out of the basis (degenerate pivots)
     for k in range(m):
         if basis[k] >= ns:
-            best = -1
+            best: Any = np.int64(-1)
             bval = piv_tol
             for j in range(ns):
                 if abs(T[k, j]) > bval:

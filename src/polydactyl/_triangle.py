@@ -16,6 +16,8 @@ the smallest valid one is kept.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ._jit import njit
@@ -136,8 +138,8 @@ def min_triangle_cw(P: FloatArray, tol: float,
     Returns ``(vertices (3, 2), area, candidates_validated)``; area ``inf`` if no candidate validated.
     """
     n = P.shape[0]
-    a = 1
-    b = 2
+    a: Any = np.int64(1)
+    b: Any = np.int64(2)
     best_area = np.inf
     best = np.zeros((3, 2))
     valid_count = 0
