@@ -698,3 +698,82 @@ def test_an_undecodable_mesh_file_is_named_not_a_missing_module(tmp_path, monkey
     monkeypatch.setattr(trimesh, "load", boom)
     with pytest.raises(pd.InvalidInputError, match=r"not a readable \.stl mesh"):
         pd.load(path)
+
+
+# ------------------------------------------------------------------ convex pieces of a union (VHACD-style)
+
+
+def _two_boxes(offset=0.6):
+    import trimesh
+
+    a = trimesh.creation.box((1.0, 1.0, 1.0))
+    b = trimesh.creation.box((1.0, 1.0, 1.0))
+    b.apply_translation((offset, 0.2, 0.1))
+    V = np.vstack([a.vertices, b.vertices])
+    F = np.vstack([a.faces, b.faces + len(a.vertices)])
+    return V, F
+
+
+def _inside_pieces(pieces, X):
+    from scipy.spatial import ConvexHull
+
+    inside = np.zeros(len(X), dtype=bool)
+    for v, _ in pieces:
+        eq = ConvexHull(v).equations
+        inside |= np.all(X @ eq[:, :3].T + eq[:, 3] <= 1e-9, axis=1)
+    return inside
+
+
+def test_a_union_of_convex_bodies_keeps_them_as_its_convex_pieces():
+    V, F = _two_boxes()
+    m = Mesh.create(V, F)
+    assert m.model.startswith("union of 2 bodies")
+    pieces = m.convex_pieces
+    assert pieces is not None and len(pieces) == 2
+    # the pieces' union is the mesh's solid: the same points inside (an independent inside test: trimesh's)
+    X = np.random.default_rng(0).uniform(-1, 1.5, size=(4000, 3))
+    np.testing.assert_array_equal(_inside_pieces(pieces, X), m.trimesh.contains(X))
+    # the pieces are copies: changing one changes nothing kept
+    pieces[0][0][:] = 0.0
+    assert np.ptp(m.convex_pieces[0][0]) > 0
+    # a copy with other vertices no longer has them; a rescaled load carries them scaled
+    import dataclasses
+
+    assert dataclasses.replace(m, vertices=m.vertices * 2).convex_pieces is None
+    assert dataclasses.replace(m, name="renamed").convex_pieces is not None
+
+
+def test_other_meshes_have_no_convex_pieces():
+    assert pd.load("box:1,1,1").convex_pieces is None  # one body: it is its own piece, not a union
+    import trimesh
+
+    # a non-convex body in the union: no pieces (a physics engine needs a decomposition)
+    a = trimesh.creation.annulus(0.3, 1.0, 0.5)
+    b = trimesh.creation.box((0.5, 0.5, 2.0))
+    V = np.vstack([a.vertices, b.vertices])
+    F = np.vstack([a.faces, b.faces + len(a.vertices)])
+    m = Mesh.create(V, F)
+    assert m.model.startswith("union") and m.convex_pieces is None
+
+
+def test_vhacd_objects_are_simulated_as_their_own_pieces(monkeypatch):
+    """pybullet_data's duck_vhacd is 5 VHACD hulls: loaded as their union, simulated as those hulls (no
+    CoACD: the import is made to fail), scaled with the object by --units/--scale."""
+    import sys
+
+    import pybullet_data
+
+    from polydactyl.physics._model import _collision_meshes
+
+    path = f"{pybullet_data.getDataPath()}/duck_vhacd.urdf"
+    duck = pd.load(path)
+    assert len(duck.convex_pieces) == 5
+    monkeypatch.setitem(sys.modules, "coacd", None)
+    pieces, convex = _collision_meshes(duck, decompose=False)
+    assert not convex and len(pieces) == 5
+    X = duck.sample_boundary(500, seed=0)[0]
+    X = np.concatenate([X * 0.98 + 0.02 * duck.centroid, np.random.default_rng(1).uniform(
+        duck.vertices.min(0), duck.vertices.max(0), size=(3000, 3))])
+    assert (_inside_pieces(pieces, X) == duck.trimesh.contains(X)).mean() > 0.995
+    big = pd.load(path, scale=2.0)
+    np.testing.assert_allclose(big.convex_pieces[0][0], 2.0 * duck.convex_pieces[0][0])

@@ -355,6 +355,10 @@ class Mesh:
     model: str = "as given"
     units: str | None = None
     scale: float = 1.0
+    # (digest of the vertices, convex pieces) or None: see convex_pieces; a field so that copies made with
+    # dataclasses.replace keep it (the digest then says whether it still describes their vertices)
+    _convex_pieces: tuple[bytes, tuple[tuple[FloatArray, IntArray], ...]] | None = field(
+        default=None, repr=False)
     dimension: int = field(default=3, init=False)
     kind: str = field(default="mesh", init=False)
 
@@ -535,11 +539,12 @@ class Mesh:
                    ) -> Mesh:
         rep = validate_surface(v, f, tolerances.geometry)
         model = "as given"
+        pieces = None
         if parts_ok and rep.n_bodies > 1:
             # the exact union's disjoint parts (solids apart, or touching at a vertex or an edge)
             model = f"{rep.n_bodies} disjoint parts held as one rigid object"
         elif (rep.n_bodies > 1 or rep.nonmanifold_edges) and body in (None, "union"):
-            v, f, rep, model = _union(v, f, rep, name, tolerances, repairs, required=body == "union")
+            v, f, rep, model, pieces = _union(v, f, rep, name, tolerances, repairs, required=body == "union")
         if rep.n_bodies > 1 and not model.startswith("union") and not parts_ok:
             n_in = int(rep.n_bodies)
             v, f, body_i, rep = _pick_body(v, f, rep, None if body == "union" else body, name, tolerances,
@@ -559,14 +564,31 @@ class Mesh:
                     f"{name}: faces {hit[0]} and {hit[1]} intersect: the surface crosses itself, so it "
                     "bounds no solid (repair cannot fix this; remesh or pick another body)"
                 )
-        return cls(v, f, name, tuple(repairs), body_i, analytic_exceptional, bool(check_self_intersection),
-                   model)
+        m = cls(v, f, name, tuple(repairs), body_i, analytic_exceptional, bool(check_self_intersection),
+                model)
+        if pieces is not None and model.startswith("union"):
+            _set_pieces(m, pieces)
+        return m
 
     # ------------------------------------------------------------------ properties
 
     @cached_property
     def _tri(self) -> FloatArray:
         return np.asarray(self.vertices[self.faces])
+
+    @property
+    def convex_pieces(self) -> list[tuple[FloatArray, IntArray]] | None:
+        """The convex bodies whose union this mesh is, as ``(vertices, faces)`` pairs, or None.
+
+        Set when the mesh was loaded as the union of convex bodies (a VHACD decomposition, as pybullet_data's
+        ``*_vhacd`` objects and many URDF collision meshes are): the simulations collide these pieces as
+        they are, exact and without a convex decomposition of their own. None for any other mesh, and for a
+        copy whose vertices were changed afterwards (the pieces would no longer describe it).
+        """
+        got = self._convex_pieces
+        if got is None or got[0] != _vertex_digest(self.vertices):
+            return None
+        return [(p.copy(), q.copy()) for p, q in got[1]]
 
     @cached_property
     def face_normals(self) -> FloatArray:
@@ -832,12 +854,14 @@ def _merge_exact(v: FloatArray, f: IntArray, repairs: list[str]) -> tuple[FloatA
 
 
 def _union(v: FloatArray, f: IntArray, rep: SurfaceReport, name: str, tol: Tolerances, repairs: list[str],
-           required: bool) -> tuple[FloatArray, IntArray, SurfaceReport, str]:
-    """The union of a multi-body mesh's bodies (manifold3d).
+           required: bool) -> tuple[FloatArray, IntArray, SurfaceReport, str, list[Any] | None]:
+    """The union of a multi-body mesh's bodies (manifold3d), and the bodies when each is convex.
 
     Each body must be closed, consistently oriented and free of degenerate faces; an inside-out body is
     turned outward first. When a body cannot take part, the input is returned unchanged (the caller lists
-    the bodies), unless ``required``, which raises the reason.
+    the bodies), unless ``required``, which raises the reason. The last value holds the bodies as convex
+    ``(V, F)`` when all are convex (a VHACD decomposition): the union's exact convex pieces, which a physics
+    engine collides as they are (:attr:`Mesh.convex_pieces`); None otherwise.
     """
     try:
         import manifold3d
@@ -849,7 +873,7 @@ def _union(v: FloatArray, f: IntArray, rep: SurfaceReport, name: str, tol: Toler
     # with a non-manifold edge of its own), the vertex-connected bodies are the pieces instead
     lab, n_pieces = _edge_components(f, v)
     if n_pieces < 2 and rep.n_bodies < 2:
-        return v, f, rep, "as given"
+        return v, f, rep, "as given", None
     built = _pieces(v, f, lab, n_pieces, tol, manifold3d)
     if isinstance(built, str) and n_pieces != rep.n_bodies:
         lab, n_pieces = rep.labels, rep.n_bodies
@@ -857,18 +881,18 @@ def _union(v: FloatArray, f: IntArray, rep: SurfaceReport, name: str, tol: Toler
     if isinstance(built, str):
         if required:
             raise DegenerateGeometryError(f"{name}: {built}, so the bodies have no union")
-        return v, f, rep, "as given"
-    parts, hulls = built
+        return v, f, rep, "as given", None
+    parts, hulls, convex = built
     try:
         V, F, rep2, collapsed = _boolean_union(parts, tol, manifold3d)
     except manifold3d.ManifoldError as exc:
         if required:
             raise DegenerateGeometryError(f"{name}: the union of its bodies failed ({exc})") from None
-        return v, f, rep, "as given"
+        return v, f, rep, "as given", None
     if len(F) < 4:
         if required:
             raise DegenerateGeometryError(f"{name}: the union of its bodies is empty")
-        return v, f, rep, "as given"
+        return v, f, rep, "as given", None
     parts_txt = "" if rep2.n_bodies == 1 else f", {rep2.n_bodies} disjoint parts held as one rigid object"
     if hulls:
         repairs.append(f"replaced {hulls} convex bodies with degenerate, non-manifold or crossing faces by "
@@ -877,7 +901,7 @@ def _union(v: FloatArray, f: IntArray, rep: SurfaceReport, name: str, tol: Toler
     if collapsed:
         repairs.append(f"collapsed the union's collinear slivers (vertices moved by at most {collapsed:g} of "
                        "its size)")
-    return V, F, rep2, f"union of {n_pieces} bodies{parts_txt}"
+    return V, F, rep2, f"union of {n_pieces} bodies{parts_txt}", convex
 
 
 def _boolean_union(parts: list[Any], tol: Tolerances, manifold3d: Any
@@ -911,10 +935,14 @@ def _boolean_union(parts: list[Any], tol: Tolerances, manifold3d: Any
 
 
 def _pieces(v: FloatArray, f: IntArray, lab: IntArray, n: int, tol: Tolerances, manifold3d: Any
-            ) -> tuple[list[Any], int] | str:
-    """Each labelled piece as a manifold3d solid (defective convex pieces as hulls), or the reason not."""
+            ) -> tuple[list[Any], int, list[tuple[FloatArray, IntArray]] | None] | str:
+    """Each labelled piece as a manifold3d solid (defective convex pieces as hulls), or the reason not.
+
+    Also the pieces as convex hulls ``(V, F)`` when every one is convex (VHACD's output), else None.
+    """
     parts = []
     hulls = 0
+    convex: list[tuple[FloatArray, IntArray]] | None = []
     for b in range(n):
         fb = f[lab == b]
         used = np.unique(fb)
@@ -939,6 +967,9 @@ def _pieces(v: FloatArray, f: IntArray, lab: IntArray, n: int, tol: Tolerances, 
         # degenerate faces of a closed piece are collapsed by manifold3d (see _boolean_union)
         if sub.volume < 0:
             fb2 = fb2[:, ::-1]
+        if convex is not None:
+            hull = _hull_if_convex(vb, fb2, tol)
+            convex = None if hull is None else [*convex, hull]
         try:
             m = manifold3d.Manifold(manifold3d.Mesh64(
                 vert_properties=np.ascontiguousarray(vb, dtype=np.float64),
@@ -948,7 +979,7 @@ def _pieces(v: FloatArray, f: IntArray, lab: IntArray, n: int, tol: Tolerances, 
         if m.status() != manifold3d.Error.NoError or m.is_empty():
             return f"body {b} is not a manifold solid ({m.status()})"
         parts.append(m)
-    return parts, hulls
+    return parts, hulls, convex
 
 
 def _flat(v: FloatArray, f: IntArray) -> bool:
@@ -1047,6 +1078,20 @@ def _as_model(m: Mesh, model: str, repairs: list[str]) -> Mesh:
     object.__setattr__(m, "repairs", tuple(repairs) + m.repairs)
     object.__setattr__(m, "model", model)
     return m
+
+
+def _vertex_digest(v: FloatArray) -> bytes:
+    a = np.ascontiguousarray(v, dtype=np.float64)
+    return hashlib.blake2b(repr(a.shape).encode() + a.tobytes(), digest_size=16).digest()
+
+
+def _set_pieces(m: Mesh, pieces: list[tuple[FloatArray, IntArray]]) -> None:
+    """Attach convex pieces whose union is ``m``, with a digest of ``m``'s vertices (see convex_pieces)."""
+    frozen = tuple((np.array(p, dtype=np.float64), np.array(q, dtype=np.int64)) for p, q in pieces)
+    for p, q in frozen:
+        p.setflags(write=False)
+        q.setflags(write=False)
+    object.__setattr__(m, "_convex_pieces", (_vertex_digest(m.vertices), frozen))
 
 
 def _reason(exc: Exception, name: str) -> str:

@@ -36,6 +36,9 @@ _PIECES: dict[tuple[str, int, bytes], list[tuple[FloatArray, Any]]] = {}
 def _collision_meshes(obj: Any, decompose: bool) -> tuple[list[tuple[FloatArray, Any]], bool]:
     """Convex pieces (vertices, faces) of the object for MuJoCo, and whether it is convex itself.
 
+    A mesh loaded as the union of convex bodies (:attr:`polydactyl.objects.Mesh.convex_pieces`, a VHACD
+    decomposition) is simulated as those bodies, whatever ``decompose`` says: they are its solid exactly.
+
     Decompositions are cached per process (by the mesh's name, size and a digest of its vertices) and on
     disk between processes (:func:`cache_dir`, keyed by the vertices, faces, CoACD's version and settings).
     """
@@ -46,6 +49,10 @@ def _collision_meshes(obj: Any, decompose: bool) -> tuple[list[tuple[FloatArray,
     vol = float(obj.volume)
     if hull_vol <= vol * (1 + 1e-6):
         return [(V, F)], True
+    given = getattr(obj, "convex_pieces", None)
+    if given is not None:
+        # the union of convex bodies it was loaded as (VHACD's pieces): exact, no decomposition needed
+        return given, False
     if not decompose:
         raise InvalidInputError(
             f"{obj.name} is not convex (volume {vol:.4g}, hull {hull_vol:.4g}): MuJoCo collides meshes as "
