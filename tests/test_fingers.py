@@ -110,7 +110,7 @@ def test_minimal_grips_with_and_without_finger_size():
 
 
 def test_a_clearance_the_object_cannot_give_is_refused_with_the_reason():
-    with pytest.raises(InfeasibleError, match="lower clearance|clearance 0 allows"):
+    with pytest.raises(InfeasibleError, match="lower clearance|clearance 0 allows|a clearance below"):
         pd.grip(BOX, "closure", clearance=0.05)
     with pytest.raises(InfeasibleError, match="clearance"):
         pd.grip(BOX, "minimal", clearance=0.0201, budget=1)
