@@ -588,7 +588,12 @@ class Mesh:
         got = self._convex_pieces
         if got is None or got[0] != _vertex_digest(self.vertices):
             return None
-        return [(p.copy(), q.copy()) for p, q in got[1]]
+        if "_convex_hulls" not in self.__dict__:
+            # decided on first use, not at load (a Qhull per body: the corpus has files of thousands)
+            found = [_hull_if_convex(p, q, DEFAULT_TOLERANCES) for p, q in got[1]]
+            self.__dict__["_convex_hulls"] = None if any(h is None for h in found) else found
+        hulls: list[tuple[FloatArray, IntArray]] | None = self.__dict__["_convex_hulls"]
+        return None if hulls is None else [(p.copy(), q.copy()) for p, q in hulls]
 
     @cached_property
     def face_normals(self) -> FloatArray:
@@ -859,9 +864,8 @@ def _union(v: FloatArray, f: IntArray, rep: SurfaceReport, name: str, tol: Toler
 
     Each body must be closed, consistently oriented and free of degenerate faces; an inside-out body is
     turned outward first. When a body cannot take part, the input is returned unchanged (the caller lists
-    the bodies), unless ``required``, which raises the reason. The last value holds the bodies as convex
-    ``(V, F)`` when all are convex (a VHACD decomposition): the union's exact convex pieces, which a physics
-    engine collides as they are (:attr:`Mesh.convex_pieces`); None otherwise.
+    the bodies), unless ``required``, which raises the reason. The last value holds the bodies as ``(V, F)``
+    (outward), for :attr:`Mesh.convex_pieces`; None when there is no union.
     """
     try:
         import manifold3d
@@ -938,7 +942,7 @@ def _pieces(v: FloatArray, f: IntArray, lab: IntArray, n: int, tol: Tolerances, 
             ) -> tuple[list[Any], int, list[tuple[FloatArray, IntArray]] | None] | str:
     """Each labelled piece as a manifold3d solid (defective convex pieces as hulls), or the reason not.
 
-    Also the pieces as convex hulls ``(V, F)`` when every one is convex (VHACD's output), else None.
+    Also the pieces as ``(V, F)``, outward (:attr:`Mesh.convex_pieces` decides whether all are convex).
     """
     parts = []
     hulls = 0
@@ -968,8 +972,7 @@ def _pieces(v: FloatArray, f: IntArray, lab: IntArray, n: int, tol: Tolerances, 
         if sub.volume < 0:
             fb2 = fb2[:, ::-1]
         if convex is not None:
-            hull = _hull_if_convex(vb, fb2, tol)
-            convex = None if hull is None else [*convex, hull]
+            convex.append((vb, fb2))  # whether each is convex is decided on first use (convex_pieces)
         try:
             m = manifold3d.Manifold(manifold3d.Mesh64(
                 vert_properties=np.ascontiguousarray(vb, dtype=np.float64),
