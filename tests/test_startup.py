@@ -144,36 +144,56 @@ def test_no_kernel_compiles_per_call():
     assert not calls, f"{len(calls)} compilations in repeated calls: {sorted(set(calls))}"
 
 
-@pytest.mark.slow
-def test_no_kernel_is_specialised_for_a_literal_argument(tmp_path):
-    """numba compiles a kernel called from another with an integer constant for that constant's literal type
-    (``row = -1`` before a loop assigns it: the type inference meets ``Literal[int](-1)`` first and compiles
-    for it), a second copy of the kernel in every cold start: 5 s of the demo's 38 s of compilation were
-    such copies. The constants are typed (``np.int64(-1)``). Cold kernels only show it (a cached caller
-    types nothing), so this compiles the hot paths afresh in a subprocess with an empty cache."""
-    code = """
-import gc
-import numpy as np
-from numba.core.registry import CPUDispatcher
-import polydactyl as pd
-from polydactyl.reactive import min_enclosing_triangle
-P3 = np.array([[1.0, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0]])
-pd.epsilon(P3[None].repeat(5, 0), -P3[None].repeat(5, 0), 0.5)
-pd.force_closure(P3[None].repeat(7, 0), -P3[None].repeat(7, 0), 0.5, cone="pyramid:8")
-pd.grip("rectangle:2,1", "minimal")
-min_enclosing_triangle(np.random.default_rng(0).normal(size=(40, 2)))
-n = 0
-for d in gc.get_objects():
-    if isinstance(d, CPUDispatcher) and d.py_func.__module__.startswith("polydactyl"):
-        for s in d.signatures:
-            n += 1
-            if "Literal" in str(s):
-                print("LITERAL", d.py_func.__module__, d.py_func.__name__, s)
-print("kernels", n)
-"""
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=900)
-    assert out.returncode == 0, out.stderr
-    lines = out.stdout.strip().splitlines()
-    assert int(lines[-1].split()[1]) >= 20  # the paths above did compile their kernels
-    assert not [x for x in lines if x.startswith("LITERAL")], lines
+def _njit_names(tree: ast.Module) -> set[str]:
+    out = set()
+    for node in tree.body:
+        if isinstance(node, ast.FunctionDef):
+            for d in node.decorator_list:
+                f = d.func if isinstance(d, ast.Call) else d
+                if isinstance(f, ast.Name) and f.id == "njit":
+                    out.add(node.name)
+    return out
+
+
+def _int_constant(node: ast.AST) -> bool:
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
+        node = node.operand
+    return isinstance(node, ast.Constant) and type(node.value) is int
+
+
+def test_no_kernel_is_called_with_a_literal_integer():
+    """numba compiles a kernel called from another with an integer constant for that constant's literal type:
+    ``_f(x, -1)``, or ``row = -1`` before a loop reassigns it (type inference meets ``Literal[int](-1)``
+    first and compiles the callee for it on the way). Every such call site was a second copy of a kernel in
+    every cold start (about 7 s of the demo's). Such constants are typed (``np.int64(-1)``); this finds any
+    call of a kernel with a plain integer constant or a variable that starts as one. (Checked against
+    numba: with the old call sites, a cold subprocess compiled ``_pivot`` three times, and ``_insert``,
+    ``_map_back``, ``_hi``, ``_gamma``, ``_residual`` and ``_sift`` twice.)"""
+    src = Path(polydactyl.__file__).parent
+    trees = {p: ast.parse(p.read_text(encoding="utf-8")) for p in src.rglob("*.py")}
+    kernels = set().union(*(_njit_names(t) for t in trees.values()))
+    found = []
+    for path, tree in trees.items():
+        for fn in tree.body:
+            if not (isinstance(fn, ast.FunctionDef) and fn.name in _njit_names(tree)):
+                continue
+            first: dict[str, ast.AST] = {}
+            for node in sorted((n for n in ast.walk(fn) if isinstance(n, (ast.Assign, ast.AnnAssign))),
+                               key=lambda n: (n.lineno, n.col_offset)):
+                targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+                for t in targets:
+                    names = [t] if isinstance(t, ast.Name) else [e for e in getattr(t, "elts", [])
+                                                                 if isinstance(e, ast.Name)]
+                    for nm in names:
+                        if nm.id not in first and node.value is not None:
+                            first[nm.id] = node.value if nm is t else ast.Tuple(elts=[], ctx=ast.Load())
+            for call in ast.walk(fn):
+                if not (isinstance(call, ast.Call) and isinstance(call.func, ast.Name)
+                        and call.func.id in kernels):
+                    continue
+                for a in call.args:
+                    lit = _int_constant(a) or (isinstance(a, ast.Name) and a.id in first
+                                               and _int_constant(first[a.id]))
+                    if lit:
+                        found.append(f"{path.name}:{call.lineno} {fn.name} -> {call.func.id}({ast.unparse(a)})")
+    assert not found, found

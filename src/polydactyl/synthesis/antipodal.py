@@ -1167,7 +1167,7 @@ def _face_pairs(T: FloatArray, N: FloatArray, F: IntArray, theta: float, cap: in
         pos[order[q]] = q
     total = seq0
     exact = 0
-    k = 0
+    k: Any = np.int64(0)  # not Literal[int](0): see _simplex._pivot
     for i in range(i0, nf):
         if resume and k + nf - 1 - i > cap:
             return oi[:k], oj[:k], om[:k], oseq[:k], total, exact, i
