@@ -195,5 +195,6 @@ def test_no_kernel_is_called_with_a_literal_integer():
                     lit = _int_constant(a) or (isinstance(a, ast.Name) and a.id in first
                                                and _int_constant(first[a.id]))
                     if lit:
-                        found.append(f"{path.name}:{call.lineno} {fn.name} -> {call.func.id}({ast.unparse(a)})")
+                        where = f"{path.name}:{call.lineno} {fn.name}"
+                        found.append(f"{where} -> {call.func.id}({ast.unparse(a)})")
     assert not found, found
