@@ -21,12 +21,10 @@ vertex HiGHS returns.
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 
 from ._jit import njit
-from ._simplex import _pivot, _run_simplex
+from ._simplex import _drive_out, _run_simplex
 from ._typing import FloatArray
 
 __all__ = ["LP_FAILED", "LP_INFEASIBLE", "LP_OPTIMAL", "small_lp"]
@@ -88,17 +86,7 @@ def _standard_simplex(
             return 2
         if -T[m, rhs] > feas_tol:
             return 1
-        # drive the artificials out of the basis; a row with no other entry is redundant and stays at zero
-        for i in range(m):
-            if basis[i] >= ns:
-                best: Any = np.int64(-1)
-                bval = piv_tol
-                for j in range(ns):
-                    if abs(T[i, j]) > bval:
-                        bval = abs(T[i, j])
-                        best = j
-                if best >= 0:
-                    _pivot(T, basis, i, best, pr)
+        _drive_out(T, basis, m, ns, piv_tol, pr)
     # phase two
     for j in range(ncol):
         T[m, j] = 0.0

@@ -128,6 +128,27 @@ def _run_simplex(
 
 
 @njit()
+def _drive_out(
+    T: FloatArray, basis: IntArray, m: int, ns: int, piv_tol: float, pr: FloatArray
+) -> None:  # pragma: no cover - numba
+    """After phase one: pivot every artificial (a basic column ``>= ns``) out on its row's largest entry.
+
+    A row with no entry above ``piv_tol`` among the first ``ns`` columns is redundant: its artificial stays
+    basic at zero (pivots never change that row's right side).
+    """
+    for k in range(m):
+        if basis[k] >= ns:
+            best: Any = np.int64(-1)
+            bval = piv_tol
+            for j in range(ns):
+                if abs(T[k, j]) > bval:
+                    bval = abs(T[k, j])
+                    best = j
+            if best >= 0:
+                _pivot(T, basis, k, best, pr)
+
+
+@njit()
 def _solve_one(
     W: FloatArray,
     rank_tol: float,
@@ -244,17 +265,7 @@ def _solve_one(
         for i in range(N):
             alpha_out[i] = np.nan
         return 1, -np.inf, r
-    # drive artificials out of the basis (degenerate pivots)
-    for k in range(m):
-        if basis[k] >= ns:
-            best: Any = np.int64(-1)
-            bval = piv_tol
-            for j in range(ns):
-                if abs(T[k, j]) > bval:
-                    bval = abs(T[k, j])
-                    best = j
-            if best >= 0:
-                _pivot(T, basis, k, best, tbuf[(m + 1) * ncol :])
+    _drive_out(T, basis, m, ns, piv_tol, tbuf[(m + 1) * ncol :])
     # phase two: minimise -t = -(t+ - t-)
     for j in range(ncol):
         T[m, j] = 0.0
