@@ -394,11 +394,10 @@ def with_units(o: GraspObj, units: str | None, scale: float | None) -> GraspObj:
         raise InvalidInputError(f"{name}: scaled by {f:g}, its coordinates overflow; use a smaller scale")
     declared = "m" if (units is not None or current == "m") else None
     out: GraspObj = dataclasses.replace(obj, vertices=v, units=declared, scale=float(obj.scale) * f)
-    pieces = getattr(obj, "convex_pieces", None)
-    if pieces is not None:
-        from .mesh import _set_pieces
+    if getattr(obj, "_convex_pieces", None) is not None:
+        from .mesh import _carry_pieces
 
-        _set_pieces(out, [(p * f, q) for p, q in pieces])
+        _carry_pieces(obj, out, f)
     return out
 
 

@@ -886,7 +886,7 @@ def _union(v: FloatArray, f: IntArray, rep: SurfaceReport, name: str, tol: Toler
         if required:
             raise DegenerateGeometryError(f"{name}: {built}, so the bodies have no union")
         return v, f, rep, "as given", None
-    parts, hulls, convex = built
+    parts, hulls, bodies = built
     try:
         V, F, rep2, collapsed = _boolean_union(parts, tol, manifold3d)
     except manifold3d.ManifoldError as exc:
@@ -905,7 +905,7 @@ def _union(v: FloatArray, f: IntArray, rep: SurfaceReport, name: str, tol: Toler
     if collapsed:
         repairs.append(f"collapsed the union's collinear slivers (vertices moved by at most {collapsed:g} of "
                        "its size)")
-    return V, F, rep2, f"union of {n_pieces} bodies{parts_txt}", convex
+    return V, F, rep2, f"union of {n_pieces} bodies{parts_txt}", bodies
 
 
 def _boolean_union(parts: list[Any], tol: Tolerances, manifold3d: Any
@@ -939,14 +939,14 @@ def _boolean_union(parts: list[Any], tol: Tolerances, manifold3d: Any
 
 
 def _pieces(v: FloatArray, f: IntArray, lab: IntArray, n: int, tol: Tolerances, manifold3d: Any
-            ) -> tuple[list[Any], int, list[tuple[FloatArray, IntArray]] | None] | str:
+            ) -> tuple[list[Any], int, list[tuple[FloatArray, IntArray]]] | str:
     """Each labelled piece as a manifold3d solid (defective convex pieces as hulls), or the reason not.
 
     Also the pieces as ``(V, F)``, outward (:attr:`Mesh.convex_pieces` decides whether all are convex).
     """
     parts = []
     hulls = 0
-    convex: list[tuple[FloatArray, IntArray]] | None = []
+    bodies: list[tuple[FloatArray, IntArray]] = []
     for b in range(n):
         fb = f[lab == b]
         used = np.unique(fb)
@@ -971,8 +971,7 @@ def _pieces(v: FloatArray, f: IntArray, lab: IntArray, n: int, tol: Tolerances, 
         # degenerate faces of a closed piece are collapsed by manifold3d (see _boolean_union)
         if sub.volume < 0:
             fb2 = fb2[:, ::-1]
-        if convex is not None:
-            convex.append((vb, fb2))  # whether each is convex is decided on first use (convex_pieces)
+        bodies.append((vb, fb2))  # whether each is convex is decided on first use (convex_pieces)
         try:
             m = manifold3d.Manifold(manifold3d.Mesh64(
                 vert_properties=np.ascontiguousarray(vb, dtype=np.float64),
@@ -982,7 +981,7 @@ def _pieces(v: FloatArray, f: IntArray, lab: IntArray, n: int, tol: Tolerances, 
         if m.status() != manifold3d.Error.NoError or m.is_empty():
             return f"body {b} is not a manifold solid ({m.status()})"
         parts.append(m)
-    return parts, hulls, convex
+    return parts, hulls, bodies
 
 
 def _flat(v: FloatArray, f: IntArray) -> bool:
@@ -1095,6 +1094,13 @@ def _set_pieces(m: Mesh, pieces: list[tuple[FloatArray, IntArray]]) -> None:
         p.setflags(write=False)
         q.setflags(write=False)
     object.__setattr__(m, "_convex_pieces", (_vertex_digest(m.vertices), frozen))
+
+
+def _carry_pieces(src: Mesh, dst: Mesh, factor: float) -> None:
+    """Give ``dst`` (``src`` scaled by ``factor``) ``src``'s pieces, scaled (convexity still undecided)."""
+    got = src._convex_pieces
+    if got is not None and got[0] == _vertex_digest(src.vertices):
+        _set_pieces(dst, [(p * factor, q) for p, q in got[1]])
 
 
 def _reason(exc: Exception, name: str) -> str:

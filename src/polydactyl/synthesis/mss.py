@@ -988,8 +988,7 @@ def _tuple_lp(
     of :mod:`polydactyl._lp` (HiGHS where it reports a failure).
     """
     k = len(regs)
-    planar = regs[0].b is None
-    per = 2 if planar else 3
+    per = 2 if regs[0].b is None else 3
     centred = centre and t_fixed is not None
     c, A_ub, bu, A_eq, b_eq, bounds = _tuple_lp_data(regs, c0, rho, t_fixed, rng, centre, slack)
     st, xs = small_lp(c, A_ub, bu, A_eq, b_eq, bounds)
@@ -1002,25 +1001,27 @@ def _tuple_lp(
         xs = np.asarray(res.x)
     if xs is None:
         return None
-    x = xs
-    t = float(x[-1] if centred else x[k * per])
+    t = float(xs[-1] if centred else xs[k * per])
     if t <= 1e-9 and not centred:
         return None
-    if np.min(x[0: k * per: per]) <= 1e-12:
+    if np.min(xs[0: k * per: per]) <= 1e-12:
         # within HiGHS's feasibility tolerance an alpha can come back zero: no position is defined there
         return None
+    pts, al = _positions(regs, xs)
+    return t, pts, al
+
+
+def _positions(regs: list[_Region], z: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The contact points and alphas of a tuple LP's homogeneous variables ``(alpha_i, alpha_i u_i)``."""
+    per = 2 if regs[0].b is None else 3
     pts = []
-    al = []
     for i, rg in enumerate(regs):
-        base = i * per
-        a = x[base]
-        u = x[base + 1] / a
-        if planar:
-            pts.append(rg.o + u * rg.a)
-        elif rg.b is not None:
-            pts.append(rg.o + u * rg.a + (x[base + 2] / a) * rg.b)
-        al.append(a)
-    return t, np.array(pts), np.array(al)
+        a = z[i * per]
+        q = rg.o + (z[i * per + 1] / a) * rg.a
+        if rg.b is not None:
+            q = q + (z[i * per + 2] / a) * rg.b
+        pts.append(q)
+    return np.array(pts), np.array(z[0: len(regs) * per: per])
 
 
 def _blend(
@@ -1076,14 +1077,8 @@ def _walk(
         if not (np.isfinite(hi) and np.isfinite(lo)) or hi - lo <= 0:
             break
         z = z + rng.uniform(lo, hi) * dz
-    al = z[0::per]
-    pts = []
-    for i, rg in enumerate(regs):
-        q = rg.o + (z[i * per + 1] / al[i]) * rg.a
-        if rg.b is not None:
-            q = q + (z[i * per + 2] / al[i]) * rg.b
-        pts.append(q)
-    return float(al.min()), np.array(pts), al
+    pts, al = _positions(regs, z)
+    return float(al.min()), pts, al
 
 
 def _cut(rg: _Region, d: FloatArray, c: float) -> _Region:
