@@ -5,6 +5,8 @@ MSS equilibrium and closure grips, a minimal (D + 1)-finger closure grip, planne
 (mu 0.5), antipodal face pairs (mu 0.5) and independent contact regions around the planner's best 3-finger
 grasp. A task succeeds when it returns a certified answer, or a result saying that none exists (an
 exceptional object has no frictionless closure grip); anything else is a failure, kept with its message.
+Each answer also records whether every fingertip ball fits at its contact (``fits``,
+``polydactyl.fingers.fingertip_clear``), and the summary counts the answers where one does not.
 
 Budgets: the library's deterministic evaluation budgets where it has them (minimal grips: 300 face tuples,
 plans: 1,000 grasps scored, as in ``polydactyl dataset``); on a version without them (to measure "before"),
@@ -80,16 +82,19 @@ def _one(path: str, tasks: tuple[str, ...]) -> dict:
             if t.startswith("grip:"):
                 g = grip(o, t[5:], finger_radius=size.radius, clearance=size.clearance, **gkw)
                 ok = g.closure if t != "grip:equilibrium" else g.equilibrium
-                res = {"ok": bool(ok), "fingers": g.fingers}
+                res = {"ok": bool(ok), "fingers": g.fingers, "fits": _fits(o, g.points, g.normals, size)}
             elif t.startswith("plan:"):
                 r = plan(o, int(t[5:]), 0.5, top=5, finger_radius=size.radius, clearance=size.clearance,
                          **pkw)
                 if t == "plan:3":
                     best3 = r.best
-                res = {"ok": True, "epsilon": float(r.best.epsilon)}
+                res = {"ok": True, "epsilon": float(r.best.epsilon),
+                       "fits": all(_fits(o, q.points, q.normals, size) for q in r.grasps)}
             elif t == "antipodal":
                 fp = antipodal_face_pairs(o, 0.5, top=5, finger_radius=size.radius, clearance=size.clearance)
-                res = {"ok": len(fp.points) > 0, "pairs": len(fp.points)}
+                res = {"ok": len(fp.points) > 0, "pairs": len(fp.points),
+                       "fits": all(_fits(o, fp.points[i], fp.normals[i], size)
+                                   for i in range(len(fp.points)))}
             elif t == "icr":
                 if best3 is None:
                     best3 = plan(o, 3, 0.5, top=1, finger_radius=size.radius, clearance=size.clearance,
@@ -114,11 +119,20 @@ def _one(path: str, tasks: tuple[str, ...]) -> dict:
     return out
 
 
+def _fits(o: object, points: object, normals: object, size: object) -> bool | None:
+    """Every fingertip ball fits at its contact (None on a version without the check)."""
+    try:
+        from polydactyl.fingers import fingertip_clear
+    except ImportError:
+        return None
+    return bool(fingertip_clear(o, points, normals, size.radius).all())  # type: ignore[attr-defined]
+
+
 def _reason(msg: str) -> str:
     """A short class of a failure message (for the table of reasons)."""
     for key in ("touches itself", "intersect", "apart, closer than two finger radii", "keeps its fingers",
-                "no 7-finger", "no 4-finger", "within the", "timeout", "clearance", "no force-closure",
-                "facet"):
+                "does not fit", "room for a fingertip", "no 7-finger", "no 4-finger", "within the", "timeout",
+                "clearance", "no force-closure", "facet"):
         if key in msg:
             return key
     return msg.split(":")[0][:60]
@@ -136,6 +150,7 @@ def summarise(rows: list[dict], tasks: tuple[str, ...]) -> dict:
             "none_exists": sum(1 for g in got if g.get("none_exists")),
             "median_seconds": sorted(g["seconds"] for g in got)[len(got) // 2] if got else None,
             "failure_reasons": dict(Counter(_reason(g.get("error", "no answer")) for g in fails)),
+            "answers_whose_fingertips_do_not_fit": sum(1 for g in got if g["ok"] and g.get("fits") is False),
         }
     failures = [{"path": r["path"], "task": t, "error": g.get("error", "no answer")}
                 for r in loaded for t, g in r["tasks"].items() if not g["ok"]]

@@ -203,3 +203,113 @@ def test_a_rod_too_thin_for_the_clearance_says_how_deep_its_facets_are():
     except InfeasibleError as e:
         assert "no facet can hold" not in str(e)
     assert pd.grip(rod, finger_radius=0).closure
+
+
+# ------------------------------------------------------------------ the fingertip ball fits (fingertip_clear)
+
+
+def _step():
+    """An L-shaped step: a 2 x 1 x 1 block with a 1 x 1 x 1 block on its left half (a 90-degree concave edge
+    along x = 1, z = 1)."""
+    import trimesh
+
+    a = trimesh.creation.box((2.0, 1.0, 1.0))
+    a.apply_translation((1.0, 0.5, 0.5))
+    b = trimesh.creation.box((1.0, 1.0, 1.0))
+    b.apply_translation((0.5, 0.5, 1.5))
+    u = trimesh.boolean.union([a, b], engine="manifold")
+    return Mesh.create(u.vertices, u.faces)
+
+
+@pytest.mark.parametrize("r", [0.05, 0.2])
+def test_fingertip_fits_beside_a_concave_edge_iff_the_wall_is_a_radius_away(r):
+    """Closed form: on the step's floor (z = 1) at x = 1 + d, the ball of radius r touching from above is d
+    from the wall x = 1: it fits exactly when d >= r."""
+    from polydactyl.fingers import FINGERTIP_SLACK, fingertip_clear
+
+    m = _step()
+    assert m.volume == pytest.approx(3.0)
+    d = r * np.array([0.3, 0.9, 0.995, 1.0 - 0.5 * FINGERTIP_SLACK, 1.01, 1.5, 3.0])
+    P = np.c_[1.0 + d, np.full(len(d), 0.5), np.ones(len(d))]
+    N = np.tile([0.0, 0.0, -1.0], (len(d), 1))
+    np.testing.assert_array_equal(fingertip_clear(m, P, N, r), d >= r * (1 - FINGERTIP_SLACK))
+    # on the wall itself (normal +x inward), at height 1 + h: the floor is h below the ball's centre
+    h = r * np.array([0.5, 2.0])
+    Pw = np.c_[np.ones(2), np.full(2, 0.5), 1.0 + h]
+    np.testing.assert_array_equal(fingertip_clear(m, Pw, np.tile([-1.0, 0, 0], (2, 1)), r), h >= r)
+    assert fingertip_clear(m, P, N, 0.0).all()  # point fingers always fit
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 10_000), scale=st.sampled_from([1e-3, 1.0, 50.0]))
+def test_fingertip_fit_agrees_with_trimesh_and_is_invariant_under_rigid_motion(seed, scale):
+    """An independent oracle (trimesh's closest points) away from the rounding band, on the duck's
+    VHACD union; and the same answers for the object moved and scaled."""
+    from polydactyl.fingers import fingertip_clear
+
+    duck = _duck()
+    rng = np.random.default_rng(seed)
+    P, N = duck.sample_boundary(300, seed=seed)
+    r = float(rng.uniform(0.01, 0.1)) * duck.largest_radius
+    ok = fingertip_clear(duck, P, N, r)
+    _, dist, _ = duck.trimesh.nearest.on_surface(P - r * N)
+    sure = np.abs(dist - r) > 1e-2 * r  # trimesh is not exact at the border (a face at r within 1e-7)
+    np.testing.assert_array_equal(ok[sure], dist[sure] >= r)
+    R = random_rotation(rng, 3)
+    t = rng.normal(size=3)
+    moved = Mesh.create((duck.vertices @ R.T + t) * scale, duck.faces, check_self_intersection=False)
+    again = fingertip_clear(moved, (P @ R.T + t) * scale, N @ R.T, r * scale)
+    assert (again == ok).mean() >= 0.99  # points within rounding of the border may flip
+
+
+def _duck():
+    import pybullet_data
+
+    return pd.load(f"{pybullet_data.getDataPath()}/duck_vhacd.urdf")
+
+
+@settings(max_examples=20, deadline=None)
+@given(seed=st.integers(0, 10_000))
+def test_every_fingertip_fits_on_a_convex_object(seed):
+    """Theorem: a ball touching a convex body from outside at a boundary point, along the face's normal,
+    lies in the face's supporting half-space: it meets the body only there."""
+    import trimesh
+
+    from polydactyl.fingers import fingertip_clear
+
+    rng = np.random.default_rng(seed)
+    h = trimesh.convex.convex_hull(rng.normal(size=(40, 3)) * rng.uniform(0.5, 2.0, size=3))
+    m = Mesh.create(h.vertices, h.faces)
+    P, N = m.sample_boundary(400, seed=seed)
+    assert fingertip_clear(m, P, N, float(rng.uniform(0.01, 0.5)) * m.largest_radius).all()
+
+
+def test_fingertip_fit_on_polygons():
+    """2D: an L-shaped polygon's inner corner; the disc on the floor at x = 1 + d fits iff d >= r."""
+    from polydactyl.fingers import fingertip_clear
+
+    L = pd.Polygon.create([[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]])
+    r = 0.1
+    d = r * np.array([0.5, 1.5])
+    P = np.c_[1.0 + d, np.ones(2)]
+    np.testing.assert_array_equal(fingertip_clear(L, P, np.tile([0.0, -1.0], (2, 1)), r), [False, True])
+
+
+def test_synthesis_puts_fingertips_only_where_they_fit():
+    """The duck's VHACD union has concave creases between hulls: sized grips, plans and regions keep every
+    fingertip ball out of the object (it was reaching into the neighbouring hull, and those grasps never
+    settled in MuJoCo)."""
+    from polydactyl.fingers import fingertip_clear
+
+    duck = _duck()
+    size = FingerSize.auto(duck)
+    for kind in ("equilibrium", "closure", "minimal"):
+        g = pd.grip(duck, kind)
+        assert fingertip_clear(duck, g.points, g.normals, size.radius).all(), kind
+    for g in pd.plan(duck, 4, 0.5, evaluations=500, top=5, seed=0).grasps:
+        assert fingertip_clear(duck, g.points, g.normals, size.radius).all()
+    # the check matters here: point fingers do not keep out of the creases
+    bare = pd.plan(duck, 4, 0.5, evaluations=500, top=20, seed=0, finger_radius=0)
+    P = np.concatenate([g.points for g in bare.grasps])
+    N = np.concatenate([g.normals for g in bare.grasps])
+    assert not fingertip_clear(duck, P, N, size.radius).all()

@@ -102,8 +102,14 @@ def test_pybullet_objects_at_their_real_scale():
     assert duck.model.startswith("union of 5 bodies")
     obj = pd.load(os.path.join(root, "random_urdfs", "000", "000.urdf"))
     raw = trimesh.load(os.path.join(root, "random_urdfs", "000", "000.obj"), force="mesh")
-    # the URDF scales its mesh by 0.015
-    assert np.ptp(obj.vertices, axis=0) == pytest.approx(0.015 * np.ptp(raw.vertices, axis=0), rel=1e-9)
+    # the URDF scales its mesh by 0.015; its VHACD hulls' hairline gaps were closed by moving every face
+    # outward by delta (the repair says how far); a vertex moves by at most a few delta (sharp ones are
+    # bevelled), so each extent grows by at most 2 x 6 delta
+    note = [r for r in obj.repairs if r.startswith("closed the hairline gaps")]
+    delta = float(note[0].split("(")[2].split(")")[0]) if note else 0.0
+    want = 0.015 * np.ptp(raw.vertices, axis=0)
+    grown = np.ptp(obj.vertices, axis=0) - want
+    assert np.all(grown >= -1e-9 * want) and np.all(grown <= 12 * delta + 1e-9 * want)
 
 
 def _need_igl():
@@ -133,8 +139,10 @@ def test_solids_touching_along_an_edge_are_split_by_index():
     b.apply_translation([1, 1, 0])
     c = trimesh.util.concatenate([a, b])
     m = Mesh.create(c.vertices, c.faces, name="edge")
-    assert m.volume == pytest.approx(2.0, rel=1e-12)
-    v, f = m.vertices, m.faces
+    # loaded, the two cubes are joined along the edge by moving their faces out by a hairline (1e-5 of the
+    # size; see test_objects.py::test_hairline_gaps_between_convex_bodies_are_closed)
+    assert m.model == "union of 2 bodies" and m.volume == pytest.approx(2.0, rel=1e-3)
+    v, f = c.vertices, c.faces
     # the same surface with the two shared vertices merged has 4 faces at the shared edge ...
     key = np.unique(np.round(v, 12), axis=0, return_inverse=True)[1].reshape(-1)
     uv = np.zeros((key.max() + 1, 3))

@@ -777,3 +777,36 @@ def test_vhacd_objects_are_simulated_as_their_own_pieces(monkeypatch):
     assert (_inside_pieces(pieces, X) == duck.trimesh.contains(X)).mean() > 0.995
     big = pd.load(path, scale=2.0)
     np.testing.assert_allclose(big.convex_pieces[0][0], 2.0 * duck.convex_pieces[0][0])
+
+
+@pytest.mark.parametrize("gap", [2e-6, 2e-5])
+def test_hairline_gaps_between_convex_bodies_are_closed(gap):
+    """VHACD's hulls leave hairline gaps: the walls facing across one are surface no finger can enter. Two
+    unit boxes ``gap`` apart (of a 2.2 diagonal) load as one solid; every face of the union is outer
+    surface (just outside its centroid is outside both pieces), and the pieces grew by the offset named."""
+    V, F = _two_boxes(offset=1.0 + gap)
+    m = Mesh.create(V, F)
+    assert m.model == "union of 2 bodies", m.model
+    note = next(r for r in m.repairs if r.startswith("closed the hairline gaps"))
+    rel = float(note.split("outward by ")[1].split(" ")[0])
+    diag = float(np.linalg.norm(np.ptp(V, axis=0)))
+    assert rel * diag * 2 > gap
+    pieces = m.convex_pieces
+    assert pieces is not None and len(pieces) == 2
+    # each piece is its box moved outward by rel * diag (a box's offset is a box)
+    for (p, _), c in zip(pieces, (np.zeros(3), np.array([1.0 + gap, 0.2, 0.1])), strict=True):
+        np.testing.assert_allclose(np.abs(p - (c + [0, 0, 0])).max(axis=0), 0.5 + rel * diag, rtol=1e-9)
+    # no face of the union lies in the gap: a point just off each face (outward) is in no piece
+    tri = m.vertices[m.faces]
+    out = tri.mean(axis=1) + 1e-3 * m.face_normals
+    assert not _inside_pieces(pieces, out).any()
+    assert m.volume == pytest.approx(2.0 + gap, rel=1e-3)
+
+
+def test_a_real_gap_between_bodies_is_kept():
+    """Bodies 2% of the diagonal apart stay disjoint parts (fingers can enter that gap); nothing is grown."""
+    V, F = _two_boxes(offset=1.05)
+    m = Mesh.create(V, F)
+    assert "2 disjoint parts" in m.model
+    assert not any(r.startswith("closed the hairline gaps") for r in m.repairs)
+    np.testing.assert_allclose(np.ptp(m.convex_pieces[0][0], axis=0), 1.0)

@@ -64,10 +64,11 @@ def test_a_facet_with_a_hole_is_triangles_not_a_polygon():
         _check(m, pd.grip(m, kind), kind)
 
 
-@pytest.mark.parametrize("i", [1, 6])
+@pytest.mark.parametrize("i", [6, 7])
 def test_pinched_and_self_touching_facets_of_real_meshes(i):
-    """random_urdfs 001 (a facet boundary through one vertex twice) and 006 (boundary edges that cross in
-    the facet's plane) were refused by every default grip: 'the boundary touches itself'."""
+    """random_urdfs 006 and 007 have facets whose boundary crosses or touches itself in the facet's plane
+    (001, the first such case, has none since its hulls' hairline gaps are closed); such facets were refused
+    by every default grip: 'the boundary touches itself'."""
     o = load(_urdf(i))
     bad = []
     for f in o.facets:

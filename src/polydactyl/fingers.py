@@ -30,7 +30,8 @@ from ._jit import njit
 from ._typing import FloatArray
 from .errors import InvalidInputError
 
-__all__ = ["AUTO_FRACTION", "FingerSize", "edge_distance", "min_spacing", "sharp_edges", "shrink_triangles"]
+__all__ = ["AUTO_FRACTION", "FingerSize", "edge_distance", "fingertip_clear", "min_spacing", "sharp_edges",
+           "shrink_triangles"]
 
 AUTO_FRACTION = 0.04
 """Default fingertip radius and clearance as a fraction of the object's largest radius."""
@@ -255,6 +256,240 @@ def _indexed_segment_distance(P: FloatArray, S: FloatArray) -> FloatArray:
         d = _seg_dist(P[i], S[j, 0], S[j, 1])
         np.minimum.at(out, i, d)
     return np.asarray(out)
+
+
+FINGERTIP_SLACK = 1e-3
+"""How far (a fraction of the radius) a fingertip ball may reach into the object and still count as clear:
+at a gentle concave crease of a tessellated surface a ball beside the crease dips into the next face by
+about this much (it touches both, with nearly the same normal)."""
+
+
+def fingertip_clear(solid: Any, points: Any, normals: Any, radius: float,
+                    slack: float = FINGERTIP_SLACK) -> Any:
+    """Which fingertips fit: the ball of ``radius`` touching a contact from outside meets nothing else.
+
+    The ball's centre is ``p - radius * n`` (``n`` the inward contact normal). It fits when the centre is
+    at least ``radius (1 - slack)`` from every face (3D) or edge (2D) of ``solid``: the ball touches the
+    surface at the contact and nowhere else reaches into the object. Clearance from sharp edges
+    (:func:`edge_distance`) keeps a contact off a face's border; this keeps the fingertip out of what rises
+    around it — the other wall of an acute concave edge, an overhang, the facing wall of a slot or a gap —
+    where a real (or simulated) fingertip would press on a surface the certificate does not know.
+
+    Parameters
+    ----------
+    solid : Mesh or Polygon
+    points, normals : (k, d) float
+        Contacts and their inward unit normals.
+    radius : float
+        Fingertip radius (0: every contact fits).
+    slack : float
+        Penetration accepted, as a fraction of the radius (rounding).
+
+    Returns
+    -------
+    (k,) bool
+    """
+    P = np.asarray(points, dtype=np.float64)
+    N = np.asarray(normals, dtype=np.float64)
+    if radius <= 0 or len(P) == 0:
+        return np.ones(len(P), dtype=bool)
+    C = P - radius * N
+    lim = radius * (1.0 - slack)
+    if P.shape[1] == 2:
+        V = np.asarray(solid.vertices, dtype=np.float64)
+        A, B = V, np.roll(V, -1, axis=0)
+        out = np.ones(len(C), dtype=bool)
+        for lo in range(0, len(C), 512):
+            c = C[lo:lo + 512]
+            rows = np.repeat(np.arange(len(c)), len(A))
+            d = _seg_dist(c[rows], np.tile(A, (len(c), 1)), np.tile(B, (len(c), 1))).reshape(len(c), len(A))
+            out[lo:lo + 512] = d.min(axis=1) >= lim
+        return out
+    T = np.ascontiguousarray(solid._tri, dtype=np.float64)
+    cen = T.mean(axis=1)
+    circ = np.linalg.norm(T - cen[:, None], axis=-1).max(axis=1)
+    C = np.ascontiguousarray(C)
+    lim2 = lim * lim
+    if len(C) * len(T) <= 200_000_000:
+        # every face, culled by its bounding sphere (a compiled loop: ~1 ns a face)
+        return np.asarray(_balls_clear(C, T, cen, circ, lim, lim2))
+    # large meshes: faces much larger than the ball are few, each measured against every centre; the rest
+    # are binned by centroid in a grid of cells as large as the ball's reach, and a centre looks at the 27
+    # cells around its own
+    big = circ > 4.0 * radius
+    out = np.ones(len(C), dtype=bool)
+    if big.any():
+        b = np.flatnonzero(big)
+        out &= _balls_clear(C, np.ascontiguousarray(T[b]), cen[b], circ[b], lim, lim2)
+    small = np.flatnonzero(~big)
+    if len(small):
+        h = lim + float(circ[small].max())
+        lo = np.minimum(cen[small].min(axis=0), C.min(axis=0)) - h
+        cell = np.floor((cen[small] - lo) / h).astype(np.int64)
+        dims = cell.max(axis=0) + 3
+        key = cell[:, 0] + dims[0] * (cell[:, 1] + dims[1] * cell[:, 2])
+        order = np.argsort(key, kind="stable")
+        out &= _balls_clear_grid(C, T, cen, circ, lim, lim2, small[order], key[order], lo, h, dims)
+    return out
+
+
+@njit()
+def _balls_clear_grid(C: FloatArray, T: FloatArray, cen: FloatArray, circ: FloatArray, lim: float,
+                      lim2: float, faces: Any, keys: Any, lo: FloatArray, h: float,
+                      dims: Any) -> Any:  # pragma: no cover
+    """:func:`_balls_clear` over the faces binned in a grid (``keys`` sorted, ``faces`` in that order)."""
+    n = C.shape[0]
+    out = np.ones(n, dtype=np.bool_)
+    for i in range(n):
+        c0 = C[i, 0]
+        c1 = C[i, 1]
+        c2 = C[i, 2]
+        gx = int(math.floor((c0 - lo[0]) / h))
+        gy = int(math.floor((c1 - lo[1]) / h))
+        gz = int(math.floor((c2 - lo[2]) / h))
+        hit = False
+        for dz in range(-1, 2):
+            z = gz + dz
+            if z < 0 or z >= dims[2] or hit:
+                continue
+            for dy in range(-1, 2):
+                y = gy + dy
+                if y < 0 or y >= dims[1] or hit:
+                    continue
+                for dx in range(-1, 2):
+                    x = gx + dx
+                    if x < 0 or x >= dims[0] or hit:
+                        continue
+                    k = x + dims[0] * (y + dims[1] * z)
+                    q = np.searchsorted(keys, k)
+                    while q < keys.shape[0] and keys[q] == k:
+                        f = faces[q]
+                        ex = c0 - cen[f, 0]
+                        ey = c1 - cen[f, 1]
+                        ez = c2 - cen[f, 2]
+                        reach = lim + circ[f]
+                        if ex * ex + ey * ey + ez * ez < reach * reach and _point_triangle_d2(
+                                c0, c1, c2, T, f) < lim2:
+                            hit = True
+                            break
+                        q += 1
+        out[i] = not hit
+    return out
+
+
+@njit()
+def _balls_clear(C: FloatArray, T: FloatArray, cen: FloatArray, circ: FloatArray, lim: float,
+                 lim2: float) -> Any:  # pragma: no cover
+    """Per centre: no face of ``T`` nearer than ``lim`` (each culled by its bounding sphere first)."""
+    n = C.shape[0]
+    out = np.ones(n, dtype=np.bool_)
+    for i in range(n):
+        c0 = C[i, 0]
+        c1 = C[i, 1]
+        c2 = C[i, 2]
+        for f in range(T.shape[0]):
+            x = c0 - cen[f, 0]
+            y = c1 - cen[f, 1]
+            z = c2 - cen[f, 2]
+            reach = lim + circ[f]
+            if x * x + y * y + z * z >= reach * reach:
+                continue
+            if _point_triangle_d2(c0, c1, c2, T, f) < lim2:
+                out[i] = False
+                break
+    return out
+
+
+@njit()
+def _point_triangle_d2(p0: float, p1: float, p2: float, T: FloatArray, f: int) -> float:  # pragma: no cover
+    """Squared distance from a point to triangle ``T[f]`` (Ericson 2005, closest point on a triangle)."""
+    a0 = T[f, 0, 0]
+    a1 = T[f, 0, 1]
+    a2 = T[f, 0, 2]
+    ab0 = T[f, 1, 0] - a0
+    ab1 = T[f, 1, 1] - a1
+    ab2 = T[f, 1, 2] - a2
+    ac0 = T[f, 2, 0] - a0
+    ac1 = T[f, 2, 1] - a1
+    ac2 = T[f, 2, 2] - a2
+    ap0 = p0 - a0
+    ap1 = p1 - a1
+    ap2 = p2 - a2
+    d1 = ab0 * ap0 + ab1 * ap1 + ab2 * ap2
+    d2 = ac0 * ap0 + ac1 * ap1 + ac2 * ap2
+    if d1 <= 0.0 and d2 <= 0.0:
+        return ap0 * ap0 + ap1 * ap1 + ap2 * ap2
+    bp0 = ap0 - ab0
+    bp1 = ap1 - ab1
+    bp2 = ap2 - ab2
+    d3 = ab0 * bp0 + ab1 * bp1 + ab2 * bp2
+    d4 = ac0 * bp0 + ac1 * bp1 + ac2 * bp2
+    if d3 >= 0.0 and d4 <= d3:
+        return bp0 * bp0 + bp1 * bp1 + bp2 * bp2
+    vc = d1 * d4 - d3 * d2
+    if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
+        v = d1 / (d1 - d3)
+        x0 = ap0 - v * ab0
+        x1 = ap1 - v * ab1
+        x2 = ap2 - v * ab2
+        return x0 * x0 + x1 * x1 + x2 * x2
+    cp0 = ap0 - ac0
+    cp1 = ap1 - ac1
+    cp2 = ap2 - ac2
+    d5 = ab0 * cp0 + ab1 * cp1 + ab2 * cp2
+    d6 = ac0 * cp0 + ac1 * cp1 + ac2 * cp2
+    if d6 >= 0.0 and d5 <= d6:
+        return cp0 * cp0 + cp1 * cp1 + cp2 * cp2
+    vb = d5 * d2 - d1 * d6
+    if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:
+        w = d2 / (d2 - d6)
+        x0 = ap0 - w * ac0
+        x1 = ap1 - w * ac1
+        x2 = ap2 - w * ac2
+        return x0 * x0 + x1 * x1 + x2 * x2
+    va = d3 * d6 - d5 * d4
+    if va <= 0.0 and (d4 - d3) >= 0.0 and (d5 - d6) >= 0.0:
+        w = (d4 - d3) / ((d4 - d3) + (d5 - d6))
+        x0 = bp0 - w * (ac0 - ab0)
+        x1 = bp1 - w * (ac1 - ab1)
+        x2 = bp2 - w * (ac2 - ab2)
+        return x0 * x0 + x1 * x1 + x2 * x2
+    den = va + vb + vc
+    if den <= 0.0:  # a degenerate triangle: its edges' nearest points (a corner) bound it
+        return min(ap0 * ap0 + ap1 * ap1 + ap2 * ap2, bp0 * bp0 + bp1 * bp1 + bp2 * bp2,
+                   cp0 * cp0 + cp1 * cp1 + cp2 * cp2)
+    v = vb / den
+    w = vc / den
+    x0 = ap0 - v * ab0 - w * ac0
+    x1 = ap1 - v * ab1 - w * ac1
+    x2 = ap2 - v * ab2 - w * ac2
+    return x0 * x0 + x1 * x1 + x2 * x2
+
+
+def point_triangle_distance(p: FloatArray, A: FloatArray, B: FloatArray, C: FloatArray) -> FloatArray:
+    """Distance from ``p`` to each triangle (A, B, C), row by row (Ericson's closest-point regions)."""
+    ab, ac, ap = B - A, C - A, p - A
+    d1, d2 = np.einsum("ij,ij->i", ab, ap), np.einsum("ij,ij->i", ac, ap)
+    bp = p - B
+    d3, d4 = np.einsum("ij,ij->i", ab, bp), np.einsum("ij,ij->i", ac, bp)
+    cp = p - C
+    d5, d6 = np.einsum("ij,ij->i", ab, cp), np.einsum("ij,ij->i", ac, cp)
+    va = d3 * d6 - d5 * d4
+    vb = d5 * d2 - d1 * d6
+    vc = d1 * d4 - d3 * d2
+    denom = va + vb + vc
+    with np.errstate(divide="ignore", invalid="ignore"):
+        v = vb / denom
+        w = vc / denom
+        q = A + v[:, None] * ab + w[:, None] * ac  # interior projection
+    # edges and vertices: clamp by projecting on each edge and taking the nearest
+    inside = (va >= 0) & (vb >= 0) & (vc >= 0) & (denom > 0)
+    best = np.where(inside, np.linalg.norm(p - q, axis=1), np.inf)
+    for P0, P1 in ((A, B), (B, C), (C, A)):
+        e = P1 - P0
+        t = np.clip(np.einsum("ij,ij->i", p - P0, e) / np.maximum(np.einsum("ij,ij->i", e, e), 1e-300), 0, 1)
+        best = np.minimum(best, np.linalg.norm(p - (P0 + t[:, None] * e), axis=1))
+    return np.asarray(best)
 
 
 def min_spacing(points: Any) -> float:

@@ -407,8 +407,10 @@ def _mesh_adjacency(faces: IntArray) -> list[list[int]]:
 
 def _locate_mesh(V: FloatArray, Fc: IntArray, normals: FloatArray, p: FloatArray, n: FloatArray) -> int:
     """The triangle holding contact ``p`` with inward normal ``n`` (nearest, normal within 0.05 rad)."""
+    from .fingers import point_triangle_distance
+
     A, B, C = V[Fc[:, 0]], V[Fc[:, 1]], V[Fc[:, 2]]
-    d = _point_triangle_distance(p, A, B, C)
+    d = point_triangle_distance(p, A, B, C)
     ok = normals @ n >= math.cos(0.05)
     if not np.any(ok):
         raise InvalidInputError(f"no face of the object has the contact's normal {np.round(n, 4).tolist()}")
@@ -421,32 +423,6 @@ def _locate_mesh(V: FloatArray, Fc: IntArray, normals: FloatArray, p: FloatArray
             "its size): give contacts on the object"
         )
     return f
-
-
-def _point_triangle_distance(p: FloatArray, A: FloatArray, B: FloatArray, C: FloatArray) -> FloatArray:
-    """Distance from ``p`` to each triangle (A, B, C) (vectorised; Ericson's closest-point regions)."""
-    ab, ac, ap = B - A, C - A, p - A
-    d1, d2 = np.einsum("ij,ij->i", ab, ap), np.einsum("ij,ij->i", ac, ap)
-    bp = p - B
-    d3, d4 = np.einsum("ij,ij->i", ab, bp), np.einsum("ij,ij->i", ac, bp)
-    cp = p - C
-    d5, d6 = np.einsum("ij,ij->i", ab, cp), np.einsum("ij,ij->i", ac, cp)
-    va = d3 * d6 - d5 * d4
-    vb = d5 * d2 - d1 * d6
-    vc = d1 * d4 - d3 * d2
-    denom = va + vb + vc
-    with np.errstate(divide="ignore", invalid="ignore"):
-        v = vb / denom
-        w = vc / denom
-    q = A + v[:, None] * ab + w[:, None] * ac  # interior projection
-    # edges and vertices: clamp by projecting on each edge and taking the nearest
-    inside = (va >= 0) & (vb >= 0) & (vc >= 0) & (denom > 0)
-    best = np.where(inside, np.linalg.norm(p - q, axis=1), np.inf)
-    for P0, P1 in ((A, B), (B, C), (C, A)):
-        e = P1 - P0
-        t = np.clip(np.einsum("ij,ij->i", p - P0, e) / np.maximum(np.einsum("ij,ij->i", e, e), 1e-300), 0, 1)
-        best = np.minimum(best, np.linalg.norm(p - (P0 + t[:, None] * e), axis=1))
-    return best
 
 
 # ------------------------------------------------------------------------------------------- the regions

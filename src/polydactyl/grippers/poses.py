@@ -412,12 +412,12 @@ def _triangle_gap(T1: FloatArray, T2: FloatArray) -> FloatArray:
 
     The least of the six vertex-triangle and the nine edge-edge distances.
     """
-    from ..icr import _point_triangle_distance
+    from ..fingers import point_triangle_distance
 
     best = np.full(len(T1), np.inf)
     for A, B in ((T1, T2), (T2, T1)):
         for v in range(3):
-            best = np.minimum(best, _point_triangle_distance(A[:, v], B[:, 0], B[:, 1], B[:, 2]))
+            best = np.minimum(best, point_triangle_distance(A[:, v], B[:, 0], B[:, 1], B[:, 2]))
     for u in range(3):
         for v in range(3):
             best = np.minimum(best, _segment_gap(T1[:, u], T1[:, (u + 1) % 3], T2[:, v], T2[:, (v + 1) % 3]))

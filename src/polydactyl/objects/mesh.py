@@ -897,6 +897,11 @@ def _union(v: FloatArray, f: IntArray, rep: SurfaceReport, name: str, tol: Toler
         if required:
             raise DegenerateGeometryError(f"{name}: the union of its bodies is empty")
         return v, f, rep, "as given", None
+    if rep2 is not None and rep2.n_bodies > 1:
+        closed = _close_gaps(bodies, rep2.n_bodies, tol, manifold3d)
+        if closed is not None:
+            V, F, rep2, collapsed, bodies, gap_note = closed
+            repairs.append(gap_note)
     parts_txt = "" if rep2.n_bodies == 1 else f", {rep2.n_bodies} disjoint parts held as one rigid object"
     if hulls:
         repairs.append(f"replaced {hulls} convex bodies with degenerate, non-manifold or crossing faces by "
@@ -908,15 +913,18 @@ def _union(v: FloatArray, f: IntArray, rep: SurfaceReport, name: str, tol: Toler
     return V, F, rep2, f"union of {n_pieces} bodies{parts_txt}", bodies
 
 
-def _boolean_union(parts: list[Any], tol: Tolerances, manifold3d: Any
+def _boolean_union(parts: list[Any], tol: Tolerances, manifold3d: Any, simplify: float = 0.0
                    ) -> tuple[FloatArray, IntArray, Any, float]:
     """The union of manifold3d solids as arrays, collinear slivers collapsed (by at most 1e-4 of the size).
 
     Where pieces touch, the boolean can leave collinear slivers (degenerate faces) or faces that cross at the
     scale of rounding; both are collapsed by manifold3d's ``simplify`` at the smallest tolerance (1e-7,
     1e-6, 1e-5, 1e-4 of the size) that removes them. The tolerance used is returned (0: none needed).
+    ``simplify`` (a length) first collapses every feature below it.
     """
     u = manifold3d.Manifold.batch_boolean(parts, manifold3d.OpType.Add)
+    if simplify > 0:
+        u = u.simplify(simplify)
     out = u.to_mesh64()
     V = np.asarray(out.vert_properties, dtype=np.float64)[:, :3]
     F = np.asarray(out.tri_verts, dtype=np.int64)
@@ -936,6 +944,93 @@ def _boolean_union(parts: list[Any], tol: Tolerances, manifold3d: Any
             return V, F, None, used
         rep2 = validate_surface(V, F, tol.geometry)
     return V, F, rep2, used
+
+
+GAP_OFFSETS = (1e-5, 1e-4)
+"""Outward offsets of convex bodies (fractions of the bounding-box diagonal) tried, smallest first, to close
+the hairline gaps a convex decomposition leaves between its hulls (see :func:`_close_gaps`)."""
+GAP_MAX_BODIES = 256
+
+
+def _close_gaps(bodies: list[tuple[FloatArray, IntArray]], n_parts: int, tol: Tolerances, manifold3d: Any
+                ) -> tuple[FloatArray, IntArray, Any, float, list[tuple[FloatArray, IntArray]], str] | None:
+    """The union of convex bodies each moved outward by a hairline, when that joins disjoint parts.
+
+    VHACD's hulls of neighbouring voxel clusters leave gaps of 1e-6 to 1e-4 of the object's size between
+    them: their union falls into disjoint parts whose facing walls are surface no finger can enter (a
+    contact there is certified, and the fingertip meets the neighbouring hull instead). Each convex body's
+    faces are moved outward by ``delta`` (the intersection of its face planes, each offset; Qhull), for the
+    smallest ``delta`` of :data:`GAP_OFFSETS` that joins the most parts, closing every gap narrower than
+    ``2 delta``; the union's features below ``delta / 2`` are then collapsed. Returns the union (``V, F``,
+    report, sliver tolerance), the moved bodies and the repair's note, or None when no offset joins parts
+    (or a body is not convex, or there are more than :data:`GAP_MAX_BODIES`).
+    """
+    if len(bodies) > GAP_MAX_BODIES:
+        return None
+    found = [_hull_if_convex(p, q, tol) for p, q in bodies]
+    hulls = [h for h in found if h is not None]
+    if len(hulls) < len(found):
+        return None
+    allv = np.concatenate([p for p, _ in bodies])
+    diag = float(np.linalg.norm(np.ptp(allv, axis=0)))
+    best = None
+    before = n_parts
+    for rel in GAP_OFFSETS:
+        delta = rel * diag
+        tried = [_grow_convex(p, delta) for p, _ in hulls]
+        grown = [g for g in tried if g is not None]
+        if len(grown) < len(tried):
+            return best
+        try:
+            parts = [manifold3d.Manifold(manifold3d.Mesh64(
+                vert_properties=np.ascontiguousarray(p, dtype=np.float64),
+                tri_verts=np.ascontiguousarray(q, dtype=np.uint32))) for p, q in grown]
+            V, F, rep, collapsed = _boolean_union(parts, tol, manifold3d, simplify=0.5 * delta)
+        except manifold3d.ManifoldError:
+            return best
+        if rep is None or rep.n_bodies >= n_parts:
+            continue
+        note = (f"closed the hairline gaps between its convex bodies ({before} disjoint parts, now "
+                f"{rep.n_bodies}) by moving each body's faces outward by {rel:g} of its size ({delta:.3g}): "
+                f"no finger enters a gap narrower than {2 * delta:.3g}")
+        best = (V, F, rep, collapsed, grown, note)
+        n_parts = rep.n_bodies
+        if n_parts == 1:
+            break
+    return best
+
+
+def _grow_convex(v: FloatArray, delta: float) -> tuple[FloatArray, IntArray] | None:
+    """The convex body of vertices ``v`` with every face plane moved outward by ``delta`` (outward faces).
+
+    Moving planes alone carries a sharp vertex out by ``delta / sin`` of its half-angle. Where a vertex
+    would move more than ``4 delta``, a bevel plane caps it (normal: the mean of its faces' normals, which
+    lies in its normal cone, so the body stays inside; ``delta`` beyond the vertex). Bevels are added only
+    there: on every vertex they leave slivers the union then cannot resolve.
+    """
+    from scipy.spatial import ConvexHull, HalfspaceIntersection, QhullError
+
+    try:
+        h = ConvexHull(v)
+        eq = h.equations.copy()
+        eq[:, 3] -= delta
+        inner = v[h.vertices].mean(axis=0)
+        P = HalfspaceIntersection(eq, inner).intersections
+        vid = np.unique(h.simplices)
+        from scipy.spatial import cKDTree
+
+        far = cKDTree(P).query(v[vid], k=1)[0]  # how far each vertex's offset image is (nearest new vertex)
+        sharp = vid[far > 4.0 * delta]
+        if len(sharp):
+            inc = np.zeros((len(v), 3))
+            np.add.at(inc, h.simplices.reshape(-1), np.repeat(h.equations[:, :3], 3, axis=0))
+            u = inc[sharp] / np.linalg.norm(inc[sharp], axis=1, keepdims=True)
+            eq = np.vstack([eq, np.c_[u, -(np.einsum("ij,ij->i", u, v[sharp]) + delta)]])
+            P = HalfspaceIntersection(eq, inner).intersections
+        h2 = ConvexHull(P)
+    except (QhullError, ValueError):
+        return None
+    return _hull_surface(P, h2)
 
 
 def _pieces(v: FloatArray, f: IntArray, lab: IntArray, n: int, tol: Tolerances, manifold3d: Any
@@ -1471,6 +1566,11 @@ def _hull_if_convex(v: FloatArray, f: IntArray, tol: Tolerances, strict: bool = 
     elif abs(area - float(h.area)) > 1e-6 * float(h.area):
         # ... and the surface covers the hull once: equal areas (degenerate faces add nothing)
         return None
+    return _hull_surface(P, h)
+
+
+def _hull_surface(P: FloatArray, h: Any) -> tuple[FloatArray, IntArray]:
+    """A Qhull hull of points ``P`` as an outward surface on its own vertices."""
     F = np.asarray(h.simplices, dtype=np.int64)
     # qhull's simplices are not oriented: outward by the facet normals
     tri = P[F]

@@ -1368,7 +1368,7 @@ def antipodal_face_pairs(mesh: Any, mu: float, *, top: int | None = None, cap: i
         raise InvalidInputError(f"antipodal face pairs need a mesh, got {type(m).__name__}")
     if not (isinstance(mu, (int, float)) and np.isfinite(mu) and mu > 0):
         raise InvalidInputError(f"antipodal pairs within a friction angle need mu > 0, got {mu!r}")
-    from ..fingers import FingerSize, shrink_triangles
+    from ..fingers import FingerSize, fingertip_clear, shrink_triangles
 
     size = FingerSize.resolve(m, finger_radius, clearance)
     theta = float(np.arctan(mu))
@@ -1393,7 +1393,8 @@ def antipodal_face_pairs(mesh: Any, mu: float, *, top: int | None = None, cap: i
         # the two fingertip balls, centred a radius outside the surface along the normals, must not overlap
         # (the spacing rule, exactly): pairs whose witness chord fails are dropped, so the scan goes down the
         # ranking until it has ``want`` that pass. Across an antipodal chord the balls sit on opposite sides
-        # and are the chord plus about two radii apart, so a thin plate can be pinched
+        # and are the chord plus about two radii apart, so a thin plate can be pinched. Each ball must also
+        # fit at its witness point (fingertip_clear: not reach into the object beside the contact)
         oi, oj, om = oi[rank].astype(np.int64), oj[rank].astype(np.int64), om[rank].astype(np.float64)
         got: list[int] = []
         wit: list[FloatArray] = []
@@ -1402,7 +1403,8 @@ def antipodal_face_pairs(mesh: Any, mu: float, *, top: int | None = None, cap: i
         r = size.radius
         while t < scan and len(got) < want:
             _, w, _ = face_pair_witness(m, int(oi[t]), int(oj[t]), mu, T)
-            if np.linalg.norm((w[1] - r * N[oj[t]]) - (w[0] - r * N[oi[t]])) >= 2 * r:
+            if np.linalg.norm((w[1] - r * N[oj[t]]) - (w[0] - r * N[oi[t]])) >= 2 * r and fingertip_clear(
+                    m, w, N[[oi[t], oj[t]]], r).all():
                 got.append(t)
                 wit.append(w)
             t += 1

@@ -43,7 +43,7 @@ from .._validate import make_rng, real_scalar
 from ..closure import ClosureResult, force_closure
 from ..convex import caratheodory, steinitz
 from ..errors import DegenerateGeometryError, InfeasibleError, InvalidInputError, NoGraspExists, SolverError
-from ..fingers import FingerSize, edge_distance, min_spacing, sharp_edges
+from ..fingers import FingerSize, edge_distance, fingertip_clear, min_spacing, sharp_edges
 from ..objects.mesh import Mesh
 from ..objects.polygon import Polygon
 from ..objects.smooth import Curve, Surface
@@ -475,7 +475,7 @@ def _grip_reference(
     if kind != "equilibrium":
         _check_full_rank(W[:: max(1, len(W) // 20000)], name)
     mode = "equilibrium" if kind == "equilibrium" else "closure"
-    if size.clearance > 0:
+    if size.clearance > 0 or size.radius > 0:
         pts, nrm, W, w, faces = _clear_of_edges(solid, name, mode, pts, nrm, w, faces, size, unit)
     reduce = caratheodory if mode == "equilibrium" else steinitz
     g: Grip | None = None
@@ -542,10 +542,14 @@ def _clear_of_edges(
     solid: Polygon | Mesh, name: str, mode: str, pts: FloatArray, nrm: FloatArray, w: FloatArray,
     faces: IntArray, size: FingerSize, unit: float = 1.0,
 ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, IntArray]:
-    """Draw the construction's points toward their cells' centroids until they clear the sharp edges."""
+    """Draw the construction's points toward their cells' centroids until they clear the sharp edges.
+
+    Then leave out the points where a fingertip does not fit (:func:`polydactyl.fingers.fingertip_clear`:
+    its ball would reach into the object beside the contact).
+    """
     cl = size.clearance
     c0, rho = solid.centroid, solid.largest_radius
-    S = sharp_edges(solid, size.sharp_angle)
+    S = sharp_edges(solid, size.sharp_angle) if cl > 0 else np.zeros((0, solid.dimension))
     cell, cen = _cells(solid, faces)
     if len(S):
         dc = edge_distance(solid, cen, edges=S)
@@ -582,6 +586,17 @@ def _clear_of_edges(
             pts, nrm, faces = pts[first], nrm[first], faces[first]
     else:
         dropped, merged = 0, False
+    unfit = 0
+    if size.radius > 0 and len(pts):
+        fit = fingertip_clear(solid, pts, nrm, size.radius)
+        unfit = int(np.sum(~fit))
+        if unfit == len(pts):
+            raise InfeasibleError(
+                f"{name}: no boundary point has room for a fingertip of radius {size.radius * unit:.3g} "
+                "(every ball touching the surface there reaches into the object beside it); lower "
+                "finger_radius or use point fingers (--point-fingers)"
+            )
+        pts, nrm, w, faces = pts[fit], nrm[fit], w[fit], faces[fit]
     if len(pts) == 0:
         # every cell's centroid is within the clearance of a sharp edge: say how deep the deepest one is, so
         # the user sees whether the object is thin (a rod) or finely faceted (a coarse cylinder's sides)
@@ -594,7 +609,7 @@ def _clear_of_edges(
             "(--point-fingers) need none, or use a finer mesh"
         )
     W = wrench(pts, nrm, torque_reference=c0, torque_scale=rho)
-    if dropped or merged:
+    if dropped or merged or unfit:
         # the divergence argument no longer balances the rest (cells left out), or cells drawn to single
         # points may have lost the torques: the closure / equilibrium LP decides
         r = force_closure(pts, nrm, torque_reference=c0, torque_scale=rho)
@@ -603,10 +618,14 @@ def _clear_of_edges(
             cells = dropped // (2 if solid.dimension == 2 else 3)
             what = (f"leaving out the {cells} cells that cannot hold a finger {cl * unit:.3g} from the sharp "
                     "edges" if dropped else
-                    f"with the contacts drawn {cl * unit:.3g} away from the sharp edges")
+                    f"with the contacts drawn {cl * unit:.3g} away from the sharp edges" if merged else "")
+            if unfit:
+                what += (", and " if what else "") + (
+                    f"leaving out the {unfit} boundary points where a fingertip of radius "
+                    f"{size.radius * unit:.3g} does not fit")
+            fix = "lower clearance" if dropped or merged else "lower finger_radius"
             raise InfeasibleError(
-                f"{name}: {what}, the rest admit no frictionless {mode} (margin {r.margin:.3g}); lower "
-                "clearance"
+                f"{name}: {what}, the rest admit no frictionless {mode} (margin {r.margin:.3g}); {fix}"
             )
         alpha = np.asarray(r.combination, dtype=np.float64)
         pos = alpha > 1e-14 * alpha.max()
@@ -1208,6 +1227,8 @@ def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: _Budget, s
             return -np.inf
         cl = size.clearance * (1 - 1e-6)
         if S is not None and len(S) and edge_distance(solid, pts, edges=S).min() < cl:
+            return -np.inf
+        if size.radius > 0 and not fingertip_clear(solid, pts, nrm, size.radius).all():
             return -np.inf
         try:
             r = force_closure(pts, nrm, torque_reference=c0, torque_scale=rho)

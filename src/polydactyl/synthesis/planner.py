@@ -34,7 +34,7 @@ import numpy as np
 from .._typing import FloatArray, IntArray
 from ..closure import ClosureResult, force_closure
 from ..errors import InfeasibleError, InvalidInputError
-from ..fingers import FingerSize, edge_distance, min_spacing
+from ..fingers import FingerSize, edge_distance, fingertip_clear, min_spacing
 from ..objects.base import make_rng
 from ..quality import QualityResult, epsilon
 
@@ -314,6 +314,17 @@ def plan(
             raise InfeasibleError(
                 f"no boundary point of {getattr(obj, 'name', 'the object')} is {size.clearance:.3g} from its "
                 "sharp edges; lower clearance"
+            )
+        P, Nn, ed = P[ok], Nn[ok], ed[ok]
+        npool = len(P)
+    if size.radius > 0 and hasattr(obj, "vertices"):
+        # the fingertip ball must fit at the contact (not reach into a concave corner, an overhang, a gap)
+        ok = fingertip_clear(obj, P, Nn, size.radius)
+        if not ok.any():
+            raise InfeasibleError(
+                f"no boundary point of {getattr(obj, 'name', 'the object')} has room for a fingertip of "
+                f"radius {size.radius:.3g} (every ball touching the surface there reaches into the object); "
+                "lower finger_radius"
             )
         P, Nn, ed = P[ok], Nn[ok], ed[ok]
         npool = len(P)
