@@ -238,6 +238,14 @@ def test_fingertip_fits_beside_a_concave_edge_iff_the_wall_is_a_radius_away(r):
     Pw = np.c_[np.ones(2), np.full(2, 0.5), 1.0 + h]
     np.testing.assert_array_equal(fingertip_clear(m, Pw, np.tile([-1.0, 0, 0], (2, 1)), r), h >= r)
     assert fingertip_clear(m, P, N, 0.0).all()  # point fingers always fit
+    # where a ball that does not fit meets the object: the wall point level with its centre (x = 1)
+    from polydactyl.fingers import fingertip_obstacles
+
+    Q = fingertip_obstacles(m, P, N, r)
+    bad = d < r * (1 - FINGERTIP_SLACK)
+    np.testing.assert_allclose(Q[bad], np.c_[np.ones(bad.sum()), np.full(bad.sum(), 0.5),
+                                             np.full(bad.sum(), 1.0 + r)], atol=1e-12)
+    assert np.isnan(Q[~bad]).all()
 
 
 @settings(max_examples=25, deadline=None)
@@ -313,3 +321,19 @@ def test_synthesis_puts_fingertips_only_where_they_fit():
     P = np.concatenate([g.points for g in bare.grasps])
     N = np.concatenate([g.normals for g in bare.grasps])
     assert not fingertip_clear(duck, P, N, size.radius).all()
+
+
+def test_minimal_grips_cut_fingertips_out_of_creases():
+    """random_urdfs 303 (seven VHACD hulls): no 7-face tuple of its closure grip holds a minimal grip whose
+    fingertips fit; the search moves to random tuples after half its budget, and the tuple LP's positions
+    are cut away from where a ball meets the object (fingertip_obstacles), so a fitting grip is found."""
+    import pybullet_data
+
+    from polydactyl.fingers import fingertip_clear
+
+    o = pd.load(f"{pybullet_data.getDataPath()}/random_urdfs/303/303.obj")
+    g = pd.grip(o, "minimal")
+    assert g.fingers == 7 and g.closure
+    assert fingertip_clear(o, g.points, g.normals, g.size.radius).all()
+    assert pd.force_closure(g.points, g.normals, torque_reference=g.torque_reference,
+                            torque_scale=g.torque_scale).closure

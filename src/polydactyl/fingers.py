@@ -30,8 +30,8 @@ from ._jit import njit
 from ._typing import FloatArray
 from .errors import InvalidInputError
 
-__all__ = ["AUTO_FRACTION", "FingerSize", "edge_distance", "fingertip_clear", "min_spacing", "sharp_edges",
-           "shrink_triangles"]
+__all__ = ["AUTO_FRACTION", "FingerSize", "edge_distance", "fingertip_clear", "fingertip_obstacles",
+           "min_spacing", "sharp_edges", "shrink_triangles"]
 
 AUTO_FRACTION = 0.04
 """Default fingertip radius and clearance as a fraction of the object's largest radius."""
@@ -398,6 +398,86 @@ def _balls_clear(C: FloatArray, T: FloatArray, cen: FloatArray, circ: FloatArray
                 out[i] = False
                 break
     return out
+
+
+def fingertip_obstacles(solid: Any, points: Any, normals: Any, radius: float,
+                        slack: float = FINGERTIP_SLACK) -> FloatArray:
+    """Where each fingertip that does not fit meets the object: the surface point nearest its ball's centre.
+
+    ``(k, 3)``; NaN rows for fingertips that fit (:func:`fingertip_clear`). Meshes only.
+    """
+    P = np.asarray(points, dtype=np.float64)
+    N = np.asarray(normals, dtype=np.float64)
+    C = np.ascontiguousarray(P - radius * N)
+    T = np.ascontiguousarray(solid._tri, dtype=np.float64)
+    cen = T.mean(axis=1)
+    circ = np.linalg.norm(T - cen[:, None], axis=-1).max(axis=1)
+    lim = radius * (1.0 - slack)
+    return np.asarray(_nearest_within(C, T, cen, circ, lim))
+
+
+@njit()
+def _nearest_within(C: FloatArray, T: FloatArray, cen: FloatArray, circ: FloatArray,
+                    lim: float) -> FloatArray:  # pragma: no cover
+    """Per centre, the nearest point of the faces nearer than ``lim`` (NaN when none is)."""
+    n = C.shape[0]
+    out = np.full((n, 3), np.nan)
+    for i in range(n):
+        best = lim * lim
+        for f in range(T.shape[0]):
+            x = C[i, 0] - cen[f, 0]
+            y = C[i, 1] - cen[f, 1]
+            z = C[i, 2] - cen[f, 2]
+            reach = lim + circ[f]
+            if x * x + y * y + z * z >= reach * reach:
+                continue
+            d2 = _point_triangle_d2(C[i, 0], C[i, 1], C[i, 2], T, f)
+            if d2 < best:
+                best = d2
+                q = _point_triangle_closest(C[i, 0], C[i, 1], C[i, 2], T, f)
+                out[i, 0] = q[0]
+                out[i, 1] = q[1]
+                out[i, 2] = q[2]
+    return out
+
+
+@njit()
+def _point_triangle_closest(p0: float, p1: float, p2: float, T: FloatArray,
+                            f: int) -> Any:  # pragma: no cover
+    """The point of triangle ``T[f]`` nearest ``p`` (the regions of :func:`_point_triangle_d2`)."""
+    a = T[f, 0]
+    b = T[f, 1]
+    c = T[f, 2]
+    ab = b - a
+    ac = c - a
+    ap = np.array([p0, p1, p2]) - a
+    d1 = ab @ ap
+    d2 = ac @ ap
+    if d1 <= 0.0 and d2 <= 0.0:
+        return a.copy()
+    bp = ap - ab
+    d3 = ab @ bp
+    d4 = ac @ bp
+    if d3 >= 0.0 and d4 <= d3:
+        return b.copy()
+    vc = d1 * d4 - d3 * d2
+    if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
+        return a + (d1 / (d1 - d3)) * ab
+    cp = ap - ac
+    d5 = ab @ cp
+    d6 = ac @ cp
+    if d6 >= 0.0 and d5 <= d6:
+        return c.copy()
+    vb = d5 * d2 - d1 * d6
+    if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:
+        return a + (d2 / (d2 - d6)) * ac
+    va = d3 * d6 - d5 * d4
+    if va <= 0.0 and (d4 - d3) >= 0.0 and (d5 - d6) >= 0.0:
+        return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b)
+    den = va + vb + vc
+    if den <= 0.0:
+        return a.copy()
+    return a + (vb / den) * ab + (vc / den) * ac
 
 
 @njit()

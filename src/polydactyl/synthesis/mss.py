@@ -43,7 +43,14 @@ from .._validate import make_rng, real_scalar
 from ..closure import ClosureResult, force_closure
 from ..convex import caratheodory, steinitz
 from ..errors import DegenerateGeometryError, InfeasibleError, InvalidInputError, NoGraspExists, SolverError
-from ..fingers import FingerSize, edge_distance, fingertip_clear, min_spacing, sharp_edges
+from ..fingers import (
+    FingerSize,
+    edge_distance,
+    fingertip_clear,
+    fingertip_obstacles,
+    min_spacing,
+    sharp_edges,
+)
 from ..objects.mesh import Mesh
 from ..objects.polygon import Polygon
 from ..objects.smooth import Curve, Surface
@@ -1127,6 +1134,7 @@ def _in_plane(v: FloatArray, n: FloatArray) -> FloatArray:
 def _spacing_cuts(
     rs: list[_Region], sol: tuple[float, FloatArray, FloatArray], c0: FloatArray, rho: float, gap: float,
     rng: np.random.Generator, S: FloatArray | None = None, clearance: float = 0.0, rounds: int = 24,
+    solid: Mesh | None = None,
 ) -> tuple[tuple[float, FloatArray, FloatArray] | None, list[_Region]]:
     """Re-solve a face tuple's LP with its fingers ``gap`` apart and ``clearance`` from the sharp edges ``S``.
 
@@ -1136,12 +1144,30 @@ def _spacing_cuts(
     homogeneous variables. Likewise a finger closer than ``clearance`` to its nearest sharp-edge point ``q``
     gets ``d . x >= d . q + clearance`` with ``d`` from ``q`` toward it in its face's plane. Every cut keeps
     its condition in all later solutions; a few rounds settle them all, or the LP becomes infeasible (no grip
-    on this tuple with these cuts).
+    on this tuple with these cuts). With a ``solid`` (a mesh), a finger whose fingertip ball (radius
+    ``gap / 2``) reaches into the object at ``q`` (:func:`polydactyl.fingers.fingertip_obstacles`) gets
+    ``d . x >= d . q + gap / 2``, ``d`` from ``q`` toward it in its face's plane: the ball's centre is then
+    a radius from ``q`` at least (other points of the obstacle are cut in later rounds).
     """
     rs = list(rs)
+    r_tip = 0.5 * gap
     for _ in range(rounds):
         P = sol[1]
         cut = False
+        if solid is not None and r_tip > 0:
+            nrm = np.array([rg.n for rg in rs])
+            Q = fingertip_obstacles(solid, P, nrm, r_tip)
+            for i in (int(j) for j in np.flatnonzero(np.isfinite(Q[:, 0]))):
+                q = Q[i]
+                d = _in_plane(P[i] - q, rs[i].n)
+                centre = rs[i].centre
+                if np.linalg.norm(d) < 1e-6 * r_tip and centre is not None:
+                    d = _in_plane(centre - q, rs[i].n)
+                if np.linalg.norm(d) < 1e-12 * rho:
+                    return None, rs
+                d = d / np.linalg.norm(d)
+                rs[i] = _cut(rs[i], d, float(d @ q) + r_tip * (1 + 1e-6))
+                cut = True
         if clearance > 0 and S is not None and len(S):
             Q = _nearest_on(S, P)
             for i in range(len(P)):
@@ -1208,7 +1234,13 @@ def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: _Budget, s
     tried = 0
 
     def candidates() -> Any:
-        yield from tuples
+        # the closure grip's face tuples first; when half the budget finds none of them feasible (the closure
+        # grip's faces may admit no 7-finger closure with fingertips that fit), random tuples take the rest
+        half = budget.tuples // 2
+        for n_, tup in enumerate(tuples):
+            if best is None and n_ >= half:
+                break
+            yield tup
         misses = 0
         # random tuples by area (with repetition: two fingers may share a face) until the budget or
         # until new tuples stop turning up (small boundaries are exhausted quickly)
@@ -1252,7 +1284,8 @@ def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: _Budget, s
         rs = [regs[j] for j in tup]
         sol = _tuple_lp(rs, c0, rho)
         if sol is not None and not size.point:
-            sol, rs = _spacing_cuts(rs, sol, c0, rho, 2 * size.radius, rng, S, size.clearance)
+            sol, rs = _spacing_cuts(rs, sol, c0, rho, 2 * size.radius, rng, S, size.clearance,
+                                    solid=solid if isinstance(solid, Mesh) and size.radius > 0 else None)
         if sol is None:
             continue
         margin = certified(tup, sol[1])
