@@ -1131,6 +1131,20 @@ def _in_plane(v: FloatArray, n: FloatArray) -> FloatArray:
     return np.asarray(v - (v @ n) * n)
 
 
+def _cut_away(rg: _Region, x: FloatArray, q: FloatArray, dist: float, rho: float) -> _Region | None:
+    """``rg`` cut to ``d . x >= d . q + dist``, ``d`` from ``q`` toward ``x`` in its plane.
+
+    ``d`` points toward the region's centre when ``x`` is at ``q``; None when there is no such direction.
+    """
+    d = _in_plane(x - q, rg.n)
+    if np.linalg.norm(d) < 1e-6 * dist and rg.centre is not None:
+        d = _in_plane(rg.centre - q, rg.n)
+    if np.linalg.norm(d) < 1e-12 * rho:
+        return None
+    d = d / np.linalg.norm(d)
+    return _cut(rg, d, float(d @ q) + dist * (1 + 1e-6))
+
+
 def _spacing_cuts(
     rs: list[_Region], sol: tuple[float, FloatArray, FloatArray], c0: FloatArray, rho: float, gap: float,
     rng: np.random.Generator, S: FloatArray | None = None, clearance: float = 0.0, rounds: int = 24,
@@ -1158,31 +1172,19 @@ def _spacing_cuts(
             nrm = np.array([rg.n for rg in rs])
             Q = fingertip_obstacles(solid, P, nrm, r_tip)
             for i in (int(j) for j in np.flatnonzero(np.isfinite(Q[:, 0]))):
-                q = Q[i]
-                d = _in_plane(P[i] - q, rs[i].n)
-                centre = rs[i].centre
-                if np.linalg.norm(d) < 1e-6 * r_tip and centre is not None:
-                    d = _in_plane(centre - q, rs[i].n)
-                if np.linalg.norm(d) < 1e-12 * rho:
+                cut_i = _cut_away(rs[i], P[i], Q[i], r_tip, rho)
+                if cut_i is None:
                     return None, rs
-                d = d / np.linalg.norm(d)
-                rs[i] = _cut(rs[i], d, float(d @ q) + r_tip * (1 + 1e-6))
-                cut = True
+                rs[i], cut = cut_i, True
         if clearance > 0 and S is not None and len(S):
             Q = _nearest_on(S, P)
             for i in range(len(P)):
-                q = Q[i]
-                if np.linalg.norm(P[i] - q) >= clearance * (1 - 1e-7):
+                if np.linalg.norm(P[i] - Q[i]) >= clearance * (1 - 1e-7):
                     continue
-                d = _in_plane(P[i] - q, rs[i].n)
-                centre = rs[i].centre
-                if np.linalg.norm(d) < 1e-6 * clearance and centre is not None:
-                    d = _in_plane(centre - q, rs[i].n)
-                if np.linalg.norm(d) < 1e-12 * rho:
+                cut_i = _cut_away(rs[i], P[i], Q[i], clearance, rho)
+                if cut_i is None:
                     return None, rs
-                d = d / np.linalg.norm(d)
-                rs[i] = _cut(rs[i], d, float(d @ q) + clearance * (1 + 1e-6))
-                cut = True
+                rs[i], cut = cut_i, True
         if gap > 0:
             d2 = np.linalg.norm(P[:, None] - P[None], axis=-1)
             d2[np.diag_indices(len(P))] = np.inf
