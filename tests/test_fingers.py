@@ -337,3 +337,40 @@ def test_minimal_grips_cut_fingertips_out_of_creases():
     assert fingertip_clear(o, g.points, g.normals, g.size.radius).all()
     assert pd.force_closure(g.points, g.normals, torque_reference=g.torque_reference,
                             torque_scale=g.torque_scale).closure
+
+
+def test_icr_regions_keep_every_fingertip_out_of_the_object():
+    """Independent contact regions on the duck's VHACD union: every point of every region (sampled, and
+    every piece's vertices) has room for the fingertip; a grasp whose fingertip does not fit is refused
+    with the reason; on a convex object nothing is cut (the same regions as with the check off)."""
+    import importlib
+
+    from polydactyl.fingers import fingertip_clear
+
+    icr_mod = importlib.import_module("polydactyl.icr")
+    duck = _duck()
+    size = FingerSize.auto(duck)
+    best = pd.plan(duck, 3, 0.5, evaluations=500, top=1, seed=0).best
+    reg = pd.icr(duck, best, mu=0.5)
+    P, N = reg.sample(300, seed=1)
+    assert fingertip_clear(duck, P.reshape(-1, 3), N.reshape(-1, 3), size.radius).all()
+    for i, r in enumerate(reg.regions):
+        for j, piece in enumerate(r.pieces):
+            n = np.tile(reg.stats["piece_normals"][i][j], (len(piece), 1))
+            assert fingertip_clear(duck, piece, n, size.radius * (1 - 1e-6)).all()
+    # a contact in a crease: refused
+    bare = pd.plan(duck, 3, 0.5, evaluations=500, top=20, seed=0, finger_radius=0)
+    unfit = next(g for g in bare.grasps if not fingertip_clear(duck, g.points, g.normals, size.radius).all())
+    with pytest.raises(InvalidInputError, match="does not fit"):
+        pd.icr(duck, (unfit.points, unfit.normals), mu=0.5, clearance=0.0)
+    # convex: the check cuts nothing
+    box = pd.load("box:0.1,0.06,0.04")
+    g = pd.plan(box, 3, 0.5, evaluations=300, top=1, seed=0).best
+    with_fit = pd.icr(box, g, mu=0.5)
+    orig = icr_mod._Fit.clip
+    try:
+        icr_mod._Fit.clip = lambda self, poly, r, f: poly  # type: ignore[method-assign]
+        without = pd.icr(box, g, mu=0.5)
+    finally:
+        icr_mod._Fit.clip = orig  # type: ignore[method-assign]
+    assert [r.measure for r in with_fit.regions] == pytest.approx([r.measure for r in without.regions])

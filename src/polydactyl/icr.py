@@ -391,6 +391,60 @@ class _Clearance:
         # (x - y) . u >= c  <=>  -u . x + (u . y + c) <= 0
         return _clip_halfspaces(poly, -u, np.einsum("ij,ij->i", u, y) + self.c, 0.0)
 
+class _Fit:
+    """Clips a mesh face to where the fingertip ball fits (:func:`polydactyl.fingers.fingertip_clear`).
+
+    The ball touching ``x`` on face ``f`` (inward normal ``n``) is centred at ``c = x - r n``, in the plane
+    ``r`` outside ``f``'s. A face lying on the inner side of that plane (every convex neighbour, everything
+    behind ``f``) is at least ``r`` from every such centre. For each other face ``g`` within reach, with
+    ``y`` its point nearest the centre of the reference point and ``u`` the unit vector from ``y`` to that
+    centre, every point of ``g`` satisfies ``(z - y) . u <= 0`` (``g`` is convex), so every centre with
+    ``(c - y) . u >= r`` is at least ``r`` from ``g``: one exact half-plane of the face per such ``g``,
+    linear in ``x``, convex pieces kept convex (conservative: it may cut a little more than the ball needs).
+    """
+
+    def __init__(self, o: Any, size: Any) -> None:
+        from .fingers import FINGERTIP_SLACK
+
+        self.r = float(size.radius) * (1.0 - FINGERTIP_SLACK)
+        self.T = np.ascontiguousarray(o._tri, dtype=np.float64) if self.r > 0 else np.zeros((0, 3, 3))
+        if self.r > 0:
+            from scipy.spatial import cKDTree
+
+            self.cen = self.T.mean(axis=1)
+            self.circ = float(np.linalg.norm(self.T - self.cen[:, None], axis=-1).max())
+            self.tree = cKDTree(self.cen)
+            self.n = np.asarray(o.inward_normals, dtype=np.float64)
+        self.tiny = 1e-9 * float(o.largest_radius)
+
+    def clip(self, poly: FloatArray, r: FloatArray | None, f: int) -> FloatArray:
+        """``poly`` (on face ``f``) clipped; ``r`` the reference point (default the centroid of ``poly``)."""
+        if self.r <= 0 or len(poly) < 3:
+            return poly
+        from .fingers import _point_triangle_closest
+
+        n = self.n[f]
+        centre = poly.mean(axis=0)
+        reach = float(np.linalg.norm(poly - centre, axis=1).max()) + 2.0 * self.r + self.circ
+        near = np.asarray(self.tree.query_ball_point(centre - self.r * n, reach), dtype=np.int64)
+        if not len(near):
+            return poly
+        # faces with a vertex outside f's plane (by more than rounding) can reach a ball
+        out = ((self.T[near] - poly[0]) @ n < -self.tiny).any(axis=1)
+        near = near[out]
+        if not len(near):
+            return poly
+        c = (centre if r is None else np.asarray(r, dtype=float)) - self.r * n
+        Y = np.array([_point_triangle_closest(c[0], c[1], c[2], self.T, int(g)) for g in near])
+        u = c - Y
+        nu = np.linalg.norm(u, axis=1)
+        if np.any(nu <= self.tiny):  # the reference ball's centre is on another face: nothing fits here
+            return poly[:0]
+        u = u / nu[:, None]
+        # (x - r n - y) . u >= r  <=>  -u . x + (u . y + r + r n . u) <= 0
+        return _clip_halfspaces(poly, -u, np.einsum("ij,ij->i", u, Y) + self.r + self.r * (u @ n), 0.0)
+
+
 def _mesh_adjacency(faces: IntArray) -> list[list[int]]:
     e = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), axis=1)
     owner = np.tile(np.arange(len(faces)), 3)
@@ -495,6 +549,18 @@ def icr(obj: Any, grasp: Any, mu: float | None = None, *, keep: float = 0.25, co
                 f"contact {i0} is {ed[i0]:.4g} from a sharp edge, closer than the finger clearance "
                 f"{size.clearance:.4g} the regions keep; grow them around a grasp that keeps it (the "
                 "planner's or grip's, with the same finger size), or pass finger_radius=0 (--point-fingers)")
+    fit = None
+    if isinstance(o, Mesh) and size.radius > 0:
+        from .fingers import fingertip_clear
+
+        bad = np.flatnonzero(~fingertip_clear(o, P, N, size.radius))
+        if len(bad):
+            raise InvalidInputError(
+                f"contact {int(bad[0])}: a fingertip of radius {size.radius:.4g} does not fit there (its "
+                "ball reaches into the object beside the contact), and the regions keep fingertips out; grow "
+                "them around a grasp whose fingertips fit (the planner's or grip's, with the same finger "
+                "size), or pass finger_radius=0 (--point-fingers)")
+        fit = _Fit(o, size)
     clear = _Clearance(o, size)
     mu = real_scalar(mu if mu is not None else (mu_doc if mu_doc is not None else 0.0), "mu", lo=0.0, hi=1e6)
     model = parse_cone(cone)
@@ -521,7 +587,7 @@ def icr(obj: Any, grasp: Any, mu: float | None = None, *, keep: float = 0.25, co
     if o.dimension == 2:
         regions, normals = _grow_polygon(o, P, N, wr, cert, clear)
     else:
-        regions, normals = _grow_mesh(o, P, N, wr, cert, max_faces, clear)
+        regions, normals = _grow_mesh(o, P, N, wr, cert, max_faces, clear, fit)
     g = max(r.g for r in regions)
     surface = float(o.perimeter if isinstance(o, Polygon) else o.area)
     return ICRResult(regions=regions, epsilon=e0, g=g, worst_case_epsilon=(1.0 - g) * e0, keep=keep,
@@ -611,7 +677,8 @@ def _region(i: int, p: FloatArray, n: FloatArray, cert: _Certificate, wr: _Wrenc
 
 
 def _grow_mesh(o: Any, P: FloatArray, N: FloatArray, wr: _Wrenches, cert: _Certificate,
-               max_faces: int, clear: _Clearance) -> tuple[list[ContactRegion], list[list[FloatArray]]]:
+               max_faces: int, clear: _Clearance, fit: _Fit | None = None
+               ) -> tuple[list[ContactRegion], list[list[FloatArray]]]:
     V = np.asarray(o.vertices, dtype=float)
     Fc = np.asarray(o.faces)
     normals = np.asarray(o.inward_normals, dtype=float)
@@ -620,8 +687,12 @@ def _grow_mesh(o: Any, P: FloatArray, N: FloatArray, wr: _Wrenches, cert: _Certi
     for i, (p, n) in enumerate(zip(P, N, strict=True)):
         f0 = _locate_mesh(V, Fc, normals, p, n)
         W0 = wr.at(p, wr.forces(n))[0]
-        pieces, faces, gs = _region(i, p, n, cert, wr, W0, f0, lambda f, r: clear.clip(V[Fc[f]], r),
-                                    lambda f: adj[f], lambda f: normals[f], max_faces)
+        def piece_of(f: int, r: FloatArray | None) -> FloatArray:
+            poly = clear.clip(V[Fc[f]], r)
+            return poly if fit is None else fit.clip(poly, r, f)
+
+        pieces, faces, gs = _region(i, p, n, cert, wr, W0, f0, piece_of, lambda f: adj[f],
+                                    lambda f: normals[f], max_faces)
         if not pieces:
             raise InfeasibleError(f"contact {i}: no region certified around it")  # pragma: no cover
         measure = float(sum(_piece_measure(x) for x in pieces))
