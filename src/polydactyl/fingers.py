@@ -548,6 +548,14 @@ def _point_triangle_d2(p0: float, p1: float, p2: float, T: FloatArray, f: int) -
 
 def point_triangle_distance(p: FloatArray, A: FloatArray, B: FloatArray, C: FloatArray) -> FloatArray:
     """Distance from ``p`` to each triangle (A, B, C), row by row (Ericson's closest-point regions)."""
+    return np.asarray(np.linalg.norm(p - point_triangle_closest(p, A, B, C), axis=1))
+
+
+def point_triangle_closest(p: FloatArray, A: FloatArray, B: FloatArray, C: FloatArray) -> FloatArray:
+    """The point of each triangle (A, B, C) nearest ``p``, row by row.
+
+    The interior projection when it falls inside the triangle, else the nearest of its edges' nearest points.
+    """
     ab, ac, ap = B - A, C - A, p - A
     d1, d2 = np.einsum("ij,ij->i", ab, ap), np.einsum("ij,ij->i", ac, ap)
     bp = p - B
@@ -562,14 +570,18 @@ def point_triangle_distance(p: FloatArray, A: FloatArray, B: FloatArray, C: Floa
         v = vb / denom
         w = vc / denom
         q = A + v[:, None] * ab + w[:, None] * ac  # interior projection
-    # edges and vertices: clamp by projecting on each edge and taking the nearest
     inside = (va >= 0) & (vb >= 0) & (vc >= 0) & (denom > 0)
     best = np.where(inside, np.linalg.norm(p - q, axis=1), np.inf)
+    out = np.where(inside[:, None], q, 0.0)
     for P0, P1 in ((A, B), (B, C), (C, A)):
         e = P1 - P0
         t = np.clip(np.einsum("ij,ij->i", p - P0, e) / np.maximum(np.einsum("ij,ij->i", e, e), 1e-300), 0, 1)
-        best = np.minimum(best, np.linalg.norm(p - (P0 + t[:, None] * e), axis=1))
-    return np.asarray(best)
+        x = P0 + t[:, None] * e
+        dx = np.linalg.norm(p - x, axis=1)
+        closer = dx < best
+        best = np.where(closer, dx, best)
+        out = np.where(closer[:, None], x, out)
+    return np.asarray(out)
 
 
 def min_spacing(points: Any) -> float:

@@ -406,7 +406,8 @@ class _Fit:
     def __init__(self, o: Any, size: Any) -> None:
         from .fingers import FINGERTIP_SLACK
 
-        self.r = float(size.radius) * (1.0 - FINGERTIP_SLACK)
+        self.r = float(size.radius)
+        self.lim = self.r * (1.0 - FINGERTIP_SLACK)  # as fingertip_clear: the distance a centre keeps
         self.T = np.ascontiguousarray(o._tri, dtype=np.float64) if self.r > 0 else np.zeros((0, 3, 3))
         if self.r > 0:
             from scipy.spatial import cKDTree
@@ -416,33 +417,52 @@ class _Fit:
             self.tree = cKDTree(self.cen)
             self.n = np.asarray(o.inward_normals, dtype=np.float64)
         self.tiny = 1e-9 * float(o.largest_radius)
+        self.cache: dict[int, FloatArray] = {}
+
+    def obstacles(self, f: int) -> FloatArray:
+        """The faces that can reach a ball on face ``f`` (``(g, 3, 3)``), found once per face.
+
+        Those with a vertex outside ``f``'s plane (by more than rounding) and nearer than ``lim`` plus
+        ``f``'s size to the ball centre of ``f``'s centroid (1-Lipschitz: farther ones reach no ball on it).
+        """
+        got = self.cache.get(f)
+        if got is not None:
+            return got
+        from .fingers import point_triangle_closest
+
+        tri, n = self.T[f], self.n[f]
+        centre = tri.mean(axis=0)
+        spread = float(np.linalg.norm(tri - centre, axis=1).max())
+        near = np.asarray(self.tree.query_ball_point(centre - self.r * n, spread + self.lim + self.circ),
+                          dtype=np.int64)
+        Tn = self.T[near[((self.T[near] - tri[0]) @ n < -self.tiny).any(axis=1)]] if len(near) else self.T[:0]
+        if len(Tn):
+            cc = np.broadcast_to(centre - self.r * n, (len(Tn), 3))
+            dc = np.linalg.norm(cc - point_triangle_closest(cc, Tn[:, 0], Tn[:, 1], Tn[:, 2]), axis=1)
+            Tn = Tn[dc < self.lim + spread]
+        self.cache[f] = Tn
+        return Tn
 
     def clip(self, poly: FloatArray, r: FloatArray | None, f: int) -> FloatArray:
         """``poly`` (on face ``f``) clipped; ``r`` the reference point (default the centroid of ``poly``)."""
         if self.r <= 0 or len(poly) < 3:
             return poly
-        from .fingers import _point_triangle_closest
+        from .fingers import point_triangle_closest
 
         n = self.n[f]
+        Tn = self.obstacles(f)
+        if not len(Tn):
+            return poly
         centre = poly.mean(axis=0)
-        reach = float(np.linalg.norm(poly - centre, axis=1).max()) + 2.0 * self.r + self.circ
-        near = np.asarray(self.tree.query_ball_point(centre - self.r * n, reach), dtype=np.int64)
-        if not len(near):
-            return poly
-        # faces with a vertex outside f's plane (by more than rounding) can reach a ball
-        out = ((self.T[near] - poly[0]) @ n < -self.tiny).any(axis=1)
-        near = near[out]
-        if not len(near):
-            return poly
-        c = (centre if r is None else np.asarray(r, dtype=float)) - self.r * n
-        Y = np.array([_point_triangle_closest(c[0], c[1], c[2], self.T, int(g)) for g in near])
+        c = np.broadcast_to((centre if r is None else np.asarray(r, dtype=float)) - self.r * n, (len(Tn), 3))
+        Y = point_triangle_closest(c, Tn[:, 0], Tn[:, 1], Tn[:, 2])
         u = c - Y
         nu = np.linalg.norm(u, axis=1)
         if np.any(nu <= self.tiny):  # the reference ball's centre is on another face: nothing fits here
             return poly[:0]
         u = u / nu[:, None]
-        # (x - r n - y) . u >= r  <=>  -u . x + (u . y + r + r n . u) <= 0
-        return _clip_halfspaces(poly, -u, np.einsum("ij,ij->i", u, Y) + self.r + self.r * (u @ n), 0.0)
+        # (x - r n - y) . u >= lim  <=>  -u . x + (u . y + lim + r n . u) <= 0
+        return _clip_halfspaces(poly, -u, np.einsum("ij,ij->i", u, Y) + self.lim + self.r * (u @ n), 0.0)
 
 
 def _mesh_adjacency(faces: IntArray) -> list[list[int]]:
