@@ -391,6 +391,7 @@ class _Clearance:
         # (x - y) . u >= c  <=>  -u . x + (u . y + c) <= 0
         return _clip_halfspaces(poly, -u, np.einsum("ij,ij->i", u, y) + self.c, 0.0)
 
+
 class _Fit:
     """Clips a mesh face to where the fingertip ball fits (:func:`polydactyl.fingers.fingertip_clear`).
 
@@ -401,6 +402,7 @@ class _Fit:
     centre, every point of ``g`` satisfies ``(z - y) . u <= 0`` (``g`` is convex), so every centre with
     ``(c - y) . u >= r`` is at least ``r`` from ``g``: one exact half-plane of the face per such ``g``,
     linear in ``x``, convex pieces kept convex (conservative: it may cut a little more than the ball needs).
+    The distance kept is ``r (1 - FINGERTIP_SLACK)``, as in :func:`~polydactyl.fingers.fingertip_clear`.
     """
 
     def __init__(self, o: Any, size: Any) -> None:
