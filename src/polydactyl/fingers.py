@@ -363,13 +363,7 @@ def _balls_clear_grid(C: FloatArray, T: FloatArray, cen: FloatArray, circ: Float
                     k = x + dims[0] * (y + dims[1] * z)
                     q = np.searchsorted(keys, k)
                     while q < keys.shape[0] and keys[q] == k:
-                        f = faces[q]
-                        ex = c0 - cen[f, 0]
-                        ey = c1 - cen[f, 1]
-                        ez = c2 - cen[f, 2]
-                        reach = lim + circ[f]
-                        if ex * ex + ey * ey + ez * ez < reach * reach and _point_triangle_d2(
-                                c0, c1, c2, T, f) < lim2:
+                        if _face_within(c0, c1, c2, T, cen, circ, faces[q], lim, lim2):
                             hit = True
                             break
                         q += 1
@@ -388,16 +382,23 @@ def _balls_clear(C: FloatArray, T: FloatArray, cen: FloatArray, circ: FloatArray
         c1 = C[i, 1]
         c2 = C[i, 2]
         for f in range(T.shape[0]):
-            x = c0 - cen[f, 0]
-            y = c1 - cen[f, 1]
-            z = c2 - cen[f, 2]
-            reach = lim + circ[f]
-            if x * x + y * y + z * z >= reach * reach:
-                continue
-            if _point_triangle_d2(c0, c1, c2, T, f) < lim2:
+            if _face_within(c0, c1, c2, T, cen, circ, f, lim, lim2):
                 out[i] = False
                 break
     return out
+
+
+@njit()
+def _face_within(c0: float, c1: float, c2: float, T: FloatArray, cen: FloatArray, circ: FloatArray, f: Any,
+                 lim: float, lim2: float) -> bool:  # pragma: no cover
+    """Face ``f`` is nearer than ``lim`` to the point (its bounding sphere tried first)."""
+    x = c0 - cen[f, 0]
+    y = c1 - cen[f, 1]
+    z = c2 - cen[f, 2]
+    reach = lim + circ[f]
+    if x * x + y * y + z * z >= reach * reach:
+        return False
+    return bool(_point_triangle_d2(c0, c1, c2, T, f) < lim2)
 
 
 def fingertip_obstacles(solid: Any, points: Any, normals: Any, radius: float,
@@ -444,45 +445,29 @@ def _nearest_within(C: FloatArray, T: FloatArray, cen: FloatArray, circ: FloatAr
 @njit()
 def _point_triangle_closest(p0: float, p1: float, p2: float, T: FloatArray,
                             f: int) -> Any:  # pragma: no cover
-    """The point of triangle ``T[f]`` nearest ``p`` (the regions of :func:`_point_triangle_d2`)."""
-    a = T[f, 0]
-    b = T[f, 1]
-    c = T[f, 2]
-    ab = b - a
-    ac = c - a
-    ap = np.array([p0, p1, p2]) - a
-    d1 = ab @ ap
-    d2 = ac @ ap
-    if d1 <= 0.0 and d2 <= 0.0:
-        return a.copy()
-    bp = ap - ab
-    d3 = ab @ bp
-    d4 = ac @ bp
-    if d3 >= 0.0 and d4 <= d3:
-        return b.copy()
-    vc = d1 * d4 - d3 * d2
-    if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
-        return a + (d1 / (d1 - d3)) * ab
-    cp = ap - ac
-    d5 = ab @ cp
-    d6 = ac @ cp
-    if d6 >= 0.0 and d5 <= d6:
-        return c.copy()
-    vb = d5 * d2 - d1 * d6
-    if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:
-        return a + (d2 / (d2 - d6)) * ac
-    va = d3 * d6 - d5 * d4
-    if va <= 0.0 and (d4 - d3) >= 0.0 and (d5 - d6) >= 0.0:
-        return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b)
-    den = va + vb + vc
-    if den <= 0.0:
-        return a.copy()
-    return a + (vb / den) * ab + (vc / den) * ac
+    """The point of triangle ``T[f]`` nearest ``p``: ``a + s (b - a) + t (c - a)`` (:func:`_triangle_st`)."""
+    s, t = _triangle_st(p0, p1, p2, T, f)
+    return T[f, 0] + s * (T[f, 1] - T[f, 0]) + t * (T[f, 2] - T[f, 0])
 
 
 @njit()
 def _point_triangle_d2(p0: float, p1: float, p2: float, T: FloatArray, f: int) -> float:  # pragma: no cover
-    """Squared distance from a point to triangle ``T[f]`` (Ericson 2005, closest point on a triangle)."""
+    """Squared distance from a point to triangle ``T[f]``."""
+    s, t = _triangle_st(p0, p1, p2, T, f)
+    x0 = p0 - T[f, 0, 0] - s * (T[f, 1, 0] - T[f, 0, 0]) - t * (T[f, 2, 0] - T[f, 0, 0])
+    x1 = p1 - T[f, 0, 1] - s * (T[f, 1, 1] - T[f, 0, 1]) - t * (T[f, 2, 1] - T[f, 0, 1])
+    x2 = p2 - T[f, 0, 2] - s * (T[f, 1, 2] - T[f, 0, 2]) - t * (T[f, 2, 2] - T[f, 0, 2])
+    return x0 * x0 + x1 * x1 + x2 * x2
+
+
+@njit()
+def _triangle_st(p0: float, p1: float, p2: float, T: FloatArray,
+                 f: int) -> tuple[float, float]:  # pragma: no cover
+    """Where on triangle ``T[f] = (a, b, c)`` the point nearest ``p`` is.
+
+    ``(s, t)``, the point being ``a + s (b - a) + t (c - a)`` (Ericson 2005, closest point on a triangle:
+    its Voronoi regions).
+    """
     a0 = T[f, 0, 0]
     a1 = T[f, 0, 1]
     a2 = T[f, 0, 2]
@@ -498,52 +483,34 @@ def _point_triangle_d2(p0: float, p1: float, p2: float, T: FloatArray, f: int) -
     d1 = ab0 * ap0 + ab1 * ap1 + ab2 * ap2
     d2 = ac0 * ap0 + ac1 * ap1 + ac2 * ap2
     if d1 <= 0.0 and d2 <= 0.0:
-        return ap0 * ap0 + ap1 * ap1 + ap2 * ap2
-    bp0 = ap0 - ab0
-    bp1 = ap1 - ab1
-    bp2 = ap2 - ab2
-    d3 = ab0 * bp0 + ab1 * bp1 + ab2 * bp2
-    d4 = ac0 * bp0 + ac1 * bp1 + ac2 * bp2
+        return 0.0, 0.0
+    d3 = d1 - (ab0 * ab0 + ab1 * ab1 + ab2 * ab2)  # ab . (p - b)
+    d4 = d2 - (ac0 * ab0 + ac1 * ab1 + ac2 * ab2)  # ac . (p - b)
     if d3 >= 0.0 and d4 <= d3:
-        return bp0 * bp0 + bp1 * bp1 + bp2 * bp2
+        return 1.0, 0.0
     vc = d1 * d4 - d3 * d2
     if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
-        v = d1 / (d1 - d3)
-        x0 = ap0 - v * ab0
-        x1 = ap1 - v * ab1
-        x2 = ap2 - v * ab2
-        return x0 * x0 + x1 * x1 + x2 * x2
-    cp0 = ap0 - ac0
-    cp1 = ap1 - ac1
-    cp2 = ap2 - ac2
-    d5 = ab0 * cp0 + ab1 * cp1 + ab2 * cp2
-    d6 = ac0 * cp0 + ac1 * cp1 + ac2 * cp2
+        return d1 / (d1 - d3), 0.0
+    d5 = d1 - (ab0 * ac0 + ab1 * ac1 + ab2 * ac2)  # ab . (p - c)
+    d6 = d2 - (ac0 * ac0 + ac1 * ac1 + ac2 * ac2)  # ac . (p - c)
     if d6 >= 0.0 and d5 <= d6:
-        return cp0 * cp0 + cp1 * cp1 + cp2 * cp2
+        return 0.0, 1.0
     vb = d5 * d2 - d1 * d6
     if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:
-        w = d2 / (d2 - d6)
-        x0 = ap0 - w * ac0
-        x1 = ap1 - w * ac1
-        x2 = ap2 - w * ac2
-        return x0 * x0 + x1 * x1 + x2 * x2
+        return 0.0, d2 / (d2 - d6)
     va = d3 * d6 - d5 * d4
     if va <= 0.0 and (d4 - d3) >= 0.0 and (d5 - d6) >= 0.0:
         w = (d4 - d3) / ((d4 - d3) + (d5 - d6))
-        x0 = bp0 - w * (ac0 - ab0)
-        x1 = bp1 - w * (ac1 - ab1)
-        x2 = bp2 - w * (ac2 - ab2)
-        return x0 * x0 + x1 * x1 + x2 * x2
+        return 1.0 - w, w
     den = va + vb + vc
-    if den <= 0.0:  # a degenerate triangle: its edges' nearest points (a corner) bound it
-        return min(ap0 * ap0 + ap1 * ap1 + ap2 * ap2, bp0 * bp0 + bp1 * bp1 + bp2 * bp2,
-                   cp0 * cp0 + cp1 * cp1 + cp2 * cp2)
-    v = vb / den
-    w = vc / den
-    x0 = ap0 - v * ab0 - w * ac0
-    x1 = ap1 - v * ab1 - w * ac1
-    x2 = ap2 - v * ab2 - w * ac2
-    return x0 * x0 + x1 * x1 + x2 * x2
+    if den <= 0.0:  # a degenerate triangle: its nearest corner
+        da = ap0 * ap0 + ap1 * ap1 + ap2 * ap2
+        db = (ap0 - ab0) ** 2 + (ap1 - ab1) ** 2 + (ap2 - ab2) ** 2
+        dc = (ap0 - ac0) ** 2 + (ap1 - ac1) ** 2 + (ap2 - ac2) ** 2
+        if da <= db and da <= dc:
+            return 0.0, 0.0
+        return (1.0, 0.0) if db <= dc else (0.0, 1.0)
+    return vb / den, vc / den
 
 
 def point_triangle_distance(p: FloatArray, A: FloatArray, B: FloatArray, C: FloatArray) -> FloatArray:
