@@ -339,6 +339,32 @@ def test_minimal_grips_cut_fingertips_out_of_creases():
                             torque_scale=g.torque_scale).closure
 
 
+def test_grips_sample_where_fingers_fit_when_the_cells_cannot_hold_them():
+    """microtaur's channel_4inch.stl: 5,610 of its cells have centroids within the default clearance of a
+    sharp edge, and the cells left admit no closure; points sampled where a finger fits join them, and the
+    grips keep the clearance, the spacing and the fit. A thin VHACD rod (random_urdfs 578), whose cleared
+    surface holds only two spaced fingers, is refused with that reason."""
+    import pybullet_data
+
+    from polydactyl.fingers import fingertip_clear
+
+    o = pd.load(f"{pybullet_data.getDataPath()}/quadruped/microtaur/channel_4inch.stl")
+    size = FingerSize.auto(o)
+    for kind in ("equilibrium", "closure"):
+        g = pd.grip(o, kind)
+        assert g.equilibrium and (g.closure or kind == "equilibrium")
+        assert edge_distance(o, g.points, size.sharp_angle).min() >= size.clearance * (1 - 1e-9)
+        assert min_spacing(g.points) >= 2 * size.radius * (1 - 1e-9)
+        assert fingertip_clear(o, g.points, g.normals, size.radius).all()
+        r = pd.force_closure(g.points, g.normals, torque_reference=g.torque_reference,
+                             torque_scale=g.torque_scale)
+        assert r.closure or kind == "equilibrium"
+    rod = pd.load(f"{pybullet_data.getDataPath()}/random_urdfs/578/578.obj")
+    with pytest.raises(InfeasibleError, match="holds only [0-6] fingers two radii apart, and a frictionless "
+                                              "closure needs at least 7"):
+        pd.grip(rod, "closure")
+
+
 def test_icr_regions_keep_every_fingertip_out_of_the_object():
     """Independent contact regions on the duck's VHACD union: every point of every region (sampled, and
     every piece's vertices) has room for the fingertip; a grasp whose fingertip does not fit is refused

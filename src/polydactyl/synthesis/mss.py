@@ -483,7 +483,9 @@ def _grip_reference(
         _check_full_rank(W[:: max(1, len(W) // 20000)], name)
     mode = "equilibrium" if kind == "equilibrium" else "closure"
     if size.clearance > 0 or size.radius > 0:
-        pts, nrm, W, w, faces = _clear_of_edges(solid, name, mode, pts, nrm, w, faces, size, unit)
+        pts, nrm, W, w, faces, pool = _clear_of_edges(solid, name, mode, pts, nrm, w, faces, size, unit)
+    else:
+        pool = (pts, nrm, W, faces, False)
     reduce = caratheodory if mode == "equilibrium" else steinitz
     g: Grip | None = None
     lost_by_merging = False
@@ -523,7 +525,7 @@ def _grip_reference(
         raise SolverError(f"{name}: the {mode} grip came {near * unit:.3g} from a sharp edge, inside the "
                           f"clearance {size.clearance * unit:.3g}; not returned")
     if size.radius > 0 and min_spacing(g.points) < 2 * size.radius * (1 - 1e-9):
-        g = _respaced(g, solid, name, mode, pts, nrm, W, faces, t0, size, unit)
+        g = _respaced(g, solid, name, mode, *pool, t0, size, unit)
     if kind != "minimal":
         return g
     return _minimal(solid, name, g, budget, seed, t0, size, unit)
@@ -548,11 +550,15 @@ def _cells(solid: Polygon | Mesh, faces: IntArray) -> tuple[IntArray, FloatArray
 def _clear_of_edges(
     solid: Polygon | Mesh, name: str, mode: str, pts: FloatArray, nrm: FloatArray, w: FloatArray,
     faces: IntArray, size: FingerSize, unit: float = 1.0,
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, IntArray]:
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, IntArray,
+           tuple[FloatArray, FloatArray, FloatArray, IntArray, bool]]:
     """Draw the construction's points toward their cells' centroids until they clear the sharp edges.
 
     Then leave out the points where a fingertip does not fit (:func:`polydactyl.fingers.fingertip_clear`:
-    its ball would reach into the object beside the contact).
+    its ball would reach into the object beside the contact). Returns the grip's candidates (points,
+    normals, wrenches, weights, faces) and the whole pool they were chosen from (points, normals, wrenches,
+    faces, and whether sampled points are among them): the candidates are the closure LP's support when
+    cells were left out, and a re-spacing of the fingers chooses from the pool.
     """
     cl = size.clearance
     c0, rho = solid.centroid, solid.largest_radius
@@ -604,23 +610,39 @@ def _clear_of_edges(
                 "finger_radius or use point fingers (--point-fingers)"
             )
         pts, nrm, w, faces = pts[fit], nrm[fit], w[fit], faces[fit]
-    if len(pts) == 0:
-        # every cell's centroid is within the clearance of a sharp edge: say how deep the deepest one is, so
-        # the user sees whether the object is thin (a rod) or finely faceted (a coarse cylinder's sides)
-        deep = float(dc.max()) * unit if len(S) else 0.0
-        raise InfeasibleError(
-            f"{name}: no facet can hold a finger {cl * unit:.3g} from the sharp edges (edges whose faces "
-            f"meet at more than {math.degrees(size.sharp_angle):.3g} degrees): the deepest facet centre is "
-            f"{deep:.3g} from one, so the object is too thin or too coarsely faceted for this clearance; a "
-            f"clearance below {deep:.3g} (--clearance) lets the deepest facets hold a finger, point fingers "
-            "(--point-fingers) need none, or use a finer mesh"
-        )
-    W = wrench(pts, nrm, torque_reference=c0, torque_scale=rho)
+    sampled = 0
     if dropped or merged or unfit:
         # the divergence argument no longer balances the rest (cells left out), or cells drawn to single
         # points may have lost the torques: the closure / equilibrium LP decides
-        r = force_closure(pts, nrm, torque_reference=c0, torque_scale=rho)
-        ok = r.closure if mode == "closure" else r.equilibrium
+        ok, r = False, None
+        if len(pts):
+            r = force_closure(pts, nrm, torque_reference=c0, torque_scale=rho)
+            ok = r.closure if mode == "closure" else r.equilibrium
+        if not ok:
+            # a cell whose centroid is too near a sharp edge may still have room elsewhere (a coarse
+            # cylinder's narrow sides, a thin rod): add points sampled where a finger fits and let the LP
+            # choose among all of them
+            sp, sn, sf = _cleared_samples(solid, size)
+            sampled = len(sp)
+            if sampled:
+                pts, nrm, faces = np.vstack([pts, sp]), np.vstack([nrm, sn]), np.concatenate([faces, sf])
+                w = np.concatenate([w, np.zeros(sampled)])
+                r = force_closure(pts, nrm, torque_reference=c0, torque_scale=rho)
+                ok = r.closure if mode == "closure" else r.equilibrium
+        if len(pts) == 0:
+            # every cell's centroid, and every sampled point, is within the clearance of a sharp edge: say
+            # how deep the deepest facet centre is, so the user sees whether the object is thin (a rod) or
+            # finely faceted (a coarse cylinder's sides)
+            deep = float(dc.max()) * unit if len(S) else 0.0
+            raise InfeasibleError(
+                f"{name}: no facet can hold a finger {cl * unit:.3g} from the sharp edges (edges whose faces "
+                f"meet at more than {math.degrees(size.sharp_angle):.3g} degrees): the deepest facet centre "
+                f"is {deep:.3g} from one, and no point sampled on the surface is farther, so the object is "
+                f"too thin or too coarsely faceted for this clearance; a clearance below {deep:.3g} "
+                "(--clearance) lets the deepest facets hold a finger, point fingers (--point-fingers) need "
+                "none, or use a finer mesh"
+            )
+        assert r is not None
         if not ok:
             cells = dropped // (2 if solid.dimension == 2 else 3)
             what = (f"leaving out the {cells} cells that cannot hold a finger {cl * unit:.3g} from the sharp "
@@ -630,14 +652,81 @@ def _clear_of_edges(
                 what += (", and " if what else "") + (
                     f"leaving out the {unfit} boundary points where a fingertip of radius "
                     f"{size.radius * unit:.3g} does not fit")
+            if sampled:
+                what += f" (with {sampled} points sampled where a finger fits added)"
             fix = "lower clearance" if dropped or merged else "lower finger_radius"
             raise InfeasibleError(
                 f"{name}: {what}, the rest admit no frictionless {mode} (margin {r.margin:.3g}); {fix}"
             )
+        W = wrench(pts, nrm, torque_reference=c0, torque_scale=rho)
+        pool = (pts, nrm, W, faces, sampled > 0)
         alpha = np.asarray(r.combination, dtype=np.float64)
         pos = alpha > 1e-14 * alpha.max()
-        pts, nrm, W, w, faces = pts[pos], nrm[pos], W[pos], alpha[pos], faces[pos]
-    return pts, nrm, W, w, faces
+        return pts[pos], nrm[pos], W[pos], alpha[pos], faces[pos], pool
+    W = wrench(pts, nrm, torque_reference=c0, torque_scale=rho)
+    return pts, nrm, W, w, faces, (pts, nrm, W, faces, False)
+
+
+CLEARED_SAMPLES = 20000
+"""Boundary points sampled for a grip when the cells drawn toward their centroids cannot hold fingers."""
+
+
+def _cleared_samples(solid: Polygon | Mesh, size: FingerSize) -> tuple[FloatArray, FloatArray, IntArray]:
+    """Points sampled uniformly on the boundary (a fixed seed) where a finger keeps its clearance and fits.
+
+    Returns points, inward normals and their faces (edges in 2D). The seed is fixed so that a grip stays
+    reproducible; ``CLEARED_SAMPLES`` points are drawn in 3D (the planner's pool size), by area on the faces
+    that can hold a cleared point at all, and as many again on the faces that gave one when under a tenth
+    of them had room.
+    """
+    rng = np.random.default_rng(0x3E55)
+    n = CLEARED_SAMPLES if solid.dimension == 3 else CLEARED_SAMPLES // 5
+    S = sharp_edges(solid, size.sharp_angle) if size.clearance > 0 else np.zeros((0, solid.dimension))
+
+    def cleared(p: FloatArray, nrm: FloatArray) -> Any:
+        keep = edge_distance(solid, p, edges=S) >= size.clearance if len(S) else np.ones(len(p), dtype=bool)
+        if size.radius > 0 and keep.any():
+            keep[keep] = fingertip_clear(solid, p[keep], nrm[keep], size.radius)
+        return keep
+
+    if not isinstance(solid, Mesh):
+        cum = np.concatenate([[0.0], np.cumsum(solid.edge_lengths)])
+        u = rng.uniform(0.0, solid.perimeter, size=n)
+        edge = np.clip(np.searchsorted(cum, u, side="right") - 1, 0, solid.n - 1)
+        p, nrm = solid.boundary(u)
+        keep = cleared(p, nrm)
+        return p[keep], nrm[keep], np.asarray(edge[keep], dtype=np.int64)
+    T = np.asarray(solid.vertices)[np.asarray(solid.faces)]
+    area = np.asarray(solid.face_areas, dtype=np.float64).copy()
+    if len(S):
+        # distance is 1-Lipschitz: a face can hold a cleared point only if its centroid's distance to the
+        # sharp edges plus its reach from the centroid is at least the clearance; sample only those
+        c = T.mean(axis=1)
+        reach = np.linalg.norm(T - c[:, None], axis=2).max(axis=1)
+        area[edge_distance(solid, c, edges=S) + reach < size.clearance] = 0.0
+    out: list[tuple[FloatArray, FloatArray, IntArray]] = []
+    for _ in range(2):
+        if not area.any():
+            break
+        cdf = np.cumsum(area)
+        face = np.minimum(np.searchsorted(cdf, rng.uniform(0, cdf[-1], size=n), side="right"), len(cdf) - 1)
+        r1 = np.sqrt(rng.uniform(size=n))
+        r2 = rng.uniform(size=n)
+        t = T[face]
+        p = (1 - r1)[:, None] * t[:, 0] + (r1 * (1 - r2))[:, None] * t[:, 1] + (r1 * r2)[:, None] * t[:, 2]
+        nrm = np.asarray(solid.inward_normals)[face]
+        keep = cleared(p, nrm)
+        out.append((p[keep], nrm[keep], np.asarray(face[keep], dtype=np.int64)))
+        if keep.sum() >= n // 10:
+            break
+        # few points have room (a thin rod, a coarse cylinder): draw again on the faces that gave one
+        hit = np.zeros(len(area), dtype=bool)
+        hit[face[keep]] = True
+        area[~hit] = 0.0
+    if not out:
+        return np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0, dtype=np.int64)
+    return (np.vstack([o[0] for o in out]), np.vstack([o[1] for o in out]),
+            np.concatenate([o[2] for o in out]))
 
 
 def _spaced(g: Grip, solid: Polygon | Mesh, name: str, mode: str, t0: float, size: FingerSize) -> Grip:
@@ -687,7 +776,7 @@ def _coincident(pts: FloatArray, nrm: FloatArray, rho: float) -> tuple[IntArray,
 
 
 def _respaced(g: Grip, solid: Polygon | Mesh, name: str, mode: str, pts: FloatArray, nrm: FloatArray,
-              W: FloatArray, faces: IntArray, t0: float, size: FingerSize, unit: float = 1.0,
+              W: FloatArray, faces: IntArray, sampled: bool, t0: float, size: FingerSize, unit: float = 1.0,
               rounds: int = 40) -> Grip:
     """A spaced grip when the reduction put two fingers of different cells closer than two radii.
 
@@ -695,8 +784,42 @@ def _respaced(g: Grip, solid: Polygon | Mesh, name: str, mode: str, pts: FloatAr
     changes instead: every candidate within ``2 radius`` of the stronger finger of a close pair, and not in
     its cell, is left out (the weaker finger among them), and the balancing weights of what is left come
     from the equilibrium / closure LP. Repeated until the grip is spaced; each round removes candidates,
-    so it ends, and it refuses only when what is left admits no grip.
+    so it ends. When what is left admits no grip and the candidates were only the cells' points (few, on
+    a coarse or thin object whose cells were mostly left out), points sampled where a finger fits
+    (:func:`_cleared_samples`) join them and the search starts again; it refuses only when that fails too.
     """
+    c0, rho = solid.centroid, solid.largest_radius
+    out, left = _respace_from(g, solid, name, mode, pts, nrm, W, faces, t0, size, rounds)
+    if out is None and not sampled:
+        sp, sn, sf = _cleared_samples(solid, size)
+        if len(sp):
+            pts, nrm, faces = np.vstack([pts, sp]), np.vstack([nrm, sn]), np.concatenate([faces, sf])
+            W = np.vstack([W, wrench(sp, sn, torque_reference=c0, torque_scale=rho)])
+            out, left = _respace_from(g, solid, name, mode, pts, nrm, W, faces, t0, size, rounds)
+    if out is not None:
+        return out
+    # how many fingers the candidates can hold at all: a greedy packing, two radii apart
+    from scipy.spatial import cKDTree
+
+    tree, free, held = cKDTree(pts), np.ones(len(pts), dtype=bool), 0
+    for i in range(len(pts)):
+        if free[i]:
+            held += 1
+            free[tree.query_ball_point(pts[i], 2 * size.radius)] = False
+    need = (7 if solid.dimension == 3 else 4) if mode == "closure" else 2
+    why = (f"; a packing of the candidates where a finger fits holds only {held} fingers two radii apart, "
+           f"and a frictionless {mode} needs at least {need}" if held < need else "")
+    raise InfeasibleError(
+        f"{name}: no frictionless {mode} grip keeps its fingers {2 * size.radius * unit:.3g} apart (two "
+        f"finger radii): with the boundary points near each other's fingers left out ({left} of {len(pts)}), "
+        f"the rest admit no {mode}{why}; lower finger_radius"
+    )
+
+
+def _respace_from(g: Grip, solid: Polygon | Mesh, name: str, mode: str, pts: FloatArray, nrm: FloatArray,
+                  W: FloatArray, faces: IntArray, t0: float, size: FingerSize, rounds: int
+                  ) -> tuple[Grip | None, int]:
+    """:func:`_respaced`'s search on one candidate set: the spaced grip (or None), how many were left out."""
     from scipy.spatial import cKDTree
 
     two_r = 2 * size.radius
@@ -711,7 +834,7 @@ def _respaced(g: Grip, solid: Polygon | Mesh, name: str, mode: str, pts: FloatAr
         d = np.linalg.norm(P[:, None] - P[None], axis=-1)
         close = (d < two_r * (1 - 1e-9)) & (gc[:, None] != gc[None, :])
         if not close.any():
-            return g
+            return g, int(np.sum(~alive))
         for i, j in zip(*np.nonzero(np.triu(close)), strict=True):
             keep = i if g.forces[i] >= g.forces[j] else j
             near = np.asarray(tree.query_ball_point(P[keep], two_r), dtype=np.int64)
@@ -740,11 +863,7 @@ def _respaced(g: Grip, solid: Polygon | Mesh, name: str, mode: str, pts: FloatAr
                 break
         else:
             break
-    raise InfeasibleError(
-        f"{name}: no frictionless {mode} grip keeps its fingers {two_r * unit:.3g} apart (two finger radii): "
-        f"with the boundary points near each other's fingers left out ({int(np.sum(~alive))} of {len(pts)}), "
-        f"the rest admit no {mode}; lower finger_radius"
-    )
+    return None, int(np.sum(~alive))
 
 
 def _mesh_fast(
