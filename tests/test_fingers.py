@@ -400,3 +400,67 @@ def test_icr_regions_keep_every_fingertip_out_of_the_object():
     finally:
         icr_mod._Fit.clip = orig  # type: ignore[method-assign]
     assert [r.measure for r in with_fit.regions] == pytest.approx([r.measure for r in without.regions])
+
+
+@pytest.mark.parametrize("spec", ["hull", "pentagon"])
+def test_minimal_vertex_proposals_are_spaced_closure_grips(spec):
+    """The minimal search's proposals are vertices of {alpha >= 0 : W^T alpha = 0, sum alpha = 1} over
+    spaced, cleared samples: each has D + 1 points two radii apart and clear of the sharp edges, positive
+    weights summing to one that balance the wrenches (to rounding), and is a force-closure grip by an
+    independent LP. (On a box or a rectangle every vertex is a degenerate equilibrium of fewer points, the
+    normals having few directions; the search has the closure grip's tuples and tuples by area there.)"""
+    from polydactyl.synthesis.mss import _regions, _vertex_grips
+    from polydactyl.wrench import wrench
+
+    if spec == "pentagon":
+        o = pd.Polygon(np.array([[0.0, 0.0], [2.0, 0.1], [2.3, 1.2], [1.0, 1.9], [-0.2, 1.1]]))
+    else:
+        import trimesh
+
+        x = np.random.default_rng(5).normal(size=(40, 3)) * [0.05, 0.04, 0.03]
+        h = trimesh.convex.convex_hull(x)
+        o = Mesh(h.vertices, h.faces)
+    size = FingerSize.auto(o)
+    _, fmap, _ = _regions(o, size)
+    k = 7 if o.dimension == 3 else 4
+    gen = _vertex_grips(o, fmap, size, np.random.default_rng(3), o.centroid, o.largest_radius, k)
+    props = [next(gen) for _ in range(5)]
+    for tup, P, al in props:
+        assert len(tup) == k and list(tup) == sorted(tup) and P.shape == (k, o.dimension)
+        assert np.all(al > 0) and al.sum() == pytest.approx(1.0)
+        N = np.array([o.inward_normals[i] for i in _faces_of(o, P)])
+        W = wrench(P, N, torque_reference=o.centroid, torque_scale=o.largest_radius)
+        assert np.linalg.norm(al @ W) < 1e-12
+        assert min_spacing(P) >= 2 * size.radius
+        assert edge_distance(o, P, size.sharp_angle).min() >= size.clearance
+        assert pd.force_closure(P, N, torque_reference=o.centroid, torque_scale=o.largest_radius).closure
+    # random costs give different vertices
+    assert len({tuple(np.round(P, 12).ravel()) for _, P, _ in props}) > 1
+
+
+def _faces_of(o, P):
+    """The face (edge) each boundary point lies on, by the smallest distance to its plane (line)."""
+    if o.dimension == 2:
+        n = o.inward_normals
+        d = [np.abs(np.einsum("ij,ij->i", n, p - o.vertices)) for p in P]
+    else:
+        d = [np.abs(np.einsum("ij,ij->i", o.inward_normals, p - o.vertices[o.faces[:, 0]])) for p in P]
+    return [int(np.argmin(x)) for x in d]
+
+
+def test_minimal_grips_from_lp_vertices_where_random_tuples_miss():
+    """random_urdfs 357: none of its closure grip's 7-face tuples, and hardly any random tuple (about 3,000
+    were needed), holds a minimal grip with fingertips that fit; the equilibrium LP's vertices over cleared
+    samples do, within the default 300 tuples. The forces are the wrenches' null vector (residual at
+    rounding)."""
+    import pybullet_data
+
+    from polydactyl.fingers import fingertip_clear
+
+    o = pd.load(f"{pybullet_data.getDataPath()}/random_urdfs/357/357.urdf")
+    g = pd.grip(o, "minimal")
+    assert g.fingers == 7 and g.closure and g.residual < 1e-12
+    assert min_spacing(g.points) >= 2 * g.size.radius * (1 - 1e-9)
+    assert fingertip_clear(o, g.points, g.normals, g.size.radius).all()
+    assert pd.force_closure(g.points, g.normals, torque_reference=g.torque_reference,
+                            torque_scale=g.torque_scale).closure

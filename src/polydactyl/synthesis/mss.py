@@ -1328,6 +1328,61 @@ def _spacing_cuts(
     return None, rs
 
 
+VERTEX_POOL = 4000
+"""Most sampled points the minimal search's vertex proposals choose among."""
+
+
+def _vertex_grips(solid: Polygon | Mesh, fmap: IntArray, size: FingerSize, rng: np.random.Generator,
+                  c0: FloatArray, rho: float, k: int) -> Any:
+    """Minimal-grip proposals: vertices of ``{alpha >= 0 : W^T alpha = 0, sum alpha = 1}`` at random costs.
+
+    ``W`` are the wrenches of points sampled where a finger keeps its clearance and fits
+    (:func:`_cleared_samples`), thinned to be two finger radii apart, so every subset is spaced. A vertex
+    has at most ``k = D + 1`` positive weights; one with exactly ``k`` is yielded as (the sorted tuple of
+    its points' regions, the points in that order, their weights). The caller certifies it. On objects
+    with few normal directions (a box) the vertices are degenerate equilibria of fewer points; after 20 of
+    those in a row the proposals stop.
+    """
+    from scipy.optimize import linprog
+    from scipy.spatial import cKDTree
+
+    P, N, F = _cleared_samples(solid, size)
+    if size.radius > 0 and len(P):
+        tree, free, kept = cKDTree(P), np.ones(len(P), dtype=bool), []
+        for i in range(len(P)):
+            if free[i]:
+                kept.append(i)
+                free[tree.query_ball_point(P[i], 2 * size.radius)] = False
+        P, N, F = P[kept], N[kept], F[kept]
+    if len(P) > VERTEX_POOL:
+        sub = np.sort(rng.choice(len(P), VERTEX_POOL, replace=False))
+        P, N, F = P[sub], N[sub], F[sub]
+    if len(P) < k:
+        return
+    W = wrench(P, N, torque_reference=c0, torque_scale=rho)
+    A = np.vstack([W.T, np.ones(len(W))])
+    b = np.zeros(len(A))
+    b[-1] = 1.0
+    fails = 0
+    while fails < 20:
+        res: Any = linprog(rng.uniform(0.0, 1.0, len(W)), A_eq=A, b_eq=b, bounds=(0, None), method="highs-ds")
+        if res.status != 0:
+            return  # no equilibrium among the samples at all
+        sup = np.flatnonzero(res.x > 1e-12 * res.x.max())
+        if len(sup) != k:
+            fails += 1
+            continue
+        # the weights to rounding: the null vector of the k wrenches (the LP's are good to its tolerances)
+        _, sv, vt = np.linalg.svd(W[sup].T)
+        al = vt[-1] * np.sign(vt[-1].sum())
+        if sv[-1] < 1e-9 * sv[0] or al.min() <= 0:
+            fails += 1
+            continue
+        cells = np.asarray(fmap)[F[sup]]
+        order = np.argsort(cells, kind="stable")
+        yield tuple(int(c) for c in cells[order]), P[sup[order]], al[order] / al.sum()
+
+
 def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: _Budget, seed: int, t0: float,
              size: FingerSize | None = None, unit: float = 1.0) -> Grip:
     size = size or FingerSize()
@@ -1353,6 +1408,7 @@ def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: _Budget, s
     p = areas / areas.sum()
     best: tuple[float, FloatArray, FloatArray, tuple[int, ...]] | None = None
     tried = 0
+    found: dict[tuple[int, ...], tuple[FloatArray, FloatArray]] = {}  # the sampled grip of a vertex tuple
 
     def candidates() -> Any:
         # the closure grip's face tuples first; when half the budget finds none of them feasible (the closure
@@ -1362,6 +1418,17 @@ def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: _Budget, s
             if best is None and n_ >= half:
                 break
             yield tup
+        # vertices of the equilibrium LP over points sampled where a finger fits, spaced two radii apart:
+        # a basic solution has at most D + 1 positive weights (Caratheodory), and D + 1 spanning wrenches
+        # with a positive null combination are a closure grip, so nearly every vertex is a minimal grip
+        # (random tuples by area rarely are: random_urdfs 357 needed about 3,000)
+        for tup, pts_, al_ in _vertex_grips(solid, fmap, size, rng, c0, rho, k):
+            if time.perf_counter() - start > budget.seconds or tried >= budget.tuples:
+                return
+            if tup not in seen:
+                seen.add(tup)
+                found[tup] = (pts_, al_)
+                yield tup
         misses = 0
         # random tuples by area (with repetition: two fingers may share a face) until the budget or
         # until new tuples stop turning up (small boundaries are exhausted quickly)
@@ -1408,6 +1475,11 @@ def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: _Budget, s
             sol, rs = _spacing_cuts(rs, sol, c0, rho, 2 * size.radius, rng, S, size.clearance,
                                     solid=solid if isinstance(solid, Mesh) and size.radius > 0 else None)
         if sol is None:
+            if tup in found:
+                pts_, al_ = found[tup]
+                m_ = certified(tup, pts_)
+                if m_ > -np.inf and (best is None or m_ > best[0]):
+                    best = (m_, pts_, al_, tup)
             continue
         margin = certified(tup, sol[1])
         # a symmetric optimum can be rank-deficient (e.g. all normals through the centroid): move to other
@@ -1439,6 +1511,12 @@ def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: _Budget, s
                 break
         if margin > -np.inf and (best is None or margin > best[0]):
             best = (margin, sol[1], sol[2], tup)
+        if tup in found:
+            # the vertex's own points are a grip of this tuple too (the tuple LP may have moved away from it)
+            pts_, al_ = found[tup]
+            m_ = certified(tup, pts_)
+            if m_ > -np.inf and (best is None or m_ > best[0]):
+                best = (m_, pts_, al_, tup)
     if best is None:
         sized = ""
         if not size.point:
@@ -1454,6 +1532,12 @@ def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: _Budget, s
     _, pts, al, tup = best
     nrm = np.array([regs[j].n for j in tup])
     faces = np.array([regs[j].face for j in tup])
+    # D + 1 spanning wrenches have a one-dimensional null space: its positive vector is the forces to
+    # rounding (the LPs' weights are good to their tolerances)
+    _, sv, vt = np.linalg.svd(wrench(pts, nrm, torque_reference=c0, torque_scale=rho).T)
+    null = vt[-1] * np.sign(vt[-1].sum())
+    if len(sv) == D and sv[-1] > 1e-9 * sv[0] and null.min() > 0:
+        al = null
     g = _certify("minimal", name, pts, nrm, al / al.sum(), faces, c0, rho, tried, t0, solid, size)
     if not g.closure:
         raise InfeasibleError(
