@@ -178,3 +178,71 @@ def test_refusals_name_the_problem(tmp_path, monkeypatch):
     monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None)
     with pytest.raises(MissingDependencyError, match=r"pip install 'polydactyl\[hands\]'"):
         load_hand("shadow")
+
+
+def _self_contacts(h, margin=0.0):
+    """The hand's own contacts deeper than ``margin``, as IK ``avoid`` hits naming both bodies."""
+    import mujoco
+
+    m = h.model
+
+    def hits(d):
+        mujoco.mj_collision(m, d)
+        rows = [(int(m.geom_bodyid[c.geom2]), int(m.geom_bodyid[c.geom1]), np.array(c.pos), -c.dist - margin,
+                 np.array(c.frame[:3])) for c in d.contact[: d.ncon] if -c.dist > margin]
+        if not rows:
+            return (np.zeros(0, dtype=np.int64), np.zeros((0, 3)), np.zeros(0), np.zeros((0, 3)),
+                    np.zeros(0, dtype=np.int64))
+        b2, b1, p, dep, n = zip(*rows, strict=True)
+        return np.array(b2), np.array(p), np.array(dep), np.array(n), np.array(b1)
+
+    return hits
+
+
+def test_self_contact_depth_rows_match_finite_differences_and_ik_separates_the_fingers(hands):
+    """Shadow's first and middle fingers abducted into each other (their proximal links 2.4 mm deep): the
+    Jacobian rows of a hand-hand contact's depth (both bodies move) match finite differences of MuJoCo's
+    own contact distance, and the IK with those rows as its avoid term separates the fingers while the
+    thumb stays on its target."""
+    import mujoco
+
+    h = hands["shadow"]
+    m, d = h.model, h._data
+    q = h.project(0.5 * (h.lower + h.upper))
+    q[2], q[6] = 0.2, 0.35  # FFJ3, MFJ3: the two fingers' abductions towards each other
+    hits = _self_contacts(h)
+    qp = h.qpos(q, np.eye(4))
+    d.qpos[:] = qp
+    mujoco.mj_kinematics(m, d)
+    mujoco.mj_comPos(m, d)
+    H = hits(d)
+    ff, mf = m.body("robot0:ffproximal").id, m.body("robot0:mfproximal").id
+    pair = [i for i in range(len(H[0])) if {int(H[0][i]), int(H[4][i])} == {ff, mf}]
+    assert len(pair) == 1 and H[2][pair[0]] > 1e-3
+    rows = h._depth_rows(qp, H, here=True)
+    step = 1e-6
+    for j in (2, 3, 6, 7):
+        q2 = q.copy()
+        q2[j] += step
+        d.qpos[:] = h.qpos(q2, np.eye(4))
+        mujoco.mj_kinematics(m, d)
+        H2 = hits(d)
+        k = [t for t in range(len(H2[0])) if {int(H2[0][t]), int(H2[4][t])} == {ff, mf}]
+        assert (H2[2][k[0]] - H[2][pair[0]]) / step == pytest.approx(rows[pair[0], 6 + j], rel=1e-4, abs=1e-7)
+
+    class Avoid:
+        def __init__(self):
+            self.f = _self_contacts(h, 1e-4)
+
+        def __call__(self, qq, pose):
+            d.qpos[:] = h.qpos(qq, pose)
+            mujoco.mj_kinematics(m, d)
+            return self.f(d)
+
+    P, _ = h.fingertip_frames(q)
+    r = h.ik(P[:1], fingers=[0], q0=q, free_pose=False, avoid=Avoid(), max_iter=100)
+    assert r and r.position_error.max() <= 5e-4
+    d.qpos[:] = h.qpos(r.q, np.eye(4))
+    mujoco.mj_fwdPosition(m, d)
+    assert max([-c.dist for c in d.contact[: d.ncon]] + [0.0]) <= 2e-4
+    assert h.within_limits(r.q)

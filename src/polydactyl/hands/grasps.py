@@ -263,7 +263,8 @@ class _Avoid:
     point's depth is how far inside its deepest piece it is, its normal that piece's nearest facet's.
     """
 
-    def __init__(self, geo: _Geometry, mesh: Any, margin: float, bodies: Any) -> None:
+    def __init__(self, geo: _Geometry, mesh: Any, margin: float, bodies: Any, self_margin: float | None = None
+                 ) -> None:
         from ..physics._model import _collision_meshes
 
         pieces, _ = _collision_meshes(mesh, True)
@@ -284,12 +285,35 @@ class _Avoid:
             if len(self.idx) else np.zeros(0, dtype=np.int64)
         self.all_local = np.concatenate(self.pts) if len(self.idx) else np.zeros((0, 3))  # stacked
         self.margin = margin
+        # with ``self_margin``, the hand's own contacts deeper than it too (MuJoCo's collision of its geoms):
+        # each pushes the second geom's body out along the contact normal relative to the first's
+        self.self_margin = self_margin
 
     def __call__(self, q: FloatArray, pose: FloatArray) -> tuple[Any, FloatArray, FloatArray, FloatArray]:
         return self.from_data(self.geo.hand._forward(q, pose, trusted=True))
 
-    def from_data(self, d: Any) -> tuple[Any, FloatArray, FloatArray, FloatArray]:
-        """:meth:`__call__` at the configuration the hand's MuJoCo data ``d`` holds (kinematics done)."""
+    def from_data(self, d: Any) -> tuple[Any, ...]:
+        """:meth:`__call__` at the configuration the hand's MuJoCo data ``d`` holds (kinematics done).
+
+        ``(bodies, points, depths, normals)``, and with ``self_margin`` a fifth array: the other body of a
+        self-contact (-1 for the object's hits).
+        """
+        hits = self._object_hits(d)
+        if self.self_margin is None:
+            return hits
+        m = self.geo.hand.model
+        self.geo.mujoco.mj_collision(m, d)
+        rows = [(int(m.geom_bodyid[c.geom2]), int(m.geom_bodyid[c.geom1]), np.array(c.pos),
+                 -float(c.dist) - self.self_margin, np.array(c.frame[:3])) for c in d.contact[: d.ncon]
+                if -float(c.dist) > self.self_margin]
+        if not rows:
+            return (*hits, np.full(len(hits[0]), -1, dtype=np.int64))
+        b2, b1, pts, dep, nrm = zip(*rows, strict=True)
+        return (np.concatenate([hits[0], np.array(b2, dtype=np.int64)]), np.vstack([hits[1], np.array(pts)]),
+                np.concatenate([hits[2], np.array(dep)]), np.vstack([hits[3], np.array(nrm)]),
+                np.concatenate([np.full(len(hits[0]), -1, dtype=np.int64), np.array(b1, dtype=np.int64)]))
+
+    def _object_hits(self, d: Any) -> tuple[Any, FloatArray, FloatArray, FloatArray]:
         if not len(self.idx):
             return np.zeros(0, dtype=np.int64), np.zeros((0, 3)), np.zeros(0), np.zeros((0, 3))
         body = self.body
@@ -476,7 +500,7 @@ def hand_grasps(obj: Any, hand: Any = "shadow", *, mu: float = 0.5, fingers: int
     from .model import _ancestors
 
     chain = {b for i in used for b in _ancestors(h.model, int(h._tip_ids[i]))[1:]}
-    avoid = _Avoid(geo, m, 0.25 * penetration_tolerance, chain)
+    avoid = _Avoid(geo, m, 0.25 * penetration_tolerance, chain, self_margin=0.25 * penetration_tolerance)
     rejected = {"unreachable": 0, "tip_off_surface": 0, "penetrates": 0, "self_collides": 0,
                 "cannot_press": 0, "not_closure": 0, "duplicate": 0, "approach_blocked": 0}
     if pressing not in ("span", "pad"):

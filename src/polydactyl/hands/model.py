@@ -381,7 +381,9 @@ class Hand:
         avoid : callable, optional
             ``avoid(q, pose)`` returns the hand's points that are inside an obstacle as ``(bodies (p,),
             points (p, 3), depths (p,), outward normals (p, 3))`` in the targets' frame; each depth becomes a
-            residual (weight ``avoid_weight``) that pushes its point out along the normal.
+            residual (weight ``avoid_weight``) that pushes its point out along the normal. An optional fifth
+            array ``(p,)`` names a second body per point (-1 for none): the hand's own contacts, whose
+            depth falls as the first body moves along the normal relative to the second.
         avoid_weight : float
         """
         mujoco = _mujoco()
@@ -497,7 +499,9 @@ class Hand:
         ``here``: the hand's data already holds ``qpos`` with its kinematics and comPos.
         """
         mujoco = _mujoco()
-        bodies, points, _depths, normals = hits
+        bodies, points, _depths, normals = hits[:4]
+        # a fifth array names the other body of a hand-hand contact (-1: the obstacle, which does not move)
+        others = hits[4] if len(hits) > 4 else np.full(len(bodies), -1, dtype=np.int64)
         out = np.zeros((len(bodies), 6 + self.n_joints))
         if not len(bodies):
             return out
@@ -507,10 +511,15 @@ class Hand:
             mujoco.mj_kinematics(m, d)
             mujoco.mj_comPos(m, d)
         jacp = np.zeros((3, m.nv))
-        for i, (b, p, n) in enumerate(zip(bodies, points, normals, strict=True)):
+        jac2 = np.zeros((3, m.nv))
+        for i, (b, p, n, o) in enumerate(zip(bodies, points, normals, others, strict=True)):
             # points and normals are in the object's frame, the model's world (the pose columns follow
             # MuJoCo's free-joint convention, as in :meth:`jacobians`)
-            mujoco.mj_jac(m, d, jacp, None, np.ascontiguousarray(p, dtype=np.float64), int(b))
+            pc = np.ascontiguousarray(p, dtype=np.float64)
+            mujoco.mj_jac(m, d, jacp, None, pc, int(b))
+            if o >= 0:  # the depth falls as the body moves along n relative to the other one
+                mujoco.mj_jac(m, d, jac2, None, pc, int(o))
+                jacp = jacp - jac2
             row = -np.asarray(n, dtype=np.float64) @ jacp
             out[i, :6] = row[:6]
             out[i, 6:] = row[self._dadr]
