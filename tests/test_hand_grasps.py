@@ -140,3 +140,21 @@ def test_pushing_angles_match_the_pad_motions_measured_by_finite_differences():
     v /= np.linalg.norm(v)
     assert _push_angles(h, q, pose, [1], v[None])[0] == pytest.approx(0.0, abs=1e-6)
     assert _push_angles(h, q, pose, [1], -v[None])[0] == pytest.approx(0.0, abs=1e-6)
+
+
+def test_shadow_fingers_drawn_into_each_other_are_polished_apart():
+    """On a 5 cm cube the Shadow hand's first and middle fingers, drawn onto contacts across it, closed into
+    each other (41 of 48 attempts were rejected as self-colliding, none returned); an IK polish with the
+    hand's own contacts in its avoid term separates them. Every returned grasp is free of self-collision by
+    MuJoCo's collision of the hand model, checked here directly."""
+    import mujoco
+
+    res = hand_grasps("box:0.05,0.05,0.05", "shadow", top=3, contact_sets=6)
+    assert len(res) >= 1
+    h = res.hand
+    m, d = h.model, h._data
+    for g in res:
+        d.qpos[:] = h.qpos(g.q, g.palm_pose)
+        mujoco.mj_fwdPosition(m, d)
+        assert max([-c.dist for c in d.contact[: d.ncon]] + [0.0]) <= 1e-3
+        assert h.within_limits(g.q) and g.force_closure

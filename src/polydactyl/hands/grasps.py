@@ -500,7 +500,8 @@ def hand_grasps(obj: Any, hand: Any = "shadow", *, mu: float = 0.5, fingers: int
     from .model import _ancestors
 
     chain = {b for i in used for b in _ancestors(h.model, int(h._tip_ids[i]))[1:]}
-    avoid = _Avoid(geo, m, 0.25 * penetration_tolerance, chain, self_margin=0.25 * penetration_tolerance)
+    avoid = _Avoid(geo, m, 0.25 * penetration_tolerance, chain)
+    avoid_self: _Avoid | None = None  # the same with the hand's own contacts, built on first need
     rejected = {"unreachable": 0, "tip_off_surface": 0, "penetrates": 0, "self_collides": 0,
                 "cannot_press": 0, "not_closure": 0, "duplicate": 0, "approach_blocked": 0}
     if pressing not in ("span", "pad"):
@@ -581,6 +582,20 @@ def hand_grasps(obj: Any, hand: Any = "shadow", *, mu: float = 0.5, fingers: int
                 rejected["penetrates"] += 1
                 continue
             selfpen = geo.self_penetration(q, pose)
+            if selfpen > penetration_tolerance:
+                # the hand closed into itself (two fingers drawn onto nearby contacts): polish once more with
+                # its own contacts in the avoid term, from here (the other fingers as placed)
+                if avoid_self is None:
+                    avoid_self = _Avoid(geo, m, 0.25 * penetration_tolerance, chain,
+                                        self_margin=0.25 * penetration_tolerance)
+                r2 = hk.ik(targets, fingers=used, normals=normals, q0=q, pose0=pose, tol=0.5 * tip_tolerance,
+                           angle_tol=ik_angle, normal_weight=1e-3, posture_weight=1e-5, max_iter=100,
+                           avoid=avoid_self)
+                if r2:
+                    pen2 = geo.penetration(r2.q, r2.pose)
+                    self2 = geo.self_penetration(r2.q, r2.pose)
+                    if pen2 <= penetration_tolerance and self2 <= penetration_tolerance:
+                        q, pose, best_pen, selfpen = r2.q.copy(), r2.pose, pen2, self2
             if selfpen > penetration_tolerance:
                 rejected["self_collides"] += 1
                 continue
