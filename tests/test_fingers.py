@@ -464,3 +464,32 @@ def test_minimal_grips_from_lp_vertices_where_random_tuples_miss():
     assert fingertip_clear(o, g.points, g.normals, g.size.radius).all()
     assert pd.force_closure(g.points, g.normals, torque_reference=g.torque_reference,
                             torque_scale=g.torque_scale).closure
+
+
+def test_a_grip_whose_merged_finger_does_not_fit_is_not_returned(monkeypatch):
+    """Fingers of one cell closer than two radii are merged into their mean, a new point: the grip is
+    returned only if every fingertip fits. A merge that lands in a crease of the duck's VHACD union
+    (simulated by moving one finger there) is refused, not returned."""
+    import dataclasses
+
+    from polydactyl.errors import SolverError
+    from polydactyl.fingers import fingertip_clear
+    from polydactyl.synthesis import mss
+
+    duck = _duck()
+    size = FingerSize.auto(duck)
+    P, N = duck.sample_boundary(4000, seed=0)
+    bad = np.flatnonzero(~fingertip_clear(duck, P, N, size.radius))[0]
+    real = mss._spaced
+
+    def into_a_crease(g, solid, *args):
+        g = real(g, solid, *args)
+        # the construction runs at unit size: the crease point in its coordinates
+        c0, s0 = np.asarray(duck.centroid), float(duck.largest_radius)
+        pts, nrm = g.points.copy(), g.normals.copy()
+        pts[0], nrm[0] = (P[bad] - c0) / s0, N[bad]
+        return dataclasses.replace(g, points=pts, normals=nrm)
+
+    monkeypatch.setattr(mss, "_spaced", into_a_crease)
+    with pytest.raises(SolverError, match="has no room for a fingertip"):
+        pd.grip(duck, "closure")

@@ -526,6 +526,16 @@ def _grip_reference(
                           f"clearance {size.clearance * unit:.3g}; not returned")
     if size.radius > 0 and min_spacing(g.points) < 2 * size.radius * (1 - 1e-9):
         g = _respaced(g, solid, name, mode, *pool, t0, size, unit)
+    if size.radius > 0:
+        # every candidate fits, but a finger merged from two of one cell (their force-weighted mean) is a
+        # new point: the grip is returned only if each fingertip fits
+        fit = fingertip_clear(solid, g.points, g.normals, size.radius)
+        if not fit.all():
+            raise SolverError(
+                f"{name}: finger {int(np.argmin(fit))} of the {mode} grip has no room for a fingertip of "
+                f"radius {size.radius * unit:.3g} (its ball reaches into the object beside the contact); "
+                "not returned"
+            )
     if kind != "minimal":
         return g
     return _minimal(solid, name, g, budget, seed, t0, size, unit)
