@@ -759,15 +759,19 @@ class Mesh:
         -------
         points, normals : (n, 3) float
         """
-        rng = make_rng(seed)
-        n = check_count(n)
-        cdf = np.cumsum(self.face_areas)
+        p, face = self._sample_faces(check_count(n), make_rng(seed))
+        return p, self.inward_normals[face]
+
+    def _sample_faces(self, n: int, rng: np.random.Generator, weights: FloatArray | None = None
+                      ) -> tuple[FloatArray, IntArray]:
+        """``n`` points, each on a face drawn by ``weights`` (default: area), uniform on it; and the faces."""
+        cdf = np.cumsum(self.face_areas if weights is None else weights)
         face = np.minimum(np.searchsorted(cdf, rng.uniform(0, cdf[-1], size=n)), len(cdf) - 1)
         r1 = np.sqrt(rng.uniform(size=n))
         r2 = rng.uniform(size=n)
         t = self._tri[face]
         p = (1 - r1)[:, None] * t[:, 0] + (r1 * (1 - r2))[:, None] * t[:, 1] + (r1 * r2)[:, None] * t[:, 2]
-        return p, self.inward_normals[face]
+        return p, face
 
     def info(self, *, facets: bool = True) -> dict[str, Any]:
         """Summary for ``polydactyl info``."""

@@ -682,12 +682,12 @@ CLEARED_SAMPLES = 20000
 
 
 def _cleared_samples(solid: Polygon | Mesh, size: FingerSize) -> tuple[FloatArray, FloatArray, IntArray]:
-    """Points sampled uniformly on the boundary (a fixed seed) where a finger keeps its clearance and fits.
+    """Points sampled uniformly on the boundary where a finger keeps its clearance and fits.
 
-    Returns points, inward normals and their faces (edges in 2D). The seed is fixed so that a grip stays
-    reproducible; ``CLEARED_SAMPLES`` points are drawn in 3D (the planner's pool size), by area on the faces
-    that can hold a cleared point at all, and as many again on the faces that gave one when under a tenth
-    of them had room.
+    Returns points, inward normals and their faces (edges in 2D). The generator's state is fixed, so a grip
+    stays reproducible; ``CLEARED_SAMPLES`` points are drawn in 3D (the planner's pool size), by area on
+    the faces that can hold a cleared point at all, and as many again on the faces that gave one when under
+    a tenth of them had room.
     """
     rng = np.random.default_rng(0x3E55)
     n = CLEARED_SAMPLES if solid.dimension == 3 else CLEARED_SAMPLES // 5
@@ -718,12 +718,7 @@ def _cleared_samples(solid: Polygon | Mesh, size: FingerSize) -> tuple[FloatArra
     for _ in range(2):
         if not area.any():
             break
-        cdf = np.cumsum(area)
-        face = np.minimum(np.searchsorted(cdf, rng.uniform(0, cdf[-1], size=n), side="right"), len(cdf) - 1)
-        r1 = np.sqrt(rng.uniform(size=n))
-        r2 = rng.uniform(size=n)
-        t = T[face]
-        p = (1 - r1)[:, None] * t[:, 0] + (r1 * (1 - r2))[:, None] * t[:, 1] + (r1 * r2)[:, None] * t[:, 2]
+        p, face = solid._sample_faces(n, rng, area)
         nrm = np.asarray(solid.inward_normals)[face]
         keep = cleared(p, nrm)
         out.append((p[keep], nrm[keep], np.asarray(face[keep], dtype=np.int64)))
@@ -809,13 +804,7 @@ def _respaced(g: Grip, solid: Polygon | Mesh, name: str, mode: str, pts: FloatAr
     if out is not None:
         return out
     # how many fingers the candidates can hold at all: a greedy packing, two radii apart
-    from scipy.spatial import cKDTree
-
-    tree, free, held = cKDTree(pts), np.ones(len(pts), dtype=bool), 0
-    for i in range(len(pts)):
-        if free[i]:
-            held += 1
-            free[tree.query_ball_point(pts[i], 2 * size.radius)] = False
+    held = len(_packing(pts, 2 * size.radius))
     need = (7 if solid.dimension == 3 else 4) if mode == "closure" else 2
     why = (f"; a packing of the candidates where a finger fits holds only {held} fingers two radii apart, "
            f"and a frictionless {mode} needs at least {need}" if held < need else "")
@@ -1338,6 +1327,31 @@ def _spacing_cuts(
     return None, rs
 
 
+def _packing(pts: FloatArray, dist: float) -> IntArray:
+    """A greedy packing: the points, in order, kept when at least ``dist`` from every one kept before."""
+    from scipy.spatial import cKDTree
+
+    tree, free, kept = cKDTree(pts), np.ones(len(pts), dtype=bool), []
+    for i in range(len(pts)):
+        if free[i]:
+            kept.append(i)
+            free[tree.query_ball_point(pts[i], dist)] = False
+    return np.asarray(kept, dtype=np.int64)
+
+
+def _null_forces(W: FloatArray) -> FloatArray | None:
+    """The positive unit-sum balance of ``D + 1`` wrenches of rank ``D`` (rows of ``W``), or None.
+
+    Such wrenches have a one-dimensional null space; it is a closure grip's forces when its vector has one
+    sign.
+    """
+    _, sv, vt = np.linalg.svd(W.T)
+    al = vt[-1] * np.sign(vt[-1].sum())
+    if len(sv) != W.shape[1] or sv[-1] <= 1e-9 * sv[0] or al.min() <= 0:
+        return None
+    return np.asarray(al / al.sum(), dtype=np.float64)
+
+
 VERTEX_POOL = 4000
 """Most sampled points the minimal search's vertex proposals choose among."""
 
@@ -1354,15 +1368,10 @@ def _vertex_grips(solid: Polygon | Mesh, fmap: IntArray, size: FingerSize, rng: 
     those in a row the proposals stop.
     """
     from scipy.optimize import linprog
-    from scipy.spatial import cKDTree
 
     P, N, F = _cleared_samples(solid, size)
     if size.radius > 0 and len(P):
-        tree, free, kept = cKDTree(P), np.ones(len(P), dtype=bool), []
-        for i in range(len(P)):
-            if free[i]:
-                kept.append(i)
-                free[tree.query_ball_point(P[i], 2 * size.radius)] = False
+        kept = _packing(P, 2 * size.radius)
         P, N, F = P[kept], N[kept], F[kept]
     if len(P) > VERTEX_POOL:
         sub = np.sort(rng.choice(len(P), VERTEX_POOL, replace=False))
@@ -1383,14 +1392,13 @@ def _vertex_grips(solid: Polygon | Mesh, fmap: IntArray, size: FingerSize, rng: 
             fails += 1
             continue
         # the weights to rounding: the null vector of the k wrenches (the LP's are good to its tolerances)
-        _, sv, vt = np.linalg.svd(W[sup].T)
-        al = vt[-1] * np.sign(vt[-1].sum())
-        if sv[-1] < 1e-9 * sv[0] or al.min() <= 0:
+        al = _null_forces(W[sup])
+        if al is None:
             fails += 1
             continue
         cells = np.asarray(fmap)[F[sup]]
         order = np.argsort(cells, kind="stable")
-        yield tuple(int(c) for c in cells[order]), P[sup[order]], al[order] / al.sum()
+        yield tuple(int(c) for c in cells[order]), P[sup[order]], al[order]
 
 
 def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: _Budget, seed: int, t0: float,
@@ -1542,11 +1550,9 @@ def _minimal(solid: Polygon | Mesh, name: str, closure: Grip, budget: _Budget, s
     _, pts, al, tup = best
     nrm = np.array([regs[j].n for j in tup])
     faces = np.array([regs[j].face for j in tup])
-    # D + 1 spanning wrenches have a one-dimensional null space: its positive vector is the forces to
-    # rounding (the LPs' weights are good to their tolerances)
-    _, sv, vt = np.linalg.svd(wrench(pts, nrm, torque_reference=c0, torque_scale=rho).T)
-    null = vt[-1] * np.sign(vt[-1].sum())
-    if len(sv) == D and sv[-1] > 1e-9 * sv[0] and null.min() > 0:
+    # the forces to rounding (the LPs' weights are good to their tolerances)
+    null = _null_forces(wrench(pts, nrm, torque_reference=c0, torque_scale=rho))
+    if null is not None:
         al = null
     g = _certify("minimal", name, pts, nrm, al / al.sum(), faces, c0, rho, tried, t0, solid, size)
     if not g.closure:
